@@ -1,0 +1,50 @@
+cmake_minimum_required(VERSION 3.22)
+# C is needed: VTK's MPI module looks for MPI::MPI_C.
+project(MotionLab VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MOTIONLAB_NATIVE "Optimise for this machine's CPU (-march=native); off for distributable packages" ON)
+option(MOTIONLAB_BUILD_GUI "Build the Qt 6 / VTK desktop application and its tests" ON)
+option(MOTIONLAB_BUILD_TESTS "Build the test suites" ON)
+
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g -DNDEBUG")
+
+# Project code is compiled with warnings on; third-party headers come in as SYSTEM.
+add_library(motionlab_warnings INTERFACE)
+target_compile_options(motionlab_warnings INTERFACE -Wall -Wextra -Wpedantic)
+if(MOTIONLAB_NATIVE)
+  target_compile_options(motionlab_warnings INTERFACE -march=native)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+# Where the bundled data live in the source tree; installed copies go to share/motionlab/data.
+set(MOTIONLAB_SOURCE_DATA_DIR "${PROJECT_SOURCE_DIR}/resources/data")
+include(GNUInstallDirs)
+set(MOTIONLAB_INSTALL_DATA_DIR "${CMAKE_INSTALL_FULL_DATADIR}/motionlab/data")
+
+add_subdirectory(core)
+add_subdirectory(io)
+add_subdirectory(app/cli)
+
+if(MOTIONLAB_BUILD_GUI AND EXISTS ${PROJECT_SOURCE_DIR}/widgets/CMakeLists.txt)
+  add_subdirectory(widgets)
+  add_subdirectory(app/gui)
+endif()
+
+if(MOTIONLAB_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+install(DIRECTORY resources/data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/motionlab/data)
+include(packaging/CPackConfig.cmake)

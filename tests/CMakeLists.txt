@@ -1,0 +1,19 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Tier 1 (core, io): one GoogleTest executable over every tests/unit/*.cpp.
+file(GLOB MOTIONLAB_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+add_executable(motionlab_unit_tests ${MOTIONLAB_UNIT_TEST_SOURCES})
+target_link_libraries(motionlab_unit_tests PRIVATE motionlab_io GTest::gtest GTest::gtest_main motionlab_warnings)
+target_compile_definitions(motionlab_unit_tests PRIVATE
+  MOTIONLAB_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  MOTIONLAB_SOURCE_DATA_DIR="${MOTIONLAB_SOURCE_DATA_DIR}")
+target_precompile_headers(motionlab_unit_tests PRIVATE <Eigen/Dense> <gtest/gtest.h> <vector> <string>)
+gtest_discover_tests(motionlab_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+
+# Tier 4 (end to end): the CLI on the bundled data and on the bad-input corpus.
+add_subdirectory(cli)
+
+if(MOTIONLAB_BUILD_GUI AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gui/CMakeLists.txt)
+  add_subdirectory(gui)
+endif()
