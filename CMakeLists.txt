@@ -23,6 +23,11 @@ add_library(motionlab_warnings INTERFACE)
 target_compile_options(motionlab_warnings INTERFACE -Wall -Wextra -Wpedantic)
 if(MOTIONLAB_NATIVE)
   target_compile_options(motionlab_warnings INTERFACE -march=native)
+  # GCC 12 reports -Wmaybe-uninitialized inside its own avx512fintrin.h when Eigen's
+  # AVX-512 kernels are inlined (GCC bug 105593, fixed in GCC 13): not our code.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    target_compile_options(motionlab_warnings INTERFACE -Wno-maybe-uninitialized)
+  endif()
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
