@@ -41,7 +41,7 @@ add_subdirectory(core)
 add_subdirectory(io)
 add_subdirectory(app/cli)
 
-if(MOTIONLAB_BUILD_GUI AND EXISTS ${PROJECT_SOURCE_DIR}/widgets/CMakeLists.txt)
+if(MOTIONLAB_BUILD_GUI)
   add_subdirectory(widgets)
   add_subdirectory(app/gui)
 endif()

@@ -14,6 +14,6 @@ gtest_discover_tests(motionlab_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS
 # Tier 4 (end to end): the CLI on the bundled data and on the bad-input corpus.
 add_subdirectory(cli)
 
-if(MOTIONLAB_BUILD_GUI AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gui/CMakeLists.txt)
+if(MOTIONLAB_BUILD_GUI)
   add_subdirectory(gui)
 endif()

@@ -1,0 +1,220 @@
+#include "widgets/skeleton_view.h"
+
+#include <vtkActor.h>
+#include <vtkCamera.h>
+#include <vtkCellArray.h>
+#include <vtkGlyph3DMapper.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
+#include <vtkRenderer.h>
+#include <vtkSmartPointer.h>
+#include <vtkSphereSource.h>
+#include <vtkTubeFilter.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+
+#include "core/skeleton.h"
+
+namespace motionlab {
+
+BoneSegments skeletonSegments(const AsfSkeleton& skeleton,
+                              const Eigen::Ref<const Eigen::VectorXd>& frame) {
+  const Pose pose = forwardKinematics(skeleton, frame);
+  BoneSegments segments;
+  segments.reserve(skeleton.bones.size());
+  // Entry 0 is the root, entry 1 + b the end of bone b.
+  for (std::size_t b = 0; b < skeleton.bones.size(); ++b) {
+    const int parent = skeleton.bones[b].parent;
+    const Eigen::Vector3d& start = parent < 0 ? pose.positions[0] : pose.positions[parent + 1];
+    segments.emplace_back(start, pose.positions[b + 1]);
+  }
+  return segments;
+}
+
+BoneSegments skeletonSegments(const BvhSkeleton& skeleton,
+                              const Eigen::Ref<const Eigen::VectorXd>& frame) {
+  const Pose pose = forwardKinematics(skeleton, frame);
+  BoneSegments segments;
+  for (std::size_t j = 0; j < skeleton.joints.size(); ++j) {
+    const int parent = skeleton.joints[j].parent;
+    if (parent >= 0) segments.emplace_back(pose.positions[parent], pose.positions[j]);
+  }
+  return segments;
+}
+
+namespace {
+
+// 1, 2 or 5 times a power of ten, close to `value`: grid spacings a reader can count.
+double niceStep(double value) {
+  const double power = std::pow(10.0, std::floor(std::log10(value)));
+  const double mantissa = value / power;
+  if (mantissa < 1.5) return power;
+  if (mantissa < 3.5) return 2.0 * power;
+  if (mantissa < 7.5) return 5.0 * power;
+  return 10.0 * power;
+}
+
+}  // namespace
+
+// One poly data holds every joint (points) and bone (lines): a tube filter turns the lines
+// into bones and a glyph mapper puts a sphere on every point, so a pose costs two actors
+// however many bones it has.
+struct SkeletonView::Scene {
+  vtkSmartPointer<vtkPolyData> skeleton = vtkSmartPointer<vtkPolyData>::New();
+  vtkSmartPointer<vtkTubeFilter> tubes = vtkSmartPointer<vtkTubeFilter>::New();
+  vtkSmartPointer<vtkSphereSource> sphere = vtkSmartPointer<vtkSphereSource>::New();
+  vtkSmartPointer<vtkActor> bones = vtkSmartPointer<vtkActor>::New();
+  vtkSmartPointer<vtkActor> joints = vtkSmartPointer<vtkActor>::New();
+  vtkSmartPointer<vtkPolyData> grid = vtkSmartPointer<vtkPolyData>::New();
+  vtkSmartPointer<vtkActor> gridActor = vtkSmartPointer<vtkActor>::New();
+  std::array<double, 6> bounds{};
+};
+
+SkeletonView::SkeletonView(QWidget* parent) : VtkViewWidget(parent), scene_(std::make_unique<Scene>()) {
+  Scene& s = *scene_;
+  s.skeleton->SetPoints(vtkSmartPointer<vtkPoints>::New());
+  s.skeleton->SetLines(vtkSmartPointer<vtkCellArray>::New());
+
+  s.tubes->SetInputData(s.skeleton);
+  s.tubes->SetNumberOfSides(12);
+  s.tubes->CappingOn();
+  auto boneMapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+  boneMapper->SetInputConnection(s.tubes->GetOutputPort());
+  s.bones->SetMapper(boneMapper);
+  s.bones->GetProperty()->SetColor(0.20, 0.42, 0.72);
+  s.bones->GetProperty()->SetSpecular(0.3);
+  s.bones->GetProperty()->SetSpecularPower(20.0);
+
+  s.sphere->SetThetaResolution(16);
+  s.sphere->SetPhiResolution(12);
+  auto jointMapper = vtkSmartPointer<vtkGlyph3DMapper>::New();
+  jointMapper->SetInputData(s.skeleton);
+  jointMapper->SetSourceConnection(s.sphere->GetOutputPort());
+  jointMapper->ScalingOff();
+  s.joints->SetMapper(jointMapper);
+  s.joints->GetProperty()->SetColor(0.93, 0.52, 0.16);
+
+  auto gridMapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+  gridMapper->SetInputData(s.grid);
+  s.gridActor->SetMapper(gridMapper);
+  s.gridActor->GetProperty()->SetColor(0.55, 0.57, 0.62);
+  s.gridActor->GetProperty()->LightingOff();
+  s.gridActor->PickableOff();
+
+  vtkRenderer* view = renderer();
+  view->AddActor(s.gridActor);
+  view->AddActor(s.bones);
+  view->AddActor(s.joints);
+  // A light gradient: dark bones read well on it and a failed render (black) stands out.
+  view->GradientBackgroundOn();
+  view->SetBackground(0.80, 0.83, 0.87);   // bottom
+  view->SetBackground2(0.98, 0.98, 0.99);  // top
+
+  setSegments({});
+}
+
+SkeletonView::~SkeletonView() = default;
+
+void SkeletonView::setSegments(const BoneSegments& segments) {
+  segments_ = segments;
+  Scene& s = *scene_;
+
+  // Bones share end points exactly (FK hands the parent's end to every child): merge them
+  // so that each joint gets one sphere.
+  auto points = vtkSmartPointer<vtkPoints>::New();
+  auto lines = vtkSmartPointer<vtkCellArray>::New();
+  std::map<std::array<double, 3>, vtkIdType> ids;
+  auto pointId = [&](const Eigen::Vector3d& p) {
+    const std::array<double, 3> key{p.x(), p.y(), p.z()};
+    auto found = ids.find(key);
+    if (found != ids.end()) return found->second;
+    const vtkIdType id = points->InsertNextPoint(key.data());
+    ids.emplace(key, id);
+    return id;
+  };
+  Eigen::Vector3d lower = Eigen::Vector3d::Constant(1e300);
+  Eigen::Vector3d upper = Eigen::Vector3d::Constant(-1e300);
+  for (const BoneSegment& segment : segments) {
+    lower = lower.cwiseMin(segment.first).cwiseMin(segment.second);
+    upper = upper.cwiseMax(segment.first).cwiseMax(segment.second);
+  }
+  const bool empty = segments.empty();
+  const double size = empty ? 1.0 : std::max((upper - lower).norm(), 1e-6);
+  for (const BoneSegment& segment : segments) {
+    const vtkIdType a = pointId(segment.first);
+    const vtkIdType b = pointId(segment.second);
+    // Zero-length bones (CMU has a few) would only make the tube filter complain.
+    if ((segment.second - segment.first).norm() > 1e-9 * size) {
+      const vtkIdType line[2] = {a, b};
+      lines->InsertNextCell(2, line);
+    }
+  }
+  s.skeleton->SetPoints(points);
+  s.skeleton->SetLines(lines);
+  s.skeleton->Modified();
+
+  // Sizes relative to the skeleton, whatever its length unit.
+  s.tubes->SetRadius(0.009 * size);
+  s.sphere->SetRadius(0.016 * size);
+  s.bones->SetVisibility(!empty);
+  s.joints->SetVisibility(!empty);
+
+  // The ground: a square grid under the lowest point, centred below the skeleton.
+  auto gridPoints = vtkSmartPointer<vtkPoints>::New();
+  auto gridLines = vtkSmartPointer<vtkCellArray>::New();
+  if (!empty) {
+    const double step = niceStep(size / 8.0);
+    const int half = 8;
+    const double cx = std::round(0.5 * (lower.x() + upper.x()) / step) * step;
+    const double cz = std::round(0.5 * (lower.z() + upper.z()) / step) * step;
+    const double y = lower.y();
+    for (int i = -half; i <= half; ++i) {
+      const double offset = i * step;
+      const vtkIdType alongX[2] = {
+          gridPoints->InsertNextPoint(cx - half * step, y, cz + offset),
+          gridPoints->InsertNextPoint(cx + half * step, y, cz + offset)};
+      gridLines->InsertNextCell(2, alongX);
+      const vtkIdType alongZ[2] = {
+          gridPoints->InsertNextPoint(cx + offset, y, cz - half * step),
+          gridPoints->InsertNextPoint(cx + offset, y, cz + half * step)};
+      gridLines->InsertNextCell(2, alongZ);
+    }
+  }
+  s.grid->SetPoints(gridPoints);
+  s.grid->SetLines(gridLines);
+  s.grid->Modified();
+  s.gridActor->SetVisibility(!empty);
+
+  if (!empty) {
+    s.bounds = {lower.x(), upper.x(), lower.y(), upper.y(), lower.z(), upper.z()};
+    resetCamera();
+  }
+  requestRender();
+}
+
+void SkeletonView::resetCamera() {
+  vtkRenderer* view = renderer();
+  vtkCamera* camera = view->GetActiveCamera();
+  const std::array<double, 6>& b = scene_->bounds;
+  const Eigen::Vector3d centre(0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]));
+  const Eigen::Vector3d direction = Eigen::Vector3d(0.55, 0.3, 1.0).normalized();
+  // Fit the skeleton (not the larger grid) into 80% of the view. VTK's ResetCamera fits a
+  // bounding sphere, which leaves a standing figure either small or, zoomed, cut off.
+  const double halfHeight = 0.5 * (b[3] - b[2]);
+  const double halfWidth = 0.5 * std::hypot(b[1] - b[0], b[5] - b[4]);
+  const double aspect = height() > 0 ? std::max(0.2, double(width()) / height()) : 1.0;
+  const double halfAngle = 0.5 * camera->GetViewAngle() * 3.14159265358979323846 / 180.0;
+  const double fit = std::max({halfHeight, halfWidth / aspect, 1e-6}) / (0.8 * std::tan(halfAngle));
+  camera->SetFocalPoint(centre.data());
+  camera->SetPosition((centre + (fit + halfWidth) * direction).eval().data());
+  camera->SetViewUp(0.0, 1.0, 0.0);
+  view->ResetCameraClippingRange();
+  requestRender();
+}
+
+}  // namespace motionlab
