@@ -1,0 +1,101 @@
+#!/usr/bin/env bash
+# End-to-end cases for motionlab-cli: exit codes, printed figures, files written (and not
+# written on error). Usage: cli_cases.sh CLI TEST_DATA_DIR CASE
+set -uo pipefail
+cli="$1"; data="$2"; case="$3"
+work="$(mktemp -d)"; trap 'rm -rf "$work"' EXIT
+cmu="$(cd "$data/../.." && pwd)/resources/data/cmu35"
+
+fail() { echo "FAIL [$case]: $*"; exit 1; }
+# run EXPECTED_CODE ARGS...: runs the CLI, keeps stdout/stderr in $out/$err
+run() {
+  local expected="$1"; shift
+  "$cli" "$@" >"$work/out" 2>"$work/err"; local code=$?
+  out="$(cat "$work/out")"; err="$(cat "$work/err")"
+  [ "$code" -eq "$expected" ] || fail "'$*' exited $code, expected $expected; stderr: $err"
+}
+contains() { grep -qE -- "$2" <<<"$1" || fail "expected /$2/ in: $1"; }
+
+case "$case" in
+  help)
+    run 0 --help; contains "$out" "dataset info"
+    for verb in "dataset info" "dataset export" convert baseline demo; do
+      # shellcheck disable=SC2086
+      run 0 $verb --help; contains "$out" "^usage: motionlab-cli"
+    done
+    run 2; run 2 frobnicate; contains "$err" "unknown command 'frobnicate'"
+    ;;
+  dataset-info)
+    run 0 dataset info cmu35
+    contains "$out" "^Sequences +33$"; contains "$out" "^Frames +2813$"; contains "$out" "^Dimensions +62$"
+    contains "$out" "^Frame rate +30"; contains "$out" "ASF 'VICON', 30 bones"
+    contains "$out" "^35_01 +90 +3.00  walk train$"; contains "$out" "^35_29 +125 .* walk test$"
+    contains "$out" "^35_17 +42 .* jog train$"
+    run 0 dataset info "$cmu/35_01.amc"; contains "$out" "^Frames +358$"; contains "$out" "^Frame rate +120"
+    run 0 dataset info "$cmu/35.asf"; contains "$out" "^Sequences +0$"
+    ;;
+  dataset-export)
+    run 0 dataset export cmu35 --representation gplvm59 --split train --out "$work/train.csv"
+    [ "$(wc -l <"$work/train.csv")" -eq 2614 ] || fail "train CSV should have 1 + 2613 lines"
+    head -1 "$work/train.csv" | grep -q "^ang:lfemur.rx," || fail "header: $(head -1 "$work/train.csv")"
+    [ "$(head -2 "$work/train.csv" | tail -1 | tr ',' '\n' | wc -l)" -eq 59 ] || fail "rows need 59 columns"
+    run 0 dataset export cmu35 --representation gplvm59 --split test --out "$work/test.csv"
+    [ "$(wc -l <"$work/test.csv")" -eq 125 ] || fail "test CSV should have 1 + 124 lines"
+    run 0 dataset export cmu35 --split test --out "$work/raw.csv"
+    [ "$(wc -l <"$work/raw.csv")" -eq 170 ] || fail "raw test CSV should have 1 + 169 lines"
+    run 0 dataset info "$work/raw.csv"; contains "$out" "^Sequences +2$"; contains "$out" "^Dimensions +62$"
+    run 2 dataset export cmu35 --representation pca --out "$work/x.csv"; contains "$err" "not one of"
+    run 2 dataset export cmu35 --representation gplvm59 --split all --out "$work/x.csv"
+    run 2 dataset export cmu35 --representation gplvm59; contains "$err" "missing required option --out"
+    run 1 dataset export cmu35 --out "$work/no/such/folder/x.csv"; contains "$err" "x.csv"
+    [ ! -e "$work/x.csv" ] || fail "a failed export left a file"
+    ;;
+  baseline)
+    run 0 baseline cmu35 --missing leg --method nn;        contains "$out" "^SC 13\.49[7-9]"; contains "$out" "^RA 4\.443[5-7]"
+    run 0 baseline cmu35 --missing body --method nn;       contains "$out" "^SC 20\.85[5-7]"; contains "$out" "^RA 2\.622[1-3]"
+    run 0 baseline cmu35 --missing leg --method nn-scaled; contains "$out" "^SC 14\.0(09|10|11)"; contains "$out" "^RA 4\.112[2-4]"
+    run 0 baseline cmu35 --missing body --method nn-scaled --predictions "$work/pred.csv"
+    contains "$out" "^SC 30\.88[7-9]"; contains "$out" "^RA 3\.19[78]"
+    [ "$(wc -l <"$work/pred.csv")" -eq 63 ] || fail "predictions: 1 + 62 lines"
+    run 2 baseline cmu35 --missing arm --method nn; contains "$err" "--missing 'arm' is not one of: leg, body"
+    run 2 baseline cmu36 --missing leg --method nn
+    ;;
+  demo)
+    run 0 demo; contains "$out" "33 sequences"; contains "$out" "^nn +13\.498"; contains "$out" "train 2613 x 59"
+    ;;
+  convert)
+    run 0 convert "$cmu/35_01.amc" --out "$work/walk.bvh"
+    grep -q "^HIERARCHY" "$work/walk.bvh" || fail "no HIERARCHY"
+    grep -q "^Frames: 358" "$work/walk.bvh" || fail "frame count"
+    grep -q "^Frame Time: 0.00833333" "$work/walk.bvh" || fail "frame time for 120 fps"
+    run 0 dataset info "$work/walk.bvh"; contains "$out" "^Frames +358$"
+    run 0 convert "$work/walk.bvh" --out "$work/back.amc"
+    [ -s "$work/back.asf" ] || fail "BVH -> AMC must write the ASF beside it"
+    run 0 dataset info "$work/back.amc"; contains "$out" "^Frames +358$"
+    run 2 convert "$work/walk.bvh" --out "$work/back.amc"; contains "$err" "exists"
+    run 0 convert "$work/walk.bvh" --out "$work/back.amc" --force
+    run 0 convert "$cmu/35_01.amc" --skeleton "$cmu/35.asf" --fps 30 --order XYZ --out "$work/walk30.bvh"
+    grep -q "^Frame Time: 0.0333333" "$work/walk30.bvh" || fail "frame time for 30 fps"
+    grep -q "Xrotation Yrotation Zrotation" "$work/walk30.bvh" || fail "requested channel order"
+    run 2 convert "$cmu/35_01.amc" --out "$work/x.txt"
+    run 2 convert "$cmu/35_01.amc" --out "$work/x.bvh" --fps -3
+    run 2 convert "$cmu/35_01.amc" --out "$work/x.bvh" --order XXZ
+    ;;
+  bad-input)
+    # Every corpus file: non-zero exit, a one-line message naming the file, no output left.
+    for file in "$data"/bad/*; do
+      base="$(basename "$file")"
+      case "$base" in
+        amc_*) run 1 convert "$file" --skeleton "$data/asf/tiny.asf" --out "$work/out.bvh" ;;
+        asf_*) run 1 dataset info "$file" ;;
+        *) run 1 dataset info "$file" ;;
+      esac
+      contains "$err" "$base"
+      [ "$(wc -l <<<"$err")" -eq 1 ] || fail "$base: message is not one line: $err"
+      [ ! -e "$work/out.bvh" ] || fail "$base: partial output left behind"
+    done
+    run 1 dataset info "$work/missing.bvh"; contains "$err" "missing.bvh: no such file"
+    ;;
+  *) fail "unknown case" ;;
+esac
+echo "ok [$case]"
