@@ -23,10 +23,11 @@ add_library(motionlab_warnings INTERFACE)
 target_compile_options(motionlab_warnings INTERFACE -Wall -Wextra -Wpedantic)
 if(MOTIONLAB_NATIVE)
   target_compile_options(motionlab_warnings INTERFACE -march=native)
-  # GCC 12 reports -Wmaybe-uninitialized inside its own avx512fintrin.h when Eigen's
-  # AVX-512 kernels are inlined (GCC bug 105593, fixed in GCC 13): not our code.
+  # GCC 12 reports (maybe-)uninitialised '__Y' inside its own avx512fintrin.h when Eigen's
+  # AVX-512 kernels are inlined (GCC bug 105593, fixed in GCC 13): not our code. Builds
+  # with MOTIONLAB_NATIVE=OFF keep both warnings.
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-    target_compile_options(motionlab_warnings INTERFACE -Wno-maybe-uninitialized)
+    target_compile_options(motionlab_warnings INTERFACE -Wno-maybe-uninitialized -Wno-uninitialized)
   endif()
 endif()
 

@@ -15,8 +15,8 @@ constexpr double kRadiansToDegrees = 180.0 / kPi;
 // Raw channels (0-based) of the root.
 constexpr int kTx = 0, kTy = 1, kTz = 2, kRx = 3, kRy = 4, kRz = 5;
 // Columns (0-based) of the 59-dim rows after the 50 angles.
-constexpr int kDx = 50, kDz = 51, kY = 52, kSinRx = 53, kSinRz = 54, kDsinRy = 55, kCosRx = 56, kCosRz = 57,
-              kDcosRy = 58;
+constexpr int kDx = 50, kDz = 51, kY = 52, kSinRx = 53, kSinRz = 54, kDsinRy = 55, kCosRx = 56,
+              kCosRz = 57, kDcosRy = 58;
 
 std::vector<int> makeAngleChannels() {
   // 1-based channel ranges 7–38, 41–47, 49–50, 53–59, 61–62 of PREPROCESSING.md §2.
@@ -31,16 +31,18 @@ std::vector<int> makeAngleChannels() {
 
 const std::vector<std::string>& cmu35RawChannelNames() {
   static const std::vector<std::string> names = {
-      "root.TX",      "root.TY",      "root.TZ",      "root.RX",      "root.RY",      "root.RZ",
-      "lfemur.rx",    "lfemur.ry",    "lfemur.rz",    "ltibia.rx",    "lfoot.rx",     "lfoot.rz",
-      "ltoes.rx",     "rfemur.rx",    "rfemur.ry",    "rfemur.rz",    "rtibia.rx",    "rfoot.rx",
-      "rfoot.rz",     "rtoes.rx",     "lowerback.rx", "lowerback.ry", "lowerback.rz", "upperback.rx",
-      "upperback.ry", "upperback.rz", "thorax.rx",    "thorax.ry",    "thorax.rz",    "lowerneck.rx",
-      "lowerneck.ry", "lowerneck.rz", "upperneck.rx", "upperneck.ry", "upperneck.rz", "head.rx",
-      "head.ry",      "head.rz",      "lclavicle.ry", "lclavicle.rz", "lhumerus.rx",  "lhumerus.ry",
-      "lhumerus.rz",  "lradius.rx",   "lwrist.ry",    "lhand.rx",     "lhand.rz",     "lfingers.rx",
-      "lthumb.rx",    "lthumb.rz",    "rclavicle.ry", "rclavicle.rz", "rhumerus.rx",  "rhumerus.ry",
-      "rhumerus.rz",  "rradius.rx",   "rwrist.ry",    "rhand.rx",     "rhand.rz",     "rfingers.rx",
+      "root.TX",      "root.TY",      "root.TZ",      "root.RX",      "root.RY",
+      "root.RZ",      "lfemur.rx",    "lfemur.ry",    "lfemur.rz",    "ltibia.rx",
+      "lfoot.rx",     "lfoot.rz",     "ltoes.rx",     "rfemur.rx",    "rfemur.ry",
+      "rfemur.rz",    "rtibia.rx",    "rfoot.rx",     "rfoot.rz",     "rtoes.rx",
+      "lowerback.rx", "lowerback.ry", "lowerback.rz", "upperback.rx", "upperback.ry",
+      "upperback.rz", "thorax.rx",    "thorax.ry",    "thorax.rz",    "lowerneck.rx",
+      "lowerneck.ry", "lowerneck.rz", "upperneck.rx", "upperneck.ry", "upperneck.rz",
+      "head.rx",      "head.ry",      "head.rz",      "lclavicle.ry", "lclavicle.rz",
+      "lhumerus.rx",  "lhumerus.ry",  "lhumerus.rz",  "lradius.rx",   "lwrist.ry",
+      "lhand.rx",     "lhand.rz",     "lfingers.rx",  "lthumb.rx",    "lthumb.rz",
+      "rclavicle.ry", "rclavicle.rz", "rhumerus.rx",  "rhumerus.ry",  "rhumerus.rz",
+      "rradius.rx",   "rwrist.ry",    "rhand.rx",     "rhand.rz",     "rfingers.rx",
       "rthumb.rx",    "rthumb.rz"};
   return names;
 }
@@ -60,8 +62,9 @@ const std::vector<std::string>& cmu35Gplvm59ColumnNames() {
     std::vector<std::string> result;
     for (const int channel : cmu35Gplvm59AngleChannels())
       result.push_back("ang:" + cmu35RawChannelNames()[static_cast<size_t>(channel)]);
-    for (const char* name : {"d_root.TX(prev-cur)", "d_root.TZ(prev-cur)", "root.TY", "sin:root.RX", "sin:root.RZ",
-                             "dsin:root.RY(prev-cur)", "cos:root.RX", "cos:root.RZ", "dcos:root.RY(prev-cur)"})
+    for (const char* name :
+         {"d_root.TX(prev-cur)", "d_root.TZ(prev-cur)", "root.TY", "sin:root.RX", "sin:root.RZ",
+          "dsin:root.RY(prev-cur)", "cos:root.RX", "cos:root.RZ", "dcos:root.RY(prev-cur)"})
       result.emplace_back(name);
     return result;
   }();
@@ -87,13 +90,16 @@ Cmu35Gplvm59 toGplvm59(const std::vector<Sequence>& raw62) {
   for (const Sequence& sequence : raw62) {
     if (sequence.frames.cols() != kCmu35RawChannels)
       throw std::invalid_argument("toGplvm59: sequence '" + sequence.name + "' has " +
-                                  std::to_string(sequence.frames.cols()) + " channels, expected 62");
+                                  std::to_string(sequence.frames.cols()) +
+                                  " channels, expected 62");
     if (sequence.frames.rows() < 2)
-      throw std::invalid_argument("toGplvm59: sequence '" + sequence.name + "' has " +
-                                  std::to_string(sequence.frames.rows()) +
-                                  " frame(s); at least 2 are needed (the first one is lost to differencing)");
+      throw std::invalid_argument(
+          "toGplvm59: sequence '" + sequence.name + "' has " +
+          std::to_string(sequence.frames.rows()) +
+          " frame(s); at least 2 are needed (the first one is lost to differencing)");
     if (!sequence.frames.allFinite())
-      throw std::invalid_argument("toGplvm59: sequence '" + sequence.name + "' holds a non-finite value");
+      throw std::invalid_argument("toGplvm59: sequence '" + sequence.name +
+                                  "' holds a non-finite value");
     totalRows += sequence.frames.rows() - 1;
     totalRawFrames += sequence.frames.rows();
   }
@@ -115,7 +121,8 @@ Cmu35Gplvm59 toGplvm59(const std::vector<Sequence>& raw62) {
     for (Eigen::Index t = 1; t < f.rows(); ++t, ++row) {
       auto out = result.values.row(row);
       for (size_t j = 0; j < angles.size(); ++j)
-        out(static_cast<Eigen::Index>(j)) = std::asin(std::sin(f(t, angles[j]) * kDegreesToRadians));
+        out(static_cast<Eigen::Index>(j)) =
+            std::asin(std::sin(f(t, angles[j]) * kDegreesToRadians));
       out(kDx) = f(t - 1, kTx) - f(t, kTx);
       out(kDz) = f(t - 1, kTz) - f(t, kTz);
       out(kY) = f(t, kTy);
@@ -138,14 +145,16 @@ Cmu35Gplvm59 toGplvm59(const std::vector<Sequence>& raw62) {
   return result;
 }
 
-Cmu35Gplvm59Split cmu35Gplvm59Split(const std::vector<Sequence>& train, const std::vector<Sequence>& test) {
+Cmu35Gplvm59Split cmu35Gplvm59Split(const std::vector<Sequence>& train,
+                                    const std::vector<Sequence>& test) {
   if (train.size() != 31)
     throw std::invalid_argument("cmu35Gplvm59Split: expected the 31 training sequences, got " +
                                 std::to_string(train.size()));
   const Sequence* walk29 = nullptr;
   for (const Sequence& sequence : test)
     if (sequence.name == "35_29") walk29 = &sequence;
-  if (walk29 == nullptr) throw std::invalid_argument("cmu35Gplvm59Split: the test set has no sequence '35_29'");
+  if (walk29 == nullptr)
+    throw std::invalid_argument("cmu35Gplvm59Split: the test set has no sequence '35_29'");
   Cmu35Gplvm59Split split;
   split.train = toGplvm59(train);
   split.test = toGplvm59({*walk29});
@@ -153,15 +162,18 @@ Cmu35Gplvm59Split cmu35Gplvm59Split(const std::vector<Sequence>& train, const st
   return split;
 }
 
-Eigen::MatrixXd fromGplvm59(const Eigen::MatrixXd& rows, const Eigen::VectorXd& constantChannelValues,
+Eigen::MatrixXd fromGplvm59(const Eigen::MatrixXd& rows,
+                            const Eigen::VectorXd& constantChannelValues,
                             const Cmu35RootState& initial) {
   if (rows.cols() != kCmu35Gplvm59Columns)
-    throw std::invalid_argument("fromGplvm59: rows have " + std::to_string(rows.cols()) + " columns, expected 59");
+    throw std::invalid_argument("fromGplvm59: rows have " + std::to_string(rows.cols()) +
+                                " columns, expected 59");
   const std::vector<int>& angles = cmu35Gplvm59AngleChannels();
   const std::vector<int>& constants = cmu35Gplvm59ConstantChannels();
   if (constantChannelValues.size() != static_cast<Eigen::Index>(constants.size()))
     throw std::invalid_argument("fromGplvm59: expected " + std::to_string(constants.size()) +
-                                " constant channel values, got " + std::to_string(constantChannelValues.size()));
+                                " constant channel values, got " +
+                                std::to_string(constantChannelValues.size()));
 
   Eigen::MatrixXd raw(rows.rows(), kCmu35RawChannels);
   double x = initial.x;
@@ -181,8 +193,10 @@ Eigen::MatrixXd fromGplvm59(const Eigen::MatrixXd& rows, const Eigen::VectorXd& 
     out(kRx) = std::atan2(in(kSinRx), in(kCosRx)) * kRadiansToDegrees;
     out(kRy) = std::atan2(sinRy, cosRy) * kRadiansToDegrees;
     out(kRz) = std::atan2(in(kSinRz), in(kCosRz)) * kRadiansToDegrees;
-    for (size_t j = 0; j < angles.size(); ++j) out(angles[j]) = in(static_cast<Eigen::Index>(j)) * kRadiansToDegrees;
-    for (size_t k = 0; k < constants.size(); ++k) out(constants[k]) = constantChannelValues(static_cast<Eigen::Index>(k));
+    for (size_t j = 0; j < angles.size(); ++j)
+      out(angles[j]) = in(static_cast<Eigen::Index>(j)) * kRadiansToDegrees;
+    for (size_t k = 0; k < constants.size(); ++k)
+      out(constants[k]) = constantChannelValues(static_cast<Eigen::Index>(k));
   }
   return raw;
 }
@@ -196,17 +210,20 @@ Eigen::MatrixXd ColumnNormalisation::normalise(const Eigen::MatrixXd& values) co
 
 Eigen::MatrixXd ColumnNormalisation::denormalise(const Eigen::MatrixXd& values) const {
   if (values.cols() != bias.size())
-    throw std::invalid_argument("ColumnNormalisation::denormalise: " + std::to_string(values.cols()) +
-                                " columns, the normalisation has " + std::to_string(bias.size()));
+    throw std::invalid_argument(
+        "ColumnNormalisation::denormalise: " + std::to_string(values.cols()) +
+        " columns, the normalisation has " + std::to_string(bias.size()));
   return ((values.array().rowwise() / scale.array()).matrix().rowwise() + bias);
 }
 
 ColumnNormalisation columnNormalisation(const Eigen::MatrixXd& values) {
-  if (values.rows() < 2) throw std::invalid_argument("columnNormalisation: at least 2 rows are needed");
+  if (values.rows() < 2)
+    throw std::invalid_argument("columnNormalisation: at least 2 rows are needed");
   ColumnNormalisation result;
   result.bias = values.colwise().mean();
   const Eigen::MatrixXd centred = values.rowwise() - result.bias;
-  const Eigen::RowVectorXd variance = centred.colwise().squaredNorm() / static_cast<double>(values.rows() - 1);
+  const Eigen::RowVectorXd variance =
+      centred.colwise().squaredNorm() / static_cast<double>(values.rows() - 1);
   result.scale.resize(values.cols());
   for (Eigen::Index c = 0; c < values.cols(); ++c)
     result.scale(c) = variance(c) > 0.0 ? 1.0 / std::sqrt(variance(c)) : 1.0;

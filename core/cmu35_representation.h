@@ -73,7 +73,8 @@ struct Cmu35Gplvm59Split {
   Cmu35Gplvm59 train;
   Cmu35Gplvm59 test;
 };
-Cmu35Gplvm59Split cmu35Gplvm59Split(const std::vector<Sequence>& train, const std::vector<Sequence>& test);
+Cmu35Gplvm59Split cmu35Gplvm59Split(const std::vector<Sequence>& train,
+                                    const std::vector<Sequence>& test);
 
 // Root state of the raw frame before the first row (what differencing removed).
 struct Cmu35RootState {
@@ -88,7 +89,8 @@ struct Cmu35RootState {
 // converted to degrees (they stay folded into [-90, 90] degrees, the forward map cannot tell
 // 100 from 80); the dropped channels take `constantChannelValues` (6 entries, degrees).
 // Rotations come back in (-180, 180]. Throws std::invalid_argument on wrong sizes.
-Eigen::MatrixXd fromGplvm59(const Eigen::MatrixXd& rows, const Eigen::VectorXd& constantChannelValues,
+Eigen::MatrixXd fromGplvm59(const Eigen::MatrixXd& rows,
+                            const Eigen::VectorXd& constantChannelValues,
                             const Cmu35RootState& initial = {});
 
 // Column normalisation used for scoring (origBias / origScale of the demos):

@@ -24,14 +24,15 @@ Eigen::MatrixXd Dataset::stackedFrames() const {
 void Dataset::validate() const {
   for (const Sequence& sequence : sequences) {
     if (sequence.frames.cols() != dimension())
-      throw std::invalid_argument("sequence '" + sequence.name + "' has " + std::to_string(sequence.frames.cols()) +
+      throw std::invalid_argument("sequence '" + sequence.name + "' has " +
+                                  std::to_string(sequence.frames.cols()) +
                                   " channels, the data set has " + std::to_string(dimension()));
     for (Eigen::Index r = 0; r < sequence.frames.rows(); ++r)
       for (Eigen::Index c = 0; c < sequence.frames.cols(); ++c)
         if (!std::isfinite(sequence.frames(r, c)))
-          throw std::invalid_argument("sequence '" + sequence.name + "' frame " + std::to_string(r + 1) +
-                                      " channel '" + channelNames[static_cast<size_t>(c)] +
-                                      "' is not a finite number");
+          throw std::invalid_argument(
+              "sequence '" + sequence.name + "' frame " + std::to_string(r + 1) + " channel '" +
+              channelNames[static_cast<size_t>(c)] + "' is not a finite number");
   }
 }
 

@@ -22,6 +22,7 @@ struct TaylorAngleErrors {
 // Throws std::invalid_argument on mismatched sizes, an empty block, a repeated or non-angle
 // column, or a non-finite value.
 TaylorAngleErrors taylorAngleErrors(const Eigen::MatrixXd& truth, const Eigen::MatrixXd& predicted,
-                                    const std::vector<int>& missingColumns, const Eigen::VectorXd& taylorScale);
+                                    const std::vector<int>& missingColumns,
+                                    const Eigen::VectorXd& taylorScale);
 
 }  // namespace motionlab

@@ -15,7 +15,8 @@ namespace {
 
 Eigen::MatrixXd selectColumns(const Eigen::MatrixXd& values, const std::vector<int>& columns) {
   Eigen::MatrixXd result(values.rows(), static_cast<Eigen::Index>(columns.size()));
-  for (size_t k = 0; k < columns.size(); ++k) result.col(static_cast<Eigen::Index>(k)) = values.col(columns[k]);
+  for (size_t k = 0; k < columns.size(); ++k)
+    result.col(static_cast<Eigen::Index>(k)) = values.col(columns[k]);
   return result;
 }
 
@@ -42,7 +43,8 @@ std::vector<int> nearestRows(const Eigen::MatrixXd& reference, const Eigen::Matr
     const double approximateMin = distances.col(q).minCoeff();
     // The expansion's rounding error is a few ulps of |r|^2 + |q|^2; every row within that of
     // the minimum is re-measured directly.
-    const double tolerance = 1e-12 * (maxReferenceNorm + queryNorms(q)) + std::numeric_limits<double>::min();
+    const double tolerance =
+        1e-12 * (maxReferenceNorm + queryNorms(q)) + std::numeric_limits<double>::min();
     double best = std::numeric_limits<double>::infinity();
     int bestRow = -1;
     for (Eigen::Index r = 0; r < reference.rows(); ++r) {
@@ -58,31 +60,35 @@ std::vector<int> nearestRows(const Eigen::MatrixXd& reference, const Eigen::Matr
   return nearest;
 }
 
-NearestNeighbourReconstruction nearestNeighbourReconstruction(const Eigen::MatrixXd& train, const Eigen::MatrixXd& test,
-                                                              const std::vector<int>& missingColumns,
-                                                              const Eigen::VectorXd& taylorScale, NeighbourSpace space,
-                                                              int firstMissingRow) {
+NearestNeighbourReconstruction nearestNeighbourReconstruction(
+    const Eigen::MatrixXd& train, const Eigen::MatrixXd& test,
+    const std::vector<int>& missingColumns, const Eigen::VectorXd& taylorScale,
+    NeighbourSpace space, int firstMissingRow) {
   if (train.cols() != test.cols())
-    throw std::invalid_argument("nearestNeighbourReconstruction: train has " + std::to_string(train.cols()) +
-                                " columns, test " + std::to_string(test.cols()));
+    throw std::invalid_argument("nearestNeighbourReconstruction: train has " +
+                                std::to_string(train.cols()) + " columns, test " +
+                                std::to_string(test.cols()));
   if (firstMissingRow < 0 || firstMissingRow >= test.rows())
     throw std::invalid_argument("nearestNeighbourReconstruction: first missing row " +
                                 std::to_string(firstMissingRow) + " is outside the " +
                                 std::to_string(test.rows()) + " test rows");
-  if (missingColumns.empty()) throw std::invalid_argument("nearestNeighbourReconstruction: no missing columns");
+  if (missingColumns.empty())
+    throw std::invalid_argument("nearestNeighbourReconstruction: no missing columns");
   std::vector<bool> missing(static_cast<size_t>(train.cols()), false);
   for (const int column : missingColumns) {
     if (column < 0 || column >= train.cols())
-      throw std::invalid_argument("nearestNeighbourReconstruction: missing column " + std::to_string(column) +
-                                  " is out of range");
+      throw std::invalid_argument("nearestNeighbourReconstruction: missing column " +
+                                  std::to_string(column) + " is out of range");
     if (missing[static_cast<size_t>(column)])
-      throw std::invalid_argument("nearestNeighbourReconstruction: column " + std::to_string(column) + " listed twice");
+      throw std::invalid_argument("nearestNeighbourReconstruction: column " +
+                                  std::to_string(column) + " listed twice");
     missing[static_cast<size_t>(column)] = true;
   }
   std::vector<int> present;
   for (Eigen::Index c = 0; c < train.cols(); ++c)
     if (!missing[static_cast<size_t>(c)]) present.push_back(static_cast<int>(c));
-  if (present.empty()) throw std::invalid_argument("nearestNeighbourReconstruction: every column is missing");
+  if (present.empty())
+    throw std::invalid_argument("nearestNeighbourReconstruction: every column is missing");
 
   const ColumnNormalisation normalisation = columnNormalisation(train);
   const Eigen::MatrixXd incomplete = test.bottomRows(test.rows() - firstMissingRow);
@@ -97,7 +103,8 @@ NearestNeighbourReconstruction nearestNeighbourReconstruction(const Eigen::Matri
   }
 
   NearestNeighbourReconstruction result;
-  result.neighbours = nearestRows(selectColumns(trainSpace, present), selectColumns(testSpace, present));
+  result.neighbours =
+      nearestRows(selectColumns(trainSpace, present), selectColumns(testSpace, present));
   result.truth = selectColumns(incomplete, missingColumns);
   result.predicted.resize(incomplete.rows(), static_cast<Eigen::Index>(missingColumns.size()));
   for (Eigen::Index q = 0; q < incomplete.rows(); ++q)

@@ -37,9 +37,9 @@ struct NearestNeighbourReconstruction {
 // taylorAngleErrors); `taylorScale` is Taylor's 59-entry scale vector. Throws
 // std::invalid_argument on inconsistent sizes, an empty missing block, a missing column out
 // of range, or no present column left.
-NearestNeighbourReconstruction nearestNeighbourReconstruction(const Eigen::MatrixXd& train, const Eigen::MatrixXd& test,
-                                                              const std::vector<int>& missingColumns,
-                                                              const Eigen::VectorXd& taylorScale, NeighbourSpace space,
-                                                              int firstMissingRow = kCmu35FirstMissingRow);
+NearestNeighbourReconstruction nearestNeighbourReconstruction(
+    const Eigen::MatrixXd& train, const Eigen::MatrixXd& test,
+    const std::vector<int>& missingColumns, const Eigen::VectorXd& taylorScale,
+    NeighbourSpace space, int firstMissingRow = kCmu35FirstMissingRow);
 
 }  // namespace motionlab

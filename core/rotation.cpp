@@ -7,7 +7,8 @@
 namespace motionlab {
 
 RotationOrder parseRotationOrder(const std::string& text) {
-  if (text.size() != 3) throw std::invalid_argument("rotation order '" + text + "' is not a permutation of XYZ");
+  if (text.size() != 3)
+    throw std::invalid_argument("rotation order '" + text + "' is not a permutation of XYZ");
   RotationOrder order{};
   bool seen[3] = {false, false, false};
   for (int i = 0; i < 3; ++i) {
@@ -31,7 +32,8 @@ Eigen::Matrix3d axisRotation(int axis, double radians) {
 }
 
 Eigen::Matrix3d eulerToMatrix(const Eigen::Vector3d& anglesRadians, const RotationOrder& order) {
-  return axisRotation(order[2], anglesRadians[order[2]]) * axisRotation(order[1], anglesRadians[order[1]]) *
+  return axisRotation(order[2], anglesRadians[order[2]]) *
+         axisRotation(order[1], anglesRadians[order[1]]) *
          axisRotation(order[0], anglesRadians[order[0]]);
 }
 

@@ -40,22 +40,25 @@ std::vector<std::string> AsfSkeleton::channelNames() const {
 
 int AsfSkeleton::firstChannelOfBone(int bone) const {
   int channel = static_cast<int>(rootOrder.size());
-  for (int b = 0; b < bone; ++b) channel += static_cast<int>(bones[static_cast<size_t>(b)].dofs.size());
+  for (int b = 0; b < bone; ++b)
+    channel += static_cast<int>(bones[static_cast<size_t>(b)].dofs.size());
   return channel;
 }
 
-Eigen::Matrix3d asfBoneLocalRotation(const AsfBone& bone, const Eigen::Vector3d& rotationDegreesXYZ) {
+Eigen::Matrix3d asfBoneLocalRotation(const AsfBone& bone,
+                                     const Eigen::Vector3d& rotationDegreesXYZ) {
   const Eigen::Vector3d axisRadians = bone.axisDegrees * (kPi / 180.0);
   const Eigen::Matrix3d c = eulerToMatrix(axisRadians, bone.axisOrder);
   const Eigen::Matrix3d m = eulerToMatrix(rotationDegreesXYZ * (kPi / 180.0), bone.axisOrder);
   return c * m * c.transpose();
 }
 
-Pose forwardKinematics(const AsfSkeleton& skeleton, const Eigen::Ref<const Eigen::VectorXd>& frame) {
+Pose forwardKinematics(const AsfSkeleton& skeleton,
+                       const Eigen::Ref<const Eigen::VectorXd>& frame) {
   if (frame.size() != skeleton.channelCount())
-    throw std::invalid_argument("ASF forward kinematics: frame has " + std::to_string(frame.size()) +
-                                " values, skeleton has " + std::to_string(skeleton.channelCount()) +
-                                " channels");
+    throw std::invalid_argument("ASF forward kinematics: frame has " +
+                                std::to_string(frame.size()) + " values, skeleton has " +
+                                std::to_string(skeleton.channelCount()) + " channels");
   Pose pose;
   const size_t boneCount = skeleton.bones.size();
   pose.positions.resize(boneCount + 1);
@@ -89,11 +92,13 @@ Pose forwardKinematics(const AsfSkeleton& skeleton, const Eigen::Ref<const Eigen
       (isRotation(bone.dofs[d]) ? rotation : translation)[dofAxis(bone.dofs[d])] += value;
     }
     const size_t parentSlot = bone.parent < 0 ? 0 : static_cast<size_t>(bone.parent) + 1;
-    const Eigen::Matrix3d global = pose.rotations[parentSlot] * asfBoneLocalRotation(bone, rotation);
+    const Eigen::Matrix3d global =
+        pose.rotations[parentSlot] * asfBoneLocalRotation(bone, rotation);
     pose.rotations[static_cast<size_t>(b) + 1] = global;
     pose.positions[static_cast<size_t>(b) + 1] =
         pose.positions[parentSlot] + global * (bone.direction * bone.length + translation);
-    for (auto child = bone.children.rbegin(); child != bone.children.rend(); ++child) stack.push_back(*child);
+    for (auto child = bone.children.rbegin(); child != bone.children.rend(); ++child)
+      stack.push_back(*child);
   }
   return pose;
 }
@@ -117,7 +122,8 @@ int BvhSkeleton::channelCount() const {
 std::vector<std::string> BvhSkeleton::channelNames() const {
   std::vector<std::string> names;
   for (const BvhJoint& joint : joints)
-    for (BvhChannel channel : joint.channels) names.push_back(joint.name + "." + bvhChannelName(channel));
+    for (BvhChannel channel : joint.channels)
+      names.push_back(joint.name + "." + bvhChannelName(channel));
   return names;
 }
 
@@ -137,11 +143,12 @@ std::vector<int> BvhSkeleton::channelOffsets() const {
   return offsets;
 }
 
-Pose forwardKinematics(const BvhSkeleton& skeleton, const Eigen::Ref<const Eigen::VectorXd>& frame) {
+Pose forwardKinematics(const BvhSkeleton& skeleton,
+                       const Eigen::Ref<const Eigen::VectorXd>& frame) {
   if (frame.size() != skeleton.channelCount())
-    throw std::invalid_argument("BVH forward kinematics: frame has " + std::to_string(frame.size()) +
-                                " values, skeleton has " + std::to_string(skeleton.channelCount()) +
-                                " channels");
+    throw std::invalid_argument("BVH forward kinematics: frame has " +
+                                std::to_string(frame.size()) + " values, skeleton has " +
+                                std::to_string(skeleton.channelCount()) + " channels");
   Pose pose;
   pose.positions.resize(skeleton.joints.size());
   pose.rotations.resize(skeleton.joints.size());

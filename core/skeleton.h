@@ -26,9 +26,9 @@ struct AsfBone {
   double length = 0.0;
   Eigen::Vector3d axisDegrees = Eigen::Vector3d::Zero();  // about X, Y, Z
   RotationOrder axisOrder{0, 1, 2};
-  std::vector<Dof> dofs;                               // in the order AMC lists the values
-  std::vector<std::pair<double, double>> limits;       // one (min, max) per dof, degrees
-  int parent = -1;                                     // index into bones, -1 for the root
+  std::vector<Dof> dofs;                          // in the order AMC lists the values
+  std::vector<std::pair<double, double>> limits;  // one (min, max) per dof, degrees
+  int parent = -1;                                // index into bones, -1 for the root
   std::vector<int> children;
 };
 
@@ -37,7 +37,8 @@ struct AsfSkeleton {
   std::string version;
   std::string documentation;
   double massUnit = 1.0;
-  double lengthUnit = 1.0;  // the ":units length" value, kept for writing; lengths are used as given
+  double lengthUnit =
+      1.0;  // the ":units length" value, kept for writing; lengths are used as given
   bool anglesInDegrees = true;  // the file's angle unit; values in memory are always degrees
   std::vector<Dof> rootOrder{Dof::Tx, Dof::Ty, Dof::Tz, Dof::Rx, Dof::Ry, Dof::Rz};
   RotationOrder rootAxisOrder{0, 1, 2};
@@ -67,7 +68,8 @@ struct Pose {
 Pose forwardKinematics(const AsfSkeleton& skeleton, const Eigen::Ref<const Eigen::VectorXd>& frame);
 
 // The local rotation of a bone for its dof values (degrees): C * M * C^-1 as in the ASF spec.
-Eigen::Matrix3d asfBoneLocalRotation(const AsfBone& bone, const Eigen::Vector3d& rotationDegreesXYZ);
+Eigen::Matrix3d asfBoneLocalRotation(const AsfBone& bone,
+                                     const Eigen::Vector3d& rotationDegreesXYZ);
 
 enum class BvhChannel { Xposition, Yposition, Zposition, Xrotation, Yrotation, Zrotation };
 std::string bvhChannelName(BvhChannel channel);  // "Xposition", ...

@@ -36,7 +36,8 @@ std::vector<int> asfDepthFirst(const AsfSkeleton& skeleton) {
   while (!stack.empty()) {
     const int b = stack.back();
     stack.pop_back();
-    if (b < 0 || b >= boneCount) throw std::invalid_argument("asfToBvh: bone index out of range in the hierarchy");
+    if (b < 0 || b >= boneCount)
+      throw std::invalid_argument("asfToBvh: bone index out of range in the hierarchy");
     if (seen[static_cast<size_t>(b)])
       throw std::invalid_argument("asfToBvh: bone '" + skeleton.bones[static_cast<size_t>(b)].name +
                                   "' is reached twice in the hierarchy");
@@ -46,8 +47,9 @@ std::vector<int> asfDepthFirst(const AsfSkeleton& skeleton) {
     stack.insert(stack.end(), children.rbegin(), children.rend());
   }
   if (order.size() != skeleton.bones.size())
-    throw std::invalid_argument("asfToBvh: " + std::to_string(skeleton.bones.size() - order.size()) +
-                                " bones are not connected to the root");
+    throw std::invalid_argument(
+        "asfToBvh: " + std::to_string(skeleton.bones.size() - order.size()) +
+        " bones are not connected to the root");
   return order;
 }
 
@@ -59,14 +61,15 @@ bool hasTranslation(const AsfBone& bone) {
 
 }  // namespace
 
-BvhConversion asfToBvh(const AsfSkeleton& skeleton, const Eigen::MatrixXd& amcFrames, const std::string& order) {
+BvhConversion asfToBvh(const AsfSkeleton& skeleton, const Eigen::MatrixXd& amcFrames,
+                       const std::string& order) {
   const RotationOrder listing = parseRotationOrder(order);
   // The BVH listing "ZXY" composes Rz * Rx * Ry: Y is applied first.
   const RotationOrder applied{listing[2], listing[1], listing[0]};
   if (amcFrames.cols() != skeleton.channelCount())
     throw std::invalid_argument("asfToBvh: frames have " + std::to_string(amcFrames.cols()) +
-                                " columns, the skeleton has " + std::to_string(skeleton.channelCount()) +
-                                " channels");
+                                " columns, the skeleton has " +
+                                std::to_string(skeleton.channelCount()) + " channels");
   const std::vector<int> boneOrder = asfDepthFirst(skeleton);
 
   BvhConversion result;
@@ -74,7 +77,8 @@ BvhConversion asfToBvh(const AsfSkeleton& skeleton, const Eigen::MatrixXd& amcFr
   std::set<std::string> used{"root"};
   for (const AsfBone& bone : skeleton.bones)
     if (!used.insert(bone.name).second)
-      throw std::invalid_argument("asfToBvh: bone name '" + bone.name + "' is used twice or clashes with the root");
+      throw std::invalid_argument("asfToBvh: bone name '" + bone.name +
+                                  "' is used twice or clashes with the root");
 
   BvhJoint root;
   root.name = "root";
@@ -93,7 +97,8 @@ BvhConversion asfToBvh(const AsfSkeleton& skeleton, const Eigen::MatrixXd& amcFr
     joint.name = bone.name;
     if (bone.parent >= static_cast<int>(skeleton.bones.size()) ||
         (bone.parent >= 0 && jointOfBone[static_cast<size_t>(bone.parent)] < 0))
-      throw std::invalid_argument("asfToBvh: bone '" + bone.name + "' has a parent that does not list it as a child");
+      throw std::invalid_argument("asfToBvh: bone '" + bone.name +
+                                  "' has a parent that does not list it as a child");
     if (bone.parent >= 0) {
       const AsfBone& parent = skeleton.bones[static_cast<size_t>(bone.parent)];
       joint.parent = jointOfBone[static_cast<size_t>(bone.parent)];
@@ -126,19 +131,23 @@ BvhConversion asfToBvh(const AsfSkeleton& skeleton, const Eigen::MatrixXd& amcFr
     }
   }
   // End names are made unique only now, once every bone name is known.
-  for (int end : endJoints) joints[static_cast<size_t>(end)].name = uniqueName(joints[static_cast<size_t>(end)].name, used);
+  for (int end : endJoints)
+    joints[static_cast<size_t>(end)].name = uniqueName(joints[static_cast<size_t>(end)].name, used);
 
   const std::vector<int> offsets = result.skeleton.channelOffsets();
   const Eigen::Index frameCount = amcFrames.rows();
   result.frames.resize(frameCount, result.skeleton.channelCount());
   std::vector<int> firstChannel(skeleton.bones.size());
-  for (size_t b = 0; b < skeleton.bones.size(); ++b) firstChannel[b] = skeleton.firstChannelOfBone(static_cast<int>(b));
+  for (size_t b = 0; b < skeleton.bones.size(); ++b)
+    firstChannel[b] = skeleton.firstChannelOfBone(static_cast<int>(b));
 
   // Writes the three rotation channels of a joint from its local rotation.
-  auto writeRotation = [&](Eigen::Index f, int jointIndex, int firstRotationChannel, const Eigen::Matrix3d& local) {
+  auto writeRotation = [&](Eigen::Index f, int jointIndex, int firstRotationChannel,
+                           const Eigen::Matrix3d& local) {
     const Eigen::Vector3d angles = matrixToEuler(local, applied);
     for (int k = 0; k < 3; ++k) {
-      const Eigen::Index column = offsets[static_cast<size_t>(jointIndex)] + firstRotationChannel + k;
+      const Eigen::Index column =
+          offsets[static_cast<size_t>(jointIndex)] + firstRotationChannel + k;
       double value = radToDeg(angles[listing[k]]);
       if (f > 0) value = unwrapDegrees(value, result.frames(f - 1, column));
       result.frames(f, column) = value;
@@ -151,7 +160,8 @@ BvhConversion asfToBvh(const AsfSkeleton& skeleton, const Eigen::MatrixXd& amcFr
     Eigen::Vector3d rotation = skeleton.rootOrientationDegrees;
     for (size_t c = 0; c < skeleton.rootOrder.size(); ++c) {
       const Dof dof = skeleton.rootOrder[c];
-      (isRotation(dof) ? rotation : translation)[dofAxis(dof)] += frame[static_cast<Eigen::Index>(c)];
+      (isRotation(dof) ? rotation : translation)[dofAxis(dof)] +=
+          frame[static_cast<Eigen::Index>(c)];
     }
     const Eigen::Vector3d position = skeleton.rootPosition + translation;
     for (int axis = 0; axis < 3; ++axis) result.frames(f, axis) = position[axis];
@@ -171,7 +181,8 @@ BvhConversion asfToBvh(const AsfSkeleton& skeleton, const Eigen::MatrixXd& amcFr
         // Bone translations are in the bone's own (rotated) frame, i.e. its children's offsets.
         const Eigen::Vector3d childOffset = bone.direction * bone.length + boneTranslation;
         for (int child : joints[static_cast<size_t>(joint)].children)
-          for (int axis = 0; axis < 3; ++axis) result.frames(f, offsets[static_cast<size_t>(child)] + axis) = childOffset[axis];
+          for (int axis = 0; axis < 3; ++axis)
+            result.frames(f, offsets[static_cast<size_t>(child)] + axis) = childOffset[axis];
       }
     }
   }
@@ -180,11 +191,12 @@ BvhConversion asfToBvh(const AsfSkeleton& skeleton, const Eigen::MatrixXd& amcFr
 
 AsfConversion bvhToAsf(const BvhSkeleton& skeleton, const Eigen::MatrixXd& bvhFrames) {
   const auto& joints = skeleton.joints;
-  if (joints.empty() || joints[0].parent != -1) throw std::invalid_argument("bvhToAsf: joints[0] must be the root");
+  if (joints.empty() || joints[0].parent != -1)
+    throw std::invalid_argument("bvhToAsf: joints[0] must be the root");
   if (bvhFrames.cols() != skeleton.channelCount())
     throw std::invalid_argument("bvhToAsf: frames have " + std::to_string(bvhFrames.cols()) +
-                                " columns, the skeleton has " + std::to_string(skeleton.channelCount()) +
-                                " channels");
+                                " columns, the skeleton has " +
+                                std::to_string(skeleton.channelCount()) + " channels");
   // Per joint: its rotation axes in listing order, and the matching ASF axis order (applied
   // order = listing reversed, a missing axis appended; its angle is always 0).
   std::vector<std::vector<int>> rotationAxes(joints.size());
@@ -192,18 +204,21 @@ AsfConversion bvhToAsf(const BvhSkeleton& skeleton, const Eigen::MatrixXd& bvhFr
   for (size_t j = 0; j < joints.size(); ++j) {
     const BvhJoint& joint = joints[j];
     if (j > 0 && (joint.parent < 0 || static_cast<size_t>(joint.parent) >= j))
-      throw std::invalid_argument("bvhToAsf: joint '" + joint.name + "' does not come after its parent");
+      throw std::invalid_argument("bvhToAsf: joint '" + joint.name +
+                                  "' does not come after its parent");
     bool seen[3] = {false, false, false};
     for (BvhChannel channel : joint.channels) {
       if (isPosition(channel)) {
         if (j > 0)
-          throw std::invalid_argument("bvhToAsf: joint '" + joint.name +
-                                      "' has position channels; ASF/AMC can only translate the root");
+          throw std::invalid_argument(
+              "bvhToAsf: joint '" + joint.name +
+              "' has position channels; ASF/AMC can only translate the root");
         continue;
       }
       const int axis = channelAxis(channel);
       if (seen[axis])
-        throw std::invalid_argument("bvhToAsf: joint '" + joint.name + "' rotates about the same axis twice");
+        throw std::invalid_argument("bvhToAsf: joint '" + joint.name +
+                                    "' rotates about the same axis twice");
       seen[axis] = true;
       rotationAxes[j].push_back(axis);
     }
@@ -223,7 +238,8 @@ AsfConversion bvhToAsf(const BvhSkeleton& skeleton, const Eigen::MatrixXd& bvhFr
   for (BvhChannel channel : joints[0].channels) {
     const int axis = channelAxis(channel);
     rootHasPosition = rootHasPosition || isPosition(channel);
-    asf.rootOrder.push_back(isPosition(channel) ? static_cast<Dof>(axis) : static_cast<Dof>(3 + axis));
+    asf.rootOrder.push_back(isPosition(channel) ? static_cast<Dof>(axis)
+                                                : static_cast<Dof>(3 + axis));
   }
   asf.rootAxisOrder = appliedOrder[0];
   // BVH position channels replace the OFFSET (axes without a channel become 0).
@@ -243,11 +259,12 @@ AsfConversion bvhToAsf(const BvhSkeleton& skeleton, const Eigen::MatrixXd& bvhFr
     // One child: the bone is the parent joint's; several: named by segment ("Spine_Neck",
     // "Spine_End" for an End Site).
     const std::string base = parent.children.size() == 1 ? parent.name
-                             : joint.endSite              ? parent.name + "_End"
-                                                          : parent.name + "_" + joint.name;
+                             : joint.endSite             ? parent.name + "_End"
+                                                         : parent.name + "_" + joint.name;
     bone.name = uniqueName(base, used);
     bone.length = joint.offset.norm();
-    bone.direction = bone.length > 0.0 ? Eigen::Vector3d(joint.offset / bone.length) : Eigen::Vector3d::UnitZ();
+    bone.direction =
+        bone.length > 0.0 ? Eigen::Vector3d(joint.offset / bone.length) : Eigen::Vector3d::UnitZ();
     if (p > 0) {
       // Rotates with the parent joint: C = I, M = the parent's channels in their order.
       bone.axisOrder = appliedOrder[p];
@@ -274,7 +291,8 @@ AsfConversion bvhToAsf(const BvhSkeleton& skeleton, const Eigen::MatrixXd& bvhFr
   for (size_t j = 1; j < joints.size(); ++j) {
     const size_t p = static_cast<size_t>(joints[j].parent);
     if (p == 0) continue;
-    for (size_t c = 0; c < joints[p].channels.size(); ++c) copies.emplace_back(column++, offsets[p] + static_cast<int>(c));
+    for (size_t c = 0; c < joints[p].channels.size(); ++c)
+      copies.emplace_back(column++, offsets[p] + static_cast<int>(c));
   }
   for (const auto& [to, from] : copies) result.frames.col(to) = bvhFrames.col(from);
   return result;

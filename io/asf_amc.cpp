@@ -22,8 +22,9 @@ std::string lower(std::string_view text) {
 }
 
 bool parseDof(std::string_view token, Dof& dof) {
-  static const std::map<std::string, Dof> names = {{"tx", Dof::Tx}, {"ty", Dof::Ty}, {"tz", Dof::Tz},
-                                                   {"rx", Dof::Rx}, {"ry", Dof::Ry}, {"rz", Dof::Rz}};
+  static const std::map<std::string, Dof> names = {{"tx", Dof::Tx}, {"ty", Dof::Ty},
+                                                   {"tz", Dof::Tz}, {"rx", Dof::Rx},
+                                                   {"ry", Dof::Ry}, {"rz", Dof::Rz}};
   const auto found = names.find(lower(token));
   if (found == names.end()) return false;
   dof = found->second;
@@ -46,7 +47,9 @@ class AsfParser {
       const auto tokens = TextReader::tokens(raw);
       if (tokens.empty() || tokens[0].front() == '#') continue;
       if (tokens[0].front() == ':') {
-        if (inBone_) fail("section '" + std::string(tokens[0]) + "' starts inside an unfinished bone (missing 'end')");
+        if (inBone_)
+          fail("section '" + std::string(tokens[0]) +
+               "' starts inside an unfinished bone (missing 'end')");
         const std::string keyword = lower(tokens[0]);
         if (keyword == ":version") {
           skeleton_.version = tokens.size() > 1 ? std::string(tokens[1]) : "";
@@ -74,20 +77,35 @@ class AsfParser {
         continue;
       }
       switch (section) {
-        case Section::Units: parseUnits(tokens); break;
-        case Section::Documentation: appendDocumentation(raw); break;
-        case Section::Root: parseRoot(tokens); break;
-        case Section::BoneData: parseBoneLine(tokens); break;
-        case Section::Hierarchy: parseHierarchyLine(tokens); break;
-        case Section::Ignored: break;
-        case Section::None: fail("unexpected '" + std::string(tokens[0]) + "' outside any section");
+        case Section::Units:
+          parseUnits(tokens);
+          break;
+        case Section::Documentation:
+          appendDocumentation(raw);
+          break;
+        case Section::Root:
+          parseRoot(tokens);
+          break;
+        case Section::BoneData:
+          parseBoneLine(tokens);
+          break;
+        case Section::Hierarchy:
+          parseHierarchyLine(tokens);
+          break;
+        case Section::Ignored:
+          break;
+        case Section::None:
+          fail("unexpected '" + std::string(tokens[0]) + "' outside any section");
       }
     }
-    if (inBone_) failAt(static_cast<int>(lines.size()), "file ends inside bone '" + bone_.name + "' (missing 'end'; truncated?)");
+    if (inBone_)
+      failAt(static_cast<int>(lines.size()),
+             "file ends inside bone '" + bone_.name + "' (missing 'end'; truncated?)");
     if (!sawRoot) failAt(0, "no :root section");
     if (!sawBoneData) failAt(0, "no :bonedata section");
     if (hierarchyLine_ == 0) failAt(0, "no :hierarchy section");
-    if (inHierarchyBlock_) failAt(static_cast<int>(lines.size()), ":hierarchy has no closing 'end' (truncated?)");
+    if (inHierarchyBlock_)
+      failAt(static_cast<int>(lines.size()), ":hierarchy has no closing 'end' (truncated?)");
     finishHierarchy();
     return std::move(skeleton_);
   }
@@ -95,16 +113,22 @@ class AsfParser {
  private:
   int line() const { return static_cast<int>(lineIndex_) + 1; }
   [[noreturn]] void fail(const std::string& message) const { reader_.fail(line(), message); }
-  [[noreturn]] void failAt(int lineNumber, const std::string& message) const { reader_.fail(lineNumber, message); }
-  double number(std::string_view token, const std::string& what) const { return reader_.toDouble(token, line(), what); }
-
-  void expectCount(const std::vector<std::string_view>& tokens, size_t count, const std::string& what) const {
-    if (tokens.size() != count)
-      fail("'" + std::string(tokens[0]) + "' needs " + std::to_string(count - 1) + " " + what + ", found " +
-           std::to_string(tokens.size() - 1));
+  [[noreturn]] void failAt(int lineNumber, const std::string& message) const {
+    reader_.fail(lineNumber, message);
+  }
+  double number(std::string_view token, const std::string& what) const {
+    return reader_.toDouble(token, line(), what);
   }
 
-  Eigen::Vector3d vector3(const std::vector<std::string_view>& tokens, size_t first, const std::string& what) const {
+  void expectCount(const std::vector<std::string_view>& tokens, size_t count,
+                   const std::string& what) const {
+    if (tokens.size() != count)
+      fail("'" + std::string(tokens[0]) + "' needs " + std::to_string(count - 1) + " " + what +
+           ", found " + std::to_string(tokens.size() - 1));
+  }
+
+  Eigen::Vector3d vector3(const std::vector<std::string_view>& tokens, size_t first,
+                          const std::string& what) const {
     return Eigen::Vector3d(number(tokens[first], what), number(tokens[first + 1], what),
                            number(tokens[first + 2], what));
   }
@@ -145,7 +169,9 @@ class AsfParser {
     skeleton_.documentation += raw.substr(start == std::string::npos ? raw.size() : start);
   }
 
-  double angleToDegrees(double value) const { return skeleton_.anglesInDegrees ? value : radToDeg(value); }
+  double angleToDegrees(double value) const {
+    return skeleton_.anglesInDegrees ? value : radToDeg(value);
+  }
 
   void parseRoot(const std::vector<std::string_view>& tokens) {
     const std::string key = lower(tokens[0]);
@@ -155,8 +181,10 @@ class AsfParser {
       std::set<Dof> seen;
       for (size_t t = 1; t < tokens.size(); ++t) {
         Dof dof;
-        if (!parseDof(tokens[t], dof)) fail("unknown root channel '" + std::string(tokens[t]) + "'");
-        if (!seen.insert(dof).second) fail("root channel '" + std::string(tokens[t]) + "' listed twice");
+        if (!parseDof(tokens[t], dof))
+          fail("unknown root channel '" + std::string(tokens[t]) + "'");
+        if (!seen.insert(dof).second)
+          fail("root channel '" + std::string(tokens[t]) + "' listed twice");
         skeleton_.rootOrder.push_back(dof);
       }
     } else if (key == "axis") {
@@ -181,12 +209,13 @@ class AsfParser {
         parseLimitTokens(tokens, 0);
         return;
       }
-      fail("bone '" + bone_.name + "' has " + std::to_string(bone_.dofs.size()) + " dofs but only " +
-           std::to_string(bone_.limits.size()) + " limits");
+      fail("bone '" + bone_.name + "' has " + std::to_string(bone_.dofs.size()) +
+           " dofs but only " + std::to_string(bone_.limits.size()) + " limits");
     }
     if (key == "begin") {
       if (inBone_) fail("'begin' inside bone '" + bone_.name + "' (missing 'end')");
-      if (skeleton_.bones.size() >= kMaxBones) fail("more than " + std::to_string(kMaxBones) + " bones");
+      if (skeleton_.bones.size() >= kMaxBones)
+        fail("more than " + std::to_string(kMaxBones) + " bones");
       inBone_ = true;
       bone_ = AsfBone();
       boneStartLine_ = line();
@@ -247,7 +276,8 @@ class AsfParser {
       joined += ' ';
       joined += tokens[t];
     }
-    if (std::count(joined.begin(), joined.end(), '(') != std::count(joined.begin(), joined.end(), ')'))
+    if (std::count(joined.begin(), joined.end(), '(') !=
+        std::count(joined.begin(), joined.end(), ')'))
       fail("unbalanced parentheses in limits");
     std::replace(joined.begin(), joined.end(), '(', ' ');
     std::replace(joined.begin(), joined.end(), ')', ' ');
@@ -256,7 +286,9 @@ class AsfParser {
     for (size_t v = 0; v < values.size(); v += 2) {
       if (pendingLimits_ == 0) fail("more limits than dofs in bone '" + bone_.name + "'");
       const double low = limitValue(values[v]), high = limitValue(values[v + 1]);
-      if (low > high) fail("limit minimum " + std::string(values[v]) + " exceeds maximum " + std::string(values[v + 1]));
+      if (low > high)
+        fail("limit minimum " + std::string(values[v]) + " exceeds maximum " +
+             std::string(values[v + 1]));
       const bool rotation = isRotation(bone_.dofs[bone_.limits.size()]);
       const double toDegrees = rotation && !skeleton_.anglesInDegrees ? 180.0 / kPi : 1.0;
       bone_.limits.emplace_back(low * toDegrees, high * toDegrees);
@@ -314,7 +346,8 @@ class AsfParser {
       const auto found = boneIndex_.find(childName);
       if (found == boneIndex_.end()) fail("unknown bone '" + childName + "' in :hierarchy");
       AsfBone& child = skeleton_.bones[static_cast<size_t>(found->second)];
-      if (attached_.count(found->second)) fail("bone '" + childName + "' has two parents in :hierarchy");
+      if (attached_.count(found->second))
+        fail("bone '" + childName + "' has two parents in :hierarchy");
       attached_.insert(found->second);
       child.parent = parent;
       (parent < 0 ? skeleton_.rootChildren : skeleton_.bones[static_cast<size_t>(parent)].children)
@@ -325,7 +358,8 @@ class AsfParser {
   void finishHierarchy() {
     for (size_t b = 0; b < skeleton_.bones.size(); ++b)
       if (!attached_.count(static_cast<int>(b)))
-        failAt(hierarchyLine_, "bone '" + skeleton_.bones[b].name + "' is not attached in :hierarchy");
+        failAt(hierarchyLine_,
+               "bone '" + skeleton_.bones[b].name + "' is not attached in :hierarchy");
     // Every bone must be reachable from the root (no cycles).
     std::vector<int> stack(skeleton_.rootChildren);
     size_t reached = 0;
@@ -395,7 +429,8 @@ void writeAsf(std::ostream& out, const AsfSkeleton& skeleton) {
     out << "    name " << bone.name << "\n";
     out << "    direction " << vectorText(bone.direction) << "\n";
     out << "    length " << formatShortest(bone.length) << "\n";
-    out << "    axis " << vectorText(bone.axisDegrees) << " " << rotationOrderName(bone.axisOrder) << "\n";
+    out << "    axis " << vectorText(bone.axisDegrees) << " " << rotationOrderName(bone.axisOrder)
+        << "\n";
     if (!bone.dofs.empty()) {
       out << "    dof";
       for (Dof dof : bone.dofs) out << " " << dofName(dof);
@@ -427,9 +462,11 @@ AmcMotion readAmc(const std::string& path, const AsfSkeleton& skeleton) {
   const auto& lines = reader.lines();
   const int channelCount = skeleton.channelCount();
   std::map<std::string, int> boneIndex;
-  for (size_t b = 0; b < skeleton.bones.size(); ++b) boneIndex[skeleton.bones[b].name] = static_cast<int>(b);
+  for (size_t b = 0; b < skeleton.bones.size(); ++b)
+    boneIndex[skeleton.bones[b].name] = static_cast<int>(b);
   std::vector<int> firstChannel(skeleton.bones.size());
-  for (size_t b = 0; b < skeleton.bones.size(); ++b) firstChannel[b] = skeleton.firstChannelOfBone(static_cast<int>(b));
+  for (size_t b = 0; b < skeleton.bones.size(); ++b)
+    firstChannel[b] = skeleton.firstChannelOfBone(static_cast<int>(b));
 
   bool fileInDegrees = skeleton.anglesInDegrees;
   std::vector<Eigen::VectorXd> frames;
@@ -443,14 +480,17 @@ AmcMotion readAmc(const std::string& path, const AsfSkeleton& skeleton) {
     if (frames.empty()) return;
     if (frames.size() == 1) {
       firstFrameSegments = currentSegments;
-      if (firstFrameSegments.empty()) reader.fail(frameLine, "frame " + std::to_string(expectedFrameNumber - 1) + " is empty");
+      if (firstFrameSegments.empty())
+        reader.fail(frameLine, "frame " + std::to_string(expectedFrameNumber - 1) + " is empty");
     } else if (currentSegments != firstFrameSegments) {
       std::string missing;
       for (int segment : firstFrameSegments)
         if (!currentSegments.count(segment))
-          missing += " " + (segment < 0 ? std::string("root") : skeleton.bones[static_cast<size_t>(segment)].name);
-      reader.fail(nextLine, "frame " + std::to_string(expectedFrameNumber - 1) + " (line " + std::to_string(frameLine) +
-                                ") lacks bones the first frame lists:" + missing + " (truncated file?)");
+          missing += " " + (segment < 0 ? std::string("root")
+                                        : skeleton.bones[static_cast<size_t>(segment)].name);
+      reader.fail(nextLine, "frame " + std::to_string(expectedFrameNumber - 1) + " (line " +
+                                std::to_string(frameLine) + ") lacks bones the first frame lists:" +
+                                missing + " (truncated file?)");
     }
     currentSegments.clear();
   };
@@ -460,20 +500,26 @@ AmcMotion readAmc(const std::string& path, const AsfSkeleton& skeleton) {
     const auto tokens = TextReader::tokens(lines[index]);
     if (tokens.empty() || tokens[0].front() == '#') continue;
     if (tokens[0].front() == ':') {
-      if (!frames.empty()) reader.fail(lineNumber, "header keyword '" + std::string(tokens[0]) + "' after the first frame");
+      if (!frames.empty())
+        reader.fail(lineNumber,
+                    "header keyword '" + std::string(tokens[0]) + "' after the first frame");
       const std::string keyword = lower(tokens[0]);
-      if (keyword == ":degrees") fileInDegrees = true;
-      else if (keyword == ":radians") fileInDegrees = false;
+      if (keyword == ":degrees")
+        fileInDegrees = true;
+      else if (keyword == ":radians")
+        fileInDegrees = false;
       continue;  // :FULLY-SPECIFIED and the like carry nothing we need
     }
-    const bool isFrameNumber = tokens.size() == 1 && std::all_of(tokens[0].begin(), tokens[0].end(), [](char c) {
-                                 return std::isdigit(static_cast<unsigned char>(c));
-                               });
+    const bool isFrameNumber =
+        tokens.size() == 1 && std::all_of(tokens[0].begin(), tokens[0].end(), [](char c) {
+          return std::isdigit(static_cast<unsigned char>(c));
+        });
     if (isFrameNumber) {
       const long long number = reader.toInteger(tokens[0], lineNumber, "frame number");
       if (frames.empty()) {
         motion.firstFrameNumber = static_cast<int>(std::min<long long>(number, 1 << 30));
-        if (number > (1 << 30)) reader.fail(lineNumber, "frame number " + std::string(tokens[0]) + " is absurdly large");
+        if (number > (1 << 30))
+          reader.fail(lineNumber, "frame number " + std::string(tokens[0]) + " is absurdly large");
       } else {
         if (number != expectedFrameNumber)
           reader.fail(lineNumber, "frame number " + std::to_string(number) + " where " +
@@ -485,26 +531,30 @@ AmcMotion readAmc(const std::string& path, const AsfSkeleton& skeleton) {
       frameLine = lineNumber;
       continue;
     }
-    if (frames.empty()) reader.fail(lineNumber, "'" + std::string(tokens[0]) + "' before the first frame number");
+    if (frames.empty())
+      reader.fail(lineNumber, "'" + std::string(tokens[0]) + "' before the first frame number");
     const std::string name(tokens[0]);
     int segment = -1;
     const std::vector<Dof>* dofs = &skeleton.rootOrder;
     int channel = 0;
     if (name != "root") {
       const auto found = boneIndex.find(name);
-      if (found == boneIndex.end()) reader.fail(lineNumber, "unknown bone '" + name + "' (not in the skeleton)");
+      if (found == boneIndex.end())
+        reader.fail(lineNumber, "unknown bone '" + name + "' (not in the skeleton)");
       segment = found->second;
       dofs = &skeleton.bones[static_cast<size_t>(segment)].dofs;
       channel = firstChannel[static_cast<size_t>(segment)];
     }
     if (tokens.size() - 1 != dofs->size())
-      reader.fail(lineNumber, "bone '" + name + "' needs " + std::to_string(dofs->size()) + " values, found " +
-                                  std::to_string(tokens.size() - 1));
+      reader.fail(lineNumber, "bone '" + name + "' needs " + std::to_string(dofs->size()) +
+                                  " values, found " + std::to_string(tokens.size() - 1));
     if (!currentSegments.insert(segment).second)
-      reader.fail(lineNumber, "bone '" + name + "' appears twice in frame " + std::to_string(expectedFrameNumber - 1));
+      reader.fail(lineNumber, "bone '" + name + "' appears twice in frame " +
+                                  std::to_string(expectedFrameNumber - 1));
     Eigen::VectorXd& frame = frames.back();
     for (size_t d = 0; d < dofs->size(); ++d) {
-      double value = reader.toDouble(tokens[d + 1], lineNumber, "value of " + name + "." + dofName((*dofs)[d]));
+      double value = reader.toDouble(tokens[d + 1], lineNumber,
+                                     "value of " + name + "." + dofName((*dofs)[d]));
       if (isRotation((*dofs)[d]) && !fileInDegrees) value = radToDeg(value);
       frame[channel + static_cast<int>(d)] = value;
     }
@@ -512,14 +562,16 @@ AmcMotion readAmc(const std::string& path, const AsfSkeleton& skeleton) {
   if (frames.empty()) reader.fail(0, "no frames");
   closeFrame(static_cast<int>(lines.size()));
   motion.frames.resize(static_cast<Eigen::Index>(frames.size()), channelCount);
-  for (size_t f = 0; f < frames.size(); ++f) motion.frames.row(static_cast<Eigen::Index>(f)) = frames[f].transpose();
+  for (size_t f = 0; f < frames.size(); ++f)
+    motion.frames.row(static_cast<Eigen::Index>(f)) = frames[f].transpose();
   return motion;
 }
 
 void writeAmc(std::ostream& out, const AsfSkeleton& skeleton, const Eigen::MatrixXd& frames) {
   if (frames.cols() != skeleton.channelCount())
     throw std::invalid_argument("AMC writer: frames have " + std::to_string(frames.cols()) +
-                                " channels, the skeleton has " + std::to_string(skeleton.channelCount()));
+                                " channels, the skeleton has " +
+                                std::to_string(skeleton.channelCount()));
   out << "# AMC written by MotionLab\n:FULLY-SPECIFIED\n:DEGREES\n";
   for (Eigen::Index f = 0; f < frames.rows(); ++f) {
     out << f + 1 << "\n";
@@ -535,8 +587,10 @@ void writeAmc(std::ostream& out, const AsfSkeleton& skeleton, const Eigen::Matri
   }
 }
 
-void writeAmcFile(const std::string& path, const AsfSkeleton& skeleton, const Eigen::MatrixXd& frames) {
-  if (!frames.allFinite()) throw std::invalid_argument("AMC writer: frames contain NaN or infinite values");
+void writeAmcFile(const std::string& path, const AsfSkeleton& skeleton,
+                  const Eigen::MatrixXd& frames) {
+  if (!frames.allFinite())
+    throw std::invalid_argument("AMC writer: frames contain NaN or infinite values");
   writeFileAtomically(path, [&](std::ostream& out) { writeAmc(out, skeleton, frames); });
 }
 

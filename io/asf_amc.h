@@ -27,6 +27,7 @@ struct AmcMotion {
 };
 AmcMotion readAmc(const std::string& path, const AsfSkeleton& skeleton);
 void writeAmc(std::ostream& out, const AsfSkeleton& skeleton, const Eigen::MatrixXd& frames);
-void writeAmcFile(const std::string& path, const AsfSkeleton& skeleton, const Eigen::MatrixXd& frames);
+void writeAmcFile(const std::string& path, const AsfSkeleton& skeleton,
+                  const Eigen::MatrixXd& frames);
 
 }  // namespace motionlab

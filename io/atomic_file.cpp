@@ -14,12 +14,13 @@ void writeFileAtomically(const std::string& path, const std::function<void(std::
   const fs::path target(path);
   if (fs::is_directory(target)) throw ParseError(path, 0, "is a directory");
   std::random_device device;
-  const fs::path temporary =
-      target.parent_path() / (target.filename().string() + ".tmp" + std::to_string(device() % 1000000));
+  const fs::path temporary = target.parent_path() / (target.filename().string() + ".tmp" +
+                                                     std::to_string(device() % 1000000));
   try {
     {
       std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-      if (!out) throw ParseError(path, 0, "cannot create file (does the folder exist and is it writable?)");
+      if (!out)
+        throw ParseError(path, 0, "cannot create file (does the folder exist and is it writable?)");
       write(out);
       out.flush();
       if (!out) throw ParseError(path, 0, "write failed (disk full?)");

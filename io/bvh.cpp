@@ -87,7 +87,8 @@ class BvhParser {
     if (atEnd()) reader_.fail(tokens_[0].line, "file ends after HIERARCHY (truncated?)");
     const Token& rootToken = take();
     if (upper(rootToken.text) != "ROOT")
-      reader_.fail(rootToken.line, "expected ROOT after HIERARCHY, found '" + std::string(rootToken.text) + "'");
+      reader_.fail(rootToken.line,
+                   "expected ROOT after HIERARCHY, found '" + std::string(rootToken.text) + "'");
     parseJoint(rootToken, -1, 0);
     if (atEnd()) reader_.fail(lastLine, "file ends before the MOTION section (truncated?)");
     const Token& after = take();
@@ -95,7 +96,8 @@ class BvhParser {
     if (keyword == "ROOT")
       reader_.fail(after.line, "second ROOT: only one skeleton per BVH file is supported");
     if (keyword != "MOTION")
-      reader_.fail(after.line, "expected MOTION after the hierarchy, found '" + std::string(after.text) + "'");
+      reader_.fail(after.line,
+                   "expected MOTION after the hierarchy, found '" + std::string(after.text) + "'");
     if (motionLine >= reader_.lines().size()) reader_.fail(after.line, "MOTION must start a line");
     nameEndSites();
     parseMotion(motionLine + 1);
@@ -109,12 +111,14 @@ class BvhParser {
   bool onLine(int line) const { return !atEnd() && peek().line == line; }
 
   [[noreturn]] void failTruncated(const std::string& label) const {
-    reader_.fail(static_cast<int>(reader_.lines().size()), "file ends inside " + label + " (missing '}'; truncated?)");
+    reader_.fail(static_cast<int>(reader_.lines().size()),
+                 "file ends inside " + label + " (missing '}'; truncated?)");
   }
 
   // `keyword` is ROOT, JOINT or End (of "End Site"); it has been consumed.
   void parseJoint(const Token& keyword, int parent, int depth) {
-    if (depth > kMaxDepth) reader_.fail(keyword.line, "joints nested more than " + std::to_string(kMaxDepth) + " deep");
+    if (depth > kMaxDepth)
+      reader_.fail(keyword.line, "joints nested more than " + std::to_string(kMaxDepth) + " deep");
     BvhJoint joint;
     joint.parent = parent;
     const std::string kind = upper(keyword.text);
@@ -129,17 +133,19 @@ class BvhParser {
         if (!joint.name.empty()) joint.name += ' ';
         joint.name += std::string(take().text);
       }
-      if (joint.name.empty()) reader_.fail(keyword.line, std::string(keyword.text) + " without a name");
+      if (joint.name.empty())
+        reader_.fail(keyword.line, std::string(keyword.text) + " without a name");
       if (!explicitNames_.insert(joint.name).second)
         reader_.fail(keyword.line, "duplicate joint name '" + joint.name + "'");
     }
     const std::string label =
-        joint.endSite ? "End Site of joint '" + motion_.skeleton.joints[static_cast<size_t>(parent)].name + "'"
+        joint.endSite ? "End Site of joint '" +
+                            motion_.skeleton.joints[static_cast<size_t>(parent)].name + "'"
                       : "joint '" + joint.name + "'";
     if (atEnd()) failTruncated(label);
     if (peek().text != "{")
-      reader_.fail(peek().line, "expected '{' after " + label + ", found '" + std::string(peek().text) +
-                                    "' (missing brace?)");
+      reader_.fail(peek().line, "expected '{' after " + label + ", found '" +
+                                    std::string(peek().text) + "' (missing brace?)");
     take();
 
     const int index = static_cast<int>(motion_.skeleton.joints.size());
@@ -153,7 +159,9 @@ class BvhParser {
       const std::string word = upper(token.text);
       BvhJoint& current = motion_.skeleton.joints[static_cast<size_t>(index)];
       if (word == "}") {
-        if (!sawOffset) reader_.fail(token.line, label + " (opened on line " + std::to_string(openLine) + ") has no OFFSET");
+        if (!sawOffset)
+          reader_.fail(token.line,
+                       label + " (opened on line " + std::to_string(openLine) + ") has no OFFSET");
         return;
       }
       if (word == "OFFSET") {
@@ -174,8 +182,9 @@ class BvhParser {
         if (current.endSite) reader_.fail(token.line, "an End Site cannot have children");
         parseJoint(token, index, depth + 1);
       } else if (word == "MOTION" || word == "ROOT") {
-        reader_.fail(token.line, std::string(token.text) + " inside " + label + " (opened on line " +
-                                     std::to_string(openLine) + "): missing '}'");
+        reader_.fail(token.line, std::string(token.text) + " inside " + label +
+                                     " (opened on line " + std::to_string(openLine) +
+                                     "): missing '}'");
       } else if (word == "{") {
         reader_.fail(token.line, "unexpected '{' in " + label);
       } else {
@@ -189,21 +198,26 @@ class BvhParser {
   void parseChannels(const Token& keyword, BvhJoint& joint) {
     if (!onLine(keyword.line)) reader_.fail(keyword.line, "CHANNELS without a count");
     const long long count = reader_.toInteger(take().text, keyword.line, "CHANNELS count");
-    if (count < 0) reader_.fail(keyword.line, "CHANNELS count " + std::to_string(count) + " is negative");
+    if (count < 0)
+      reader_.fail(keyword.line, "CHANNELS count " + std::to_string(count) + " is negative");
     if (count > kMaxChannelsPerJoint)
       reader_.fail(keyword.line, "CHANNELS count " + std::to_string(count) + " is more than 6");
     std::vector<Token> names;
-    while (onLine(keyword.line) && peek().text != "{" && peek().text != "}") names.push_back(take());
+    while (onLine(keyword.line) && peek().text != "{" && peek().text != "}")
+      names.push_back(take());
     if (static_cast<long long>(names.size()) != count)
       reader_.fail(keyword.line, "CHANNELS count is " + std::to_string(count) + " but " +
                                      std::to_string(names.size()) + " channel names follow");
     for (const Token& name : names) {
       BvhChannel channel{};
       if (!parseChannel(name.text, channel))
-        reader_.fail(keyword.line, "unknown channel '" + std::string(name.text) +
-                                       "' (expected Xposition, Yposition, Zposition, Xrotation, Yrotation or Zrotation)");
+        reader_.fail(
+            keyword.line,
+            "unknown channel '" + std::string(name.text) +
+                "' (expected Xposition, Yposition, Zposition, Xrotation, Yrotation or Zrotation)");
       for (BvhChannel seen : joint.channels)
-        if (seen == channel) reader_.fail(keyword.line, "channel '" + std::string(name.text) + "' listed twice");
+        if (seen == channel)
+          reader_.fail(keyword.line, "channel '" + std::string(name.text) + "' listed twice");
       joint.channels.push_back(channel);
     }
   }
@@ -214,7 +228,8 @@ class BvhParser {
     std::set<std::string> used = explicitNames_;
     for (BvhJoint& joint : motion_.skeleton.joints) {
       if (!joint.endSite) continue;
-      const std::string base = motion_.skeleton.joints[static_cast<size_t>(joint.parent)].name + "_End";
+      const std::string base =
+          motion_.skeleton.joints[static_cast<size_t>(joint.parent)].name + "_End";
       std::string name = base;
       for (int suffix = 2; used.count(name) > 0; ++suffix) name = base + std::to_string(suffix);
       used.insert(name);
@@ -255,23 +270,27 @@ class BvhParser {
     const int channels = motion_.skeleton.channelCount();
 
     size_t l = skipBlank(firstLine);
-    if (l >= lines.size()) reader_.fail(lastLine, "file ends after MOTION (missing 'Frames:'; truncated?)");
+    if (l >= lines.size())
+      reader_.fail(lastLine, "file ends after MOTION (missing 'Frames:'; truncated?)");
     auto parts = motionHeader(lines[l]);
     int lineNumber = static_cast<int>(l) + 1;
     if (parts.size() != 3 || upper(parts[0]) != "FRAMES" || parts[1] != ":")
       reader_.fail(lineNumber, "expected 'Frames: <count>'");
     const long long frameCount = reader_.toInteger(parts[2], lineNumber, "Frames count");
-    if (frameCount < 0) reader_.fail(lineNumber, "Frames count " + std::to_string(frameCount) + " is negative");
+    if (frameCount < 0)
+      reader_.fail(lineNumber, "Frames count " + std::to_string(frameCount) + " is negative");
     if (frameCount > kMaxFrames)
-      reader_.fail(lineNumber, "Frames count " + std::to_string(frameCount) + " is more than the limit of " +
-                                   std::to_string(kMaxFrames));
+      reader_.fail(lineNumber, "Frames count " + std::to_string(frameCount) +
+                                   " is more than the limit of " + std::to_string(kMaxFrames));
     const int framesLine = lineNumber;
 
     l = skipBlank(l + 1);
-    if (l >= lines.size()) reader_.fail(lastLine, "file ends after 'Frames:' (missing 'Frame Time:'; truncated?)");
+    if (l >= lines.size())
+      reader_.fail(lastLine, "file ends after 'Frames:' (missing 'Frame Time:'; truncated?)");
     parts = motionHeader(lines[l]);
     lineNumber = static_cast<int>(l) + 1;
-    if (parts.size() != 4 || upper(parts[0]) != "FRAME" || upper(parts[1]) != "TIME" || parts[2] != ":")
+    if (parts.size() != 4 || upper(parts[0]) != "FRAME" || upper(parts[1]) != "TIME" ||
+        parts[2] != ":")
       reader_.fail(lineNumber, "expected 'Frame Time: <seconds>'");
     motion_.frameTime = reader_.toDouble(parts[3], lineNumber, "Frame Time");
     if (motion_.frameTime <= 0.0)
@@ -280,30 +299,33 @@ class BvhParser {
     // Frame lines are the non-blank lines that follow; count them before allocating so that
     // a huge Frames: on a short file fails without reserving memory for it.
     std::vector<size_t> frameLines;
-    for (size_t f = skipBlank(l + 1); f < lines.size(); f = skipBlank(f + 1)) frameLines.push_back(f);
+    for (size_t f = skipBlank(l + 1); f < lines.size(); f = skipBlank(f + 1))
+      frameLines.push_back(f);
     if (channels == 0) {
       // Frames without channels are empty lines, which cannot be told from blank ones.
       if (!frameLines.empty())
-        reader_.fail(static_cast<int>(frameLines[0]) + 1, "values in the MOTION section, but the hierarchy has no channels");
+        reader_.fail(static_cast<int>(frameLines[0]) + 1,
+                     "values in the MOTION section, but the hierarchy has no channels");
       motion_.frames.resize(frameCount, 0);
       return;
     }
     if (static_cast<long long>(frameLines.size()) < frameCount)
-      reader_.fail(lastLine, "file ends after " + std::to_string(frameLines.size()) + " frames, but 'Frames:' on line " +
-                                 std::to_string(framesLine) + " announces " + std::to_string(frameCount) +
-                                 " (truncated?)");
+      reader_.fail(lastLine, "file ends after " + std::to_string(frameLines.size()) +
+                                 " frames, but 'Frames:' on line " + std::to_string(framesLine) +
+                                 " announces " + std::to_string(frameCount) + " (truncated?)");
     if (static_cast<long long>(frameLines.size()) > frameCount)
       reader_.fail(static_cast<int>(frameLines[static_cast<size_t>(frameCount)]) + 1,
-                   "more frame lines than the " + std::to_string(frameCount) + " announced by 'Frames:' on line " +
-                       std::to_string(framesLine));
+                   "more frame lines than the " + std::to_string(frameCount) +
+                       " announced by 'Frames:' on line " + std::to_string(framesLine));
 
     motion_.frames.resize(frameCount, channels);
     for (long long f = 0; f < frameCount; ++f) {
       const int frameLine = static_cast<int>(frameLines[static_cast<size_t>(f)]) + 1;
       const auto values = TextReader::tokens(lines[frameLines[static_cast<size_t>(f)]]);
       if (static_cast<int>(values.size()) != channels)
-        reader_.fail(frameLine, "frame " + std::to_string(f + 1) + " has " + std::to_string(values.size()) +
-                                    " values, the hierarchy has " + std::to_string(channels) + " channels");
+        reader_.fail(frameLine, "frame " + std::to_string(f + 1) + " has " +
+                                    std::to_string(values.size()) + " values, the hierarchy has " +
+                                    std::to_string(channels) + " channels");
       for (int c = 0; c < channels; ++c)
         motion_.frames(f, c) = reader_.toDouble(values[static_cast<size_t>(c)], frameLine, "value");
     }
@@ -350,25 +372,31 @@ void checkWritable(const BvhMotion& motion) {
     const BvhJoint& joint = joints[j];
     if (order.size() != joints.size() || order[j] != static_cast<int>(j) ||
         (j > 0 && (joint.parent < 0 || static_cast<size_t>(joint.parent) >= j)))
-      throw std::invalid_argument("BVH writer: joints are not in depth-first order of their children lists");
+      throw std::invalid_argument(
+          "BVH writer: joints are not in depth-first order of their children lists");
     if (!joint.endSite && !writableName(joint.name))
-      throw std::invalid_argument("BVH writer: joint name '" + joint.name + "' cannot be written to a BVH file");
+      throw std::invalid_argument("BVH writer: joint name '" + joint.name +
+                                  "' cannot be written to a BVH file");
     for (int child : joint.children)
       if (joints[static_cast<size_t>(child)].parent != static_cast<int>(j))
-        throw std::invalid_argument("BVH writer: joint '" + joints[static_cast<size_t>(child)].name +
-                                    "' is listed as a child of '" + joint.name + "' but has another parent");
+        throw std::invalid_argument(
+            "BVH writer: joint '" + joints[static_cast<size_t>(child)].name +
+            "' is listed as a child of '" + joint.name + "' but has another parent");
     if (joint.endSite && (!joint.channels.empty() || !joint.children.empty()))
-      throw std::invalid_argument("BVH writer: End Site '" + joint.name + "' has channels or children");
+      throw std::invalid_argument("BVH writer: End Site '" + joint.name +
+                                  "' has channels or children");
     if (joint.channels.size() > 6)
-      throw std::invalid_argument("BVH writer: joint '" + joint.name + "' has more than 6 channels");
+      throw std::invalid_argument("BVH writer: joint '" + joint.name +
+                                  "' has more than 6 channels");
     if (!joint.offset.allFinite())
       throw std::invalid_argument("BVH writer: joint '" + joint.name + "' has a non-finite OFFSET");
   }
   if (motion.frames.cols() != motion.skeleton.channelCount())
     throw std::invalid_argument("BVH writer: frames have " + std::to_string(motion.frames.cols()) +
-                                " columns, the skeleton has " + std::to_string(motion.skeleton.channelCount()) +
-                                " channels");
-  if (!motion.frames.allFinite()) throw std::invalid_argument("BVH writer: frames contain NaN or infinite values");
+                                " columns, the skeleton has " +
+                                std::to_string(motion.skeleton.channelCount()) + " channels");
+  if (!motion.frames.allFinite())
+    throw std::invalid_argument("BVH writer: frames contain NaN or infinite values");
   if (!std::isfinite(motion.frameTime) || motion.frameTime <= 0.0)
     throw std::invalid_argument("BVH writer: frame time must be a positive number");
 }
@@ -381,8 +409,8 @@ void writeJoint(std::ostream& out, const BvhSkeleton& skeleton, int index, int d
   else
     out << indent << (joint.parent < 0 ? "ROOT " : "JOINT ") << joint.name << "\n";
   out << indent << "{\n";
-  out << indent << "\tOFFSET " << formatShortest(joint.offset.x()) << " " << formatShortest(joint.offset.y()) << " "
-      << formatShortest(joint.offset.z()) << "\n";
+  out << indent << "\tOFFSET " << formatShortest(joint.offset.x()) << " "
+      << formatShortest(joint.offset.y()) << " " << formatShortest(joint.offset.z()) << "\n";
   if (!joint.endSite) {
     out << indent << "\tCHANNELS " << joint.channels.size();
     for (BvhChannel channel : joint.channels) out << " " << bvhChannelName(channel);

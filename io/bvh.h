@@ -10,7 +10,7 @@ namespace motionlab {
 
 struct BvhMotion {
   BvhSkeleton skeleton;
-  Eigen::MatrixXd frames;  // one row per frame, skeleton.channelCount() columns
+  Eigen::MatrixXd frames;         // one row per frame, skeleton.channelCount() columns
   double frameTime = 1.0 / 30.0;  // seconds
 };
 

@@ -20,11 +20,12 @@ struct ExpectedTrial {
 // The benchmark's trials in its order with their row counts (SOURCE.md).
 const std::vector<ExpectedTrial>& expectedTrainTrials() {
   static const std::vector<ExpectedTrial> trials = {
-      {"35_01", 90},  {"35_02", 102}, {"35_03", 107}, {"35_04", 109}, {"35_05", 107}, {"35_06", 110},
-      {"35_07", 90},  {"35_08", 114}, {"35_09", 96},  {"35_10", 108}, {"35_11", 97},  {"35_12", 100},
-      {"35_13", 114}, {"35_14", 103}, {"35_15", 102}, {"35_16", 111}, {"35_17", 42},  {"35_19", 40},
-      {"35_20", 41},  {"35_21", 41},  {"35_22", 42},  {"35_23", 41},  {"35_24", 38},  {"35_25", 42},
-      {"35_26", 35},  {"35_28", 105}, {"35_30", 103}, {"35_31", 106}, {"35_32", 98},  {"35_33", 106},
+      {"35_01", 90},  {"35_02", 102}, {"35_03", 107}, {"35_04", 109}, {"35_05", 107},
+      {"35_06", 110}, {"35_07", 90},  {"35_08", 114}, {"35_09", 96},  {"35_10", 108},
+      {"35_11", 97},  {"35_12", 100}, {"35_13", 114}, {"35_14", 103}, {"35_15", 102},
+      {"35_16", 111}, {"35_17", 42},  {"35_19", 40},  {"35_20", 41},  {"35_21", 41},
+      {"35_22", 42},  {"35_23", 41},  {"35_24", 38},  {"35_25", 42},  {"35_26", 35},
+      {"35_28", 105}, {"35_30", 103}, {"35_31", 106}, {"35_32", 98},  {"35_33", 106},
       {"35_34", 104}};
   return trials;
 }
@@ -51,23 +52,28 @@ std::string describe(const std::vector<std::pair<std::string, int>>& trials) {
 
 // Reads one raw CSV (trial column + the 62 channels), checks its channel names against the
 // skeleton's and its trials against the expected list, and splits it into sequences.
-std::vector<Sequence> readRawCsv(const std::string& path, const std::vector<std::string>& channelNames,
-                                 const std::vector<ExpectedTrial>& expected, const std::string& role) {
+std::vector<Sequence> readRawCsv(const std::string& path,
+                                 const std::vector<std::string>& channelNames,
+                                 const std::vector<ExpectedTrial>& expected,
+                                 const std::string& role) {
   const CsvTable table = readCsv(path, 1);
   if (table.textColumnNames[0] != "trial")
-    throw ParseError(path, 1, "first column is '" + table.textColumnNames[0] + "', expected 'trial'");
+    throw ParseError(path, 1,
+                     "first column is '" + table.textColumnNames[0] + "', expected 'trial'");
   const std::vector<std::string> numeric = table.numericColumns();
   if (numeric.size() != channelNames.size())
-    throw ParseError(path, 1, "header has " + std::to_string(numeric.size()) + " channel columns, 35.asf defines " +
-                                  std::to_string(channelNames.size()));
+    throw ParseError(path, 1,
+                     "header has " + std::to_string(numeric.size()) +
+                         " channel columns, 35.asf defines " + std::to_string(channelNames.size()));
   for (size_t c = 0; c < numeric.size(); ++c)
     if (numeric[c] != channelNames[c])
-      throw ParseError(path, 1, "channel column " + std::to_string(c + 1) + " is '" + numeric[c] +
-                                    "', but channel " + std::to_string(c + 1) + " of 35.asf is '" + channelNames[c] +
-                                    "'");
+      throw ParseError(path, 1,
+                       "channel column " + std::to_string(c + 1) + " is '" + numeric[c] +
+                           "', but channel " + std::to_string(c + 1) + " of 35.asf is '" +
+                           channelNames[c] + "'");
 
   // Split into runs of equal trial names, keeping the order of first appearance.
-  std::vector<std::pair<std::string, int>> runs;  // name, first row
+  std::vector<std::pair<std::string, int>> runs;   // name, first row
   std::vector<std::pair<std::string, int>> found;  // name, row count
   for (size_t r = 0; r < table.text.size(); ++r) {
     const std::string& trial = table.text[r][0];
@@ -90,9 +96,11 @@ std::vector<Sequence> readRawCsv(const std::string& path, const std::vector<std:
   if (!matches) {
     std::vector<std::pair<std::string, int>> wanted;
     for (const ExpectedTrial& trial : expected) wanted.emplace_back(trial.name, trial.rows);
-    throw ParseError(path, 0,
-                     "the " + role + " trials (rows) are " + describe(found) + "; the CMU-35 benchmark needs " +
-                         describe(wanted) + " in that order. The installed benchmark data are corrupted or incomplete.");
+    throw ParseError(
+        path, 0,
+        "the " + role + " trials (rows) are " + describe(found) + "; the CMU-35 benchmark needs " +
+            describe(wanted) +
+            " in that order. The installed benchmark data are corrupted or incomplete.");
   }
 
   std::vector<Sequence> sequences;
@@ -110,39 +118,46 @@ void readTaylorScaleBias(const std::string& path, Eigen::VectorXd& scale, Eigen:
   const CsvTable table = readCsv(path, 1);
   constexpr Eigen::Index kEntries = 59;
   if (table.values.cols() != kEntries)
-    throw ParseError(path, 1, "expected 59 value columns after the row name, found " +
-                                  std::to_string(table.values.cols()));
+    throw ParseError(path, 1,
+                     "expected 59 value columns after the row name, found " +
+                         std::to_string(table.values.cols()));
   if (table.values.rows() != 2)
-    throw ParseError(path, 0, "expected two rows, 'scale' and 'bias'; found " + std::to_string(table.values.rows()));
+    throw ParseError(
+        path, 0,
+        "expected two rows, 'scale' and 'bias'; found " + std::to_string(table.values.rows()));
   const std::string& first = table.text[0][0];
   const std::string& second = table.text[1][0];
   int scaleRow = 0;
   if (first == "bias" && second == "scale")
     scaleRow = 1;
   else if (!(first == "scale" && second == "bias"))
-    throw ParseError(path, 2, "rows are named '" + first + "' and '" + second +
-                                  "'; expected one row 'scale' and one row 'bias'");
+    throw ParseError(path, 2,
+                     "rows are named '" + first + "' and '" + second +
+                         "'; expected one row 'scale' and one row 'bias'");
   const int biasRow = 1 - scaleRow;
   scale = table.values.row(scaleRow).transpose();
   bias = table.values.row(biasRow).transpose();
   for (Eigen::Index k = 0; k < kEntries; ++k)
     if (!(scale(k) > 0.0))
       throw ParseError(path, scaleRow + 2,
-                       "scale entry " + std::to_string(k + 1) + " is " + std::to_string(scale(k)) + ", not positive");
+                       "scale entry " + std::to_string(k + 1) + " is " + std::to_string(scale(k)) +
+                           ", not positive");
 }
 
 }  // namespace
 
 Cmu35Benchmark loadCmu35(const std::string& dataDirectory) {
-  const std::string directory = dataDirectory.empty() ? bundledDataDirectory() + "/cmu35" : dataDirectory;
+  const std::string directory =
+      dataDirectory.empty() ? bundledDataDirectory() + "/cmu35" : dataDirectory;
   Cmu35Benchmark benchmark;
   benchmark.skeleton = readAsf(directory + "/35.asf");
   benchmark.channelNames = benchmark.skeleton.channelNames();
-  benchmark.train =
-      readRawCsv(directory + "/cmu35WalkJog_train_raw62.csv", benchmark.channelNames, expectedTrainTrials(), "train");
-  benchmark.test =
-      readRawCsv(directory + "/cmu35WalkJog_test_raw62.csv", benchmark.channelNames, expectedTestTrials(), "test");
-  readTaylorScaleBias(directory + "/cmu35TaylorScaleBias.csv", benchmark.taylorScale, benchmark.taylorBias);
+  benchmark.train = readRawCsv(directory + "/cmu35WalkJog_train_raw62.csv", benchmark.channelNames,
+                               expectedTrainTrials(), "train");
+  benchmark.test = readRawCsv(directory + "/cmu35WalkJog_test_raw62.csv", benchmark.channelNames,
+                              expectedTestTrials(), "test");
+  readTaylorScaleBias(directory + "/cmu35TaylorScaleBias.csv", benchmark.taylorScale,
+                      benchmark.taylorBias);
   return benchmark;
 }
 
@@ -155,8 +170,10 @@ Dataset cmu35Dataset(const Cmu35Benchmark& benchmark) {
   dataset.sequences.insert(dataset.sequences.end(), benchmark.test.begin(), benchmark.test.end());
   dataset.skeleton = std::make_shared<const SkeletonVariant>(benchmark.skeleton);
   dataset.description =
-      "CMU motion capture subject 35, walk/jog benchmark (Lawrence's cmu35WalkJog): 31 training trials and "
-      "2 test trials (35_18 jog, 35_29 walk), 62 raw channels at 30 fps (every 4th frame of the 120 fps "
+      "CMU motion capture subject 35, walk/jog benchmark (Lawrence's cmu35WalkJog): 31 training "
+      "trials and "
+      "2 test trials (35_18 jog, 35_29 walk), 62 raw channels at 30 fps (every 4th frame of the "
+      "120 fps "
       "capture), rotations in degrees. Data from mocap.cs.cmu.edu (NSF EIA-0196217).";
   dataset.validate();
   return dataset;

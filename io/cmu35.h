@@ -13,10 +13,10 @@ namespace motionlab {
 struct Cmu35Benchmark {
   AsfSkeleton skeleton;                   // 35.asf
   std::vector<std::string> channelNames;  // the 62 raw channels ("root.TX", ..., "rthumb.rz")
-  std::vector<Sequence> train;            // 31 sequences, raw 62 channels at 30 fps, in the benchmark's order
-  std::vector<Sequence> test;             // 35_18 (jog) then 35_29 (walk)
-  Eigen::VectorXd taylorScale;            // 59 entries, Taylor's layout
-  Eigen::VectorXd taylorBias;             // 59 entries
+  std::vector<Sequence> train;  // 31 sequences, raw 62 channels at 30 fps, in the benchmark's order
+  std::vector<Sequence> test;   // 35_18 (jog) then 35_29 (walk)
+  Eigen::VectorXd taylorScale;  // 59 entries, Taylor's layout
+  Eigen::VectorXd taylorBias;   // 59 entries
 };
 
 // Reads the CSV exports and 35.asf from `dataDirectory` (default: bundledDataDirectory() +

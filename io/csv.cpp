@@ -30,7 +30,8 @@ namespace motionlab {
 namespace {
 
 bool isBlank(std::string_view line) {
-  return std::all_of(line.begin(), line.end(), [](char c) { return c == ' ' || c == '\t' || c == '\f' || c == '\v'; });
+  return std::all_of(line.begin(), line.end(),
+                     [](char c) { return c == ' ' || c == '\t' || c == '\f' || c == '\v'; });
 }
 
 std::string_view trim(std::string_view text) {
@@ -42,7 +43,8 @@ std::string_view trim(std::string_view text) {
 }
 
 // Splits one line into cells (see the rules above).
-std::vector<std::string> splitCells(const TextReader& reader, std::string_view line, int lineNumber) {
+std::vector<std::string> splitCells(const TextReader& reader, std::string_view line,
+                                    int lineNumber) {
   std::vector<std::string> cells;
   size_t i = 0;
   while (true) {
@@ -65,10 +67,12 @@ std::vector<std::string> splitCells(const TextReader& reader, std::string_view l
         }
         cell.push_back(line[i++]);
       }
-      if (!closed) reader.fail(lineNumber, "cell " + std::to_string(column) + ": unterminated quoted text");
+      if (!closed)
+        reader.fail(lineNumber, "cell " + std::to_string(column) + ": unterminated quoted text");
       while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
       if (i < line.size() && line[i] != ',')
-        reader.fail(lineNumber, "cell " + std::to_string(column) + ": unexpected text after the closing quote");
+        reader.fail(lineNumber,
+                    "cell " + std::to_string(column) + ": unexpected text after the closing quote");
     } else {
       const size_t comma = line.find(',', i);
       const size_t end = comma == std::string_view::npos ? line.size() : comma;
@@ -88,22 +92,26 @@ std::string lowerCase(std::string_view text) {
   return result;
 }
 
-double parseNumber(const TextReader& reader, const std::string& cell, int lineNumber, const std::string& column) {
+double parseNumber(const TextReader& reader, const std::string& cell, int lineNumber,
+                   const std::string& column) {
   const std::string what = "column '" + column + "'";
   if (cell.empty()) reader.fail(lineNumber, "missing value in " + what);
   std::string bare = lowerCase(cell);
   if (!bare.empty() && (bare[0] == '+' || bare[0] == '-')) bare.erase(0, 1);
   if (bare == "nan" || bare == "inf" || bare == "infinity" || bare.rfind("nan(", 0) == 0)
-    reader.fail(lineNumber, what + " value '" + cell + "' is not a finite number (NaN and infinity are not allowed)");
+    reader.fail(lineNumber, what + " value '" + cell +
+                                "' is not a finite number (NaN and infinity are not allowed)");
   for (const char c : cell)
-    if (!(std::isdigit(static_cast<unsigned char>(c)) || c == '+' || c == '-' || c == '.' || c == 'e' || c == 'E'))
+    if (!(std::isdigit(static_cast<unsigned char>(c)) || c == '+' || c == '-' || c == '.' ||
+          c == 'e' || c == 'E'))
       reader.fail(lineNumber, what + " value '" + cell + "' is not a number");
   return reader.toDouble(cell, lineNumber, what + " value");
 }
 
 std::string quoteIfNeeded(const std::string& name) {
-  const bool needsQuotes = name.empty() || name.find_first_of(",\"") != std::string::npos || name.front() == ' ' ||
-                           name.front() == '\t' || name.back() == ' ' || name.back() == '\t';
+  const bool needsQuotes = name.empty() || name.find_first_of(",\"") != std::string::npos ||
+                           name.front() == ' ' || name.front() == '\t' || name.back() == ' ' ||
+                           name.back() == '\t';
   if (!needsQuotes) return name;
   std::string quoted = "\"";
   for (const char c : name) {
@@ -118,7 +126,8 @@ std::string quoteIfNeeded(const std::string& name) {
 
 std::vector<std::string> CsvTable::numericColumns() const {
   const size_t first = std::min(textColumnNames.size(), columns.size());
-  return std::vector<std::string>(columns.begin() + static_cast<std::ptrdiff_t>(first), columns.end());
+  return std::vector<std::string>(columns.begin() + static_cast<std::ptrdiff_t>(first),
+                                  columns.end());
 }
 
 CsvTable readCsv(const std::string& path, int textColumns) {
@@ -140,15 +149,18 @@ CsvTable readCsv(const std::string& path, int textColumns) {
   std::set<std::string> seen;
   for (size_t c = 0; c < table.columns.size(); ++c) {
     const std::string& name = table.columns[c];
-    if (name.empty()) reader.fail(1, "header column " + std::to_string(c + 1) + " has an empty name");
+    if (name.empty())
+      reader.fail(1, "header column " + std::to_string(c + 1) + " has an empty name");
     if (!seen.insert(name).second) reader.fail(1, "header names column '" + name + "' twice");
   }
   const size_t columnCount = table.columns.size();
   if (static_cast<size_t>(textColumns) > columnCount)
-    reader.fail(1, "expected at least " + std::to_string(textColumns) + " leading text column(s), the header has " +
-                       std::to_string(columnCount) + " column(s)");
+    reader.fail(1, "expected at least " + std::to_string(textColumns) +
+                       " leading text column(s), the header has " + std::to_string(columnCount) +
+                       " column(s)");
   const size_t textCount = static_cast<size_t>(textColumns);
-  table.textColumnNames.assign(table.columns.begin(), table.columns.begin() + static_cast<std::ptrdiff_t>(textCount));
+  table.textColumnNames.assign(table.columns.begin(),
+                               table.columns.begin() + static_cast<std::ptrdiff_t>(textCount));
   const size_t numericCount = columnCount - textCount;
 
   const size_t rowCount = lineCount - 1;
@@ -160,10 +172,12 @@ CsvTable readCsv(const std::string& path, int textColumns) {
     if (isBlank(line)) reader.fail(lineNumber, "blank line inside the table");
     std::vector<std::string> cells = splitCells(reader, line, lineNumber);
     if (cells.size() != columnCount)
-      reader.fail(lineNumber, "row has " + std::to_string(cells.size()) + " cell(s), the header has " +
-                                  std::to_string(columnCount) + " column(s)");
-    std::vector<std::string> text(std::make_move_iterator(cells.begin()),
-                                  std::make_move_iterator(cells.begin() + static_cast<std::ptrdiff_t>(textCount)));
+      reader.fail(lineNumber, "row has " + std::to_string(cells.size()) +
+                                  " cell(s), the header has " + std::to_string(columnCount) +
+                                  " column(s)");
+    std::vector<std::string> text(
+        std::make_move_iterator(cells.begin()),
+        std::make_move_iterator(cells.begin() + static_cast<std::ptrdiff_t>(textCount)));
     for (size_t c = 0; c < numericCount; ++c)
       table.values(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) =
           parseNumber(reader, cells[textCount + c], lineNumber, table.columns[textCount + c]);
@@ -180,7 +194,8 @@ void checkColumnNames(const std::vector<std::string>& columns) {
     if (name.empty()) throw std::invalid_argument("writeCsv: empty column name");
     if (name.find_first_of("\r\n") != std::string::npos)
       throw std::invalid_argument("writeCsv: column name '" + name + "' contains a line break");
-    if (!seen.insert(name).second) throw std::invalid_argument("writeCsv: column '" + name + "' named twice");
+    if (!seen.insert(name).second)
+      throw std::invalid_argument("writeCsv: column '" + name + "' named twice");
   }
 }
 
@@ -189,12 +204,13 @@ void checkFinite(const std::vector<std::string>& valueColumns, const Eigen::Matr
     for (Eigen::Index c = 0; c < values.cols(); ++c)
       if (!std::isfinite(values(r, c)))
         throw std::invalid_argument("writeCsv: row " + std::to_string(r + 1) + " column '" +
-                                    valueColumns[static_cast<size_t>(c)] + "' is not a finite number");
+                                    valueColumns[static_cast<size_t>(c)] +
+                                    "' is not a finite number");
 }
 
 // Writes header and rows; rowText is null or holds one leading text cell per row.
-void writeTable(std::ostream& out, const std::vector<std::string>& columns, const Eigen::MatrixXd& values,
-                const std::vector<std::string>* rowText) {
+void writeTable(std::ostream& out, const std::vector<std::string>& columns,
+                const Eigen::MatrixXd& values, const std::vector<std::string>* rowText) {
   std::string text;
   for (size_t c = 0; c < columns.size(); ++c) {
     if (c > 0) text.push_back(',');
@@ -211,8 +227,8 @@ void writeTable(std::ostream& out, const std::vector<std::string>& columns, cons
     }
     for (Eigen::Index c = 0; c < values.cols(); ++c) {
       if (c > 0) text.push_back(',');
-      const auto [end, error] =
-          std::to_chars(buffer, buffer + sizeof(buffer), values(r, c), std::chars_format::general, 17);
+      const auto [end, error] = std::to_chars(buffer, buffer + sizeof(buffer), values(r, c),
+                                              std::chars_format::general, 17);
       if (error != std::errc()) throw std::runtime_error("writeCsv: cannot format a number");
       text.append(buffer, end);
     }
@@ -223,25 +239,28 @@ void writeTable(std::ostream& out, const std::vector<std::string>& columns, cons
 
 }  // namespace
 
-void writeCsv(std::ostream& out, const std::vector<std::string>& columns, const Eigen::MatrixXd& values) {
-  if (columns.empty()) throw std::invalid_argument("writeCsv: a CSV table needs at least one column");
+void writeCsv(std::ostream& out, const std::vector<std::string>& columns,
+              const Eigen::MatrixXd& values) {
+  if (columns.empty())
+    throw std::invalid_argument("writeCsv: a CSV table needs at least one column");
   if (static_cast<Eigen::Index>(columns.size()) != values.cols())
-    throw std::invalid_argument("writeCsv: " + std::to_string(columns.size()) + " column name(s) for " +
-                                std::to_string(values.cols()) + " column(s) of values");
+    throw std::invalid_argument("writeCsv: " + std::to_string(columns.size()) +
+                                " column name(s) for " + std::to_string(values.cols()) +
+                                " column(s) of values");
   checkColumnNames(columns);
   checkFinite(columns, values);
   writeTable(out, columns, values, nullptr);
 }
 
-void writeCsv(std::ostream& out, const std::vector<std::string>& columns, const Eigen::MatrixXd& values,
-              const std::vector<std::string>& rowText) {
+void writeCsv(std::ostream& out, const std::vector<std::string>& columns,
+              const Eigen::MatrixXd& values, const std::vector<std::string>& rowText) {
   if (static_cast<Eigen::Index>(columns.size()) != values.cols() + 1)
     throw std::invalid_argument("writeCsv: " + std::to_string(columns.size()) +
-                                " column name(s) for one text column and " + std::to_string(values.cols()) +
-                                " column(s) of values");
+                                " column name(s) for one text column and " +
+                                std::to_string(values.cols()) + " column(s) of values");
   if (static_cast<Eigen::Index>(rowText.size()) != values.rows())
-    throw std::invalid_argument("writeCsv: " + std::to_string(rowText.size()) + " text cell(s) for " +
-                                std::to_string(values.rows()) + " row(s)");
+    throw std::invalid_argument("writeCsv: " + std::to_string(rowText.size()) +
+                                " text cell(s) for " + std::to_string(values.rows()) + " row(s)");
   checkColumnNames(columns);
   for (const std::string& cell : rowText)
     if (cell.find_first_of("\r\n") != std::string::npos)
@@ -250,12 +269,13 @@ void writeCsv(std::ostream& out, const std::vector<std::string>& columns, const 
   writeTable(out, columns, values, &rowText);
 }
 
-void writeCsvFile(const std::string& path, const std::vector<std::string>& columns, const Eigen::MatrixXd& values) {
+void writeCsvFile(const std::string& path, const std::vector<std::string>& columns,
+                  const Eigen::MatrixXd& values) {
   writeFileAtomically(path, [&](std::ostream& out) { writeCsv(out, columns, values); });
 }
 
-void writeCsvFile(const std::string& path, const std::vector<std::string>& columns, const Eigen::MatrixXd& values,
-                  const std::vector<std::string>& rowText) {
+void writeCsvFile(const std::string& path, const std::vector<std::string>& columns,
+                  const Eigen::MatrixXd& values, const std::vector<std::string>& rowText) {
   writeFileAtomically(path, [&](std::ostream& out) { writeCsv(out, columns, values, rowText); });
 }
 

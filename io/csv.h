@@ -21,14 +21,16 @@ struct CsvTable {
 // otherwise ParseError with file and line.
 CsvTable readCsv(const std::string& path, int textColumns = 0);
 // Full precision (17 significant digits), header line first.
-void writeCsv(std::ostream& out, const std::vector<std::string>& columns, const Eigen::MatrixXd& values);
+void writeCsv(std::ostream& out, const std::vector<std::string>& columns,
+              const Eigen::MatrixXd& values);
 void writeCsvFile(const std::string& path, const std::vector<std::string>& columns,
                   const Eigen::MatrixXd& values);  // atomic
 // The same with one leading text column (for example the sequence each row belongs to):
 // columns.size() == values.cols() + 1 and rowText.size() == values.rows().
-void writeCsv(std::ostream& out, const std::vector<std::string>& columns, const Eigen::MatrixXd& values,
-              const std::vector<std::string>& rowText);
-void writeCsvFile(const std::string& path, const std::vector<std::string>& columns, const Eigen::MatrixXd& values,
+void writeCsv(std::ostream& out, const std::vector<std::string>& columns,
+              const Eigen::MatrixXd& values, const std::vector<std::string>& rowText);
+void writeCsvFile(const std::string& path, const std::vector<std::string>& columns,
+                  const Eigen::MatrixXd& values,
                   const std::vector<std::string>& rowText);  // atomic
 
 }  // namespace motionlab

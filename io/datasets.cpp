@@ -39,11 +39,14 @@ std::string findSkeletonFor(const fs::path& amc) {
   std::vector<fs::path> found;
   std::error_code error;
   for (const auto& entry : fs::directory_iterator(folder, error))
-    if (entry.is_regular_file() && lowerExtension(entry.path()) == ".asf") found.push_back(entry.path());
+    if (entry.is_regular_file() && lowerExtension(entry.path()) == ".asf")
+      found.push_back(entry.path());
   if (found.size() == 1) return found.front().string();
-  throw ParseError(amc.string(), 0,
-                   found.empty() ? "an AMC file needs its skeleton: no .asf beside it, give one with --skeleton"
-                                 : "an AMC file needs its skeleton: several .asf files beside it, choose one with --skeleton");
+  throw ParseError(
+      amc.string(), 0,
+      found.empty() ? "an AMC file needs its skeleton: no .asf beside it, give one with --skeleton"
+                    : "an AMC file needs its skeleton: several .asf files beside it, choose one "
+                      "with --skeleton");
 }
 
 // How many leading columns of a CSV are text (e.g. a "trial" column): those whose first
@@ -70,7 +73,8 @@ int leadingTextColumns(const std::string& path) {
 
 Dataset fromCsv(const std::string& path) {
   const int textColumns = leadingTextColumns(path);
-  if (textColumns > 1) throw ParseError(path, 2, "only the first column may hold text (a sequence name)");
+  if (textColumns > 1)
+    throw ParseError(path, 2, "only the first column may hold text (a sequence name)");
   const CsvTable table = readCsv(path, textColumns);
   Dataset dataset;
   dataset.name = fs::path(path).stem().string();
@@ -79,7 +83,9 @@ Dataset fromCsv(const std::string& path) {
   for (Eigen::Index row = 0; row < table.values.rows();) {
     Eigen::Index end = row + 1;
     const std::string name = textColumns ? table.text[static_cast<size_t>(row)][0] : dataset.name;
-    while (textColumns && end < table.values.rows() && table.text[static_cast<size_t>(end)][0] == name) ++end;
+    while (textColumns && end < table.values.rows() &&
+           table.text[static_cast<size_t>(end)][0] == name)
+      ++end;
     if (!textColumns) end = table.values.rows();
     Sequence sequence;
     sequence.name = name;
@@ -94,22 +100,26 @@ Dataset fromCsv(const std::string& path) {
 }  // namespace
 
 std::string bundledDataDirectory() {
-  if (const char* fromEnvironment = std::getenv("MOTIONLAB_DATA_DIR"); fromEnvironment && *fromEnvironment) {
+  if (const char* fromEnvironment = std::getenv("MOTIONLAB_DATA_DIR");
+      fromEnvironment && *fromEnvironment) {
     if (!holdsBundledData(fromEnvironment))
-      throw ParseError(fromEnvironment, 0, "MOTIONLAB_DATA_DIR does not hold the bundled data (cmu35/35.asf missing)");
+      throw ParseError(fromEnvironment, 0,
+                       "MOTIONLAB_DATA_DIR does not hold the bundled data (cmu35/35.asf missing)");
     return fromEnvironment;
   }
   std::vector<fs::path> candidates;
   std::error_code error;
   // Next to an installed or relocated binary: <prefix>/bin/../share/motionlab/data.
   const fs::path executable = fs::read_symlink("/proc/self/exe", error);
-  if (!error) candidates.push_back(executable.parent_path().parent_path() / "share" / "motionlab" / "data");
+  if (!error)
+    candidates.push_back(executable.parent_path().parent_path() / "share" / "motionlab" / "data");
   candidates.emplace_back(MOTIONLAB_INSTALL_DATA_DIR);
   candidates.emplace_back(MOTIONLAB_SOURCE_DATA_DIR);
   for (const fs::path& candidate : candidates)
     if (holdsBundledData(candidate)) return candidate.string();
-  throw ParseError(MOTIONLAB_SOURCE_DATA_DIR, 0,
-                   "cannot find the bundled data (set MOTIONLAB_DATA_DIR to the folder holding cmu35/)");
+  throw ParseError(
+      MOTIONLAB_SOURCE_DATA_DIR, 0,
+      "cannot find the bundled data (set MOTIONLAB_DATA_DIR to the folder holding cmu35/)");
 }
 
 Dataset openDataset(const std::string& nameOrPath, const std::string& skeletonPath) {
@@ -117,7 +127,8 @@ Dataset openDataset(const std::string& nameOrPath, const std::string& skeletonPa
   const fs::path path(nameOrPath);
   std::error_code error;
   if (!fs::exists(path, error))
-    throw ParseError(nameOrPath, 0, "no such file (and not a built-in data set; the built-in one is 'cmu35')");
+    throw ParseError(nameOrPath, 0,
+                     "no such file (and not a built-in data set; the built-in one is 'cmu35')");
   const std::string extension = lowerExtension(path);
   Dataset dataset;
   dataset.name = path.stem().string();
@@ -136,7 +147,8 @@ Dataset openDataset(const std::string& nameOrPath, const std::string& skeletonPa
     dataset.frameRate = 120.0;  // AMC stores no rate; 120 fps is the CMU capture rate
     dataset.sequences.push_back(Sequence{dataset.name, std::move(motion.frames), {}});
     dataset.skeleton = std::make_shared<const SkeletonVariant>(std::move(skeleton));
-    dataset.description = "AMC file " + nameOrPath + " with skeleton " + asfPath + " (frame rate assumed 120 fps)";
+    dataset.description =
+        "AMC file " + nameOrPath + " with skeleton " + asfPath + " (frame rate assumed 120 fps)";
   } else if (extension == ".asf") {
     AsfSkeleton skeleton = readAsf(nameOrPath);
     dataset.channelNames = skeleton.channelNames();
@@ -145,7 +157,8 @@ Dataset openDataset(const std::string& nameOrPath, const std::string& skeletonPa
   } else if (extension == ".csv") {
     dataset = fromCsv(nameOrPath);
   } else {
-    throw ParseError(nameOrPath, 0, "unknown file type '" + extension + "' (expected .bvh, .amc, .asf or .csv)");
+    throw ParseError(nameOrPath, 0,
+                     "unknown file type '" + extension + "' (expected .bvh, .amc, .asf or .csv)");
   }
   return dataset;
 }

@@ -9,7 +9,10 @@ class ParseError : public std::runtime_error {
  public:
   // line <= 0 means "no particular line".
   ParseError(const std::string& file, int line, const std::string& message)
-      : std::runtime_error(format(file, line, message)), file_(file), line_(line), message_(message) {}
+      : std::runtime_error(format(file, line, message)),
+        file_(file),
+        line_(line),
+        message_(message) {}
   const std::string& file() const { return file_; }
   int line() const { return line_; }
   const std::string& message() const { return message_; }

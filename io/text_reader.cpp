@@ -16,8 +16,9 @@ TextReader::TextReader(const std::string& path, bool allowEmpty, size_t maxBytes
   const std::streamoff size = in.tellg();
   if (size < 0) throw ParseError(path, 0, "cannot read file");
   if (static_cast<size_t>(size) > maxBytes)
-    throw ParseError(path, 0, "file is " + std::to_string(size) + " bytes, more than the limit of " +
-                                  std::to_string(maxBytes));
+    throw ParseError(path, 0,
+                     "file is " + std::to_string(size) + " bytes, more than the limit of " +
+                         std::to_string(maxBytes));
   in.seekg(0, std::ios::beg);
   std::string content(static_cast<size_t>(size), '\0');
   in.read(content.data(), size);
@@ -36,16 +37,18 @@ TextReader::TextReader(const std::string& path, bool allowEmpty, size_t maxBytes
       continue;
     }
     if ((c < 0x20 && c != '\t' && c != '\f' && c != '\v') || c == 0x7f)
-      throw ParseError(path, lineNumber, "unexpected control byte 0x" +
-                                             std::string(1, "0123456789abcdef"[c >> 4]) +
-                                             std::string(1, "0123456789abcdef"[c & 15]) +
-                                             " (binary data, not a text file?)");
+      throw ParseError(path, lineNumber,
+                       "unexpected control byte 0x" + std::string(1, "0123456789abcdef"[c >> 4]) +
+                           std::string(1, "0123456789abcdef"[c & 15]) +
+                           " (binary data, not a text file?)");
     current.push_back(static_cast<char>(c));
   }
   if (!current.empty()) lines_.push_back(std::move(current));
 }
 
-void TextReader::fail(int line, const std::string& message) const { throw ParseError(path_, line, message); }
+void TextReader::fail(int line, const std::string& message) const {
+  throw ParseError(path_, line, message);
+}
 
 std::vector<std::string_view> TextReader::tokens(std::string_view line) {
   std::vector<std::string_view> result;
@@ -67,8 +70,7 @@ double TextReader::toDouble(std::string_view token, int line, const std::string&
   errno = 0;
   char* end = nullptr;
   const double value = std::strtod(text.c_str(), &end);
-  if (end != text.c_str() + text.size())
-    fail(line, what + " '" + text + "' is not a number");
+  if (end != text.c_str() + text.size()) fail(line, what + " '" + text + "' is not a number");
   if (!std::isfinite(value) || errno == ERANGE) {
     if (!std::isfinite(value) || std::abs(value) > 1.0)  // underflow to 0 is harmless
       fail(line, what + " '" + text + "' is not a finite number");
@@ -79,7 +81,8 @@ double TextReader::toDouble(std::string_view token, int line, const std::string&
 long long TextReader::toInteger(std::string_view token, int line, const std::string& what) const {
   long long value = 0;
   const auto [ptr, error] = std::from_chars(token.data(), token.data() + token.size(), value);
-  if (error == std::errc::result_out_of_range) fail(line, what + " '" + std::string(token) + "' is out of range");
+  if (error == std::errc::result_out_of_range)
+    fail(line, what + " '" + std::string(token) + "' is out of range");
   if (error != std::errc() || ptr != token.data() + token.size())
     fail(line, what + " '" + std::string(token) + "' is not an integer");
   return value;

@@ -75,7 +75,8 @@ struct SkeletonView::Scene {
   std::array<double, 6> bounds{};
 };
 
-SkeletonView::SkeletonView(QWidget* parent) : VtkViewWidget(parent), scene_(std::make_unique<Scene>()) {
+SkeletonView::SkeletonView(QWidget* parent)
+    : VtkViewWidget(parent), scene_(std::make_unique<Scene>()) {
   Scene& s = *scene_;
   s.skeleton->SetPoints(vtkSmartPointer<vtkPoints>::New());
   s.skeleton->SetLines(vtkSmartPointer<vtkCellArray>::New());
@@ -175,13 +176,11 @@ void SkeletonView::setSegments(const BoneSegments& segments) {
     const double y = lower.y();
     for (int i = -half; i <= half; ++i) {
       const double offset = i * step;
-      const vtkIdType alongX[2] = {
-          gridPoints->InsertNextPoint(cx - half * step, y, cz + offset),
-          gridPoints->InsertNextPoint(cx + half * step, y, cz + offset)};
+      const vtkIdType alongX[2] = {gridPoints->InsertNextPoint(cx - half * step, y, cz + offset),
+                                   gridPoints->InsertNextPoint(cx + half * step, y, cz + offset)};
       gridLines->InsertNextCell(2, alongX);
-      const vtkIdType alongZ[2] = {
-          gridPoints->InsertNextPoint(cx + offset, y, cz - half * step),
-          gridPoints->InsertNextPoint(cx + offset, y, cz + half * step)};
+      const vtkIdType alongZ[2] = {gridPoints->InsertNextPoint(cx + offset, y, cz - half * step),
+                                   gridPoints->InsertNextPoint(cx + offset, y, cz + half * step)};
       gridLines->InsertNextCell(2, alongZ);
     }
   }

@@ -3,12 +3,12 @@
 // Qt's GL headers first: they define the GL enums used below. No VTK header included here
 // pulls in GLEW (which refuses to follow gl.h); all GL calls go through vtkOpenGLState so
 // that VTK's state cache stays in step with the real GL state.
+#include <QtGui/qopengl.h>
 #include <QKeyEvent>
 #include <QMouseEvent>
 #include <QOpenGLContext>
 #include <QSurfaceFormat>
 #include <QWheelEvent>
-#include <QtGui/qopengl.h>
 
 #include <vtkCommand.h>
 #include <vtkGenericOpenGLRenderWindow.h>
@@ -29,25 +29,44 @@ namespace {
 // VTK's names for the keys its interactor styles react to; printable keys use their text.
 const char* keySymbol(int key) {
   switch (key) {
-    case Qt::Key_Left: return "Left";
-    case Qt::Key_Right: return "Right";
-    case Qt::Key_Up: return "Up";
-    case Qt::Key_Down: return "Down";
-    case Qt::Key_PageUp: return "Prior";
-    case Qt::Key_PageDown: return "Next";
-    case Qt::Key_Home: return "Home";
-    case Qt::Key_End: return "End";
-    case Qt::Key_Return: return "Return";
-    case Qt::Key_Enter: return "KP_Enter";
-    case Qt::Key_Escape: return "Escape";
-    case Qt::Key_Tab: return "Tab";
-    case Qt::Key_Backspace: return "BackSpace";
-    case Qt::Key_Delete: return "Delete";
-    case Qt::Key_Space: return "space";
-    case Qt::Key_Shift: return "Shift_L";
-    case Qt::Key_Control: return "Control_L";
-    case Qt::Key_Alt: return "Alt_L";
-    default: return nullptr;
+    case Qt::Key_Left:
+      return "Left";
+    case Qt::Key_Right:
+      return "Right";
+    case Qt::Key_Up:
+      return "Up";
+    case Qt::Key_Down:
+      return "Down";
+    case Qt::Key_PageUp:
+      return "Prior";
+    case Qt::Key_PageDown:
+      return "Next";
+    case Qt::Key_Home:
+      return "Home";
+    case Qt::Key_End:
+      return "End";
+    case Qt::Key_Return:
+      return "Return";
+    case Qt::Key_Enter:
+      return "KP_Enter";
+    case Qt::Key_Escape:
+      return "Escape";
+    case Qt::Key_Tab:
+      return "Tab";
+    case Qt::Key_Backspace:
+      return "BackSpace";
+    case Qt::Key_Delete:
+      return "Delete";
+    case Qt::Key_Space:
+      return "space";
+    case Qt::Key_Shift:
+      return "Shift_L";
+    case Qt::Key_Control:
+      return "Control_L";
+    case Qt::Key_Alt:
+      return "Alt_L";
+    default:
+      return nullptr;
   }
 }
 
@@ -64,10 +83,10 @@ VtkViewWidget::VtkViewWidget(QWidget* parent)
   renderWindow_->SetFrameBlitModeToNoBlit();
   renderWindow_->SetMultiSamples(0);
   renderWindow_->AddRenderer(renderer_);
-  windowObservers_.push_back(renderWindow_->AddObserver(
-      vtkCommand::WindowMakeCurrentEvent, this, &VtkViewWidget::onMakeCurrent));
-  windowObservers_.push_back(renderWindow_->AddObserver(
-      vtkCommand::WindowIsCurrentEvent, this, &VtkViewWidget::onIsCurrent));
+  windowObservers_.push_back(renderWindow_->AddObserver(vtkCommand::WindowMakeCurrentEvent, this,
+                                                        &VtkViewWidget::onMakeCurrent));
+  windowObservers_.push_back(renderWindow_->AddObserver(vtkCommand::WindowIsCurrentEvent, this,
+                                                        &VtkViewWidget::onIsCurrent));
   windowObservers_.push_back(
       renderWindow_->AddObserver(vtkCommand::WindowFrameEvent, this, &VtkViewWidget::onFrame));
 
@@ -223,11 +242,10 @@ void VtkViewWidget::setEventPosition(const QPointF& position, Qt::KeyboardModifi
                                      int repeat) {
   const qreal ratio = devicePixelRatioF();
   interactor_->SetAltKey(modifiers.testFlag(Qt::AltModifier) ? 1 : 0);
-  interactor_->SetEventInformationFlipY(
-      static_cast<int>(std::lround(position.x() * ratio)),
-      static_cast<int>(std::lround(position.y() * ratio)),
-      modifiers.testFlag(Qt::ControlModifier) ? 1 : 0,
-      modifiers.testFlag(Qt::ShiftModifier) ? 1 : 0, 0, repeat);
+  interactor_->SetEventInformationFlipY(static_cast<int>(std::lround(position.x() * ratio)),
+                                        static_cast<int>(std::lround(position.y() * ratio)),
+                                        modifiers.testFlag(Qt::ControlModifier) ? 1 : 0,
+                                        modifiers.testFlag(Qt::ShiftModifier) ? 1 : 0, 0, repeat);
 }
 
 void VtkViewWidget::forwardButton(QMouseEvent* event, bool press, int repeat) {

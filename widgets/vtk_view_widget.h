@@ -2,9 +2,9 @@
 // A QOpenGLWidget that hosts a VTK render window. Debian's VTK Qt module is built against
 // Qt 5, so this small adapter takes the place of QVTKOpenGLNativeWidget: VTK renders into
 // its own framebuffer inside Qt's context and paintGL blits the result into the widget.
+#include <vtkSmartPointer.h>
 #include <QOpenGLWidget>
 #include <vector>
-#include <vtkSmartPointer.h>
 
 class QSurfaceFormat;
 class vtkGenericOpenGLRenderWindow;

@@ -5,7 +5,8 @@
 
 namespace motionlab::cli {
 
-Arguments::Arguments(const std::vector<std::string>& args, const std::set<std::string>& valueOptions,
+Arguments::Arguments(const std::vector<std::string>& args,
+                     const std::set<std::string>& valueOptions,
                      const std::set<std::string>& flags) {
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& arg = args[i];
@@ -68,7 +69,8 @@ double Arguments::number(const std::string& option, double fallback) const {
 
 void Arguments::expectPositional(size_t count, const std::string& what) const {
   if (positional_.size() < count) throw UsageError("missing " + what);
-  if (positional_.size() > count) throw UsageError("unexpected argument '" + positional_[count] + "'");
+  if (positional_.size() > count)
+    throw UsageError("unexpected argument '" + positional_[count] + "'");
 }
 
 }  // namespace motionlab::cli

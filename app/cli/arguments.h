@@ -23,7 +23,9 @@ class Arguments {
             const std::set<std::string>& flags);
 
   const std::vector<std::string>& positional() const { return positional_; }
-  bool has(const std::string& option) const { return values_.count(option) || flags_.count(option); }
+  bool has(const std::string& option) const {
+    return values_.count(option) || flags_.count(option);
+  }
   // The value of a required option; UsageError naming it when absent.
   std::string required(const std::string& option) const;
   std::string value(const std::string& option, const std::string& fallback) const;

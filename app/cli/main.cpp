@@ -68,16 +68,22 @@ int datasetInfo(const std::vector<std::string>& args) {
   std::cout << "Sequences    " << dataset.sequences.size() << "\n";
   std::cout << "Frames       " << dataset.totalFrames() << "\n";
   std::cout << "Dimensions   " << dataset.dimension() << "\n";
-  std::cout << "Frame rate   " << (dataset.frameRate > 0 ? std::to_string(dataset.frameRate).substr(0, 6) + " fps" : "unknown")
+  std::cout << "Frame rate   "
+            << (dataset.frameRate > 0 ? std::to_string(dataset.frameRate).substr(0, 6) + " fps"
+                                      : "unknown")
             << "\n";
   std::cout << "Skeleton     " << dataset.skeletonSummary() << "\n";
   if (dataset.sequences.empty()) return 0;
-  std::cout << "\n" << std::left << std::setw(16) << "sequence" << std::right << std::setw(8) << "frames" << std::setw(10)
-            << "seconds" << "  labels\n";
+  std::cout << "\n"
+            << std::left << std::setw(16) << "sequence" << std::right << std::setw(8) << "frames"
+            << std::setw(10) << "seconds"
+            << "  labels\n";
   for (const Sequence& sequence : dataset.sequences) {
-    std::cout << std::left << std::setw(16) << sequence.name << std::right << std::setw(8) << sequence.frames.rows();
+    std::cout << std::left << std::setw(16) << sequence.name << std::right << std::setw(8)
+              << sequence.frames.rows();
     if (dataset.frameRate > 0)
-      std::cout << std::setw(10) << std::fixed << std::setprecision(2) << sequence.frames.rows() / dataset.frameRate;
+      std::cout << std::setw(10) << std::fixed << std::setprecision(2)
+                << sequence.frames.rows() / dataset.frameRate;
     else
       std::cout << std::setw(10) << "-";
     std::cout << "  " << joined(sequence.labels) << "\n";
@@ -94,7 +100,8 @@ const char* const kDatasetExportUsage =
     "  --representation gplvm59  CMU-35 only: the 59-dim GP-LVM/VGPDS representation (radians);\n"
     "                            --split train = 2613 rows of the 31 training trials,\n"
     "                            --split test = 124 rows of trial 35_29\n"
-    "  --split                   cmu35: train, test or all (default all for raw, train for gplvm59)\n";
+    "  --split                   cmu35: train, test or all (default all for raw, train for "
+    "gplvm59)\n";
 
 int datasetExport(const std::vector<std::string>& args) {
   const Arguments arguments(args, {"out", "representation", "split", "skeleton"}, {});
@@ -103,24 +110,27 @@ int datasetExport(const std::vector<std::string>& args) {
   const std::string out = arguments.required("out");
   const std::string representation = arguments.choice("representation", {"raw", "gplvm59"}, "raw");
   if (representation == "gplvm59") {
-    if (source != "cmu35") throw UsageError("--representation gplvm59 exists for the cmu35 data set only");
+    if (source != "cmu35")
+      throw UsageError("--representation gplvm59 exists for the cmu35 data set only");
     const std::string split = arguments.choice("split", {"train", "test"}, "train");
     const Cmu35Benchmark benchmark = loadCmu35();
     const Cmu35Gplvm59Split rows = cmu35Gplvm59Split(benchmark.train, benchmark.test);
     const Cmu35Gplvm59& chosen = split == "train" ? rows.train : rows.test;
     writeCsvFile(out, chosen.columnNames, chosen.values);
-    std::cerr << "wrote " << chosen.values.rows() << " x " << chosen.values.cols() << " (" << chosen.sequenceNames.size()
-              << " sequences) to " << out << "\n";
+    std::cerr << "wrote " << chosen.values.rows() << " x " << chosen.values.cols() << " ("
+              << chosen.sequenceNames.size() << " sequences) to " << out << "\n";
     return 0;
   }
   const Dataset dataset = openDataset(source, arguments.value("skeleton", ""));
   const std::string split = arguments.choice("split", {"train", "test", "all"}, "all");
   std::vector<const Sequence*> chosen;
   for (const Sequence& sequence : dataset.sequences) {
-    const bool inSplit = split == "all" || std::find(sequence.labels.begin(), sequence.labels.end(), split) != sequence.labels.end();
+    const bool inSplit = split == "all" || std::find(sequence.labels.begin(), sequence.labels.end(),
+                                                     split) != sequence.labels.end();
     if (inSplit) chosen.push_back(&sequence);
   }
-  if (chosen.empty()) throw UsageError("data set '" + dataset.name + "' has no sequence in split '" + split + "'");
+  if (chosen.empty())
+    throw UsageError("data set '" + dataset.name + "' has no sequence in split '" + split + "'");
   // A leading text column names each row's sequence, so the CSV reads back into sequences.
   std::vector<std::string> columns{"sequence"};
   columns.insert(columns.end(), dataset.channelNames.begin(), dataset.channelNames.end());
@@ -135,15 +145,16 @@ int datasetExport(const std::vector<std::string>& args) {
     names.insert(names.end(), static_cast<size_t>(sequence->frames.rows()), sequence->name);
   }
   writeCsvFile(out, columns, stacked, names);
-  std::cerr << "wrote " << stacked.rows() << " x " << stacked.cols() << " (" << chosen.size() << " sequences) to " << out
-            << "\n";
+  std::cerr << "wrote " << stacked.rows() << " x " << stacked.cols() << " (" << chosen.size()
+            << " sequences) to " << out << "\n";
   return 0;
 }
 
 // ---- convert ----------------------------------------------------------------------------
 
 const char* const kConvertUsage =
-    "usage: motionlab-cli convert IN --out OUT [--skeleton FILE.asf] [--fps F] [--order ZXY] [--force]\n"
+    "usage: motionlab-cli convert IN --out OUT [--skeleton FILE.asf] [--fps F] [--order ZXY] "
+    "[--force]\n"
     "\n"
     "Converts motion between Acclaim (.asf + .amc) and BVH, preserving every joint position.\n"
     "  IN.amc -> OUT.bvh   the skeleton is IN's .asf (found beside it, or --skeleton)\n"
@@ -164,7 +175,8 @@ int convert(const std::vector<std::string>& args) {
   if ((inType != ".amc" && inType != ".bvh") || (outType != ".amc" && outType != ".bvh"))
     throw UsageError("convert reads and writes .amc or .bvh files");
   std::error_code error;
-  if (fs::exists(out, error) && fs::equivalent(in, out, error)) throw UsageError("output would overwrite the input");
+  if (fs::exists(out, error) && fs::equivalent(in, out, error))
+    throw UsageError("output would overwrite the input");
   const double fps = arguments.number("fps", 120.0);
   if (fps <= 0 || fps > 100000) throw UsageError("--fps must be positive and at most 100000");
   const std::string order = arguments.value("order", "ZXY");
@@ -182,7 +194,8 @@ int convert(const std::vector<std::string>& args) {
       writeAmcFile(out, skeleton, frames);
     } else {
       BvhConversion converted = asfToBvh(skeleton, frames, order);
-      writeBvhFile(out, BvhMotion{std::move(converted.skeleton), std::move(converted.frames), 1.0 / fps});
+      writeBvhFile(
+          out, BvhMotion{std::move(converted.skeleton), std::move(converted.frames), 1.0 / fps});
     }
     std::cerr << "wrote " << frames.rows() << " frames to " << out << "\n";
     return 0;
@@ -199,10 +212,12 @@ int convert(const std::vector<std::string>& args) {
   } catch (const std::invalid_argument& failure) {
     throw ParseError(in, 0, failure.what());
   }
-  const std::string asfPath = (fs::path(out).parent_path() / (fs::path(out).stem().string() + ".asf")).string();
+  const std::string asfPath =
+      (fs::path(out).parent_path() / (fs::path(out).stem().string() + ".asf")).string();
   const bool asfExisted = fs::exists(asfPath, error);
   if (asfExisted && !arguments.has("force"))
-    throw UsageError("'" + asfPath + "' exists; the AMC needs its own skeleton there (use --force to replace it)");
+    throw UsageError("'" + asfPath +
+                     "' exists; the AMC needs its own skeleton there (use --force to replace it)");
   writeAsfFile(asfPath, converted.skeleton);
   try {
     writeAmcFile(out, converted.skeleton, converted.frames);
@@ -210,8 +225,9 @@ int convert(const std::vector<std::string>& args) {
     if (!asfExisted) fs::remove(asfPath, error);
     throw;
   }
-  std::cerr << "wrote " << converted.frames.rows() << " frames to " << out << " and the skeleton to " << asfPath
-            << " (the BVH's " << std::setprecision(6) << 1.0 / motion.frameTime << " fps is not stored in AMC)\n";
+  std::cerr << "wrote " << converted.frames.rows() << " frames to " << out
+            << " and the skeleton to " << asfPath << " (the BVH's " << std::setprecision(6)
+            << 1.0 / motion.frameTime << " fps is not stored in AMC)\n";
   return 0;
 }
 
@@ -236,14 +252,16 @@ std::string describe(const std::string& method) {
 }
 
 const char* const kBaselineUsage =
-    "usage: motionlab-cli baseline cmu35 --missing leg|body --method nn|nn-scaled [--predictions FILE.csv]\n"
+    "usage: motionlab-cli baseline cmu35 --missing leg|body --method nn|nn-scaled [--predictions "
+    "FILE.csv]\n"
     "\n"
     "Nearest-neighbour reconstruction of frames 63..124 of test trial 35_29 with the right leg\n"
     "(7 columns) or the upper body (30 columns) missing, scored with Taylor's scaled-space\n"
     "error (SC) and the RMS angle error in degrees (RA).\n"
     "  --method nn         distances on normalised data (the survey prints it as 'NN sc.')\n"
     "  --method nn-scaled  distances on centred original units (the survey's 'NN')\n"
-    "  --predictions F     write the predicted block (62 frames x missing columns, radians) as CSV\n";
+    "  --predictions F     write the predicted block (62 frames x missing columns, radians) as "
+    "CSV\n";
 
 int baseline(const std::vector<std::string>& args) {
   const Arguments arguments(args, {"missing", "method", "predictions"}, {});
@@ -257,11 +275,14 @@ int baseline(const std::vector<std::string>& args) {
   const NearestNeighbourReconstruction result = nearestNeighbourReconstruction(
       rows.train.values, rows.test.values, columns, benchmark.taylorScale, spaceOf(method));
   const PublishedRow& published = kPublished.at(method);
-  std::cout << "CMU-35 " << missing << " reconstruction, method " << method << " (" << describe(method) << ")\n";
-  std::cout << std::fixed << std::setprecision(4) << "SC " << result.errors.taylorScaled << "   (published "
-            << std::setprecision(2) << (missing == "leg" ? published.legSc : published.bodySc) << ")\n"
-            << std::setprecision(4) << "RA " << result.errors.rmsAngleDegrees << "   (published " << std::setprecision(2)
-            << (missing == "leg" ? published.legRa : published.bodyRa) << ")\n";
+  std::cout << "CMU-35 " << missing << " reconstruction, method " << method << " ("
+            << describe(method) << ")\n";
+  std::cout << std::fixed << std::setprecision(4) << "SC " << result.errors.taylorScaled
+            << "   (published " << std::setprecision(2)
+            << (missing == "leg" ? published.legSc : published.bodySc) << ")\n"
+            << std::setprecision(4) << "RA " << result.errors.rmsAngleDegrees << "   (published "
+            << std::setprecision(2) << (missing == "leg" ? published.legRa : published.bodyRa)
+            << ")\n";
   if (arguments.has("predictions")) {
     std::vector<std::string> names;
     for (int column : columns) names.push_back(rows.test.columnNames[static_cast<size_t>(column)]);
@@ -284,29 +305,36 @@ int demo(const std::vector<std::string>& args) {
   const Cmu35Gplvm59Split rows = cmu35Gplvm59Split(benchmark.train, benchmark.test);
   int walks = 0, jogs = 0;
   for (const Sequence& sequence : dataset.sequences)
-    (std::find(sequence.labels.begin(), sequence.labels.end(), "walk") != sequence.labels.end() ? walks : jogs)++;
-  std::cout << "CMU subject 35: " << dataset.sequences.size() << " sequences (" << walks << " walks, " << jogs
-            << " jogs), " << dataset.totalFrames() << " frames at " << dataset.frameRate << " fps, "
-            << dataset.dimension() << " channels; skeleton " << dataset.skeletonSummary() << "\n";
-  std::cout << "GP-LVM representation: train " << rows.train.values.rows() << " x " << rows.train.values.cols() << " in "
-            << rows.train.sequenceNames.size() << " sequences, test " << rows.test.values.rows() << " x "
-            << rows.test.values.cols() << " (trial 35_29)\n\n";
-  std::cout << "Reconstruction of frames 63-124 of 35_29 (SC: Taylor scaled-space error, RA: RMS degrees)\n";
-  std::cout << std::left << std::setw(12) << "method" << std::right << std::setw(9) << "L SC" << std::setw(9) << "L RA"
-            << std::setw(9) << "B SC" << std::setw(9) << "B RA" << "   published (L SC, L RA, B SC, B RA)\n";
+    (std::find(sequence.labels.begin(), sequence.labels.end(), "walk") != sequence.labels.end()
+         ? walks
+         : jogs)++;
+  std::cout << "CMU subject 35: " << dataset.sequences.size() << " sequences (" << walks
+            << " walks, " << jogs << " jogs), " << dataset.totalFrames() << " frames at "
+            << dataset.frameRate << " fps, " << dataset.dimension() << " channels; skeleton "
+            << dataset.skeletonSummary() << "\n";
+  std::cout << "GP-LVM representation: train " << rows.train.values.rows() << " x "
+            << rows.train.values.cols() << " in " << rows.train.sequenceNames.size()
+            << " sequences, test " << rows.test.values.rows() << " x " << rows.test.values.cols()
+            << " (trial 35_29)\n\n";
+  std::cout << "Reconstruction of frames 63-124 of 35_29 (SC: Taylor scaled-space error, RA: RMS "
+               "degrees)\n";
+  std::cout << std::left << std::setw(12) << "method" << std::right << std::setw(9) << "L SC"
+            << std::setw(9) << "L RA" << std::setw(9) << "B SC" << std::setw(9) << "B RA"
+            << "   published (L SC, L RA, B SC, B RA)\n";
   for (const std::string method : {"nn", "nn-scaled"}) {
     std::cout << std::left << std::setw(12) << method << std::right << std::fixed;
     for (const auto& columns : {legIndices(), bodyIndices()}) {
-      const auto result = nearestNeighbourReconstruction(rows.train.values, rows.test.values, columns,
-                                                         benchmark.taylorScale, spaceOf(method));
-      std::cout << std::setprecision(3) << std::setw(9) << result.errors.taylorScaled << std::setprecision(4)
-                << std::setw(9) << result.errors.rmsAngleDegrees;
+      const auto result = nearestNeighbourReconstruction(
+          rows.train.values, rows.test.values, columns, benchmark.taylorScale, spaceOf(method));
+      std::cout << std::setprecision(3) << std::setw(9) << result.errors.taylorScaled
+                << std::setprecision(4) << std::setw(9) << result.errors.rmsAngleDegrees;
     }
     const PublishedRow& p = kPublished.at(method);
-    std::cout << std::setprecision(2) << "   " << p.legSc << ", " << p.legRa << ", " << p.bodySc << ", " << p.bodyRa
-              << "\n";
+    std::cout << std::setprecision(2) << "   " << p.legSc << ", " << p.legRa << ", " << p.bodySc
+              << ", " << p.bodyRa << "\n";
   }
-  std::cout << "\nThe GP and CRBM models that improve on these rows arrive with their own commands.\n";
+  std::cout
+      << "\nThe GP and CRBM models that improve on these rows arrive with their own commands.\n";
   return 0;
 }
 
@@ -324,12 +352,15 @@ const std::map<std::string, Verb>& verbs() {
 }
 
 void printOverview(std::ostream& out) {
-  out << "usage: motionlab-cli <command> [options]   (motionlab-cli <command> --help for details)\n\n"
+  out << "usage: motionlab-cli <command> [options]   (motionlab-cli <command> --help for "
+         "details)\n\n"
          "commands:\n"
          "  dataset info <file|cmu35>       sequences, frames, dimensions, frame rate, skeleton\n"
-         "  dataset export <file|cmu35>     CSV export (raw channels or the 59-dim GP-LVM representation)\n"
+         "  dataset export <file|cmu35>     CSV export (raw channels or the 59-dim GP-LVM "
+         "representation)\n"
          "  convert IN --out OUT            ASF/AMC <-> BVH conversion preserving joint positions\n"
-         "  baseline cmu35                  nearest-neighbour reconstruction baselines (SC and RA)\n"
+         "  baseline cmu35                  nearest-neighbour reconstruction baselines (SC and "
+         "RA)\n"
          "  demo                            headless tour of the bundled CMU-35 benchmark\n";
 }
 
@@ -357,7 +388,8 @@ int main(int argc, char** argv) {
     printOverview(std::cerr);
     return 2;
   }
-  const std::vector<std::string> rest(args.begin() + static_cast<std::ptrdiff_t>(consumed), args.end());
+  const std::vector<std::string> rest(args.begin() + static_cast<std::ptrdiff_t>(consumed),
+                                      args.end());
   if (wantsHelp(rest)) {
     std::cout << verb->second.usage;
     return 0;

@@ -122,9 +122,9 @@ void MainWindow::openDatasetInBackground(const QString& nameOrPath, const QStrin
 }
 
 void MainWindow::openFile() {
-  const QString path = QFileDialog::getOpenFileName(
-      this, tr("Open motion data"), lastDirectory_,
-      tr("Motion data (*.amc *.asf *.bvh *.csv);;All files (*)"));
+  const QString path =
+      QFileDialog::getOpenFileName(this, tr("Open motion data"), lastDirectory_,
+                                   tr("Motion data (*.amc *.asf *.bvh *.csv);;All files (*)"));
   if (path.isEmpty()) return;
   const QFileInfo info(path);
   lastDirectory_ = info.absolutePath();
@@ -134,9 +134,9 @@ void MainWindow::openFile() {
     // CMU names them 35_01.amc and 35.asf: offer the subject's skeleton when it is there.
     const QString subject = info.completeBaseName().section(QLatin1Char('_'), 0, 0);
     const QString guess = info.dir().filePath(subject + QStringLiteral(".asf"));
-    skeletonPath = QFileDialog::getOpenFileName(
-        this, tr("Skeleton for %1").arg(info.fileName()),
-        QFileInfo::exists(guess) ? guess : lastDirectory_, tr("Acclaim skeleton (*.asf)"));
+    skeletonPath = QFileDialog::getOpenFileName(this, tr("Skeleton for %1").arg(info.fileName()),
+                                                QFileInfo::exists(guess) ? guess : lastDirectory_,
+                                                tr("Acclaim skeleton (*.asf)"));
     if (skeletonPath.isEmpty()) return;
   }
   openDatasetInBackground(path, skeletonPath);
@@ -145,13 +145,12 @@ void MainWindow::openFile() {
 void MainWindow::openBenchmark() { openDatasetInBackground(QStringLiteral("cmu35")); }
 
 void MainWindow::showAbout() {
-  QMessageBox::about(
-      this, tr("About MotionLab"),
-      tr("<h3>MotionLab %1</h3>"
-         "<p>Models of human motion learnt from motion capture data.</p>"
-         "<p>Qt %2, VTK %3</p>")
-          .arg(QApplication::applicationVersion(), QString::fromLatin1(qVersion()),
-               QString::fromLatin1(vtkVersion::GetVTKVersion())));
+  QMessageBox::about(this, tr("About MotionLab"),
+                     tr("<h3>MotionLab %1</h3>"
+                        "<p>Models of human motion learnt from motion capture data.</p>"
+                        "<p>Qt %2, VTK %3</p>")
+                         .arg(QApplication::applicationVersion(), QString::fromLatin1(qVersion()),
+                              QString::fromLatin1(vtkVersion::GetVTKVersion())));
 }
 
 void MainWindow::addDataset(std::shared_ptr<const Dataset> dataset) {
@@ -219,7 +218,8 @@ void MainWindow::showFirstFrame(int datasetIndex, int sequenceIndex) {
   }
   if (!data.skeleton) {
     view_->setSegments({});
-    statusBar()->showMessage(tr("%1: %2 frames, no skeleton to show").arg(name).arg(sequence.frames.rows()));
+    statusBar()->showMessage(
+        tr("%1: %2 frames, no skeleton to show").arg(name).arg(sequence.frames.rows()));
     return;
   }
   try {

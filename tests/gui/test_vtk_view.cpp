@@ -81,9 +81,9 @@ BoneSegments stickFigure() {
   const Eigen::Vector3d leftFoot(0.14, 0.0, 0), rightFoot(-0.14, 0.0, 0);
   const Eigen::Vector3d leftShoulder(0.2, 1.42, 0), rightShoulder(-0.2, 1.42, 0);
   const Eigen::Vector3d leftHand(0.25, 0.85, 0.05), rightHand(-0.25, 0.85, 0.05);
-  return {{pelvis, chest},         {chest, head},          {pelvis, leftHip},
-          {leftHip, leftKnee},     {leftKnee, leftFoot},   {pelvis, rightHip},
-          {rightHip, rightKnee},   {rightKnee, rightFoot}, {chest, leftShoulder},
+  return {{pelvis, chest},          {chest, head},          {pelvis, leftHip},
+          {leftHip, leftKnee},      {leftKnee, leftFoot},   {pelvis, rightHip},
+          {rightHip, rightKnee},    {rightKnee, rightFoot}, {chest, leftShoulder},
           {leftShoulder, leftHand}, {chest, rightShoulder}, {rightShoulder, rightHand}};
 }
 
@@ -223,7 +223,8 @@ void TestVtkView::skeletonViewShowsSkeletonInCentre() {
 
   QCOMPARE(fraction(image, image.rect(), [](QRgb p) { return qAlpha(p) == 255; }), 1.0);
   // A light background, not black, at all four corners.
-  for (const QPoint& corner : {QPoint(2, 2), QPoint(w - 3, 2), QPoint(2, h - 3), QPoint(w - 3, h - 3)})
+  for (const QPoint& corner :
+       {QPoint(2, 2), QPoint(w - 3, 2), QPoint(2, h - 3), QPoint(w - 3, h - 3)})
     QVERIFY2(luminance(image.pixel(corner)) > 180,
              qPrintable(QString("dark corner, luminance %1").arg(luminance(image.pixel(corner)))));
 
@@ -237,11 +238,16 @@ void TestVtkView::skeletonViewShowsSkeletonInCentre() {
       }
   QVERIFY2(hits > w * h / 100, qPrintable(QString("only %1 skeleton pixels").arg(hits)));
   // Framed by the camera reset: centred, most of the height, inside the border, upright.
-  QVERIFY2(std::abs(box.center().x() - w / 2) < w / 5 && std::abs(box.center().y() - h / 2) < h / 5,
-           qPrintable(QString("skeleton centred at %1,%2").arg(box.center().x()).arg(box.center().y())));
+  QVERIFY2(
+      std::abs(box.center().x() - w / 2) < w / 5 && std::abs(box.center().y() - h / 2) < h / 5,
+      qPrintable(QString("skeleton centred at %1,%2").arg(box.center().x()).arg(box.center().y())));
   QVERIFY2(box.height() > h * 4 / 10, qPrintable(QString("skeleton %1 px tall").arg(box.height())));
   QVERIFY2(box.left() > 5 && box.top() > 5 && box.right() < w - 6 && box.bottom() < h - 6,
-           qPrintable(QString("skeleton box %1,%2 %3x%4").arg(box.left()).arg(box.top()).arg(box.width()).arg(box.height())));
+           qPrintable(QString("skeleton box %1,%2 %3x%4")
+                          .arg(box.left())
+                          .arg(box.top())
+                          .arg(box.width())
+                          .arg(box.height())));
   QVERIFY(box.height() > box.width());
 
   // Clearing leaves only background (and no grid): no skeleton colour anywhere.

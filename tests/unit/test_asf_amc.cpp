@@ -127,7 +127,8 @@ TEST(AsfKinematics, HandComputedPositions) {
   // Frame 2: root yaw 90 degrees, thigh (10, 20, 30) in XYZ order about its tilted axes.
   const Pose turned = forwardKinematics(skeleton, motion.frames.row(1).transpose());
   const Eigen::Matrix3d rootRotation = rot(1, 90);
-  const Eigen::Matrix3d thighLocal = rot(2, 20) * (rot(2, 30) * rot(1, 20) * rot(0, 10)) * rot(2, -20);
+  const Eigen::Matrix3d thighLocal =
+      rot(2, 20) * (rot(2, 30) * rot(1, 20) * rot(0, 10)) * rot(2, -20);
   const Eigen::Vector3d knee2 = root + rootRotation * thighLocal * Eigen::Vector3d(0, -2, 0);
   const Eigen::Vector3d ankle2 = knee2 + rootRotation * thighLocal * Eigen::Vector3d(0, -3, 0);
   EXPECT_LT((turned.positions[1] - knee2).norm(), 1e-13);
@@ -148,11 +149,13 @@ TEST(AsfKinematics, CmuWalkKeepsBoneLengthsAndFeetOnOneGround) {
     const Pose pose = forwardKinematics(skeleton, motion.frames.row(f).transpose());
     for (size_t b = 0; b < skeleton.bones.size(); ++b) {
       const AsfBone& bone = skeleton.bones[b];
-      const Eigen::Vector3d start = pose.positions[bone.parent < 0 ? 0 : static_cast<size_t>(bone.parent) + 1];
+      const Eigen::Vector3d start =
+          pose.positions[bone.parent < 0 ? 0 : static_cast<size_t>(bone.parent) + 1];
       ASSERT_NEAR((pose.positions[b + 1] - start).norm(), bone.length, 1e-9) << bone.name;
       // Knees and everything above them (tibia ends are ankles, close to the floor).
       const std::string& n = bone.name;
-      if (n.find("foot") == std::string::npos && n.find("toes") == std::string::npos && n.find("tibia") == std::string::npos)
+      if (n.find("foot") == std::string::npos && n.find("toes") == std::string::npos &&
+          n.find("tibia") == std::string::npos)
         lowestOther = std::min(lowestOther, pose.positions[b + 1].y());
     }
     minLeft = std::min(minLeft, pose.positions[ltoes].y());
@@ -201,7 +204,8 @@ TEST(AsfAmcWriter, RefusesNonFiniteFramesAndLeavesNoFile) {
   std::filesystem::remove(path);
   EXPECT_THROW(writeAmcFile(path.string(), skeleton, frames), std::invalid_argument);
   EXPECT_FALSE(std::filesystem::exists(path));
-  EXPECT_THROW(writeAmcFile(path.string(), skeleton, Eigen::MatrixXd::Zero(2, 3)), std::invalid_argument);
+  EXPECT_THROW(writeAmcFile(path.string(), skeleton, Eigen::MatrixXd::Zero(2, 3)),
+               std::invalid_argument);
   EXPECT_FALSE(std::filesystem::exists(path));
 }
 
@@ -242,8 +246,7 @@ INSTANTIATE_TEST_SUITE_P(
                       BadFile{"asf_bad_axis_order.asf", 21, "not a permutation"},
                       BadFile{"asf_no_hierarchy.asf", 0, "no :hierarchy"},
                       BadFile{"asf_two_parents.asf", 46, "bone 'spine' has two parents"},
-                      BadFile{"asf_empty.asf", 0, "empty"},
-                      BadFile{"asf_binary.asf", 1, "binary"}),
+                      BadFile{"asf_empty.asf", 0, "empty"}, BadFile{"asf_binary.asf", 1, "binary"}),
     [](const auto& info) {
       std::string name = info.param.name;
       return name.substr(0, name.find('.'));
@@ -274,14 +277,14 @@ INSTANTIATE_TEST_SUITE_P(
                       BadFile{"amc_nan.amc", 5, "not a finite number"},
                       BadFile{"amc_inf.amc", 5, "not a finite number"},
                       BadFile{"amc_overflow.amc", 5, "not a finite number"},
-                      BadFile{"amc_truncated_frame.amc", 9, "lacks bones the first frame lists: shin"},
+                      BadFile{"amc_truncated_frame.amc", 9,
+                              "lacks bones the first frame lists: shin"},
                       BadFile{"amc_skipped_frame.amc", 7, "where 2 was expected"},
                       BadFile{"amc_repeated_bone.amc", 6, "appears twice"},
                       BadFile{"amc_no_frame_number.amc", 3, "before the first frame number"},
                       BadFile{"amc_absurd_frame_number.amc", 3, "out of range"},
                       BadFile{"amc_no_frames.amc", 0, "no frames"},
-                      BadFile{"amc_empty.amc", 0, "empty"},
-                      BadFile{"amc_binary.amc", 2, "binary"}),
+                      BadFile{"amc_empty.amc", 0, "empty"}, BadFile{"amc_binary.amc", 2, "binary"}),
     [](const auto& info) {
       std::string name = info.param.name;
       return name.substr(0, name.find('.'));

@@ -13,8 +13,12 @@ using namespace motionlab;
 
 namespace {
 
-std::string bvhData(const std::string& name) { return std::string(MOTIONLAB_TEST_DATA_DIR) + "/bvh/" + name; }
-std::string badData(const std::string& name) { return std::string(MOTIONLAB_TEST_DATA_DIR) + "/bad/" + name; }
+std::string bvhData(const std::string& name) {
+  return std::string(MOTIONLAB_TEST_DATA_DIR) + "/bvh/" + name;
+}
+std::string badData(const std::string& name) {
+  return std::string(MOTIONLAB_TEST_DATA_DIR) + "/bad/" + name;
+}
 
 // A file name in the temporary folder, removed (with any leftovers) when the test ends.
 class TempPath {
@@ -54,9 +58,10 @@ void expectSameSkeleton(const BvhSkeleton& a, const BvhSkeleton& b) {
   }
 }
 
-void expectNear(const Eigen::Vector3d& actual, const Eigen::Vector3d& expected, const std::string& what) {
-  EXPECT_LT((actual - expected).norm(), 1e-12) << what << ": got " << actual.transpose() << ", expected "
-                                               << expected.transpose();
+void expectNear(const Eigen::Vector3d& actual, const Eigen::Vector3d& expected,
+                const std::string& what) {
+  EXPECT_LT((actual - expected).norm(), 1e-12)
+      << what << ": got " << actual.transpose() << ", expected " << expected.transpose();
 }
 
 }  // namespace
@@ -81,8 +86,9 @@ TEST(BvhReader, ReadsHierarchyChannelsAndFrames) {
   EXPECT_TRUE(joints[3].channels.empty());
   EXPECT_EQ(joints[1].offset, Eigen::Vector3d(0, 10, 0));
   EXPECT_EQ(joints[3].offset, Eigen::Vector3d(0, 2, 0));
-  const std::vector<BvhChannel> rootChannels{BvhChannel::Xposition, BvhChannel::Yposition, BvhChannel::Zposition,
-                                             BvhChannel::Zrotation, BvhChannel::Xrotation, BvhChannel::Yrotation};
+  const std::vector<BvhChannel> rootChannels{BvhChannel::Xposition, BvhChannel::Yposition,
+                                             BvhChannel::Zposition, BvhChannel::Zrotation,
+                                             BvhChannel::Xrotation, BvhChannel::Yrotation};
   EXPECT_EQ(joints[0].channels, rootChannels);
   EXPECT_EQ(motion.skeleton.channelCount(), 12);
   EXPECT_DOUBLE_EQ(motion.frameTime, 0.04);
@@ -145,29 +151,32 @@ TEST(BvhReader, PositionChannelsOnAJointReplaceItsOffset) {
 // in the listed order (Ry(90): (x,y,z) -> (z,y,-x)).
 TEST(BvhReader, YxzAndXyzChannelOrdersComposeInListedOrder) {
   const BvhMotion motion = readBvh(bvhData("yxz_order.bvh"));
-  const std::vector<BvhChannel> armChannels{BvhChannel::Xrotation, BvhChannel::Yrotation, BvhChannel::Zrotation};
+  const std::vector<BvhChannel> armChannels{BvhChannel::Xrotation, BvhChannel::Yrotation,
+                                            BvhChannel::Zrotation};
   EXPECT_EQ(motion.skeleton.joints[1].channels, armChannels);
   const Pose pose = forwardKinematics(motion.skeleton, motion.frames.row(0).transpose());
   expectNear(pose.positions[0], {0.5, 0, 0}, "Pelvis");
-  expectNear(pose.positions[1], {10.5, 0, 0}, "Arm");   // Rx * Ry would give (0.5, 0, 10)
-  expectNear(pose.positions[2], {14.5, 0, 0}, "End");   // Rz * Ry * Rx would give (10.5, 4, 0)
-  const Eigen::Matrix3d expectedArm =
-      axisRotation(1, kPi / 2) * axisRotation(0, kPi / 2) * axisRotation(1, kPi / 2) * axisRotation(2, kPi / 2);
+  expectNear(pose.positions[1], {10.5, 0, 0}, "Arm");  // Rx * Ry would give (0.5, 0, 10)
+  expectNear(pose.positions[2], {14.5, 0, 0}, "End");  // Rz * Ry * Rx would give (10.5, 4, 0)
+  const Eigen::Matrix3d expectedArm = axisRotation(1, kPi / 2) * axisRotation(0, kPi / 2) *
+                                      axisRotation(1, kPi / 2) * axisRotation(2, kPi / 2);
   EXPECT_LT((pose.rotations[1] - expectedArm).norm(), 1e-12);
 }
 
 TEST(BvhReader, EndSiteNamesStayUniqueAndChildrenAreOrdered) {
   TempPath path("end_names.bvh");
-  writeText(path.str(),
-            "HIERARCHY\nROOT Hand\n{\nOFFSET 0 0 0\nCHANNELS 3 Xrotation Yrotation Zrotation\n"
-            "JOINT Hand_End\n{\nOFFSET 1 0 0\nCHANNELS 1 Zrotation\nEnd Site\n{\nOFFSET 1 0 0\n}\n}\n"
-            "End Site\n{\nOFFSET 0 1 0\n}\nEnd Site\n{\nOFFSET 0 0 1\n}\n}\n"
-            "MOTION\nFrames: 0\nFrame Time: 0.1\n");
+  writeText(
+      path.str(),
+      "HIERARCHY\nROOT Hand\n{\nOFFSET 0 0 0\nCHANNELS 3 Xrotation Yrotation Zrotation\n"
+      "JOINT Hand_End\n{\nOFFSET 1 0 0\nCHANNELS 1 Zrotation\nEnd Site\n{\nOFFSET 1 0 0\n}\n}\n"
+      "End Site\n{\nOFFSET 0 1 0\n}\nEnd Site\n{\nOFFSET 0 0 1\n}\n}\n"
+      "MOTION\nFrames: 0\nFrame Time: 0.1\n");
   const BvhMotion motion = readBvh(path.str());
   std::vector<std::string> names;
   for (const BvhJoint& joint : motion.skeleton.joints) names.push_back(joint.name);
   // The real joint keeps its name; the End Sites of Hand get suffixes to avoid it.
-  EXPECT_EQ(names, (std::vector<std::string>{"Hand", "Hand_End", "Hand_End_End", "Hand_End2", "Hand_End3"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"Hand", "Hand_End", "Hand_End_End", "Hand_End2",
+                                             "Hand_End3"}));
   EXPECT_EQ(motion.skeleton.joints[0].children, (std::vector<int>{1, 3, 4}));
   EXPECT_EQ(motion.frames.rows(), 0);
   EXPECT_EQ(motion.frames.cols(), 4);
@@ -196,7 +205,8 @@ TEST(BvhReader, RejectsEveryFileOfTheBadInputCorpusNamingFileAndLine) {
       {"bvh_nan_value.bvh", 20, "'nan' is not a finite number"},
       {"bvh_inf_value.bvh", 20, "'-inf' is not a finite number"},
       {"bvh_non_numeric_value.bvh", 20, "'8,5' is not a number"},
-      {"bvh_too_few_frames.bvh", 20, "file ends after 2 frames, but 'Frames:' on line 17 announces 3"},
+      {"bvh_too_few_frames.bvh", 20,
+       "file ends after 2 frames, but 'Frames:' on line 17 announces 3"},
       {"bvh_too_many_frames.bvh", 22, "more frame lines than the 3 announced"},
       {"bvh_too_many_values.bvh", 20, "frame 2 has 10 values, the hierarchy has 9 channels"},
       {"bvh_too_few_values.bvh", 19, "frame 1 has 8 values"},
@@ -228,7 +238,8 @@ TEST(BvhReader, RejectsEveryFileOfTheBadInputCorpusNamingFileAndLine) {
     }
   }
   // Every bvh_* file of the corpus must have its expectation here.
-  for (const auto& entry : std::filesystem::directory_iterator(std::string(MOTIONLAB_TEST_DATA_DIR) + "/bad")) {
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::string(MOTIONLAB_TEST_DATA_DIR) + "/bad")) {
     const std::string name = entry.path().filename().string();
     if (name.rfind("bvh_", 0) == 0) {
       EXPECT_EQ(covered.count(name), 1u) << name << " has no expectation";
@@ -267,7 +278,8 @@ TEST(BvhWriter, WritesTheStandardLayout) {
 }
 
 TEST(BvhWriter, ReadWriteReadIsExactForEveryFixture) {
-  for (const char* name : {"three_joints.bvh", "crlf_tabs.bvh", "position_channels.bvh", "yxz_order.bvh"}) {
+  for (const char* name :
+       {"three_joints.bvh", "crlf_tabs.bvh", "position_channels.bvh", "yxz_order.bvh"}) {
     SCOPED_TRACE(name);
     const BvhMotion original = readBvh(bvhData(name));
     TempPath path(name);
@@ -336,7 +348,8 @@ TEST(BvhWriter, InvalidMotionThrowsAndLeavesExistingFileUntouched) {
   // No temporary files are left beside the target.
   const std::filesystem::path target(path.str());
   for (const auto& entry : std::filesystem::directory_iterator(target.parent_path()))
-    EXPECT_EQ(entry.path().filename().string().rfind(target.filename().string() + ".tmp", 0), std::string::npos);
+    EXPECT_EQ(entry.path().filename().string().rfind(target.filename().string() + ".tmp", 0),
+              std::string::npos);
 }
 
 TEST(BvhWriter, WriteFileReplacesExistingFile) {
@@ -362,7 +375,8 @@ TEST(BvhReader, RejectsAbsurdNestingDepth) {
     readBvh(path.str());
     ADD_FAILURE() << "no error";
   } catch (const ParseError& error) {
-    EXPECT_NE(std::string(error.what()).find("nested more than"), std::string::npos) << error.what();
+    EXPECT_NE(std::string(error.what()).find("nested more than"), std::string::npos)
+        << error.what();
     EXPECT_GT(error.line(), 0);
   }
 }

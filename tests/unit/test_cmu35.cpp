@@ -75,10 +75,11 @@ class Cmu35TempDir {
  public:
   Cmu35TempDir() {
     std::random_device device;
-    path_ = fs::temp_directory_path() / ("motionlab_cmu35_test_" + std::to_string(device()) + std::to_string(device()));
+    path_ = fs::temp_directory_path() /
+            ("motionlab_cmu35_test_" + std::to_string(device()) + std::to_string(device()));
     fs::create_directories(path_);
-    for (const char* name : {"35.asf", "cmu35WalkJog_train_raw62.csv", "cmu35WalkJog_test_raw62.csv",
-                             "cmu35TaylorScaleBias.csv"})
+    for (const char* name : {"35.asf", "cmu35WalkJog_train_raw62.csv",
+                             "cmu35WalkJog_test_raw62.csv", "cmu35TaylorScaleBias.csv"})
       fs::copy_file(fs::path(cmu35Directory()) / name, path_ / name);
   }
   ~Cmu35TempDir() {
@@ -111,7 +112,8 @@ void expectLoadFails(const Cmu35TempDir& dir, const std::vector<std::string>& pa
     ADD_FAILURE() << "expected ParseError";
   } catch (const ParseError& error) {
     for (const std::string& part : parts)
-      EXPECT_NE(std::string(error.what()).find(part), std::string::npos) << error.what() << "\n  lacks: " << part;
+      EXPECT_NE(std::string(error.what()).find(part), std::string::npos)
+          << error.what() << "\n  lacks: " << part;
   }
 }
 
@@ -263,11 +265,13 @@ TEST(Cmu35, Gplvm59SplitHasTheBenchmarkSizesAndSequenceEnds) {
   for (size_t k = 0; k < kTrainTrials.size(); ++k) {
     cumulative += kTrainTrials[k].second;
     // VGPDS bookkeeping: the end of sequence k (1-based ordinal) is cumsum(lengths) - ordinal.
-    EXPECT_EQ(split.train.ranges[k].end, cumulative - static_cast<int>(k + 1)) << kTrainTrials[k].first;
+    EXPECT_EQ(split.train.ranges[k].end, cumulative - static_cast<int>(k + 1))
+        << kTrainTrials[k].first;
     EXPECT_EQ(split.train.ranges[k].size(), kTrainTrials[k].second - 1);
     EXPECT_EQ(split.train.sequenceNames[k], kTrainTrials[k].first);
     EXPECT_EQ(split.train.times(split.train.ranges[k].start), 0.0);
-    EXPECT_NEAR(split.train.times(split.train.ranges[k].end - 1), (kTrainTrials[k].second - 2) * 0.05, 1e-12);
+    EXPECT_NEAR(split.train.times(split.train.ranges[k].end - 1),
+                (kTrainTrials[k].second - 2) * 0.05, 1e-12);
   }
   EXPECT_EQ(split.train.ranges.front().start, 0);
   ASSERT_EQ(split.test.sequenceNames, (std::vector<std::string>{"35_29"}));
@@ -313,14 +317,14 @@ TEST(Cmu35, Gplvm59RowsMatchHandComputedEntries) {
   // Row 0 = frame 2 of 35_01 (raw rows 0 and 1).
   const std::vector<double>& p = train.values[0];
   const std::vector<double>& c = train.values[1];
-  EXPECT_NEAR(y(0, 0), radians(c[6]), tol);          // lfemur.rx (well inside +-90)
-  EXPECT_NEAR(y(0, 31), radians(c[37]), tol);        // head.rz, channel 38
-  EXPECT_NEAR(y(0, 32), radians(c[40]), tol);        // lhumerus.rx, channel 41 (after the clavicle)
-  EXPECT_NEAR(y(0, 39), radians(c[48]), tol);        // lthumb.rx, channel 49 (after lfingers)
-  EXPECT_NEAR(y(0, 49), radians(c[61]), tol);        // rthumb.rz, channel 62
-  EXPECT_NEAR(y(0, 50), p[0] - c[0], tol);           // dX: previous minus current
-  EXPECT_NEAR(y(0, 51), p[2] - c[2], tol);           // dZ
-  EXPECT_EQ(y(0, 52), c[1]);                         // Y
+  EXPECT_NEAR(y(0, 0), radians(c[6]), tol);    // lfemur.rx (well inside +-90)
+  EXPECT_NEAR(y(0, 31), radians(c[37]), tol);  // head.rz, channel 38
+  EXPECT_NEAR(y(0, 32), radians(c[40]), tol);  // lhumerus.rx, channel 41 (after the clavicle)
+  EXPECT_NEAR(y(0, 39), radians(c[48]), tol);  // lthumb.rx, channel 49 (after lfingers)
+  EXPECT_NEAR(y(0, 49), radians(c[61]), tol);  // rthumb.rz, channel 62
+  EXPECT_NEAR(y(0, 50), p[0] - c[0], tol);     // dX: previous minus current
+  EXPECT_NEAR(y(0, 51), p[2] - c[2], tol);     // dZ
+  EXPECT_EQ(y(0, 52), c[1]);                   // Y
   EXPECT_NEAR(y(0, 53), std::sin(radians(c[3])), tol);
   EXPECT_NEAR(y(0, 54), std::sin(radians(c[5])), tol);
   EXPECT_NEAR(y(0, 55), std::sin(radians(p[4])) - std::sin(radians(c[4])), tol);
@@ -354,7 +358,8 @@ TEST(Cmu35, Gplvm59RowsMatchHandComputedEntries) {
   for (size_t r = 0; r <= lowest; ++r)
     if (r == 0 || train.trial[r] != train.trial[r - 1]) ++ordinal;
   ASSERT_EQ(train.trial[lowest], train.trial[lowest - 1]);
-  EXPECT_NEAR(y(static_cast<int>(lowest) - ordinal, 47), radians(train.values[lowest][58] + 360.0), 1e-13);
+  EXPECT_NEAR(y(static_cast<int>(lowest) - ordinal, 47), radians(train.values[lowest][58] + 360.0),
+              1e-13);
 
   // Test row 0 = frame 2 of 35_29, i.e. raw test rows 45 and 44 (35_18 fills rows 0..43).
   ASSERT_EQ(test.trial[44], "35_29");
@@ -363,7 +368,8 @@ TEST(Cmu35, Gplvm59RowsMatchHandComputedEntries) {
   EXPECT_NEAR(t(0, 10), radians(test.values[45][16]), tol);  // rtibia.rx
   EXPECT_NEAR(t(0, 50), test.values[44][0] - test.values[45][0], tol);
   EXPECT_NEAR(t(123, 52), test.values[168][1], tol);
-  EXPECT_NEAR(t(123, 58), std::cos(radians(test.values[167][4])) - std::cos(radians(test.values[168][4])), tol);
+  EXPECT_NEAR(t(123, 58),
+              std::cos(radians(test.values[167][4])) - std::cos(radians(test.values[168][4])), tol);
 }
 
 TEST(Cmu35, Gplvm59InverseRestoresTheChannelsAndTheRootTrajectory) {
@@ -378,15 +384,16 @@ TEST(Cmu35, Gplvm59InverseRestoresTheChannelsAndTheRootTrajectory) {
     const Eigen::MatrixXd& raw = b.train[k].frames;
     const RowRange range = rep.ranges[k];
     const Cmu35RootState initial{raw(0, 0), raw(0, 2), raw(0, 4)};
-    const Eigen::MatrixXd back =
-        fromGplvm59(rep.values.middleRows(range.start, range.size()), rep.constantChannelValues, initial);
+    const Eigen::MatrixXd back = fromGplvm59(rep.values.middleRows(range.start, range.size()),
+                                             rep.constantChannelValues, initial);
     ASSERT_EQ(back.rows(), raw.rows() - 1);
     ASSERT_EQ(back.cols(), 62);
     for (Eigen::Index t = 0; t < back.rows(); ++t) {
       const auto original = raw.row(t + 1);
       // Root trajectory: integrated positions and heading.
       for (const int ch : {0, 2, 3, 4, 5}) {
-        EXPECT_NEAR(back(t, ch), original(ch), 1e-9) << b.train[k].name << " frame " << t + 1 << " channel " << ch;
+        EXPECT_NEAR(back(t, ch), original(ch), 1e-9)
+            << b.train[k].name << " frame " << t + 1 << " channel " << ch;
         worstRoot = std::max(worstRoot, std::abs(back(t, ch) - original(ch)));
       }
       EXPECT_EQ(back(t, 1), original(1));
@@ -399,7 +406,8 @@ TEST(Cmu35, Gplvm59InverseRestoresTheChannelsAndTheRootTrajectory) {
         } else {
           ++beyond90[ch];
           const double folded = foldDegrees(a);
-          EXPECT_NEAR(back(t, ch), folded, 1e-12 + 1e-13 / std::max(std::cos(radians(folded)), 1e-6));
+          EXPECT_NEAR(back(t, ch), folded,
+                      1e-12 + 1e-13 / std::max(std::cos(radians(folded)), 1e-6));
           EXPECT_GT(std::abs(back(t, ch) - a), 1e-6);  // information the representation loses
         }
       }
@@ -408,8 +416,8 @@ TEST(Cmu35, Gplvm59InverseRestoresTheChannelsAndTheRootTrajectory) {
     }
   }
   // The CMU-35 data do exceed 90 degrees: knees, elbows, shoulder twist, one hand, one thumb.
-  for (const char* name : {"ltibia.rx", "rtibia.rx", "lhumerus.rz", "lradius.rx", "lthumb.rz", "rhumerus.rz",
-                           "rradius.rx", "rhand.rz"}) {
+  for (const char* name : {"ltibia.rx", "rtibia.rx", "lhumerus.rz", "lradius.rx", "lthumb.rz",
+                           "rhumerus.rz", "rradius.rx", "rhand.rz"}) {
     const auto it = std::find(cmu35RawChannelNames().begin(), cmu35RawChannelNames().end(), name);
     const int channel = static_cast<int>(it - cmu35RawChannelNames().begin());
     ASSERT_LT(channel, 62) << name;
@@ -447,8 +455,10 @@ TEST(Cmu35, RepresentationRejectsBadInput) {
   Sequence nan{"nan", Eigen::MatrixXd::Zero(3, 62), {}};
   nan.frames(1, 7) = std::nan("");
   EXPECT_THROW(toGplvm59({nan}), std::invalid_argument);
-  EXPECT_THROW(fromGplvm59(Eigen::MatrixXd::Zero(2, 58), Eigen::VectorXd::Zero(6)), std::invalid_argument);
-  EXPECT_THROW(fromGplvm59(Eigen::MatrixXd::Zero(2, 59), Eigen::VectorXd::Zero(5)), std::invalid_argument);
+  EXPECT_THROW(fromGplvm59(Eigen::MatrixXd::Zero(2, 58), Eigen::VectorXd::Zero(6)),
+               std::invalid_argument);
+  EXPECT_THROW(fromGplvm59(Eigen::MatrixXd::Zero(2, 59), Eigen::VectorXd::Zero(5)),
+               std::invalid_argument);
   const std::vector<Sequence> thirty(benchmark().train.begin(), benchmark().train.begin() + 30);
   EXPECT_THROW(cmu35Gplvm59Split(thirty, benchmark().test), std::invalid_argument);
   EXPECT_THROW(cmu35Gplvm59Split(benchmark().train, {benchmark().test[0]}), std::invalid_argument);
@@ -481,8 +491,8 @@ TEST(Cmu35, AmcFilesReproduceTheCsvRowsExactly) {
   for (const Sequence& s : b.train) byName[s.name] = &s;
   for (const Sequence& s : b.test) byName[s.name] = &s;
   int checked = 0;
-  for (const char* trial : {"35_01", "35_02", "35_03", "35_04", "35_05", "35_06", "35_07", "35_08", "35_09", "35_10",
-                            "35_17", "35_18", "35_20", "35_21", "35_22"}) {
+  for (const char* trial : {"35_01", "35_02", "35_03", "35_04", "35_05", "35_06", "35_07", "35_08",
+                            "35_09", "35_10", "35_17", "35_18", "35_20", "35_21", "35_22"}) {
     const std::string path = cmu35Directory() + "/" + trial + ".amc";
     ASSERT_TRUE(fs::exists(path)) << path;
     const AmcMotion motion = readAmc(path, b.skeleton);

@@ -12,8 +12,12 @@ using namespace motionlab;
 
 namespace {
 
-std::string bvhData(const std::string& name) { return std::string(MOTIONLAB_TEST_DATA_DIR) + "/bvh/" + name; }
-std::string cmuData(const std::string& name) { return std::string(MOTIONLAB_SOURCE_DATA_DIR) + "/cmu35/" + name; }
+std::string bvhData(const std::string& name) {
+  return std::string(MOTIONLAB_TEST_DATA_DIR) + "/bvh/" + name;
+}
+std::string cmuData(const std::string& name) {
+  return std::string(MOTIONLAB_SOURCE_DATA_DIR) + "/cmu35/" + name;
+}
 
 class TempPath {
  public:
@@ -48,8 +52,8 @@ struct Discrepancy {
 // Compares the ASF pose with the BVH pose of an asfToBvh result: the root, the start of
 // every bone (its joint), its end (every child joint / End Site of that joint) and its
 // global rotation.
-Discrepancy compareAsfWithBvh(const AsfSkeleton& asf, const Eigen::MatrixXd& amcFrames, const BvhSkeleton& bvh,
-                              const Eigen::MatrixXd& bvhFrames) {
+Discrepancy compareAsfWithBvh(const AsfSkeleton& asf, const Eigen::MatrixXd& amcFrames,
+                              const BvhSkeleton& bvh, const Eigen::MatrixXd& bvhFrames) {
   Discrepancy worst;
   EXPECT_EQ(amcFrames.rows(), bvhFrames.rows());
   std::vector<int> jointOfBone;
@@ -75,7 +79,8 @@ Discrepancy compareAsfWithBvh(const AsfSkeleton& asf, const Eigen::MatrixXd& amc
       position(a.positions[parent < 0 ? 0 : static_cast<size_t>(parent) + 1], b.positions[joint]);
       rotation(a.rotations[bone + 1], b.rotations[joint]);
       EXPECT_FALSE(bvh.joints[joint].children.empty());
-      for (int child : bvh.joints[joint].children) position(a.positions[bone + 1], b.positions[static_cast<size_t>(child)]);
+      for (int child : bvh.joints[joint].children)
+        position(a.positions[bone + 1], b.positions[static_cast<size_t>(child)]);
     }
   }
   return worst;
@@ -83,8 +88,8 @@ Discrepancy compareAsfWithBvh(const AsfSkeleton& asf, const Eigen::MatrixXd& amc
 
 // Compares a BVH pose with the pose of its bvhToAsf result. Bone b is the segment that
 // ends at BVH joint b + 1 and turns with that joint's parent.
-Discrepancy compareBvhWithAsf(const BvhSkeleton& bvh, const Eigen::MatrixXd& bvhFrames, const AsfSkeleton& asf,
-                              const Eigen::MatrixXd& amcFrames) {
+Discrepancy compareBvhWithAsf(const BvhSkeleton& bvh, const Eigen::MatrixXd& bvhFrames,
+                              const AsfSkeleton& asf, const Eigen::MatrixXd& amcFrames) {
   Discrepancy worst;
   EXPECT_EQ(asf.bones.size() + 1, bvh.joints.size());
   EXPECT_EQ(amcFrames.rows(), bvhFrames.rows());
@@ -96,8 +101,10 @@ Discrepancy compareBvhWithAsf(const BvhSkeleton& bvh, const Eigen::MatrixXd& bvh
     for (size_t bone = 0; bone < asf.bones.size(); ++bone) {
       const size_t joint = bone + 1;
       const size_t parent = static_cast<size_t>(bvh.joints[joint].parent);
-      worst.position = std::max(worst.position, (a.positions[bone + 1] - b.positions[joint]).norm());
-      worst.rotation = std::max(worst.rotation, (a.rotations[bone + 1] - b.rotations[parent]).norm());
+      worst.position =
+          std::max(worst.position, (a.positions[bone + 1] - b.positions[joint]).norm());
+      worst.rotation =
+          std::max(worst.rotation, (a.rotations[bone + 1] - b.rotations[parent]).norm());
     }
   }
   return worst;
@@ -173,8 +180,9 @@ Eigen::MatrixXd randomFrames(const AsfSkeleton& skeleton, int count, unsigned se
 }
 
 void report(const char* what, const Discrepancy& d, double scale) {
-  std::printf("[ precision] %s: max position error %.3g (%.3g of scale %.4g), max rotation error %.3g\n", what,
-              d.position, d.position / scale, scale, d.rotation);
+  std::printf(
+      "[ precision] %s: max position error %.3g (%.3g of scale %.4g), max rotation error %.3g\n",
+      what, d.position, d.position / scale, scale, d.rotation);
 }
 
 }  // namespace
@@ -184,13 +192,16 @@ TEST(Conversion, AsfToBvhLayoutFollowsTheBones) {
   const BvhConversion bvh = asfToBvh(asf, randomFrames(asf, 3, 1));
   std::vector<std::string> names;
   for (const BvhJoint& joint : bvh.skeleton.joints) names.push_back(joint.name);
-  EXPECT_EQ(names, (std::vector<std::string>{"root", "upper", "lower", "lower_End", "side", "side_End"}));
+  EXPECT_EQ(names,
+            (std::vector<std::string>{"root", "upper", "lower", "lower_End", "side", "side_End"}));
   const auto& joints = bvh.skeleton.joints;
-  const std::vector<BvhChannel> rootChannels{BvhChannel::Xposition, BvhChannel::Yposition, BvhChannel::Zposition,
-                                             BvhChannel::Zrotation, BvhChannel::Xrotation, BvhChannel::Yrotation};
+  const std::vector<BvhChannel> rootChannels{BvhChannel::Xposition, BvhChannel::Yposition,
+                                             BvhChannel::Zposition, BvhChannel::Zrotation,
+                                             BvhChannel::Xrotation, BvhChannel::Yrotation};
   EXPECT_EQ(joints[0].channels, rootChannels);
   EXPECT_EQ(joints[0].offset, asf.rootPosition);
-  const std::vector<BvhChannel> zxy{BvhChannel::Zrotation, BvhChannel::Xrotation, BvhChannel::Yrotation};
+  const std::vector<BvhChannel> zxy{BvhChannel::Zrotation, BvhChannel::Xrotation,
+                                    BvhChannel::Yrotation};
   EXPECT_EQ(joints[1].channels, zxy);
   EXPECT_EQ(joints[2].channels, zxy);
   // A bone's joint sits at the end of its parent bone; children of the root at the root.
@@ -251,26 +262,31 @@ TEST(Conversion, AsfToBvhChannelsDoNotJumpByFullTurns) {
   asf.rootOrientationDegrees.setZero();
   Eigen::MatrixXd frames = Eigen::MatrixXd::Zero(100, asf.channelCount());
   for (Eigen::Index f = 0; f < frames.rows(); ++f) {
-    frames(f, 3) = 150.0 + 1.0 * static_cast<double>(f);  // root Z turns through 180 towards 250
+    frames(f, 3) = 150.0 + 1.0 * static_cast<double>(f);   // root Z turns through 180 towards 250
     frames(f, 6) = -170.0 - 0.5 * static_cast<double>(f);  // upper.rx turns the other way
   }
   const BvhConversion bvh = asfToBvh(asf, frames);
   for (Eigen::Index f = 1; f < frames.rows(); ++f)
     for (Eigen::Index c = 0; c < bvh.frames.cols(); ++c)
-      EXPECT_LT(std::abs(bvh.frames(f, c) - bvh.frames(f - 1, c)), 10.0) << "frame " << f << " channel " << c;
+      EXPECT_LT(std::abs(bvh.frames(f, c) - bvh.frames(f - 1, c)), 10.0)
+          << "frame " << f << " channel " << c;
   EXPECT_NEAR(bvh.frames(frames.rows() - 1, 3), 249.0, 1e-9);  // root Zrotation, unwrapped
 }
 
 TEST(Conversion, AsfToBvhRejectsInvalidInput) {
   const AsfSkeleton asf = syntheticSkeleton();
-  EXPECT_THROW(asfToBvh(asf, Eigen::MatrixXd::Zero(2, asf.channelCount() + 1)), std::invalid_argument);
-  EXPECT_THROW(asfToBvh(asf, Eigen::MatrixXd::Zero(2, asf.channelCount()), "XXY"), std::invalid_argument);
+  EXPECT_THROW(asfToBvh(asf, Eigen::MatrixXd::Zero(2, asf.channelCount() + 1)),
+               std::invalid_argument);
+  EXPECT_THROW(asfToBvh(asf, Eigen::MatrixXd::Zero(2, asf.channelCount()), "XXY"),
+               std::invalid_argument);
   AsfSkeleton clash = asf;
   clash.bones[2].name = "root";
-  EXPECT_THROW(asfToBvh(clash, Eigen::MatrixXd::Zero(2, clash.channelCount())), std::invalid_argument);
+  EXPECT_THROW(asfToBvh(clash, Eigen::MatrixXd::Zero(2, clash.channelCount())),
+               std::invalid_argument);
   AsfSkeleton orphan = asf;
   orphan.rootChildren = {0};  // "side" is no longer reachable
-  EXPECT_THROW(asfToBvh(orphan, Eigen::MatrixXd::Zero(2, orphan.channelCount())), std::invalid_argument);
+  EXPECT_THROW(asfToBvh(orphan, Eigen::MatrixXd::Zero(2, orphan.channelCount())),
+               std::invalid_argument);
 }
 
 TEST(Conversion, BvhFixturesToAsfReproduceBvhForwardKinematics) {
@@ -332,7 +348,8 @@ TEST(Conversion, BvhToAsfRejectsPositionChannelsBelowTheRoot) {
 TEST(Conversion, BvhRootWithoutPositionChannelsKeepsItsOffset) {
   BvhMotion bvh = readBvh(bvhData("three_joints.bvh"));
   bvh.skeleton.joints[0].offset = Eigen::Vector3d(1, 2, 3);
-  bvh.skeleton.joints[0].channels = {BvhChannel::Yrotation, BvhChannel::Xrotation};  // two rotations only
+  bvh.skeleton.joints[0].channels = {BvhChannel::Yrotation,
+                                     BvhChannel::Xrotation};  // two rotations only
   Eigen::MatrixXd frames(bvh.frames.rows(), bvh.skeleton.channelCount());
   frames << bvh.frames.col(3), bvh.frames.col(4), bvh.frames.rightCols(6);
   const AsfConversion asf = bvhToAsf(bvh.skeleton, frames);
@@ -366,7 +383,8 @@ TEST(ConversionCmu, AsfAmcToBvhReproducesEveryFrameInMemoryAndThroughAFile) {
 
   // And back: the BVH read from the file, converted to ASF, moves like the BVH.
   const AsfConversion back = bvhToAsf(read.skeleton, read.frames);
-  const Discrepancy again = compareBvhWithAsf(read.skeleton, read.frames, back.skeleton, back.frames);
+  const Discrepancy again =
+      compareBvhWithAsf(read.skeleton, read.frames, back.skeleton, back.frames);
   EXPECT_LT(again.position, 1e-6 * scale);
   EXPECT_LT(again.rotation, 1e-6);
   report("CMU 35_01 BVH -> ASF", again, scale);

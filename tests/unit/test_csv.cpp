@@ -21,7 +21,8 @@ class CsvTempDir {
  public:
   CsvTempDir() {
     std::random_device device;
-    path_ = fs::temp_directory_path() / ("motionlab_csv_test_" + std::to_string(device()) + std::to_string(device()));
+    path_ = fs::temp_directory_path() /
+            ("motionlab_csv_test_" + std::to_string(device()) + std::to_string(device()));
     fs::create_directories(path_);
   }
   ~CsvTempDir() {
@@ -36,7 +37,10 @@ class CsvTempDir {
     out << content;
     return file(name);
   }
-  size_t entryCount() const { return static_cast<size_t>(std::distance(fs::directory_iterator(path_), fs::directory_iterator())); }
+  size_t entryCount() const {
+    return static_cast<size_t>(
+        std::distance(fs::directory_iterator(path_), fs::directory_iterator()));
+  }
 
  private:
   fs::path path_;
@@ -54,7 +58,8 @@ std::string slurp(const std::string& path) {
 TEST(Csv, ReadsHeaderTextColumnsQuotesAndNumbers) {
   CsvTempDir dir;
   const std::string path = dir.write("table.csv",
-                                     "\xEF\xBB\xBF" "trial, \"odd, name\" ,x\r\n"
+                                     "\xEF\xBB\xBF"
+                                     "trial, \"odd, name\" ,x\r\n"
                                      "35_01 , 1.5, -2e-3\r\n"
                                      "\"say \"\"hi\"\"\",+3,4\r\n"
                                      "\r\n");
@@ -110,7 +115,8 @@ TEST(Csv, WriterUses17SignificantDigitsAndRoundTripsExactly) {
   std::uniform_int_distribution<int> exponent(-300, 300);
   Eigen::MatrixXd values(40, 5);
   for (Eigen::Index r = 0; r < values.rows(); ++r)
-    for (Eigen::Index c = 0; c < values.cols(); ++c) values(r, c) = std::ldexp(uniform(generator), exponent(generator));
+    for (Eigen::Index c = 0; c < values.cols(); ++c)
+      values(r, c) = std::ldexp(uniform(generator), exponent(generator));
   values(0, 0) = std::numeric_limits<double>::denorm_min();
   values(0, 1) = std::numeric_limits<double>::max();
   values(0, 2) = -0.0;
@@ -126,7 +132,8 @@ TEST(Csv, WriterUses17SignificantDigitsAndRoundTripsExactly) {
   ASSERT_EQ(table.values.rows(), values.rows());
   ASSERT_EQ(table.values.cols(), values.cols());
   for (Eigen::Index r = 0; r < values.rows(); ++r)
-    for (Eigen::Index c = 0; c < values.cols(); ++c) EXPECT_EQ(table.values(r, c), values(r, c)) << r << "," << c;
+    for (Eigen::Index c = 0; c < values.cols(); ++c)
+      EXPECT_EQ(table.values(r, c), values(r, c)) << r << "," << c;
   EXPECT_TRUE(std::signbit(table.values(0, 2)));
   EXPECT_EQ(dir.entryCount(), 1u);  // no temporary left behind
 }
@@ -148,7 +155,8 @@ TEST(Csv, WriterRejectsBadInputAndLeavesTheOldFileUntouched) {
   EXPECT_THROW(writeCsvFile(path, {"a"}, bad), std::invalid_argument);
   EXPECT_EQ(slurp(path), "a\n1\n");
   EXPECT_EQ(dir.entryCount(), 1u);
-  EXPECT_THROW(writeCsvFile(dir.file("no/such/folder/x.csv"), {"a"}, Eigen::MatrixXd::Zero(1, 1)), ParseError);
+  EXPECT_THROW(writeCsvFile(dir.file("no/such/folder/x.csv"), {"a"}, Eigen::MatrixXd::Zero(1, 1)),
+               ParseError);
 }
 
 TEST(Csv, BadInputCorpusThrowsParseErrorWithFileAndLine) {
@@ -218,7 +226,8 @@ TEST(Csv, WritesALeadingTextColumnThatReadsBack) {
   EXPECT_EQ(table.values, values);
 
   std::ostringstream sink;
-  EXPECT_THROW(writeCsv(sink, {"x", "y"}, values, names), std::invalid_argument);  // text column unnamed
+  EXPECT_THROW(writeCsv(sink, {"x", "y"}, values, names),
+               std::invalid_argument);  // text column unnamed
   EXPECT_THROW(writeCsv(sink, columns, values, {"a", "b"}), std::invalid_argument);
   EXPECT_THROW(writeCsv(sink, columns, values, {"a", "b", "line\nbreak"}), std::invalid_argument);
   Eigen::MatrixXd bad = values;

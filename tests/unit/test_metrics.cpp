@@ -12,7 +12,6 @@ using namespace motionlab;
 
 namespace {
 
-
 Eigen::VectorXd taylorScaleWith(std::initializer_list<std::pair<int, double>> entries) {
   Eigen::VectorXd scale = Eigen::VectorXd::Ones(59);
   for (const auto& [index, value] : entries) scale(index) = value;
@@ -22,7 +21,8 @@ Eigen::VectorXd taylorScaleWith(std::initializer_list<std::pair<int, double>> en
 // |value - printed| <= half a unit of the printed value's last decimal.
 void expectPrinted(double value, double printed, int decimals, const char* what) {
   const double halfUnit = 0.5 * std::pow(10.0, -decimals);
-  EXPECT_LE(std::abs(value - printed), halfUnit) << what << ": " << value << " vs printed " << printed;
+  EXPECT_LE(std::abs(value - printed), halfUnit)
+      << what << ": " << value << " vs printed " << printed;
 }
 
 }  // namespace
@@ -54,13 +54,16 @@ TEST(Metrics, TaylorScaledAndRmsAngleErrorsOnAHandComputedExample) {
 TEST(Metrics, RejectsInconsistentInput) {
   const Eigen::VectorXd scale = Eigen::VectorXd::Ones(59);
   const Eigen::MatrixXd a = Eigen::MatrixXd::Zero(3, 2);
-  EXPECT_THROW(taylorAngleErrors(a, Eigen::MatrixXd::Zero(3, 3), {0, 1}, scale), std::invalid_argument);
+  EXPECT_THROW(taylorAngleErrors(a, Eigen::MatrixXd::Zero(3, 3), {0, 1}, scale),
+               std::invalid_argument);
   EXPECT_THROW(taylorAngleErrors(a, a, {0}, scale), std::invalid_argument);
   EXPECT_THROW(taylorAngleErrors(a, a, {0, 0}, scale), std::invalid_argument);
-  EXPECT_THROW(taylorAngleErrors(a, a, {0, 50}, scale), std::invalid_argument);  // root column: no Taylor scale
+  EXPECT_THROW(taylorAngleErrors(a, a, {0, 50}, scale),
+               std::invalid_argument);  // root column: no Taylor scale
   EXPECT_THROW(taylorAngleErrors(a, a, {-1, 2}, scale), std::invalid_argument);
   EXPECT_THROW(taylorAngleErrors(a, a, {0, 1}, Eigen::VectorXd::Ones(50)), std::invalid_argument);
-  EXPECT_THROW(taylorAngleErrors(Eigen::MatrixXd(0, 0), Eigen::MatrixXd(0, 0), {}, scale), std::invalid_argument);
+  EXPECT_THROW(taylorAngleErrors(Eigen::MatrixXd(0, 0), Eigen::MatrixXd(0, 0), {}, scale),
+               std::invalid_argument);
   Eigen::MatrixXd nan = a;
   nan(1, 1) = std::nan("");
   EXPECT_THROW(taylorAngleErrors(nan, a, {0, 1}, scale), std::invalid_argument);
@@ -71,7 +74,8 @@ TEST(NearestNeighbour, NearestRowsMatchesBruteForceAndBreaksTiesLow) {
   std::normal_distribution<double> normal(0.0, 1.0);
   Eigen::MatrixXd reference(300, 7);
   Eigen::MatrixXd queries(50, 7);
-  for (Eigen::Index i = 0; i < reference.size(); ++i) reference.data()[i] = 100.0 + normal(generator);
+  for (Eigen::Index i = 0; i < reference.size(); ++i)
+    reference.data()[i] = 100.0 + normal(generator);
   for (Eigen::Index i = 0; i < queries.size(); ++i) queries.data()[i] = 100.0 + normal(generator);
   reference.row(200) = reference.row(17);  // an exact duplicate: index 17 must win
   queries.row(5) = reference.row(17);
@@ -80,7 +84,8 @@ TEST(NearestNeighbour, NearestRowsMatchesBruteForceAndBreaksTiesLow) {
   for (Eigen::Index q = 0; q < queries.rows(); ++q) {
     int best = 0;
     for (Eigen::Index r = 1; r < reference.rows(); ++r)
-      if ((reference.row(r) - queries.row(q)).squaredNorm() < (reference.row(best) - queries.row(q)).squaredNorm())
+      if ((reference.row(r) - queries.row(q)).squaredNorm() <
+          (reference.row(best) - queries.row(q)).squaredNorm())
         best = static_cast<int>(r);
     EXPECT_EQ(nearest[static_cast<size_t>(q)], best) << q;
   }
@@ -101,7 +106,8 @@ TEST(NearestNeighbour, ReconstructionOnATinyExampleByHand) {
       0.0, 0.0, 0.4;      // nearest: train row 0
   const Eigen::VectorXd scale = Eigen::VectorXd::Ones(59);
   for (const NeighbourSpace space : {NeighbourSpace::Normalised, NeighbourSpace::CentredOriginal}) {
-    const NearestNeighbourReconstruction result = nearestNeighbourReconstruction(train, test, {0, 1}, scale, space, 1);
+    const NearestNeighbourReconstruction result =
+        nearestNeighbourReconstruction(train, test, {0, 1}, scale, space, 1);
     EXPECT_EQ(result.neighbours, (std::vector<int>{2, 0}));
     ASSERT_EQ(result.predicted.rows(), 2);
     EXPECT_EQ(result.predicted(0, 0), 0.5);
@@ -113,14 +119,18 @@ TEST(NearestNeighbour, ReconstructionOnATinyExampleByHand) {
     EXPECT_NEAR(result.errors.taylorScaled, sumSquares / 2.0, 1e-9);
     EXPECT_NEAR(result.errors.rmsAngleDegrees, std::sqrt(sumSquares / 4.0), 1e-12);
   }
-  EXPECT_THROW(nearestNeighbourReconstruction(train, test, {}, scale, NeighbourSpace::Normalised, 1),
-               std::invalid_argument);
-  EXPECT_THROW(nearestNeighbourReconstruction(train, test, {0, 1, 2}, scale, NeighbourSpace::Normalised, 1),
-               std::invalid_argument);
-  EXPECT_THROW(nearestNeighbourReconstruction(train, test, {0, 3}, scale, NeighbourSpace::Normalised, 1),
-               std::invalid_argument);
-  EXPECT_THROW(nearestNeighbourReconstruction(train, test, {0}, scale, NeighbourSpace::Normalised, 3),
-               std::invalid_argument);
+  EXPECT_THROW(
+      nearestNeighbourReconstruction(train, test, {}, scale, NeighbourSpace::Normalised, 1),
+      std::invalid_argument);
+  EXPECT_THROW(
+      nearestNeighbourReconstruction(train, test, {0, 1, 2}, scale, NeighbourSpace::Normalised, 1),
+      std::invalid_argument);
+  EXPECT_THROW(
+      nearestNeighbourReconstruction(train, test, {0, 3}, scale, NeighbourSpace::Normalised, 1),
+      std::invalid_argument);
+  EXPECT_THROW(
+      nearestNeighbourReconstruction(train, test, {0}, scale, NeighbourSpace::Normalised, 3),
+      std::invalid_argument);
 }
 
 TEST(NearestNeighbour, SpacesDifferWhenColumnScalesDiffer) {
@@ -136,8 +146,10 @@ TEST(NearestNeighbour, SpacesDifferWhenColumnScalesDiffer) {
   // Centred: row 0 at 0.01 + 1 beats row 1 at 0 + 4. Normalised (scales ~17.3 and ~0.198):
   // row 0 at ~3.04 loses to row 1 at ~0.157.
   const Eigen::VectorXd scale = Eigen::VectorXd::Ones(59);
-  const auto normalised = nearestNeighbourReconstruction(train, test, {2}, scale, NeighbourSpace::Normalised, 0);
-  const auto centred = nearestNeighbourReconstruction(train, test, {2}, scale, NeighbourSpace::CentredOriginal, 0);
+  const auto normalised =
+      nearestNeighbourReconstruction(train, test, {2}, scale, NeighbourSpace::Normalised, 0);
+  const auto centred =
+      nearestNeighbourReconstruction(train, test, {2}, scale, NeighbourSpace::CentredOriginal, 0);
   EXPECT_EQ(normalised.neighbours, (std::vector<int>{1}));
   EXPECT_EQ(centred.neighbours, (std::vector<int>{0}));
   EXPECT_EQ(normalised.predicted(0, 0), 6.0);
@@ -151,8 +163,8 @@ TEST(NearestNeighbour, ReproducesThePublishedCmu35Figures) {
   ASSERT_EQ(split.train.values.rows(), 2613);
   ASSERT_EQ(split.test.values.rows(), 124);
   const auto run = [&](const std::vector<int>& block, NeighbourSpace space) {
-    const NearestNeighbourReconstruction result =
-        nearestNeighbourReconstruction(split.train.values, split.test.values, block, benchmark.taylorScale, space);
+    const NearestNeighbourReconstruction result = nearestNeighbourReconstruction(
+        split.train.values, split.test.values, block, benchmark.taylorScale, space);
     EXPECT_EQ(result.predicted.rows(), 62);
     EXPECT_EQ(result.predicted.cols(), static_cast<Eigen::Index>(block.size()));
     EXPECT_EQ(result.neighbours.size(), 62u);
@@ -164,8 +176,9 @@ TEST(NearestNeighbour, ReproducesThePublishedCmu35Figures) {
   const TaylorAngleErrors bodyScaled = run(bodyIndices(), NeighbourSpace::CentredOriginal);
   std::printf("NN normalised: leg SC %.17g RA %.17g body SC %.17g RA %.17g\n", legNn.taylorScaled,
               legNn.rmsAngleDegrees, bodyNn.taylorScaled, bodyNn.rmsAngleDegrees);
-  std::printf("NN centred:    leg SC %.17g RA %.17g body SC %.17g RA %.17g\n", legScaled.taylorScaled,
-              legScaled.rmsAngleDegrees, bodyScaled.taylorScaled, bodyScaled.rmsAngleDegrees);
+  std::printf("NN centred:    leg SC %.17g RA %.17g body SC %.17g RA %.17g\n",
+              legScaled.taylorScaled, legScaled.rmsAngleDegrees, bodyScaled.taylorScaled,
+              bodyScaled.rmsAngleDegrees);
   expectPrinted(legNn.taylorScaled, 13.498, 3, "NN leg SC");
   expectPrinted(legNn.rmsAngleDegrees, 4.4436, 4, "NN leg RA");
   expectPrinted(bodyNn.taylorScaled, 20.856, 3, "NN body SC");

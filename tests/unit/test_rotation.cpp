@@ -17,7 +17,8 @@ TEST(Rotation, ParsesOrdersAndRejectsNonPermutations) {
 
 TEST(Rotation, XyzMeansXAppliedFirst) {
   const Eigen::Vector3d angles(0.3, -0.7, 1.1);
-  const Eigen::Matrix3d expected = axisRotation(2, 1.1) * axisRotation(1, -0.7) * axisRotation(0, 0.3);
+  const Eigen::Matrix3d expected =
+      axisRotation(2, 1.1) * axisRotation(1, -0.7) * axisRotation(0, 0.3);
   EXPECT_LT((eulerToMatrix(angles, parseRotationOrder("XYZ")) - expected).norm(), 1e-15);
 }
 
@@ -29,10 +30,11 @@ TEST(Rotation, EulerRoundTripInEveryOrderIncludingGimbalLock) {
     for (int trial = 0; trial < 500; ++trial) {
       Eigen::Vector3d angles(uniform(generator), uniform(generator), uniform(generator));
       if (trial % 4 == 0) angles[order[1]] = (trial % 8 == 0 ? 1 : -1) * kPi / 2;  // exact lock
-      if (trial % 4 == 1) angles[order[1]] = kPi / 2 - 1e-9;                      // near lock
+      if (trial % 4 == 1) angles[order[1]] = kPi / 2 - 1e-9;                       // near lock
       const Eigen::Matrix3d rotation = eulerToMatrix(angles, order);
       const Eigen::Vector3d recovered = matrixToEuler(rotation, order);
-      EXPECT_LT((eulerToMatrix(recovered, order) - rotation).norm(), 1e-13) << name << " trial " << trial;
+      EXPECT_LT((eulerToMatrix(recovered, order) - rotation).norm(), 1e-13)
+          << name << " trial " << trial;
       EXPECT_LE(std::abs(recovered[order[1]]), kPi / 2 + 1e-12);
     }
   }
