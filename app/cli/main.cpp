@@ -233,14 +233,15 @@ int convert(const std::vector<std::string>& args) {
 
 // ---- baseline and demo --------------------------------------------------------------------
 
+// The survey's figures as it prints them (its precision, not ours).
 struct PublishedRow {
-  double legSc, legRa, bodySc, bodyRa;
+  std::string legSc, legRa, bodySc, bodyRa;
 };
 // The survey's Table 1 prints the normalised-distance figures under "NN sc." and the
 // centred-units ones under "NN" (see PREPROCESSING.md section 6); we name them by what
 // they compute and show the survey's label beside them.
-const std::map<std::string, PublishedRow> kPublished = {{"nn", {13.5, 4.44, 20.8, 2.62}},
-                                                        {"nn-scaled", {14.0, 4.11, 30.9, 3.20}}};
+const std::map<std::string, PublishedRow> kPublished = {{"nn", {"13.5", "4.44", "20.8", "2.62"}},
+                                                        {"nn-scaled", {"14.0", "4.11", "30.9", "3.20"}}};
 
 NeighbourSpace spaceOf(const std::string& method) {
   return method == "nn" ? NeighbourSpace::Normalised : NeighbourSpace::CentredOriginal;
