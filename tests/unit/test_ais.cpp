@@ -1,0 +1,194 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "core/ais.h"
+#include "core/crbm.h"
+#include "core/progress.h"
+#include "core/rbm.h"
+
+using namespace motionlab;
+
+namespace {
+
+Rbm randomModel(VisibleUnits units, int d, int h, double weightStd, double biasStd, std::uint64_t seed) {
+  Rbm rbm = randomRbm(units, d, h, weightStd, seed);
+  std::mt19937_64 rng(seed + 100);
+  std::normal_distribution<double> normal(0.0, biasStd);
+  for (int i = 0; i < d; ++i) rbm.b(i) = normal(rng);
+  for (int j = 0; j < h; ++j) rbm.c(j) = normal(rng);
+  return rbm;
+}
+
+Eigen::MatrixXd randomBinary(int rows, int cols, double p, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::bernoulli_distribution on(p);
+  Eigen::MatrixXd m(rows, cols);
+  for (Eigen::Index i = 0; i < m.size(); ++i) m.data()[i] = on(rng) ? 1.0 : 0.0;
+  return m;
+}
+
+class CancelImmediately : public ProgressObserver {
+ public:
+  bool cancelRequested() const override { return true; }
+};
+
+}  // namespace
+
+TEST(Ais, DefaultScheduleHasTheDocumentedShape) {
+  const std::vector<double> betas = defaultAisSchedule();
+  ASSERT_EQ(betas.size(), 14501u);
+  EXPECT_EQ(betas.front(), 0.0);
+  EXPECT_EQ(betas.back(), 1.0);
+  EXPECT_NEAR(betas[500], 0.5, 1e-15);
+  EXPECT_NEAR(betas[4500], 0.9, 1e-15);
+  EXPECT_NEAR(betas[1] - betas[0], 1e-3, 1e-15);
+  EXPECT_NEAR(betas[14500] - betas[14499], 1e-5, 1e-12);
+  for (std::size_t i = 1; i < betas.size(); ++i) ASSERT_GT(betas[i], betas[i - 1]);
+  const std::vector<double> shortSchedule = aisSchedule(290);
+  EXPECT_EQ(shortSchedule.size(), 291u);
+  EXPECT_EQ(shortSchedule.back(), 1.0);
+}
+
+// Statistically meaningful: five random models with non-trivial weights, fixed seeds, and the
+// exact value must lie inside AIS's own +/- 3 sigma band, which must also be narrow.
+TEST(Ais, BinaryRbmAgreesWithExactEnumerationWithinItsBand) {
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const Rbm rbm = randomModel(VisibleUnits::Binary, 24, 12 + static_cast<int>(seed), 0.5, 0.5, seed);
+    const double exact = exactLogPartition(rbm);
+    AisOptions options;
+    options.chains = 100;
+    options.betas = aisSchedule(4000);
+    options.seed = seed;
+    const AisEstimate e = aisBinaryRbm(rbm, baseRateVisibleBias(randomBinary(200, 24, 0.4, seed)), options);
+    EXPECT_FALSE(e.cancelled);
+    EXPECT_EQ(e.logWeights.size(), 100);
+    EXPECT_LE(e.logZLow, exact) << "seed " << seed << " AIS " << e.logZ << " exact " << exact;
+    EXPECT_GE(e.logZHigh, exact) << "seed " << seed << " AIS " << e.logZ << " exact " << exact;
+    EXPECT_LT(e.logZHigh - e.logZLow, 0.5) << "band too wide to mean anything, seed " << seed;
+    EXPECT_NEAR(e.logZ, exact, 0.2);
+  }
+}
+
+TEST(Ais, GaussianConditionedModelsAgreeWithClosedFormPerFrame) {
+  const int D = 8, H = 12, frames = 6;
+  const Rbm shared = randomModel(VisibleUnits::Gaussian, D, H, 0.3, 0.5, 21);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> normal(0.0, 0.7);
+  Eigen::MatrixXd vb(frames, D), hb(frames, H);
+  for (Eigen::Index i = 0; i < vb.size(); ++i) vb.data()[i] = normal(rng);
+  for (Eigen::Index i = 0; i < hb.size(); ++i) hb.data()[i] = normal(rng);
+  AisOptions options;
+  options.chains = 100;
+  options.betas = aisSchedule(3000);
+  options.seed = 9;
+  const AisBatchEstimate batch = aisGaussian(shared.W, vb, hb, options);
+  ASSERT_EQ(batch.frames.size(), static_cast<std::size_t>(frames));
+  for (int f = 0; f < frames; ++f) {
+    Rbm frameModel = shared;
+    frameModel.b = vb.row(f).transpose();
+    frameModel.c = hb.row(f).transpose();
+    const double exact = exactLogPartition(frameModel);
+    const AisEstimate& e = batch.frames[static_cast<std::size_t>(f)];
+    EXPECT_LE(e.logZLow, exact) << "frame " << f << " AIS " << e.logZ << " exact " << exact;
+    EXPECT_GE(e.logZHigh, exact) << "frame " << f << " AIS " << e.logZ << " exact " << exact;
+    EXPECT_LT(e.logZHigh - e.logZLow, 0.3);
+  }
+  // The single-model entry point.
+  Rbm first = shared;
+  first.b = vb.row(0).transpose();
+  first.c = hb.row(0).transpose();
+  const AisEstimate single = aisGaussianRbm(first, options);
+  const double exact = exactLogPartition(first);
+  EXPECT_LE(single.logZLow, exact);
+  EXPECT_GE(single.logZHigh, exact);
+}
+
+TEST(Ais, CrbmHeldOutLikelihoodMatchesExactPerFrame) {
+  CdTrainingOptions init;
+  init.initialWeightStd = 0.3;
+  init.seed = 4;
+  std::vector<Sequence> seqs(2);
+  std::mt19937_64 rng(8);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (auto& s : seqs) {
+    s.frames.resize(7, 5);
+    for (Eigen::Index i = 0; i < s.frames.size(); ++i) s.frames.data()[i] = normal(rng);
+  }
+  seqs[0].name = "a";
+  seqs[1].name = "b";
+  const Crbm crbm = initCrbm(seqs, 2, 10, init);
+  AisOptions options;
+  options.chains = 100;
+  options.betas = aisSchedule(2000);
+  const CrbmLogLikelihood ll = crbmLogLikelihood(crbm, seqs, options);
+  ASSERT_EQ(ll.logLikelihood.size(), 10);  // (7 - 2) usable frames per sequence
+  const CrbmFrames frames = crbmUsableFrames(crbm, seqs);
+  for (Eigen::Index t = 0; t < 10; ++t) {
+    const Rbm conditioned = conditionedRbm(crbm, frames.history.row(t).transpose());
+    const double exact = exactLogLikelihood(conditioned, frames.visible.row(t))(0);
+    EXPECT_LE(ll.low(t), exact) << t;
+    EXPECT_GE(ll.high(t), exact) << t;
+  }
+  EXPECT_NEAR(ll.meanLogLikelihood, ll.logLikelihood.mean(), 1e-12);
+  EXPECT_NEAR(ll.logJacobian, -crbm.normalisation.scale.array().log().sum(), 1e-12);
+}
+
+TEST(Ais, RunsCombineIncrementallyAndDoNotDependOnThreadCount) {
+  const Rbm rbm = randomModel(VisibleUnits::Binary, 16, 10, 0.5, 0.5, 3);
+  const Eigen::VectorXd base = baseRateVisibleBias(randomBinary(100, 16, 0.5, 1));
+  AisOptions few;
+  few.chains = 30;
+  few.betas = aisSchedule(1500);
+  few.seed = 1;
+  AisOptions more = few;
+  more.chains = 300;  // two blocks of chains
+  more.seed = 2;
+  const AisEstimate a = aisBinaryRbm(rbm, base, few);
+  AisOptions oneThread = more, twoThreads = more;
+  oneThread.threads = 1;
+  twoThreads.threads = 2;
+  const AisEstimate b1 = aisBinaryRbm(rbm, base, oneThread);
+  const AisEstimate b2 = aisBinaryRbm(rbm, base, twoThreads);
+  ASSERT_EQ(b1.logWeights.size(), 300);
+  EXPECT_EQ((b1.logWeights - b2.logWeights).cwiseAbs().maxCoeff(), 0.0);
+  const AisEstimate both = combineAisRuns(a, b1);
+  EXPECT_EQ(both.logWeights.size(), 330);
+  EXPECT_NEAR(both.logZ, aisEstimateFromWeights(a.logZBase, both.logWeights).logZ, 1e-12);
+  // More chains: a narrower band, and still containing the truth.
+  const double exact = exactLogPartition(rbm);
+  EXPECT_LT(both.logZHigh - both.logZLow, a.logZHigh - a.logZLow);
+  EXPECT_LE(both.logZLow, exact);
+  EXPECT_GE(both.logZHigh, exact);
+}
+
+TEST(Ais, BadOptionsThrowAndCancellationIsReported) {
+  const Rbm rbm = randomModel(VisibleUnits::Binary, 6, 4, 0.5, 0.5, 3);
+  const Eigen::VectorXd base = Eigen::VectorXd::Zero(6);
+  AisOptions o;
+  o.chains = 0;
+  try {
+    aisBinaryRbm(rbm, base, o);
+    ADD_FAILURE() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("chains must be >= 1, got 0"), std::string::npos) << e.what();
+  }
+  o = {};
+  o.betas = {0.0, 0.5, 0.9};
+  try {
+    aisBinaryRbm(rbm, base, o);
+    ADD_FAILURE() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("0 .. 0.9"), std::string::npos) << e.what();
+  }
+  o.betas = {0.0, 0.6, 0.5, 1.0};
+  EXPECT_THROW(aisBinaryRbm(rbm, base, o), std::invalid_argument);
+  EXPECT_THROW(aisBinaryRbm(rbm, Eigen::VectorXd::Zero(5), AisOptions{}), std::invalid_argument);
+  EXPECT_THROW(aisGaussianRbm(rbm, AisOptions{}), std::invalid_argument);  // binary model
+  EXPECT_THROW(aisSchedule(2), std::invalid_argument);
+  CancelImmediately cancel;
+  const AisEstimate e = aisBinaryRbm(rbm, base, AisOptions{}, &cancel);
+  EXPECT_TRUE(e.cancelled);
+  EXPECT_TRUE(std::isnan(e.logZ));
+}
