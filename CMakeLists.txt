@@ -47,6 +47,11 @@ if(MOTIONLAB_BUILD_GUI)
   add_subdirectory(app/gui)
 endif()
 
+option(MOTIONLAB_BUILD_BENCHMARKS "Build the benchmark programs (bench/)" ON)
+if(MOTIONLAB_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
 if(MOTIONLAB_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -83,7 +83,8 @@ void sigmoidInPlace(Eigen::MatrixBase<Derived>& x) {
   x.array() = (1.0 + (-x.array()).exp()).inverse();
 }
 
-void bernoulli(const Eigen::MatrixXd& p, Eigen::MatrixXd& uniform, Eigen::MatrixXd& out, FastRng& rng) {
+void bernoulli(const Eigen::MatrixXd& p, Eigen::MatrixXd& uniform, Eigen::MatrixXd& out,
+               FastRng& rng) {
   rng.fillUniform(uniform);
   out = (uniform.array() < p.array()).cast<double>().matrix();
 }
@@ -92,8 +93,8 @@ void bernoulli(const Eigen::MatrixXd& p, Eigen::MatrixXd& uniform, Eigen::Matrix
 // reports progress (ticks done / totalTicks) and forwards cancellation. Returns false if
 // cancelled.
 template <typename Work>
-bool runBlocks(int blocks, int threads, long long totalTicks, ProgressObserver* observer, const std::string& what,
-               Work work) {
+bool runBlocks(int blocks, int threads, long long totalTicks, ProgressObserver* observer,
+               const std::string& what, Work work) {
   std::atomic<int> nextBlock{0};
   std::atomic<long long> ticks{0};
   std::atomic<bool> cancel{false};
@@ -102,7 +103,8 @@ bool runBlocks(int blocks, int threads, long long totalTicks, ProgressObserver* 
   std::mutex failureMutex;
   auto worker = [&]() {
     try {
-      for (int block = nextBlock++; block < blocks && !cancel.load(); block = nextBlock++) work(block, ticks, cancel);
+      for (int block = nextBlock++; block < blocks && !cancel.load(); block = nextBlock++)
+        work(block, ticks, cancel);
     } catch (...) {
       std::lock_guard<std::mutex> lock(failureMutex);
       if (!failure) failure = std::current_exception();
@@ -122,7 +124,8 @@ bool runBlocks(int blocks, int threads, long long totalTicks, ProgressObserver* 
         userCancelled = true;
         cancel.store(true);
       }
-      observer->progress(static_cast<double>(ticks.load()) / static_cast<double>(std::max(1LL, totalTicks)), what);
+      observer->progress(
+          static_cast<double>(ticks.load()) / static_cast<double>(std::max(1LL, totalTicks)), what);
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
   }
@@ -151,11 +154,14 @@ constexpr int kTickEvery = 128;
 }  // namespace
 
 void AisOptions::validate() const {
-  if (chains < 1) throw std::invalid_argument("AIS chains must be >= 1, got " + std::to_string(chains));
-  if (threads < 0) throw std::invalid_argument("AIS threads must be >= 0, got " + std::to_string(threads));
+  if (chains < 1)
+    throw std::invalid_argument("AIS chains must be >= 1, got " + std::to_string(chains));
+  if (threads < 0)
+    throw std::invalid_argument("AIS threads must be >= 0, got " + std::to_string(threads));
   if (!betas.empty()) {
     if (betas.size() < 2)
-      throw std::invalid_argument("AIS schedule needs at least 2 temperatures, got " + std::to_string(betas.size()));
+      throw std::invalid_argument("AIS schedule needs at least 2 temperatures, got " +
+                                  std::to_string(betas.size()));
     if (betas.front() != 0.0 || betas.back() != 1.0) {
       std::ostringstream out;
       out << "AIS schedule must run from 0 to 1, got " << betas.front() << " .. " << betas.back();
@@ -164,7 +170,8 @@ void AisOptions::validate() const {
     for (std::size_t i = 1; i < betas.size(); ++i) {
       if (!(betas[i] >= betas[i - 1])) {
         std::ostringstream out;
-        out << "AIS schedule must be non-decreasing, got " << betas[i - 1] << " then " << betas[i] << " at index " << i;
+        out << "AIS schedule must be non-decreasing, got " << betas[i - 1] << " then " << betas[i]
+            << " at index " << i;
         throw std::invalid_argument(out.str());
       }
     }
@@ -184,7 +191,8 @@ std::vector<double> defaultAisSchedule() {
 
 std::vector<double> aisSchedule(int transitions) {
   if (transitions < 3)
-    throw std::invalid_argument("AIS schedule needs at least 3 transitions, got " + std::to_string(transitions));
+    throw std::invalid_argument("AIS schedule needs at least 3 transitions, got " +
+                                std::to_string(transitions));
   const int n1 = std::max(1, static_cast<int>(std::lround(transitions * 500.0 / 14500.0)));
   const int n2 = std::max(1, static_cast<int>(std::lround(transitions * 4000.0 / 14500.0)));
   const int n3 = std::max(1, transitions - n1 - n2);
@@ -218,8 +226,9 @@ AisEstimate aisEstimateFromWeights(double logZBase, const Eigen::VectorXd& logWe
 AisEstimate combineAisRuns(const AisEstimate& a, const AisEstimate& b) {
   if (a.cancelled || b.cancelled) throw std::invalid_argument("cannot combine a cancelled AIS run");
   if (std::abs(a.logZBase - b.logZBase) > 1e-9 * std::max(1.0, std::abs(a.logZBase)))
-    throw std::invalid_argument("AIS runs have different base models (log Z_A " + std::to_string(a.logZBase) + " vs " +
-                                std::to_string(b.logZBase) + ")");
+    throw std::invalid_argument("AIS runs have different base models (log Z_A " +
+                                std::to_string(a.logZBase) + " vs " + std::to_string(b.logZBase) +
+                                ")");
   Eigen::VectorXd w(a.logWeights.size() + b.logWeights.size());
   w << a.logWeights, b.logWeights;
   return aisEstimateFromWeights(a.logZBase, w);
@@ -227,31 +236,37 @@ AisEstimate combineAisRuns(const AisEstimate& a, const AisEstimate& b) {
 
 AisBatchEstimate combineAisRuns(const AisBatchEstimate& a, const AisBatchEstimate& b) {
   if (a.frames.size() != b.frames.size())
-    throw std::invalid_argument("AIS batch runs cover different frame counts (" + std::to_string(a.frames.size()) +
-                                " vs " + std::to_string(b.frames.size()) + ")");
+    throw std::invalid_argument("AIS batch runs cover different frame counts (" +
+                                std::to_string(a.frames.size()) + " vs " +
+                                std::to_string(b.frames.size()) + ")");
   AisBatchEstimate out;
-  for (std::size_t f = 0; f < a.frames.size(); ++f) out.frames.push_back(combineAisRuns(a.frames[f], b.frames[f]));
+  for (std::size_t f = 0; f < a.frames.size(); ++f)
+    out.frames.push_back(combineAisRuns(a.frames[f], b.frames[f]));
   return out;
 }
 
 Eigen::VectorXd baseRateVisibleBias(const Eigen::MatrixXd& data, double smoothing) {
   if (data.rows() < 1 || data.cols() < 1) throw std::invalid_argument("base-rate data are empty");
   if (!(smoothing > 0.0) || !std::isfinite(smoothing))
-    throw std::invalid_argument("base-rate smoothing must be > 0, got " + std::to_string(smoothing));
+    throw std::invalid_argument("base-rate smoothing must be > 0, got " +
+                                std::to_string(smoothing));
   if (!data.allFinite() || data.minCoeff() < 0.0 || data.maxCoeff() > 1.0)
     throw std::invalid_argument("base-rate data must be finite and lie in [0, 1]");
-  const Eigen::ArrayXd p = (data.colwise().mean().transpose().array() + smoothing) / (1.0 + 2.0 * smoothing);
+  const Eigen::ArrayXd p =
+      (data.colwise().mean().transpose().array() + smoothing) / (1.0 + 2.0 * smoothing);
   return (p / (1.0 - p)).log().matrix();
 }
 
-AisEstimate aisBinaryRbm(const Rbm& rbm, const Eigen::VectorXd& baseVisibleBias, const AisOptions& options,
-                         ProgressObserver* observer) {
+AisEstimate aisBinaryRbm(const Rbm& rbm, const Eigen::VectorXd& baseVisibleBias,
+                         const AisOptions& options, ProgressObserver* observer) {
   rbm.validate();
   options.validate();
-  if (rbm.visible != VisibleUnits::Binary) throw std::invalid_argument("aisBinaryRbm needs a binary RBM");
+  if (rbm.visible != VisibleUnits::Binary)
+    throw std::invalid_argument("aisBinaryRbm needs a binary RBM");
   if (baseVisibleBias.size() != rbm.visibleCount() || !baseVisibleBias.allFinite())
-    throw std::invalid_argument("base visible bias must have " + std::to_string(rbm.visibleCount()) +
-                                " finite entries, got " + std::to_string(baseVisibleBias.size()));
+    throw std::invalid_argument("base visible bias must have " +
+                                std::to_string(rbm.visibleCount()) + " finite entries, got " +
+                                std::to_string(baseVisibleBias.size()));
   const std::vector<double> betas = options.betas.empty() ? defaultAisSchedule() : options.betas;
   const int K = static_cast<int>(betas.size()) - 1;
   const int D = rbm.visibleCount(), H = rbm.hiddenCount();
@@ -271,10 +286,12 @@ AisEstimate aisBinaryRbm(const Rbm& rbm, const Eigen::VectorXd& baseVisibleBias,
     sigmoidInPlace(pv);
     bernoulli(pv, uv, v, rng);
     for (int k = 1; k <= K; ++k) {
-      const double bk = betas[static_cast<std::size_t>(k)], bprev = betas[static_cast<std::size_t>(k - 1)];
+      const double bk = betas[static_cast<std::size_t>(k)],
+                   bprev = betas[static_cast<std::size_t>(k - 1)];
       x.noalias() = v * rbm.W;
       x.rowwise() += rbm.c.transpose();
-      // log p*_k(v) - log p*_{k-1}(v), p*_beta(v) = exp((1-beta) bA.v + beta b.v) prod_j (1 + e^{beta x_j})
+      // log p*_k(v) - log p*_{k-1}(v), p*_beta(v) = exp((1-beta) bA.v + beta b.v) prod_j (1 +
+      // e^{beta x_j})
       ph.array() = (bk * x.array()).max(0.0) + (-(bk * x.array()).abs()).exp().log1p() -
                    (bprev * x.array()).max(0.0) - (-(bprev * x.array()).abs()).exp().log1p();
       logw.noalias() += (bk - bprev) * (v * db);
@@ -296,8 +313,8 @@ AisEstimate aisBinaryRbm(const Rbm& rbm, const Eigen::VectorXd& baseVisibleBias,
     }
     logWeights.segment(first, n) = logw;  // disjoint segments: no lock needed
   };
-  if (!runBlocks(blocks, resolveThreads(options.threads), static_cast<long long>(K) * blocks, observer,
-                 "AIS (binary RBM)", work))
+  if (!runBlocks(blocks, resolveThreads(options.threads), static_cast<long long>(K) * blocks,
+                 observer, "AIS (binary RBM)", work))
     return cancelledEstimate();
   const double logZBase = H * kLog2 + softplus(baseVisibleBias).sum();
   return aisEstimateFromWeights(logZBase, logWeights);
@@ -310,11 +327,12 @@ AisBatchEstimate aisGaussian(const Eigen::MatrixXd& W, const Eigen::MatrixXd& vi
   const int D = static_cast<int>(W.rows()), H = static_cast<int>(W.cols());
   const int frames = static_cast<int>(visibleBias.rows());
   if (D < 1 || H < 1) throw std::invalid_argument("AIS weight matrix is empty");
-  if (frames < 1 || visibleBias.cols() != D || hiddenBias.rows() != frames || hiddenBias.cols() != H)
-    throw std::invalid_argument("AIS biases must be frames x " + std::to_string(D) + " and frames x " +
-                                std::to_string(H) + ", got " + std::to_string(visibleBias.rows()) + " x " +
-                                std::to_string(visibleBias.cols()) + " and " + std::to_string(hiddenBias.rows()) +
-                                " x " + std::to_string(hiddenBias.cols()));
+  if (frames < 1 || visibleBias.cols() != D || hiddenBias.rows() != frames ||
+      hiddenBias.cols() != H)
+    throw std::invalid_argument(
+        "AIS biases must be frames x " + std::to_string(D) + " and frames x " + std::to_string(H) +
+        ", got " + std::to_string(visibleBias.rows()) + " x " + std::to_string(visibleBias.cols()) +
+        " and " + std::to_string(hiddenBias.rows()) + " x " + std::to_string(hiddenBias.cols()));
   if (!W.allFinite() || !visibleBias.allFinite() || !hiddenBias.allFinite())
     throw std::invalid_argument("AIS model parameters contain NaN or infinite values");
   const std::vector<double> betas = options.betas.empty() ? defaultAisSchedule() : options.betas;
@@ -344,7 +362,8 @@ AisBatchEstimate aisGaussian(const Eigen::MatrixXd& W, const Eigen::MatrixXd& vi
     bernoulli(pre, uh, h, rng);  // beta = 0: h uniform
     Eigen::VectorXd logw = Eigen::VectorXd::Zero(rows);
     for (int k = 1; k <= K; ++k) {
-      const double bk = betas[static_cast<std::size_t>(k)], bprev = betas[static_cast<std::size_t>(k - 1)];
+      const double bk = betas[static_cast<std::size_t>(k)],
+                   bprev = betas[static_cast<std::size_t>(k - 1)];
       wh.noalias() = h * W.transpose();
       logw += (bk - bprev) * h.cwiseProduct(g).rowwise().sum() +
               (0.5 * (bk * bk - bprev * bprev)) * wh.rowwise().squaredNorm();
@@ -362,25 +381,29 @@ AisBatchEstimate aisGaussian(const Eigen::MatrixXd& W, const Eigen::MatrixXd& vi
         if (cancel.load()) return;
       }
     }
-    for (int f = 0; f < nf; ++f) logWeights.row(f0 + f) = logw.segment(f * chains, chains).transpose();
+    for (int f = 0; f < nf; ++f)
+      logWeights.row(f0 + f) = logw.segment(f * chains, chains).transpose();
   };
   AisBatchEstimate result;
-  if (!runBlocks(blocks, resolveThreads(options.threads), static_cast<long long>(K) * frames, observer,
-                 "AIS (Gaussian RBM, " + std::to_string(frames) + " frames)", work)) {
+  if (!runBlocks(blocks, resolveThreads(options.threads), static_cast<long long>(K) * frames,
+                 observer, "AIS (Gaussian RBM, " + std::to_string(frames) + " frames)", work)) {
     result.cancelled = true;
     result.frames.assign(static_cast<std::size_t>(frames), cancelledEstimate());
     return result;
   }
   const double logZBase = H * kLog2 + 0.5 * D * kLog2Pi;
   result.frames.reserve(static_cast<std::size_t>(frames));
-  for (int f = 0; f < frames; ++f) result.frames.push_back(aisEstimateFromWeights(logZBase, logWeights.row(f).transpose()));
+  for (int f = 0; f < frames; ++f)
+    result.frames.push_back(aisEstimateFromWeights(logZBase, logWeights.row(f).transpose()));
   return result;
 }
 
 AisEstimate aisGaussianRbm(const Rbm& rbm, const AisOptions& options, ProgressObserver* observer) {
   rbm.validate();
-  if (rbm.visible != VisibleUnits::Gaussian) throw std::invalid_argument("aisGaussianRbm needs a Gaussian RBM");
-  AisBatchEstimate batch = aisGaussian(rbm.W, rbm.b.transpose(), rbm.c.transpose(), options, observer);
+  if (rbm.visible != VisibleUnits::Gaussian)
+    throw std::invalid_argument("aisGaussianRbm needs a Gaussian RBM");
+  AisBatchEstimate batch =
+      aisGaussian(rbm.W, rbm.b.transpose(), rbm.c.transpose(), options, observer);
   return batch.frames.front();
 }
 

@@ -54,8 +54,8 @@ AisEstimate combineAisRuns(const AisEstimate& a, const AisEstimate& b);
 Eigen::VectorXd baseRateVisibleBias(const Eigen::MatrixXd& data, double smoothing = 0.05);
 
 // Binary RBM: base model W = 0, c = 0, visible biases baseVisibleBias.
-AisEstimate aisBinaryRbm(const Rbm& rbm, const Eigen::VectorXd& baseVisibleBias, const AisOptions& options,
-                         ProgressObserver* observer = nullptr);
+AisEstimate aisBinaryRbm(const Rbm& rbm, const Eigen::VectorXd& baseVisibleBias,
+                         const AisOptions& options, ProgressObserver* observer = nullptr);
 
 // Gaussian (sigma = 1) RBMs sharing W (D x H), one per row of visibleBias (frames x D) and
 // hiddenBias (frames x H): the conditioned CRBM of every frame. Base model W = 0,
@@ -68,7 +68,8 @@ struct AisBatchEstimate {
 AisBatchEstimate aisGaussian(const Eigen::MatrixXd& W, const Eigen::MatrixXd& visibleBias,
                              const Eigen::MatrixXd& hiddenBias, const AisOptions& options,
                              ProgressObserver* observer = nullptr);
-AisEstimate aisGaussianRbm(const Rbm& rbm, const AisOptions& options, ProgressObserver* observer = nullptr);
+AisEstimate aisGaussianRbm(const Rbm& rbm, const AisOptions& options,
+                           ProgressObserver* observer = nullptr);
 // Pools two batch runs frame by frame.
 AisBatchEstimate combineAisRuns(const AisBatchEstimate& a, const AisBatchEstimate& b);
 
@@ -85,6 +86,7 @@ struct CrbmLogLikelihood {
   bool cancelled = false;
 };
 CrbmLogLikelihood crbmLogLikelihood(const Crbm& crbm, const std::vector<Sequence>& sequences,
-                                    const AisOptions& options, ProgressObserver* observer = nullptr);
+                                    const AisOptions& options,
+                                    ProgressObserver* observer = nullptr);
 
 }  // namespace motionlab

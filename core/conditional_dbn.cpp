@@ -16,7 +16,8 @@ class ScaledObserver : public ProgressObserver {
   ScaledObserver(ProgressObserver* inner, double offset, double span, std::string prefix)
       : inner_(inner), offset_(offset), span_(span), prefix_(std::move(prefix)) {}
   void progress(double fraction, const std::string& message) override {
-    if (inner_ != nullptr) inner_->progress(fraction < 0 ? fraction : offset_ + span_ * fraction, prefix_ + message);
+    if (inner_ != nullptr)
+      inner_->progress(fraction < 0 ? fraction : offset_ + span_ * fraction, prefix_ + message);
   }
   bool cancelRequested() const override { return inner_ != nullptr && inner_->cancelRequested(); }
 
@@ -31,11 +32,14 @@ class ScaledObserver : public ProgressObserver {
 void ConditionalDbn::validate() const {
   layer1.validate();
   layer2.validate();
-  if (layer1.visible != VisibleUnits::Gaussian) throw std::invalid_argument("conditional DBN layer 1 must be Gaussian");
-  if (layer2.visible != VisibleUnits::Binary) throw std::invalid_argument("conditional DBN layer 2 must be binary");
+  if (layer1.visible != VisibleUnits::Gaussian)
+    throw std::invalid_argument("conditional DBN layer 1 must be Gaussian");
+  if (layer2.visible != VisibleUnits::Binary)
+    throw std::invalid_argument("conditional DBN layer 2 must be binary");
   if (layer2.visibleCount() != layer1.hiddenCount())
-    throw std::invalid_argument("conditional DBN layer 2 has " + std::to_string(layer2.visibleCount()) +
-                                " visible units, layer 1 has " + std::to_string(layer1.hiddenCount()) + " hidden units");
+    throw std::invalid_argument(
+        "conditional DBN layer 2 has " + std::to_string(layer2.visibleCount()) +
+        " visible units, layer 1 has " + std::to_string(layer1.hiddenCount()) + " hidden units");
 }
 
 Eigen::MatrixXd crbmHiddenSequence(const Crbm& crbm, const Eigen::MatrixXd& modelFrames) {
@@ -47,9 +51,11 @@ Eigen::MatrixXd crbmHiddenSequence(const Crbm& crbm, const Eigen::MatrixXd& mode
   return h;
 }
 
-ConditionalDbnTrainingReport trainConditionalDbn(ConditionalDbn& dbn, const std::vector<Sequence>& training, int order1,
+ConditionalDbnTrainingReport trainConditionalDbn(ConditionalDbn& dbn,
+                                                 const std::vector<Sequence>& training, int order1,
                                                  int hidden1, int order2, int hidden2,
-                                                 const CdTrainingOptions& options1, const CdTrainingOptions& options2,
+                                                 const CdTrainingOptions& options1,
+                                                 const CdTrainingOptions& options2,
                                                  ProgressObserver* observer) {
   options1.validate();
   options2.validate();
@@ -79,21 +85,24 @@ ConditionalDbnTrainingReport trainConditionalDbn(ConditionalDbn& dbn, const std:
   return report;
 }
 
-Eigen::MatrixXd generateConditionalDbn(const ConditionalDbn& dbn, const Eigen::MatrixXd& seedFrames, int count,
-                                       const CrbmGenerationOptions& options, ProgressObserver* observer) {
+Eigen::MatrixXd generateConditionalDbn(const ConditionalDbn& dbn, const Eigen::MatrixXd& seedFrames,
+                                       int count, const CrbmGenerationOptions& options,
+                                       ProgressObserver* observer) {
   dbn.validate();
   options.validate();
   const Crbm& l1 = dbn.layer1;
   const int n1 = l1.order, D = l1.visibleCount();
   if (seedFrames.rows() < dbn.seedLength() || seedFrames.cols() != l1.inputDimension())
-    throw std::invalid_argument("conditional DBN seed must have at least " + std::to_string(dbn.seedLength()) +
-                                " frames of " + std::to_string(l1.inputDimension()) + " channels, got " +
-                                std::to_string(seedFrames.rows()) + " x " + std::to_string(seedFrames.cols()));
+    throw std::invalid_argument(
+        "conditional DBN seed must have at least " + std::to_string(dbn.seedLength()) +
+        " frames of " + std::to_string(l1.inputDimension()) + " channels, got " +
+        std::to_string(seedFrames.rows()) + " x " + std::to_string(seedFrames.cols()));
   const Eigen::MatrixXd seed = l1.normalisation.normalise(seedFrames.bottomRows(dbn.seedLength()));
   // Layer 2 runs on the hidden sequence of the seed, then each new hidden vector drives one
   // mean-field down pass through layer 1 conditioned on the generated visible history.
   const Eigen::MatrixXd hiddenSeed = crbmHiddenSequence(l1, seed);  // layer2.order rows
-  const Eigen::MatrixXd hidden = generateCrbmModelSpace(dbn.layer2, hiddenSeed, count, options, observer);
+  const Eigen::MatrixXd hidden =
+      generateCrbmModelSpace(dbn.layer2, hiddenSeed, count, options, observer);
   Eigen::MatrixXd z(n1 + hidden.rows(), D);
   z.topRows(n1) = seed.bottomRows(n1);
   Eigen::MatrixXd p(1, l1.historyLength()), vb, hb;
@@ -116,12 +125,16 @@ ConditionalDbn loadConditionalDbn(std::istream& in) {
   std::string magic;
   int version = 0;
   if (!(in >> magic) || magic != "motionlab-cdbn")
-    throw std::runtime_error("conditional DBN file: not a MotionLab conditional DBN file (header '" + magic + "')");
+    throw std::runtime_error(
+        "conditional DBN file: not a MotionLab conditional DBN file (header '" + magic + "')");
   if (!(in >> version)) throw std::runtime_error("conditional DBN file: missing format version");
   if (version > kConditionalDbnFormatVersion)
     throw std::runtime_error("conditional DBN file: format version " + std::to_string(version) +
-                             " is newer than this program supports (" + std::to_string(kConditionalDbnFormatVersion) + ")");
-  if (version < 1) throw std::runtime_error("conditional DBN file: invalid format version " + std::to_string(version));
+                             " is newer than this program supports (" +
+                             std::to_string(kConditionalDbnFormatVersion) + ")");
+  if (version < 1)
+    throw std::runtime_error("conditional DBN file: invalid format version " +
+                             std::to_string(version));
   ConditionalDbn dbn;
   dbn.layer1 = loadCrbm(in);
   dbn.layer2 = loadCrbm(in);

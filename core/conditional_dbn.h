@@ -36,15 +36,18 @@ struct ConditionalDbnTrainingReport {
 // observer sees layer 1's epochs as fractions 0..0.5 and layer 2's as 0.5..1. Throws
 // std::invalid_argument on bad options or data, including no sequence longer than
 // order1 + order2.
-ConditionalDbnTrainingReport trainConditionalDbn(ConditionalDbn& dbn, const std::vector<Sequence>& training, int order1,
+ConditionalDbnTrainingReport trainConditionalDbn(ConditionalDbn& dbn,
+                                                 const std::vector<Sequence>& training, int order1,
                                                  int hidden1, int order2, int hidden2,
-                                                 const CdTrainingOptions& options1, const CdTrainingOptions& options2,
+                                                 const CdTrainingOptions& options1,
+                                                 const CdTrainingOptions& options2,
                                                  ProgressObserver* observer = nullptr);
 
 // Seeds with the last seedLength() rows of seedFrames (input units) and returns `count` new
 // frames (input units); reproducible for a given seed.
-Eigen::MatrixXd generateConditionalDbn(const ConditionalDbn& dbn, const Eigen::MatrixXd& seedFrames, int count,
-                                       const CrbmGenerationOptions& options, ProgressObserver* observer = nullptr);
+Eigen::MatrixXd generateConditionalDbn(const ConditionalDbn& dbn, const Eigen::MatrixXd& seedFrames,
+                                       int count, const CrbmGenerationOptions& options,
+                                       ProgressObserver* observer = nullptr);
 
 // "motionlab-cdbn 1" followed by the two CRBM sections.
 constexpr int kConditionalDbnFormatVersion = 1;

@@ -37,10 +37,13 @@ void fillNormal(Eigen::MatrixXd& m, std::mt19937_64& rng) {
 void sampleBernoulli(const Eigen::MatrixXd& p, Eigen::MatrixXd& out, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   out.resize(p.rows(), p.cols());
-  for (Eigen::Index i = 0; i < p.size(); ++i) out.data()[i] = uniform(rng) < p.data()[i] ? 1.0 : 0.0;
+  for (Eigen::Index i = 0; i < p.size(); ++i)
+    out.data()[i] = uniform(rng) < p.data()[i] ? 1.0 : 0.0;
 }
 
-std::string sizeText(Eigen::Index rows, Eigen::Index cols) { return std::to_string(rows) + " x " + std::to_string(cols); }
+std::string sizeText(Eigen::Index rows, Eigen::Index cols) {
+  return std::to_string(rows) + " x " + std::to_string(cols);
+}
 
 // The history row of frame t of z: [z_{t-1}, ..., z_{t-order}].
 template <typename Out>
@@ -50,26 +53,31 @@ void historyRow(const Eigen::MatrixXd& z, Eigen::Index t, int order, Out&& out) 
 }
 
 // Visible means given hidden states and dynamic biases.
-void visibleFromHidden(const Crbm& crbm, const Eigen::MatrixXd& h, const Eigen::MatrixXd& vb, Eigen::MatrixXd& v) {
+void visibleFromHidden(const Crbm& crbm, const Eigen::MatrixXd& h, const Eigen::MatrixXd& vb,
+                       Eigen::MatrixXd& v) {
   v.noalias() = h * crbm.W.transpose();
   v += vb;
   if (crbm.visible == VisibleUnits::Binary) sigmoidInPlace(v);
 }
 
-void hiddenFromVisible(const Crbm& crbm, const Eigen::MatrixXd& v, const Eigen::MatrixXd& hb, Eigen::MatrixXd& h) {
+void hiddenFromVisible(const Crbm& crbm, const Eigen::MatrixXd& v, const Eigen::MatrixXd& hb,
+                       Eigen::MatrixXd& h) {
   h.noalias() = v * crbm.W;
   h += hb;
   sigmoidInPlace(h);
 }
 
-std::vector<Eigen::MatrixXd> normaliseAll(const Crbm& crbm, const std::vector<Sequence>& sequences) {
+std::vector<Eigen::MatrixXd> normaliseAll(const Crbm& crbm,
+                                          const std::vector<Sequence>& sequences) {
   std::vector<Eigen::MatrixXd> out;
   out.reserve(sequences.size());
   for (const Sequence& s : sequences) {
     if (s.frames.cols() != crbm.inputDimension())
-      throw std::invalid_argument("sequence '" + s.name + "' has " + std::to_string(s.frames.cols()) +
-                                  " channels, the model expects " + std::to_string(crbm.inputDimension()));
-    if (!s.frames.allFinite()) throw std::invalid_argument("sequence '" + s.name + "' contains NaN or infinite values");
+      throw std::invalid_argument(
+          "sequence '" + s.name + "' has " + std::to_string(s.frames.cols()) +
+          " channels, the model expects " + std::to_string(crbm.inputDimension()));
+    if (!s.frames.allFinite())
+      throw std::invalid_argument("sequence '" + s.name + "' contains NaN or infinite values");
     out.push_back(crbm.normalisation.normalise(s.frames));
   }
   return out;
@@ -87,7 +95,8 @@ Eigen::VectorXd CrbmNormalisation::keptScale() const {
 
 Eigen::MatrixXd CrbmNormalisation::normalise(const Eigen::MatrixXd& frames) const {
   if (frames.cols() != inputDimension())
-    throw std::invalid_argument("frames have " + std::to_string(frames.cols()) + " columns, the normalisation expects " +
+    throw std::invalid_argument("frames have " + std::to_string(frames.cols()) +
+                                " columns, the normalisation expects " +
                                 std::to_string(inputDimension()));
   Eigen::MatrixXd z(frames.rows(), modelDimension());
   for (std::size_t i = 0; i < kept.size(); ++i) {
@@ -99,8 +108,8 @@ Eigen::MatrixXd CrbmNormalisation::normalise(const Eigen::MatrixXd& frames) cons
 
 Eigen::MatrixXd CrbmNormalisation::denormalise(const Eigen::MatrixXd& modelFrames) const {
   if (modelFrames.cols() != modelDimension())
-    throw std::invalid_argument("model frames have " + std::to_string(modelFrames.cols()) + " columns, expected " +
-                                std::to_string(modelDimension()));
+    throw std::invalid_argument("model frames have " + std::to_string(modelFrames.cols()) +
+                                " columns, expected " + std::to_string(modelDimension()));
   Eigen::MatrixXd x = mean.transpose().replicate(modelFrames.rows(), 1);
   for (std::size_t i = 0; i < kept.size(); ++i) {
     const int d = kept[i];
@@ -116,15 +125,16 @@ void CrbmNormalisation::validate() const {
   if (kept.empty()) throw std::invalid_argument("normalisation keeps no dimension");
   for (std::size_t i = 0; i < kept.size(); ++i) {
     if (kept[i] < 0 || kept[i] >= inputDimension() || (i > 0 && kept[i] <= kept[i - 1]))
-      throw std::invalid_argument("normalisation kept-dimension list is invalid at entry " + std::to_string(i) + " (" +
-                                  std::to_string(kept[i]) + ")");
+      throw std::invalid_argument("normalisation kept-dimension list is invalid at entry " +
+                                  std::to_string(i) + " (" + std::to_string(kept[i]) + ")");
   }
   if (!mean.allFinite() || !scale.allFinite() || (scale.array() <= 0.0).any())
     throw std::invalid_argument("normalisation means/scales must be finite with positive scales");
 }
 
 CrbmNormalisation CrbmNormalisation::identity(int dimension) {
-  if (dimension < 1) throw std::invalid_argument("dimension must be >= 1, got " + std::to_string(dimension));
+  if (dimension < 1)
+    throw std::invalid_argument("dimension must be >= 1, got " + std::to_string(dimension));
   CrbmNormalisation n;
   n.mean = Eigen::VectorXd::Zero(dimension);
   n.scale = Eigen::VectorXd::Ones(dimension);
@@ -133,21 +143,26 @@ CrbmNormalisation CrbmNormalisation::identity(int dimension) {
   return n;
 }
 
-CrbmNormalisation CrbmNormalisation::fit(const std::vector<Sequence>& sequences, double relativeTolerance) {
+CrbmNormalisation CrbmNormalisation::fit(const std::vector<Sequence>& sequences,
+                                         double relativeTolerance) {
   if (sequences.empty()) throw std::invalid_argument("no training sequences");
   const Eigen::Index D = sequences.front().frames.cols();
-  if (D < 1) throw std::invalid_argument("sequence '" + sequences.front().name + "' has no channels");
+  if (D < 1)
+    throw std::invalid_argument("sequence '" + sequences.front().name + "' has no channels");
   Eigen::VectorXd sum = Eigen::VectorXd::Zero(D);
   double n = 0;
   for (const Sequence& s : sequences) {
     if (s.frames.cols() != D)
-      throw std::invalid_argument("sequence '" + s.name + "' has " + std::to_string(s.frames.cols()) +
-                                  " channels, expected " + std::to_string(D));
-    if (!s.frames.allFinite()) throw std::invalid_argument("sequence '" + s.name + "' contains NaN or infinite values");
+      throw std::invalid_argument("sequence '" + s.name + "' has " +
+                                  std::to_string(s.frames.cols()) + " channels, expected " +
+                                  std::to_string(D));
+    if (!s.frames.allFinite())
+      throw std::invalid_argument("sequence '" + s.name + "' contains NaN or infinite values");
     sum += s.frames.colwise().sum().transpose();
     n += static_cast<double>(s.frames.rows());
   }
-  if (n < 2) throw std::invalid_argument("normalisation needs at least 2 frames, got " + formatNumber(n));
+  if (n < 2)
+    throw std::invalid_argument("normalisation needs at least 2 frames, got " + formatNumber(n));
   CrbmNormalisation out;
   out.mean = sum / n;
   Eigen::VectorXd sq = Eigen::VectorXd::Zero(D);
@@ -161,26 +176,35 @@ CrbmNormalisation CrbmNormalisation::fit(const std::vector<Sequence>& sequences,
       out.scale(d) = sd(d);
     }
   }
-  if (out.kept.empty()) throw std::invalid_argument("every channel of the training data is constant");
+  if (out.kept.empty())
+    throw std::invalid_argument("every channel of the training data is constant");
   return out;
 }
 
 // ---- model ---------------------------------------------------------------------------------
 
 void Crbm::validate() const {
-  if (order < 1) throw std::invalid_argument("CRBM order must be >= 1, got " + std::to_string(order));
+  if (order < 1)
+    throw std::invalid_argument("CRBM order must be >= 1, got " + std::to_string(order));
   if (W.rows() < 1 || W.cols() < 1) throw std::invalid_argument("CRBM weight matrix W is empty");
   const Eigen::Index D = W.rows(), H = W.cols(), P = static_cast<Eigen::Index>(order) * D;
   if (A.rows() != P || A.cols() != D)
-    throw std::invalid_argument("CRBM A is " + sizeText(A.rows(), A.cols()) + ", expected " + sizeText(P, D));
+    throw std::invalid_argument("CRBM A is " + sizeText(A.rows(), A.cols()) + ", expected " +
+                                sizeText(P, D));
   if (B.rows() != P || B.cols() != H)
-    throw std::invalid_argument("CRBM B is " + sizeText(B.rows(), B.cols()) + ", expected " + sizeText(P, H));
-  if (b.size() != D) throw std::invalid_argument("CRBM b has " + std::to_string(b.size()) + " entries, expected " + std::to_string(D));
-  if (c.size() != H) throw std::invalid_argument("CRBM c has " + std::to_string(c.size()) + " entries, expected " + std::to_string(H));
+    throw std::invalid_argument("CRBM B is " + sizeText(B.rows(), B.cols()) + ", expected " +
+                                sizeText(P, H));
+  if (b.size() != D)
+    throw std::invalid_argument("CRBM b has " + std::to_string(b.size()) + " entries, expected " +
+                                std::to_string(D));
+  if (c.size() != H)
+    throw std::invalid_argument("CRBM c has " + std::to_string(c.size()) + " entries, expected " +
+                                std::to_string(H));
   normalisation.validate();
   if (normalisation.modelDimension() != D)
-    throw std::invalid_argument("CRBM normalisation keeps " + std::to_string(normalisation.modelDimension()) +
-                                " dimensions, the model has " + std::to_string(D) + " visible units");
+    throw std::invalid_argument(
+        "CRBM normalisation keeps " + std::to_string(normalisation.modelDimension()) +
+        " dimensions, the model has " + std::to_string(D) + " visible units");
   if (!W.allFinite() || !A.allFinite() || !B.allFinite() || !b.allFinite() || !c.allFinite())
     throw std::invalid_argument("CRBM parameters contain NaN or infinite values");
 }
@@ -188,9 +212,13 @@ void Crbm::validate() const {
 Crbm initCrbmModelSpace(VisibleUnits visible, int dimension, int order, int hiddenCount,
                         const CdTrainingOptions& options) {
   options.validate();
-  if (order < 1) throw std::invalid_argument("CRBM order must be >= 1, got " + std::to_string(order));
-  if (hiddenCount < 1) throw std::invalid_argument("hidden unit count must be >= 1, got " + std::to_string(hiddenCount));
-  if (dimension < 1) throw std::invalid_argument("visible dimension must be >= 1, got " + std::to_string(dimension));
+  if (order < 1)
+    throw std::invalid_argument("CRBM order must be >= 1, got " + std::to_string(order));
+  if (hiddenCount < 1)
+    throw std::invalid_argument("hidden unit count must be >= 1, got " +
+                                std::to_string(hiddenCount));
+  if (dimension < 1)
+    throw std::invalid_argument("visible dimension must be >= 1, got " + std::to_string(dimension));
   Crbm crbm;
   crbm.visible = visible;
   crbm.order = order;
@@ -211,24 +239,29 @@ Crbm initCrbmModelSpace(VisibleUnits visible, int dimension, int order, int hidd
   return crbm;
 }
 
-Crbm initCrbm(const std::vector<Sequence>& training, int order, int hiddenCount, const CdTrainingOptions& options) {
+Crbm initCrbm(const std::vector<Sequence>& training, int order, int hiddenCount,
+              const CdTrainingOptions& options) {
   CrbmNormalisation normalisation = CrbmNormalisation::fit(training);
-  Crbm crbm = initCrbmModelSpace(VisibleUnits::Gaussian, normalisation.modelDimension(), order, hiddenCount, options);
+  Crbm crbm = initCrbmModelSpace(VisibleUnits::Gaussian, normalisation.modelDimension(), order,
+                                 hiddenCount, options);
   crbm.normalisation = std::move(normalisation);
   return crbm;
 }
 
 CrbmFrames usableFrames(const std::vector<Eigen::MatrixXd>& sequences, int order) {
-  if (order < 1) throw std::invalid_argument("CRBM order must be >= 1, got " + std::to_string(order));
+  if (order < 1)
+    throw std::invalid_argument("CRBM order must be >= 1, got " + std::to_string(order));
   Eigen::Index D = -1, count = 0;
   for (const auto& z : sequences) {
     if (D < 0) D = z.cols();
-    if (z.cols() != D) throw std::invalid_argument("sequences differ in width (" + std::to_string(z.cols()) + " vs " + std::to_string(D) + ")");
+    if (z.cols() != D)
+      throw std::invalid_argument("sequences differ in width (" + std::to_string(z.cols()) +
+                                  " vs " + std::to_string(D) + ")");
     count += std::max<Eigen::Index>(0, z.rows() - order);
   }
   if (count == 0)
-    throw std::invalid_argument("no sequence is longer than the model order " + std::to_string(order) +
-                                " (no usable frame)");
+    throw std::invalid_argument("no sequence is longer than the model order " +
+                                std::to_string(order) + " (no usable frame)");
   CrbmFrames out;
   out.visible.resize(count, D);
   out.history.resize(count, order * D);
@@ -249,18 +282,19 @@ CrbmFrames crbmUsableFrames(const Crbm& crbm, const std::vector<Sequence>& seque
   return usableFrames(normaliseAll(crbm, sequences), crbm.order);
 }
 
-void crbmDynamicBiases(const Crbm& crbm, const Eigen::MatrixXd& history, Eigen::MatrixXd& visibleBias,
-                       Eigen::MatrixXd& hiddenBias) {
+void crbmDynamicBiases(const Crbm& crbm, const Eigen::MatrixXd& history,
+                       Eigen::MatrixXd& visibleBias, Eigen::MatrixXd& hiddenBias) {
   if (history.cols() != crbm.historyLength())
-    throw std::invalid_argument("history rows have " + std::to_string(history.cols()) + " entries, expected " +
-                                std::to_string(crbm.historyLength()));
+    throw std::invalid_argument("history rows have " + std::to_string(history.cols()) +
+                                " entries, expected " + std::to_string(crbm.historyLength()));
   visibleBias.noalias() = history * crbm.A;
   visibleBias.rowwise() += crbm.b.transpose();
   hiddenBias.noalias() = history * crbm.B;
   hiddenBias.rowwise() += crbm.c.transpose();
 }
 
-Eigen::VectorXd crbmFreeEnergy(const Crbm& crbm, const Eigen::MatrixXd& visible, const Eigen::MatrixXd& visibleBias,
+Eigen::VectorXd crbmFreeEnergy(const Crbm& crbm, const Eigen::MatrixXd& visible,
+                               const Eigen::MatrixXd& visibleBias,
                                const Eigen::MatrixXd& hiddenBias) {
   Eigen::MatrixXd pre = visible * crbm.W + hiddenBias;
   Eigen::VectorXd f = -softplus(pre).rowwise().sum();
@@ -274,8 +308,8 @@ Eigen::VectorXd crbmFreeEnergy(const Crbm& crbm, const Eigen::MatrixXd& visible,
 
 Rbm conditionedRbm(const Crbm& crbm, const Eigen::VectorXd& historyRow) {
   if (historyRow.size() != crbm.historyLength())
-    throw std::invalid_argument("history row has " + std::to_string(historyRow.size()) + " entries, expected " +
-                                std::to_string(crbm.historyLength()));
+    throw std::invalid_argument("history row has " + std::to_string(historyRow.size()) +
+                                " entries, expected " + std::to_string(crbm.historyLength()));
   Rbm rbm;
   rbm.visible = crbm.visible;
   rbm.W = crbm.W;
@@ -293,11 +327,12 @@ TrainingReport trainCrbmModelSpace(Crbm& crbm, const std::vector<Eigen::MatrixXd
   crbm.validate();
   for (std::size_t s = 0; s < training.size(); ++s) {
     if (training[s].cols() != crbm.visibleCount())
-      throw std::invalid_argument("training sequence " + std::to_string(s) + " has " +
-                                  std::to_string(training[s].cols()) + " model dimensions, expected " +
-                                  std::to_string(crbm.visibleCount()));
+      throw std::invalid_argument(
+          "training sequence " + std::to_string(s) + " has " + std::to_string(training[s].cols()) +
+          " model dimensions, expected " + std::to_string(crbm.visibleCount()));
     if (!training[s].allFinite())
-      throw std::invalid_argument("training sequence " + std::to_string(s) + " contains NaN or infinite values");
+      throw std::invalid_argument("training sequence " + std::to_string(s) +
+                                  " contains NaN or infinite values");
   }
   const CrbmFrames frames = usableFrames(training, crbm.order);
   const RowMatrix allV = frames.visible, allP = frames.history;  // row-major: contiguous gathers
@@ -326,7 +361,8 @@ TrainingReport trainCrbmModelSpace(Crbm& crbm, const std::vector<Eigen::MatrixXd
   CrbmFrames heldOutMonitor;
   if (heldOut != nullptr) heldOutMonitor = monitorSubset(usableFrames(*heldOut, crbm.order));
   if (heldOut != nullptr && heldOutMonitor.visible.cols() != D)
-    throw std::invalid_argument("held-out sequences have " + std::to_string(heldOutMonitor.visible.cols()) +
+    throw std::invalid_argument("held-out sequences have " +
+                                std::to_string(heldOutMonitor.visible.cols()) +
                                 " model dimensions, expected " + std::to_string(D));
   auto meanFreeEnergy = [&](const CrbmFrames& f) {
     Eigen::MatrixXd vb, hb;
@@ -373,8 +409,8 @@ TrainingReport trainCrbmModelSpace(Crbm& crbm, const std::vector<Eigen::MatrixXd
       if (fast) negW = crbm.W + fastW;
       if (persistent)
         for (int r = 0; r < batch; ++r) chainBatch.row(r) = chains.row(idx[r]);
-      cd.run(crbm.visible, crbm.W, fast ? negW : crbm.W, V, VB, HB, options.cdSteps, persistent ? &chainBatch : nullptr,
-             rng, options.sampleVisibles);
+      cd.run(crbm.visible, crbm.W, fast ? negW : crbm.W, V, VB, HB, options.cdSteps,
+             persistent ? &chainBatch : nullptr, rng, options.sampleVisibles);
       if (persistent)
         for (int r = 0; r < batch; ++r) chains.row(idx[r]) = chainBatch.row(r);
       reconstruction += cd.reconstructionError();
@@ -400,8 +436,8 @@ TrainingReport trainCrbmModelSpace(Crbm& crbm, const std::vector<Eigen::MatrixXd
     }
     ++crbm.trainedEpochs;
     if (!crbm.W.allFinite() || !crbm.A.allFinite() || !crbm.B.allFinite())
-      throw std::runtime_error("CRBM training diverged at epoch " + std::to_string(epoch + 1) + " (learning rate " +
-                               formatNumber(lr) + " too large?)");
+      throw std::runtime_error("CRBM training diverged at epoch " + std::to_string(epoch + 1) +
+                               " (learning rate " + formatNumber(lr) + " too large?)");
     TrainingEpoch row;
     row.epoch = epoch + 1;
     row.reconstructionError = reconstruction / batches;
@@ -414,8 +450,9 @@ TrainingReport trainCrbmModelSpace(Crbm& crbm, const std::vector<Eigen::MatrixXd
     }
     report.epochs.push_back(row);
     if (observer != nullptr) {
-      std::string message = "epoch " + std::to_string(epoch + 1) + "/" + std::to_string(options.epochs) +
-                            ": reconstruction " + formatNumber(row.reconstructionError);
+      std::string message = "epoch " + std::to_string(epoch + 1) + "/" +
+                            std::to_string(options.epochs) + ": reconstruction " +
+                            formatNumber(row.reconstructionError);
       if (heldOut != nullptr) message += ", free-energy gap " + formatNumber(row.freeEnergyGap);
       observer->progress(static_cast<double>(epoch + 1) / options.epochs, message);
     }
@@ -424,8 +461,9 @@ TrainingReport trainCrbmModelSpace(Crbm& crbm, const std::vector<Eigen::MatrixXd
   return report;
 }
 
-TrainingReport trainCrbm(Crbm& crbm, const std::vector<Sequence>& training, const CdTrainingOptions& options,
-                         ProgressObserver* observer, const std::vector<Sequence>* heldOut) {
+TrainingReport trainCrbm(Crbm& crbm, const std::vector<Sequence>& training,
+                         const CdTrainingOptions& options, ProgressObserver* observer,
+                         const std::vector<Sequence>* heldOut) {
   crbm.validate();
   if (training.empty()) throw std::invalid_argument("no training sequences");
   const std::vector<Eigen::MatrixXd> z = normaliseAll(crbm, training);
@@ -437,26 +475,34 @@ TrainingReport trainCrbm(Crbm& crbm, const std::vector<Sequence>& training, cons
 // ---- generation ----------------------------------------------------------------------------
 
 void CrbmGenerationOptions::validate() const {
-  if (gibbsSteps < 1) throw std::invalid_argument("Gibbs steps per frame must be >= 1, got " + std::to_string(gibbsSteps));
+  if (gibbsSteps < 1)
+    throw std::invalid_argument("Gibbs steps per frame must be >= 1, got " +
+                                std::to_string(gibbsSteps));
   if (!(initialNoise >= 0.0) || !std::isfinite(initialNoise))
-    throw std::invalid_argument("initial noise must be finite and >= 0, got " + formatNumber(initialNoise));
+    throw std::invalid_argument("initial noise must be finite and >= 0, got " +
+                                formatNumber(initialNoise));
 }
 
-Eigen::MatrixXd generateCrbmModelSpace(const Crbm& crbm, const Eigen::MatrixXd& seedModelFrames, int count,
-                                       const CrbmGenerationOptions& options, ProgressObserver* observer) {
+Eigen::MatrixXd generateCrbmModelSpace(const Crbm& crbm, const Eigen::MatrixXd& seedModelFrames,
+                                       int count, const CrbmGenerationOptions& options,
+                                       ProgressObserver* observer) {
   crbm.validate();
   options.validate();
-  if (count < 0) throw std::invalid_argument("frame count must be >= 0, got " + std::to_string(count));
+  if (count < 0)
+    throw std::invalid_argument("frame count must be >= 0, got " + std::to_string(count));
   if (seedModelFrames.rows() < crbm.order || seedModelFrames.cols() != crbm.visibleCount())
-    throw std::invalid_argument("seed must have at least " + std::to_string(crbm.order) + " frames of " +
-                                std::to_string(crbm.visibleCount()) + " model dimensions, got " +
+    throw std::invalid_argument("seed must have at least " + std::to_string(crbm.order) +
+                                " frames of " + std::to_string(crbm.visibleCount()) +
+                                " model dimensions, got " +
                                 sizeText(seedModelFrames.rows(), seedModelFrames.cols()));
-  if (!seedModelFrames.allFinite()) throw std::invalid_argument("seed frames contain NaN or infinite values");
+  if (!seedModelFrames.allFinite())
+    throw std::invalid_argument("seed frames contain NaN or infinite values");
   const int n = crbm.order, D = crbm.visibleCount();
   std::mt19937_64 rng(options.seed);
   Eigen::MatrixXd z(n + count, D);
   z.topRows(n) = seedModelFrames.bottomRows(n);
-  Eigen::MatrixXd p(1, crbm.historyLength()), vb(1, D), hb(1, crbm.hiddenCount()), v(1, D), h, hs, noise(1, D);
+  Eigen::MatrixXd p(1, crbm.historyLength()), vb(1, D), hb(1, crbm.hiddenCount()), v(1, D), h, hs,
+      noise(1, D);
   for (int t = n; t < n + count; ++t) {
     if (observer != nullptr && (t - n) % 64 == 0) {
       if (observer->cancelRequested()) return z.middleRows(n, t - n);
@@ -482,16 +528,20 @@ Eigen::MatrixXd generateCrbm(const Crbm& crbm, const Eigen::MatrixXd& seedFrames
                              const CrbmGenerationOptions& options, ProgressObserver* observer) {
   crbm.validate();
   if (seedFrames.cols() != crbm.inputDimension())
-    throw std::invalid_argument("seed frames have " + std::to_string(seedFrames.cols()) + " channels, the model expects " +
+    throw std::invalid_argument("seed frames have " + std::to_string(seedFrames.cols()) +
+                                " channels, the model expects " +
                                 std::to_string(crbm.inputDimension()));
-  const Eigen::MatrixXd z = generateCrbmModelSpace(crbm, crbm.normalisation.normalise(seedFrames), count, options, observer);
+  const Eigen::MatrixXd z = generateCrbmModelSpace(crbm, crbm.normalisation.normalise(seedFrames),
+                                                   count, options, observer);
   return crbm.normalisation.denormalise(z);
 }
 
 // ---- missing data --------------------------------------------------------------------------
 
 void CrbmReconstructionOptions::validate() const {
-  if (iterations < 1) throw std::invalid_argument("reconstruction iterations must be >= 1, got " + std::to_string(iterations));
+  if (iterations < 1)
+    throw std::invalid_argument("reconstruction iterations must be >= 1, got " +
+                                std::to_string(iterations));
 }
 
 Eigen::MatrixXd reconstructMissingCrbm(const Crbm& crbm, const Eigen::MatrixXd& frames,
@@ -499,14 +549,17 @@ Eigen::MatrixXd reconstructMissingCrbm(const Crbm& crbm, const Eigen::MatrixXd& 
   crbm.validate();
   options.validate();
   if (frames.cols() != crbm.inputDimension())
-    throw std::invalid_argument("frames have " + std::to_string(frames.cols()) + " channels, the model expects " +
+    throw std::invalid_argument("frames have " + std::to_string(frames.cols()) +
+                                " channels, the model expects " +
                                 std::to_string(crbm.inputDimension()));
-  if ((frames.array().isInf()).any()) throw std::invalid_argument("frames contain infinite values (use NaN for missing)");
+  if ((frames.array().isInf()).any())
+    throw std::invalid_argument("frames contain infinite values (use NaN for missing)");
   const int n = crbm.order, D = crbm.visibleCount();
   Eigen::MatrixXd z = crbm.normalisation.normalise(frames);  // NaN stays NaN
   const Eigen::Array<bool, Eigen::Dynamic, Eigen::Dynamic> missing = z.array().isNaN();
   std::mt19937_64 rng(options.seed);
-  Eigen::MatrixXd p(1, crbm.historyLength()), vb(1, D), hb(1, crbm.hiddenCount()), v(1, D), vm(1, D), h, hs;
+  Eigen::MatrixXd p(1, crbm.historyLength()), vb(1, D), hb(1, crbm.hiddenCount()), v(1, D),
+      vm(1, D), h, hs;
   for (Eigen::Index t = 0; t < z.rows(); ++t) {
     if (!missing.row(t).any()) continue;
     if (t < n) {
@@ -545,14 +598,16 @@ Eigen::MatrixXd reconstructMissingCrbm(const Crbm& crbm, const Eigen::MatrixXd& 
 Eigen::MatrixXd LinearArModel::predict(const Eigen::MatrixXd& history) const {
   const Eigen::Index P = coefficients.rows() - 1;
   if (history.cols() != P)
-    throw std::invalid_argument("AR history has " + std::to_string(history.cols()) + " entries, expected " + std::to_string(P));
+    throw std::invalid_argument("AR history has " + std::to_string(history.cols()) +
+                                " entries, expected " + std::to_string(P));
   Eigen::MatrixXd out = history * coefficients.topRows(P);
   out.rowwise() += coefficients.row(P);
   return out;
 }
 
 LinearArModel fitLinearAr(const std::vector<Eigen::MatrixXd>& sequences, int order, double ridge) {
-  if (!(ridge >= 0.0) || !std::isfinite(ridge)) throw std::invalid_argument("AR ridge must be >= 0, got " + formatNumber(ridge));
+  if (!(ridge >= 0.0) || !std::isfinite(ridge))
+    throw std::invalid_argument("AR ridge must be >= 0, got " + formatNumber(ridge));
   const CrbmFrames f = usableFrames(sequences, order);
   const Eigen::Index N = f.visible.rows(), P = f.history.cols();
   Eigen::MatrixXd X(N, P + 1);
@@ -570,17 +625,19 @@ PredictionErrors crbmPredictionErrors(const Crbm& crbm, const std::vector<Sequen
                                       const CrbmGenerationOptions& options) {
   crbm.validate();
   options.validate();
-  if (steps < 1) throw std::invalid_argument("prediction steps must be >= 1, got " + std::to_string(steps));
+  if (steps < 1)
+    throw std::invalid_argument("prediction steps must be >= 1, got " + std::to_string(steps));
   const int n = crbm.order, D = crbm.visibleCount();
   const LinearArModel ar = fitLinearAr(normaliseAll(crbm, training), n);
   const std::vector<Eigen::MatrixXd> zs = normaliseAll(crbm, test);
   // Start positions t: history t-n..t-1, targets t..t+steps-1.
   std::vector<std::pair<int, int>> starts;
   for (std::size_t s = 0; s < zs.size(); ++s)
-    for (Eigen::Index t = n; t + steps <= zs[s].rows(); ++t) starts.emplace_back(static_cast<int>(s), static_cast<int>(t));
+    for (Eigen::Index t = n; t + steps <= zs[s].rows(); ++t)
+      starts.emplace_back(static_cast<int>(s), static_cast<int>(t));
   if (starts.empty())
-    throw std::invalid_argument("no test sequence has " + std::to_string(n) + " history frames plus " +
-                                std::to_string(steps) + " frames ahead");
+    throw std::invalid_argument("no test sequence has " + std::to_string(n) +
+                                " history frames plus " + std::to_string(steps) + " frames ahead");
   const Eigen::Index M = static_cast<Eigen::Index>(starts.size());
   Eigen::MatrixXd hist(M, crbm.historyLength()), last(M, D);
   for (Eigen::Index m = 0; m < M; ++m) {
@@ -636,7 +693,9 @@ void writeMatrix(std::ostream& out, const char* name, const Eigen::MatrixXd& m) 
 class Reader {
  public:
   explicit Reader(std::istream& in) : in_(in) {}
-  [[noreturn]] void fail(const std::string& message) const { throw std::runtime_error("CRBM file: " + message); }
+  [[noreturn]] void fail(const std::string& message) const {
+    throw std::runtime_error("CRBM file: " + message);
+  }
   std::string word(const std::string& context) {
     std::string w;
     if (!(in_ >> w)) fail("truncated while reading " + context);
@@ -667,8 +726,8 @@ class Reader {
     expect(name);
     const auto r = number<long long>("matrix " + name), c = number<long long>("matrix " + name);
     if (r != rows || c != cols)
-      fail("matrix " + name + " is " + std::to_string(r) + " x " + std::to_string(c) + ", expected " +
-           sizeText(rows, cols));
+      fail("matrix " + name + " is " + std::to_string(r) + " x " + std::to_string(c) +
+           ", expected " + sizeText(rows, cols));
     Eigen::MatrixXd m(rows, cols);
     for (Eigen::Index i = 0; i < rows; ++i)
       for (Eigen::Index j = 0; j < cols; ++j) m(i, j) = real("matrix " + name);
@@ -743,9 +802,11 @@ Crbm loadCrbm(std::istream& in) {
   crbm.order = r.keyValue<int>("order");
   const int D = r.keyValue<int>("visible-count"), H = r.keyValue<int>("hidden-count");
   const int I = r.keyValue<int>("input-dimension");
-  if (crbm.order < 1 || D < 1 || H < 1 || I < D || I > 1000000 || D > 1000000 || H > 1000000 || crbm.order > 10000)
-    r.fail("implausible sizes (order " + std::to_string(crbm.order) + ", visible " + std::to_string(D) + ", hidden " +
-           std::to_string(H) + ", input " + std::to_string(I) + ")");
+  if (crbm.order < 1 || D < 1 || H < 1 || I < D || I > 1000000 || D > 1000000 || H > 1000000 ||
+      crbm.order > 10000)
+    r.fail("implausible sizes (order " + std::to_string(crbm.order) + ", visible " +
+           std::to_string(D) + ", hidden " + std::to_string(H) + ", input " + std::to_string(I) +
+           ")");
   crbm.trainedEpochs = r.keyValue<int>("trained-epochs");
   CdTrainingOptions& o = crbm.training;
   try {
@@ -777,8 +838,11 @@ Crbm loadCrbm(std::istream& in) {
   crbm.normalisation.scale = r.matrix("scale", 1, I).transpose();
   r.expect("kept");
   const auto keptCount = r.number<long long>("kept");
-  if (keptCount != D) r.fail("kept lists " + std::to_string(keptCount) + " dimensions, expected " + std::to_string(D));
-  for (long long k = 0; k < keptCount; ++k) crbm.normalisation.kept.push_back(r.number<int>("kept"));
+  if (keptCount != D)
+    r.fail("kept lists " + std::to_string(keptCount) + " dimensions, expected " +
+           std::to_string(D));
+  for (long long k = 0; k < keptCount; ++k)
+    crbm.normalisation.kept.push_back(r.number<int>("kept"));
   const Eigen::Index P = static_cast<Eigen::Index>(crbm.order) * D;
   crbm.W = r.matrix("W", D, H);
   crbm.A = r.matrix("A", P, D);

@@ -30,15 +30,17 @@ struct CrbmNormalisation {
   int inputDimension() const { return static_cast<int>(mean.size()); }
   int modelDimension() const { return static_cast<int>(kept.size()); }
   Eigen::VectorXd keptScale() const;
-  Eigen::MatrixXd normalise(const Eigen::MatrixXd& frames) const;     // rows x input -> rows x model
-  Eigen::MatrixXd denormalise(const Eigen::MatrixXd& modelFrames) const;  // rows x model -> rows x input
+  Eigen::MatrixXd normalise(const Eigen::MatrixXd& frames) const;  // rows x input -> rows x model
+  Eigen::MatrixXd denormalise(
+      const Eigen::MatrixXd& modelFrames) const;  // rows x model -> rows x input
   // Throws std::invalid_argument on inconsistent sizes.
   void validate() const;
 
   static CrbmNormalisation identity(int dimension);
   // Throws std::invalid_argument when the sequences are empty, differ in width or hold
   // NaN/infinite values (naming the sequence), or every dimension is constant.
-  static CrbmNormalisation fit(const std::vector<Sequence>& sequences, double relativeTolerance = 1e-8);
+  static CrbmNormalisation fit(const std::vector<Sequence>& sequences,
+                               double relativeTolerance = 1e-8);
 };
 
 struct Crbm {
@@ -64,7 +66,8 @@ struct Crbm {
 // A new Gaussian-visible CRBM for these data: fits the normalisation and draws W, A, B from
 // N(0, options.initialWeightStd^2) with options.seed. Throws std::invalid_argument on
 // order < 1, hiddenCount < 1, bad data, or no sequence longer than the order.
-Crbm initCrbm(const std::vector<Sequence>& training, int order, int hiddenCount, const CdTrainingOptions& options);
+Crbm initCrbm(const std::vector<Sequence>& training, int order, int hiddenCount,
+              const CdTrainingOptions& options);
 // Same on model-space (already normalised, or binary) sequences, identity normalisation.
 Crbm initCrbmModelSpace(VisibleUnits visible, int dimension, int order, int hiddenCount,
                         const CdTrainingOptions& options);
@@ -81,10 +84,11 @@ CrbmFrames crbmUsableFrames(const Crbm& crbm, const std::vector<Sequence>& seque
 CrbmFrames usableFrames(const std::vector<Eigen::MatrixXd>& modelSpaceSequences, int order);
 
 // visibleBias = b + history A, hiddenBias = c + history B (rows of history).
-void crbmDynamicBiases(const Crbm& crbm, const Eigen::MatrixXd& history, Eigen::MatrixXd& visibleBias,
-                       Eigen::MatrixXd& hiddenBias);
+void crbmDynamicBiases(const Crbm& crbm, const Eigen::MatrixXd& history,
+                       Eigen::MatrixXd& visibleBias, Eigen::MatrixXd& hiddenBias);
 // Free energy of each row given its dynamic biases (the conditioned RBM's F).
-Eigen::VectorXd crbmFreeEnergy(const Crbm& crbm, const Eigen::MatrixXd& visible, const Eigen::MatrixXd& visibleBias,
+Eigen::VectorXd crbmFreeEnergy(const Crbm& crbm, const Eigen::MatrixXd& visible,
+                               const Eigen::MatrixXd& visibleBias,
                                const Eigen::MatrixXd& hiddenBias);
 // The conditioned RBM of one usable frame (for the exact oracle and AIS tests).
 Rbm conditionedRbm(const Crbm& crbm, const Eigen::VectorXd& historyRow);
@@ -94,10 +98,12 @@ Rbm conditionedRbm(const Crbm& crbm, const Eigen::VectorXd& historyRow);
 // usable frame, so each chain always sees its own history. One observer call per epoch with
 // the reconstruction error and, if heldOut is given, the free-energy gap; cancellation is
 // checked between mini-batches. Throws std::invalid_argument on bad options or data.
-TrainingReport trainCrbm(Crbm& crbm, const std::vector<Sequence>& training, const CdTrainingOptions& options,
-                         ProgressObserver* observer = nullptr, const std::vector<Sequence>* heldOut = nullptr);
+TrainingReport trainCrbm(Crbm& crbm, const std::vector<Sequence>& training,
+                         const CdTrainingOptions& options, ProgressObserver* observer = nullptr,
+                         const std::vector<Sequence>* heldOut = nullptr);
 TrainingReport trainCrbmModelSpace(Crbm& crbm, const std::vector<Eigen::MatrixXd>& training,
-                                   const CdTrainingOptions& options, ProgressObserver* observer = nullptr,
+                                   const CdTrainingOptions& options,
+                                   ProgressObserver* observer = nullptr,
                                    const std::vector<Eigen::MatrixXd>* heldOut = nullptr);
 
 struct CrbmGenerationOptions {
@@ -109,11 +115,13 @@ struct CrbmGenerationOptions {
 // Seeds with the last `order` rows of seedFrames (input units, at least `order` rows) and
 // returns `count` new frames (input units). Reproducible for a given seed.
 Eigen::MatrixXd generateCrbm(const Crbm& crbm, const Eigen::MatrixXd& seedFrames, int count,
-                             const CrbmGenerationOptions& options, ProgressObserver* observer = nullptr);
+                             const CrbmGenerationOptions& options,
+                             ProgressObserver* observer = nullptr);
 // The same in model space; visibleOut receives mean visibles, hiddenOut (if non-null) the
 // final hidden probabilities of each generated frame.
-Eigen::MatrixXd generateCrbmModelSpace(const Crbm& crbm, const Eigen::MatrixXd& seedModelFrames, int count,
-                                       const CrbmGenerationOptions& options, ProgressObserver* observer = nullptr);
+Eigen::MatrixXd generateCrbmModelSpace(const Crbm& crbm, const Eigen::MatrixXd& seedModelFrames,
+                                       int count, const CrbmGenerationOptions& options,
+                                       ProgressObserver* observer = nullptr);
 
 struct CrbmReconstructionOptions {
   int iterations = 30;
@@ -135,7 +143,8 @@ struct LinearArModel {
   Eigen::MatrixXd coefficients;  // (order D + 1) x D, last row = intercept
   Eigen::MatrixXd predict(const Eigen::MatrixXd& history) const;
 };
-LinearArModel fitLinearAr(const std::vector<Eigen::MatrixXd>& modelSpaceSequences, int order, double ridge = 1e-6);
+LinearArModel fitLinearAr(const std::vector<Eigen::MatrixXd>& modelSpaceSequences, int order,
+                          double ridge = 1e-6);
 
 // N-step-ahead prediction from every position of the test sequences that has `order` frames
 // of history and N frames ahead. Entry s-1 is the mean squared error per dimension (model,

@@ -55,7 +55,8 @@ void forEachBinaryState(int n, const std::function<void(const Eigen::MatrixXd&)>
   for (std::uint64_t start = 0; start < total; start += block) {
     for (std::uint64_t r = 0; r < block; ++r) {
       const std::uint64_t code = start + r;
-      for (int j = 0; j < n; ++j) states(static_cast<Eigen::Index>(r), j) = static_cast<double>((code >> j) & 1U);
+      for (int j = 0; j < n; ++j)
+        states(static_cast<Eigen::Index>(r), j) = static_cast<double>((code >> j) & 1U);
     }
     visit(states);
   }
@@ -78,8 +79,9 @@ struct LogSum {
 
 void checkEnumerable(int units, const char* layer) {
   if (units > kMaxEnumeratedUnits)
-    throw std::invalid_argument(std::string("exact enumeration needs at most ") + std::to_string(kMaxEnumeratedUnits) +
-                                " " + layer + " units, got " + std::to_string(units));
+    throw std::invalid_argument(std::string("exact enumeration needs at most ") +
+                                std::to_string(kMaxEnumeratedUnits) + " " + layer + " units, got " +
+                                std::to_string(units));
 }
 
 // Unnormalised log-probabilities of hidden states (rows of h) with the visibles summed or
@@ -101,27 +103,36 @@ Eigen::VectorXd hiddenMarginalLog(const Rbm& rbm, const Eigen::MatrixXd& h) {
 
 // ---- names ---------------------------------------------------------------------------------
 
-std::string toString(VisibleUnits units) { return units == VisibleUnits::Binary ? "binary" : "gaussian"; }
+std::string toString(VisibleUnits units) {
+  return units == VisibleUnits::Binary ? "binary" : "gaussian";
+}
 std::string toString(CdMethod method) {
   switch (method) {
-    case CdMethod::Cd: return "cd";
-    case CdMethod::Persistent: return "pcd";
-    case CdMethod::FastPersistent: return "fpcd";
+    case CdMethod::Cd:
+      return "cd";
+    case CdMethod::Persistent:
+      return "pcd";
+    case CdMethod::FastPersistent:
+      return "fpcd";
   }
   return "cd";
 }
 std::string toString(LearningRateSchedule schedule) {
   switch (schedule) {
-    case LearningRateSchedule::Constant: return "constant";
-    case LearningRateSchedule::InverseTime: return "inverse-time";
-    case LearningRateSchedule::Exponential: return "exponential";
+    case LearningRateSchedule::Constant:
+      return "constant";
+    case LearningRateSchedule::InverseTime:
+      return "inverse-time";
+    case LearningRateSchedule::Exponential:
+      return "exponential";
   }
   return "constant";
 }
 VisibleUnits visibleUnitsFromString(const std::string& text) {
   if (text == "binary") return VisibleUnits::Binary;
   if (text == "gaussian") return VisibleUnits::Gaussian;
-  throw std::invalid_argument("unknown visible unit type '" + text + "' (expected binary or gaussian)");
+  throw std::invalid_argument("unknown visible unit type '" + text +
+                              "' (expected binary or gaussian)");
 }
 CdMethod cdMethodFromString(const std::string& text) {
   if (text == "cd") return CdMethod::Cd;
@@ -144,21 +155,27 @@ void Rbm::validate() const {
     throw std::invalid_argument("RBM weight matrix is empty (" + std::to_string(W.rows()) + " x " +
                                 std::to_string(W.cols()) + ")");
   if (b.size() != W.rows())
-    throw std::invalid_argument("RBM visible bias has " + std::to_string(b.size()) + " entries, expected " +
-                                std::to_string(W.rows()));
+    throw std::invalid_argument("RBM visible bias has " + std::to_string(b.size()) +
+                                " entries, expected " + std::to_string(W.rows()));
   if (c.size() != W.cols())
-    throw std::invalid_argument("RBM hidden bias has " + std::to_string(c.size()) + " entries, expected " +
-                                std::to_string(W.cols()));
+    throw std::invalid_argument("RBM hidden bias has " + std::to_string(c.size()) +
+                                " entries, expected " + std::to_string(W.cols()));
   requireFinite(W, "RBM weights");
   requireFinite(b, "RBM visible bias");
   requireFinite(c, "RBM hidden bias");
 }
 
-Rbm randomRbm(VisibleUnits visible, int visibleCount, int hiddenCount, double weightStd, std::uint64_t seed) {
-  if (visibleCount < 1) throw std::invalid_argument("visible unit count must be >= 1, got " + std::to_string(visibleCount));
-  if (hiddenCount < 1) throw std::invalid_argument("hidden unit count must be >= 1, got " + std::to_string(hiddenCount));
+Rbm randomRbm(VisibleUnits visible, int visibleCount, int hiddenCount, double weightStd,
+              std::uint64_t seed) {
+  if (visibleCount < 1)
+    throw std::invalid_argument("visible unit count must be >= 1, got " +
+                                std::to_string(visibleCount));
+  if (hiddenCount < 1)
+    throw std::invalid_argument("hidden unit count must be >= 1, got " +
+                                std::to_string(hiddenCount));
   if (!(weightStd >= 0.0) || !std::isfinite(weightStd))
-    throw std::invalid_argument("initial weight std must be finite and >= 0, got " + formatNumber(weightStd));
+    throw std::invalid_argument("initial weight std must be finite and >= 0, got " +
+                                formatNumber(weightStd));
   Rbm rbm;
   rbm.visible = visible;
   std::mt19937_64 rng(seed);
@@ -213,10 +230,12 @@ double exactLogPartition(const Rbm& rbm) {
   LogSum total;
   if (rbm.visible == VisibleUnits::Gaussian || rbm.hiddenCount() <= rbm.visibleCount()) {
     checkEnumerable(rbm.hiddenCount(), "hidden");
-    forEachBinaryState(rbm.hiddenCount(), [&](const Eigen::MatrixXd& h) { total.add(hiddenMarginalLog(rbm, h)); });
+    forEachBinaryState(rbm.hiddenCount(),
+                       [&](const Eigen::MatrixXd& h) { total.add(hiddenMarginalLog(rbm, h)); });
   } else {
     checkEnumerable(rbm.visibleCount(), "visible");
-    forEachBinaryState(rbm.visibleCount(), [&](const Eigen::MatrixXd& v) { total.add(-freeEnergy(rbm, v)); });
+    forEachBinaryState(rbm.visibleCount(),
+                       [&](const Eigen::MatrixXd& v) { total.add(-freeEnergy(rbm, v)); });
   }
   return total.value();
 }
@@ -232,10 +251,12 @@ Eigen::VectorXd exactLogLikelihood(const Rbm& rbm, const Eigen::MatrixXd& v) {
 RbmGradient exactLogLikelihoodGradient(const Rbm& rbm, const Eigen::MatrixXd& data) {
   rbm.validate();
   if (rbm.visible != VisibleUnits::Binary)
-    throw std::invalid_argument("exact log-likelihood gradient is implemented for binary RBMs only");
+    throw std::invalid_argument(
+        "exact log-likelihood gradient is implemented for binary RBMs only");
   if (data.rows() < 1 || data.cols() != rbm.visibleCount())
-    throw std::invalid_argument("gradient data must have >= 1 row and " + std::to_string(rbm.visibleCount()) +
-                                " columns, got " + std::to_string(data.rows()) + " x " + std::to_string(data.cols()));
+    throw std::invalid_argument("gradient data must have >= 1 row and " +
+                                std::to_string(rbm.visibleCount()) + " columns, got " +
+                                std::to_string(data.rows()) + " x " + std::to_string(data.cols()));
   const double logZ = exactLogPartition(rbm);
   const double n = static_cast<double>(data.rows());
   const Eigen::MatrixXd hData = hiddenProbabilities(rbm, data);
@@ -274,8 +295,9 @@ RbmGradient exactLogLikelihoodGradient(const Rbm& rbm, const Eigen::MatrixXd& da
 
 // ---- contrastive divergence ----------------------------------------------------------------
 
-void ContrastiveDivergence::run(VisibleUnits units, const Eigen::MatrixXd& W, const Eigen::MatrixXd& negativeWeights,
-                                const Eigen::MatrixXd& v, const Eigen::MatrixXd& visibleBias,
+void ContrastiveDivergence::run(VisibleUnits units, const Eigen::MatrixXd& W,
+                                const Eigen::MatrixXd& negativeWeights, const Eigen::MatrixXd& v,
+                                const Eigen::MatrixXd& visibleBias,
                                 const Eigen::MatrixXd& hiddenBias, int k, Eigen::MatrixXd* chain,
                                 std::mt19937_64& rng, bool sampleVisibles) {
   const bool binary = units == VisibleUnits::Binary;
@@ -345,15 +367,18 @@ RbmGradient cdGradient(const Rbm& rbm, const Eigen::MatrixXd& data, int k, std::
   rbm.validate();
   if (k < 1) throw std::invalid_argument("CD steps must be >= 1, got " + std::to_string(k));
   if (data.rows() < 1 || data.cols() != rbm.visibleCount())
-    throw std::invalid_argument("gradient data must have >= 1 row and " + std::to_string(rbm.visibleCount()) +
-                                " columns, got " + std::to_string(data.rows()) + " x " + std::to_string(data.cols()));
+    throw std::invalid_argument("gradient data must have >= 1 row and " +
+                                std::to_string(rbm.visibleCount()) + " columns, got " +
+                                std::to_string(data.rows()) + " x " + std::to_string(data.cols()));
   const Eigen::MatrixXd vb = rbm.b.transpose().replicate(data.rows(), 1);
   const Eigen::MatrixXd hb = rbm.c.transpose().replicate(data.rows(), 1);
   ContrastiveDivergence cd;
   cd.run(rbm.visible, rbm.W, rbm.W, data, vb, hb, k, nullptr, rng, sampleVisibles);
   const double n = static_cast<double>(data.rows());
   RbmGradient g;
-  g.W = (data.transpose() * cd.positiveHidden() - cd.negativeVisible().transpose() * cd.negativeHidden()) / n;
+  g.W = (data.transpose() * cd.positiveHidden() -
+         cd.negativeVisible().transpose() * cd.negativeHidden()) /
+        n;
   g.b = (data - cd.negativeVisible()).colwise().mean().transpose();
   g.c = (cd.positiveHidden() - cd.negativeHidden()).colwise().mean().transpose();
   return g;
@@ -369,18 +394,27 @@ void CdTrainingOptions::validate() const {
   if (cdSteps < 1) bad("CD steps", std::to_string(cdSteps), "must be >= 1");
   if (epochs < 1) bad("epochs", std::to_string(epochs), "must be >= 1");
   if (batchSize < 1) bad("batch size", std::to_string(batchSize), "must be >= 1");
-  if (!(learningRate > 0.0) || !finite(learningRate)) bad("learning rate", formatNumber(learningRate), "must be > 0");
+  if (!(learningRate > 0.0) || !finite(learningRate))
+    bad("learning rate", formatNumber(learningRate), "must be > 0");
   if (!(autoregressiveLearningRateScale >= 0.0) || !finite(autoregressiveLearningRateScale))
-    bad("autoregressive learning-rate scale", formatNumber(autoregressiveLearningRateScale), "must be >= 0");
-  if (schedule == LearningRateSchedule::InverseTime && (!(learningRateDecay >= 0.0) || !finite(learningRateDecay)))
-    bad("learning-rate decay", formatNumber(learningRateDecay), "must be >= 0 for the inverse-time schedule");
-  if (schedule == LearningRateSchedule::Exponential && !(learningRateDecay > 0.0 && learningRateDecay <= 1.0))
-    bad("learning-rate decay", formatNumber(learningRateDecay), "must be in (0, 1] for the exponential schedule");
+    bad("autoregressive learning-rate scale", formatNumber(autoregressiveLearningRateScale),
+        "must be >= 0");
+  if (schedule == LearningRateSchedule::InverseTime &&
+      (!(learningRateDecay >= 0.0) || !finite(learningRateDecay)))
+    bad("learning-rate decay", formatNumber(learningRateDecay),
+        "must be >= 0 for the inverse-time schedule");
+  if (schedule == LearningRateSchedule::Exponential &&
+      !(learningRateDecay > 0.0 && learningRateDecay <= 1.0))
+    bad("learning-rate decay", formatNumber(learningRateDecay),
+        "must be in (0, 1] for the exponential schedule");
   if (!(initialMomentum >= 0.0 && initialMomentum < 1.0))
     bad("initial momentum", formatNumber(initialMomentum), "must be in [0, 1)");
-  if (!(finalMomentum >= 0.0 && finalMomentum < 1.0)) bad("final momentum", formatNumber(finalMomentum), "must be in [0, 1)");
-  if (momentumSwitchEpoch < 0) bad("momentum switch epoch", std::to_string(momentumSwitchEpoch), "must be >= 0");
-  if (!(weightDecay >= 0.0) || !finite(weightDecay)) bad("weight decay", formatNumber(weightDecay), "must be >= 0");
+  if (!(finalMomentum >= 0.0 && finalMomentum < 1.0))
+    bad("final momentum", formatNumber(finalMomentum), "must be in [0, 1)");
+  if (momentumSwitchEpoch < 0)
+    bad("momentum switch epoch", std::to_string(momentumSwitchEpoch), "must be >= 0");
+  if (!(weightDecay >= 0.0) || !finite(weightDecay))
+    bad("weight decay", formatNumber(weightDecay), "must be >= 0");
   if (!(initialWeightStd >= 0.0) || !finite(initialWeightStd))
     bad("initial weight std", formatNumber(initialWeightStd), "must be >= 0");
   if (!(fastLearningRate >= 0.0) || !finite(fastLearningRate))
@@ -392,9 +426,12 @@ void CdTrainingOptions::validate() const {
 
 double CdTrainingOptions::learningRateAt(int epoch) const {
   switch (schedule) {
-    case LearningRateSchedule::Constant: return learningRate;
-    case LearningRateSchedule::InverseTime: return learningRate / (1.0 + learningRateDecay * epoch);
-    case LearningRateSchedule::Exponential: return learningRate * std::pow(learningRateDecay, epoch);
+    case LearningRateSchedule::Constant:
+      return learningRate;
+    case LearningRateSchedule::InverseTime:
+      return learningRate / (1.0 + learningRateDecay * epoch);
+    case LearningRateSchedule::Exponential:
+      return learningRate * std::pow(learningRateDecay, epoch);
   }
   return learningRate;
 }
@@ -405,27 +442,31 @@ double CdTrainingOptions::momentumAt(int epoch) const {
 
 // ---- RBM training --------------------------------------------------------------------------
 
-TrainingReport trainRbm(Rbm& rbm, const Eigen::MatrixXd& data, const CdTrainingOptions& options, int hiddenCount,
-                        ProgressObserver* observer, const Eigen::MatrixXd* heldOut) {
+TrainingReport trainRbm(Rbm& rbm, const Eigen::MatrixXd& data, const CdTrainingOptions& options,
+                        int hiddenCount, ProgressObserver* observer,
+                        const Eigen::MatrixXd* heldOut) {
   options.validate();
   if (data.rows() < 1 || data.cols() < 1)
     throw std::invalid_argument("training data are empty (" + std::to_string(data.rows()) + " x " +
                                 std::to_string(data.cols()) + ")");
   requireFinite(data, "training data");
   if (rbm.W.size() == 0) {
-    rbm = randomRbm(rbm.visible, static_cast<int>(data.cols()), hiddenCount, options.initialWeightStd, options.seed);
+    rbm = randomRbm(rbm.visible, static_cast<int>(data.cols()), hiddenCount,
+                    options.initialWeightStd, options.seed);
   }
   rbm.validate();
   if (data.cols() != rbm.visibleCount())
-    throw std::invalid_argument("training data have " + std::to_string(data.cols()) + " columns, the RBM has " +
-                                std::to_string(rbm.visibleCount()) + " visible units");
+    throw std::invalid_argument("training data have " + std::to_string(data.cols()) +
+                                " columns, the RBM has " + std::to_string(rbm.visibleCount()) +
+                                " visible units");
   if (rbm.visible == VisibleUnits::Binary && (data.minCoeff() < 0.0 || data.maxCoeff() > 1.0))
-    throw std::invalid_argument("binary RBM data must lie in [0, 1], found values in [" + formatNumber(data.minCoeff()) +
-                                ", " + formatNumber(data.maxCoeff()) + "]");
+    throw std::invalid_argument("binary RBM data must lie in [0, 1], found values in [" +
+                                formatNumber(data.minCoeff()) + ", " +
+                                formatNumber(data.maxCoeff()) + "]");
   if (heldOut != nullptr && (heldOut->cols() != data.cols() || heldOut->rows() < 1))
-    throw std::invalid_argument("held-out data must have >= 1 row and " + std::to_string(data.cols()) +
-                                " columns, got " + std::to_string(heldOut->rows()) + " x " +
-                                std::to_string(heldOut->cols()));
+    throw std::invalid_argument(
+        "held-out data must have >= 1 row and " + std::to_string(data.cols()) + " columns, got " +
+        std::to_string(heldOut->rows()) + " x " + std::to_string(heldOut->cols()));
 
   std::mt19937_64 rng(options.seed ^ 0x9e3779b97f4a7c15ULL);
   const int n = static_cast<int>(data.rows());
@@ -436,8 +477,8 @@ TrainingReport trainRbm(Rbm& rbm, const Eigen::MatrixXd& data, const CdTrainingO
 
   std::vector<int> order(n);
   std::iota(order.begin(), order.end(), 0);
-  Eigen::MatrixXd v(batch, D), incW = Eigen::MatrixXd::Zero(D, H), fastW = Eigen::MatrixXd::Zero(D, H), gW(D, H),
-      negW(D, H);
+  Eigen::MatrixXd v(batch, D), incW = Eigen::MatrixXd::Zero(D, H),
+                               fastW = Eigen::MatrixXd::Zero(D, H), gW(D, H), negW(D, H);
   Eigen::VectorXd incB = Eigen::VectorXd::Zero(D), incC = Eigen::VectorXd::Zero(H);
   Eigen::MatrixXd vb(batch, D), hb(batch, H), chain;
   if (persistent) {
@@ -460,15 +501,17 @@ TrainingReport trainRbm(Rbm& rbm, const Eigen::MatrixXd& data, const CdTrainingO
         report.cancelled = true;
         return report;
       }
-      for (int r = 0; r < batch; ++r) v.row(r) = data.row(order[static_cast<std::size_t>(bi * batch + r)]);
+      for (int r = 0; r < batch; ++r)
+        v.row(r) = data.row(order[static_cast<std::size_t>(bi * batch + r)]);
       vb.rowwise() = rbm.b.transpose();
       hb.rowwise() = rbm.c.transpose();
       if (options.method == CdMethod::FastPersistent) {
         negW = rbm.W + fastW;
       }
-      const Eigen::MatrixXd& chainWeights = options.method == CdMethod::FastPersistent ? negW : rbm.W;
-      cd.run(rbm.visible, rbm.W, chainWeights, v, vb, hb, options.cdSteps, persistent ? &chain : nullptr, rng,
-             options.sampleVisibles);
+      const Eigen::MatrixXd& chainWeights =
+          options.method == CdMethod::FastPersistent ? negW : rbm.W;
+      cd.run(rbm.visible, rbm.W, chainWeights, v, vb, hb, options.cdSteps,
+             persistent ? &chain : nullptr, rng, options.sampleVisibles);
       reconstruction += cd.reconstructionError();
       const double scale = lr / batch;
       gW.noalias() = v.transpose() * cd.positiveHidden();
@@ -477,7 +520,8 @@ TrainingReport trainRbm(Rbm& rbm, const Eigen::MatrixXd& data, const CdTrainingO
       rbm.W += incW;
       incB = momentum * incB + scale * (v - cd.negativeVisible()).colwise().sum().transpose();
       rbm.b += incB;
-      incC = momentum * incC + scale * (cd.positiveHidden() - cd.negativeHidden()).colwise().sum().transpose();
+      incC = momentum * incC +
+             scale * (cd.positiveHidden() - cd.negativeHidden()).colwise().sum().transpose();
       rbm.c += incC;
       if (options.method == CdMethod::FastPersistent) {
         fastW = options.fastWeightDecay * fastW + (options.fastLearningRate / batch) * gW;
@@ -490,7 +534,10 @@ TrainingReport trainRbm(Rbm& rbm, const Eigen::MatrixXd& data, const CdTrainingO
     row.heldOutFreeEnergy = std::numeric_limits<double>::quiet_NaN();
     row.freeEnergyGap = std::numeric_limits<double>::quiet_NaN();
     if (heldOut != nullptr) {
-      row.heldOutFreeEnergy = freeEnergy(rbm, heldOut->topRows(std::min<Eigen::Index>(heldOut->rows(), options.monitorFrames))).mean();
+      row.heldOutFreeEnergy =
+          freeEnergy(
+              rbm, heldOut->topRows(std::min<Eigen::Index>(heldOut->rows(), options.monitorFrames)))
+              .mean();
       row.freeEnergyGap = row.heldOutFreeEnergy - row.trainFreeEnergy;
     }
     report.epochs.push_back(row);
@@ -498,8 +545,9 @@ TrainingReport trainRbm(Rbm& rbm, const Eigen::MatrixXd& data, const CdTrainingO
       throw std::runtime_error("RBM training diverged at epoch " + std::to_string(epoch + 1) +
                                " (learning rate " + formatNumber(lr) + " too large?)");
     if (observer != nullptr) {
-      std::string message = "epoch " + std::to_string(epoch + 1) + "/" + std::to_string(options.epochs) +
-                            ": reconstruction " + formatNumber(row.reconstructionError);
+      std::string message = "epoch " + std::to_string(epoch + 1) + "/" +
+                            std::to_string(options.epochs) + ": reconstruction " +
+                            formatNumber(row.reconstructionError);
       if (heldOut != nullptr) message += ", free-energy gap " + formatNumber(row.freeEnergyGap);
       observer->progress(static_cast<double>(epoch + 1) / options.epochs, message);
     }

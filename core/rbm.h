@@ -43,7 +43,8 @@ struct Rbm {
 };
 
 // W ~ N(0, weightStd^2), biases zero. Throws std::invalid_argument on sizes < 1 or weightStd < 0.
-Rbm randomRbm(VisibleUnits visible, int visibleCount, int hiddenCount, double weightStd, std::uint64_t seed);
+Rbm randomRbm(VisibleUnits visible, int visibleCount, int hiddenCount, double weightStd,
+              std::uint64_t seed);
 
 // Rows of v (binary: entries in [0, 1]) -> p(h = 1 | v), rows x hidden.
 Eigen::MatrixXd hiddenProbabilities(const Rbm& rbm, const Eigen::MatrixXd& v);
@@ -88,13 +89,14 @@ class ContrastiveDivergence {
   // CD-k chains draw their visibles (Bernoulli / N(mean, 1)) instead of using the means, so
   // that CD-k tends to the maximum-likelihood gradient as k grows; persistent chains always
   // sample.
-  void run(VisibleUnits units, const Eigen::MatrixXd& W, const Eigen::MatrixXd& negativeWeights, const Eigen::MatrixXd& v,
-           const Eigen::MatrixXd& visibleBias, const Eigen::MatrixXd& hiddenBias, int k, Eigen::MatrixXd* chain,
-           std::mt19937_64& rng, bool sampleVisibles = false);
+  void run(VisibleUnits units, const Eigen::MatrixXd& W, const Eigen::MatrixXd& negativeWeights,
+           const Eigen::MatrixXd& v, const Eigen::MatrixXd& visibleBias,
+           const Eigen::MatrixXd& hiddenBias, int k, Eigen::MatrixXd* chain, std::mt19937_64& rng,
+           bool sampleVisibles = false);
 
-  const Eigen::MatrixXd& positiveHidden() const { return hPos_; }     // p(h | data)
-  const Eigen::MatrixXd& negativeVisible() const { return vNeg_; }    // chain end, mean visible
-  const Eigen::MatrixXd& negativeHidden() const { return hNeg_; }     // p(h | chain end)
+  const Eigen::MatrixXd& positiveHidden() const { return hPos_; }   // p(h | data)
+  const Eigen::MatrixXd& negativeVisible() const { return vNeg_; }  // chain end, mean visible
+  const Eigen::MatrixXd& negativeHidden() const { return hNeg_; }   // p(h | chain end)
   // Mean over rows of ||v - mean-field one-step reconstruction||^2 (with CD it is the chain end
   // after one step; computed separately for PCD so that the number means the same thing).
   double reconstructionError() const { return reconstructionError_; }
@@ -137,11 +139,11 @@ struct CdTrainingOptions {
 
 // One row of a training curve.
 struct TrainingEpoch {
-  int epoch = 0;                    // 1-based
-  double reconstructionError = 0;   // mean squared one-step reconstruction error per frame
-  double trainFreeEnergy = 0;       // mean F on (a subset of) the training frames
-  double heldOutFreeEnergy = 0;     // NaN without held-out data
-  double freeEnergyGap = 0;         // heldOut - train (NaN without held-out data); growing = overfitting
+  int epoch = 0;                   // 1-based
+  double reconstructionError = 0;  // mean squared one-step reconstruction error per frame
+  double trainFreeEnergy = 0;      // mean F on (a subset of) the training frames
+  double heldOutFreeEnergy = 0;    // NaN without held-out data
+  double freeEnergyGap = 0;  // heldOut - train (NaN without held-out data); growing = overfitting
 };
 struct TrainingReport {
   std::vector<TrainingEpoch> epochs;
@@ -153,8 +155,9 @@ struct TrainingReport {
 // mini-batches (the model keeps the last completed update). Initialises the weights only when
 // rbm has no parameters yet (W empty), using `hiddenCount`. Throws std::invalid_argument on bad
 // options or data (naming the value).
-TrainingReport trainRbm(Rbm& rbm, const Eigen::MatrixXd& data, const CdTrainingOptions& options, int hiddenCount,
-                        ProgressObserver* observer = nullptr, const Eigen::MatrixXd* heldOut = nullptr);
+TrainingReport trainRbm(Rbm& rbm, const Eigen::MatrixXd& data, const CdTrainingOptions& options,
+                        int hiddenCount, ProgressObserver* observer = nullptr,
+                        const Eigen::MatrixXd* heldOut = nullptr);
 
 // Small numerical helpers, exposed for the CRBM and AIS code.
 Eigen::MatrixXd softplus(const Eigen::MatrixXd& x);

@@ -12,7 +12,8 @@ using namespace motionlab;
 
 namespace {
 
-Rbm randomModel(VisibleUnits units, int d, int h, double weightStd, double biasStd, std::uint64_t seed) {
+Rbm randomModel(VisibleUnits units, int d, int h, double weightStd, double biasStd,
+                std::uint64_t seed) {
   Rbm rbm = randomRbm(units, d, h, weightStd, seed);
   std::mt19937_64 rng(seed + 100);
   std::normal_distribution<double> normal(0.0, biasStd);
@@ -55,13 +56,15 @@ TEST(Ais, DefaultScheduleHasTheDocumentedShape) {
 // exact value must lie inside AIS's own +/- 3 sigma band, which must also be narrow.
 TEST(Ais, BinaryRbmAgreesWithExactEnumerationWithinItsBand) {
   for (std::uint64_t seed = 1; seed <= 5; ++seed) {
-    const Rbm rbm = randomModel(VisibleUnits::Binary, 24, 12 + static_cast<int>(seed), 0.5, 0.5, seed);
+    const Rbm rbm =
+        randomModel(VisibleUnits::Binary, 24, 12 + static_cast<int>(seed), 0.5, 0.5, seed);
     const double exact = exactLogPartition(rbm);
     AisOptions options;
     options.chains = 100;
     options.betas = aisSchedule(4000);
     options.seed = seed;
-    const AisEstimate e = aisBinaryRbm(rbm, baseRateVisibleBias(randomBinary(200, 24, 0.4, seed)), options);
+    const AisEstimate e =
+        aisBinaryRbm(rbm, baseRateVisibleBias(randomBinary(200, 24, 0.4, seed)), options);
     EXPECT_FALSE(e.cancelled);
     EXPECT_EQ(e.logWeights.size(), 100);
     EXPECT_LE(e.logZLow, exact) << "seed " << seed << " AIS " << e.logZ << " exact " << exact;
@@ -172,7 +175,8 @@ TEST(Ais, BadOptionsThrowAndCancellationIsReported) {
     aisBinaryRbm(rbm, base, o);
     ADD_FAILURE() << "no exception";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("chains must be >= 1, got 0"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("chains must be >= 1, got 0"), std::string::npos)
+        << e.what();
   }
   o = {};
   o.betas = {0.0, 0.5, 0.9};

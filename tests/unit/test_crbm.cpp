@@ -1,9 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
 #include <cstdio>
 #include <fstream>
+#include <random>
 #include <sstream>
 
 #include "core/conditional_dbn.h"
@@ -32,7 +32,8 @@ std::vector<Sequence> arSequences(int count, int length, std::uint64_t seed) {
     Eigen::Vector3d x1 = Eigen::Vector3d::Zero(), x2 = Eigen::Vector3d::Zero();
     for (int t = -50; t < length; ++t) {  // burn-in
       Eigen::Vector3d x;
-      for (int d = 0; d < 3; ++d) x(d) = 2 * r * std::cos(theta[d]) * x1(d) - r * r * x2(d) + noise(rng);
+      for (int d = 0; d < 3; ++d)
+        x(d) = 2 * r * std::cos(theta[d]) * x1(d) - r * r * x2(d) + noise(rng);
       x(2) += 0.3 * x1(0);
       x2 = x1;
       x1 = x;
@@ -46,7 +47,8 @@ std::vector<Sequence> arSequences(int count, int length, std::uint64_t seed) {
 // The best achievable one-step mean squared error per modelled dimension in z-units.
 double noiseFloor(const Crbm& crbm) {
   double sum = 0.0;
-  for (int d : crbm.normalisation.kept) sum += kNoise * kNoise / (crbm.normalisation.scale(d) * crbm.normalisation.scale(d));
+  for (int d : crbm.normalisation.kept)
+    sum += kNoise * kNoise / (crbm.normalisation.scale(d) * crbm.normalisation.scale(d));
   return sum / crbm.normalisation.modelDimension();
 }
 
@@ -76,7 +78,9 @@ class Recorder : public ProgressObserver {
     fractions.push_back(fraction);
     messages.push_back(message);
   }
-  bool cancelRequested() const override { return static_cast<int>(messages.size()) >= cancelAfter_; }
+  bool cancelRequested() const override {
+    return static_cast<int>(messages.size()) >= cancelAfter_;
+  }
   std::vector<double> fractions;
   std::vector<std::string> messages;
 
@@ -196,7 +200,8 @@ TEST(Crbm, GenerationIsReproducibleWithASeed) {
   EXPECT_TRUE(a.allFinite());
   EXPECT_TRUE((a.col(3).array() == 5.0).all());  // the constant channel
   // The generated motion stays on the data's scale (no blow-up, no collapse).
-  const double sd = std::sqrt((a.leftCols(3).rowwise() - a.leftCols(3).colwise().mean()).squaredNorm() / (50.0 * 3));
+  const double sd = std::sqrt(
+      (a.leftCols(3).rowwise() - a.leftCols(3).colwise().mean()).squaredNorm() / (50.0 * 3));
   const double dataSd = crbm.normalisation.keptScale().mean();
   EXPECT_LT(sd, 5.0 * dataSd);
   EXPECT_GT(sd, 0.05 * dataSd);
@@ -226,7 +231,8 @@ TEST(Crbm, MissingDataReconstructionBeatsTheMeanAndClampsObservedValues) {
   CrbmReconstructionOptions gibbs;
   gibbs.meanField = false;
   gibbs.seed = 3;
-  const Eigen::MatrixXd g1 = reconstructMissingCrbm(crbm, frames, gibbs), g2 = reconstructMissingCrbm(crbm, frames, gibbs);
+  const Eigen::MatrixXd g1 = reconstructMissingCrbm(crbm, frames, gibbs),
+                        g2 = reconstructMissingCrbm(crbm, frames, gibbs);
   EXPECT_EQ((g1 - g2).cwiseAbs().maxCoeff(), 0.0);
   Eigen::MatrixXd bad = frames;
   bad(3, 0) = INFINITY;
@@ -311,7 +317,8 @@ TEST(Crbm, ConditionalDbnTrainsGeneratesReproduciblyAndRoundTrips) {
   o2.epochs = 10;
   ConditionalDbn dbn;
   Recorder progress;
-  const ConditionalDbnTrainingReport report = trainConditionalDbn(dbn, train, 2, 10, 2, 8, o1, o2, &progress);
+  const ConditionalDbnTrainingReport report =
+      trainConditionalDbn(dbn, train, 2, 10, 2, 8, o1, o2, &progress);
   EXPECT_FALSE(report.cancelled);
   EXPECT_EQ(report.layer1.epochs.size(), 15u);
   EXPECT_EQ(report.layer2.epochs.size(), 10u);
@@ -320,7 +327,8 @@ TEST(Crbm, ConditionalDbnTrainsGeneratesReproduciblyAndRoundTrips) {
   EXPECT_EQ(progress.messages.size(), 25u);
   EXPECT_NE(progress.messages.back().find("layer 2"), std::string::npos);
   EXPECT_DOUBLE_EQ(progress.fractions.back(), 1.0);
-  EXPECT_LT(report.layer2.epochs.back().reconstructionError, report.layer2.epochs.front().reconstructionError);
+  EXPECT_LT(report.layer2.epochs.back().reconstructionError,
+            report.layer2.epochs.front().reconstructionError);
 
   CrbmGenerationOptions g;
   g.seed = 5;
@@ -329,7 +337,8 @@ TEST(Crbm, ConditionalDbnTrainsGeneratesReproduciblyAndRoundTrips) {
   ASSERT_EQ(a.rows(), 30);
   EXPECT_TRUE(a.allFinite());
   EXPECT_EQ((a - b).cwiseAbs().maxCoeff(), 0.0);
-  expectInvalid([&] { generateConditionalDbn(dbn, train[0].frames.topRows(3), 5, g); }, "at least 4 frames");
+  expectInvalid([&] { generateConditionalDbn(dbn, train[0].frames.topRows(3), 5, g); },
+                "at least 4 frames");
 
   std::stringstream out;
   saveConditionalDbn(dbn, out);

@@ -10,7 +10,8 @@ using namespace motionlab;
 
 namespace {
 
-Rbm randomModel(VisibleUnits units, int d, int h, double weightStd, double biasStd, std::uint64_t seed) {
+Rbm randomModel(VisibleUnits units, int d, int h, double weightStd, double biasStd,
+                std::uint64_t seed) {
   Rbm rbm = randomRbm(units, d, h, weightStd, seed);
   std::mt19937_64 rng(seed + 100);
   std::normal_distribution<double> normal(0.0, biasStd);
@@ -52,7 +53,9 @@ Eigen::MatrixXd prototypeData(int rows, int d, std::uint64_t seed) {
   return data;
 }
 
-double meanLogLikelihood(const Rbm& rbm, const Eigen::MatrixXd& data) { return exactLogLikelihood(rbm, data).mean(); }
+double meanLogLikelihood(const Rbm& rbm, const Eigen::MatrixXd& data) {
+  return exactLogLikelihood(rbm, data).mean();
+}
 
 class CancelAfter : public ProgressObserver {
  public:
@@ -112,20 +115,23 @@ TEST(Rbm, ExactGradientMatchesFiniteDifferencesOfExactLikelihood) {
       Rbm plus = rbm, minus = rbm;
       plus.W(i, j) += eps;
       minus.W(i, j) -= eps;
-      const double numeric = (meanLogLikelihood(plus, data) - meanLogLikelihood(minus, data)) / (2 * eps);
+      const double numeric =
+          (meanLogLikelihood(plus, data) - meanLogLikelihood(minus, data)) / (2 * eps);
       EXPECT_NEAR(g.W(i, j), numeric, 1e-7);
     }
   for (int i = 0; i < 4; ++i) {
     Rbm plus = rbm, minus = rbm;
     plus.b(i) += eps;
     minus.b(i) -= eps;
-    EXPECT_NEAR(g.b(i), (meanLogLikelihood(plus, data) - meanLogLikelihood(minus, data)) / (2 * eps), 1e-7);
+    EXPECT_NEAR(g.b(i),
+                (meanLogLikelihood(plus, data) - meanLogLikelihood(minus, data)) / (2 * eps), 1e-7);
   }
   for (int j = 0; j < 3; ++j) {
     Rbm plus = rbm, minus = rbm;
     plus.c(j) += eps;
     minus.c(j) -= eps;
-    EXPECT_NEAR(g.c(j), (meanLogLikelihood(plus, data) - meanLogLikelihood(minus, data)) / (2 * eps), 1e-7);
+    EXPECT_NEAR(g.c(j),
+                (meanLogLikelihood(plus, data) - meanLogLikelihood(minus, data)) / (2 * eps), 1e-7);
   }
 }
 

@@ -1,0 +1,685 @@
+#include "core/gp_latent_model.h"
+
+#include <Eigen/Dense>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <random>
+#include <set>
+
+#include "core/linalg.h"
+#include "core/optimizer.h"
+#include "core/psi_statistics.h"
+#include "core/vardtc.h"
+
+namespace motionlab {
+namespace {
+
+constexpr double kKuuJitter = 1e-6;  // relative to the mean diagonal, before any retry
+
+// Calls visit(component, offsetInFlatValues) for every leaf of a (possibly summed) kernel.
+template <typename Visit>
+void forEachComponent(const Kernel& kernel, Visit visit) {
+  if (const auto* sum = dynamic_cast<const SumKernel*>(&kernel)) {
+    for (int i = 0; i < sum->numComponents(); ++i) visit(sum->component(i), sum->paramOffset(i));
+  } else {
+    visit(kernel, 0);
+  }
+}
+
+bool isStationary(const std::string& name) {
+  return name == "rbf" || name == "matern32" || name == "matern52";
+}
+
+// Initial values per component (MODELS.md section 3): stationary variance = var(Y) and
+// alpha_q = 5 / range(X_q)^2; white and bias as given; linear variances = var(Y).
+Eigen::VectorXd initialKernelValues(const Kernel& kernel, const Eigen::MatrixXd& X,
+                                    double dataVariance, double whiteVariance, double biasVariance,
+                                    double inverseWidth) {
+  Eigen::VectorXd values = kernel.values();
+  forEachComponent(kernel, [&](const Kernel& component, int offset) {
+    const std::string name = component.name();
+    const int q = component.inputDim();
+    if (isStationary(name)) {
+      values(offset) = dataVariance;
+      for (int j = 0; j < q; ++j) {
+        const double range = X.col(j).maxCoeff() - X.col(j).minCoeff();
+        values(offset + 1 + j) =
+            inverseWidth > 0 ? inverseWidth : 5.0 / std::max(range * range, 1e-12);
+      }
+    } else if (name == "white") {
+      values(offset) = whiteVariance;
+    } else if (name == "bias") {
+      values(offset) = biasVariance;
+    } else if (name == "linear") {
+      values.segment(offset, q).setConstant(dataVariance);
+    } else if (name == "periodic") {
+      values(offset) = dataVariance;
+    }
+  });
+  return values;
+}
+
+Eigen::MatrixXd pcaLatents(const Eigen::MatrixXd& centred, int q) {
+  Eigen::BDCSVD<Eigen::MatrixXd> svd(centred, Eigen::ComputeThinU);
+  const int available = static_cast<int>(std::min<Eigen::Index>(q, svd.singularValues().size()));
+  Eigen::MatrixXd X = Eigen::MatrixXd::Zero(centred.rows(), q);
+  X.leftCols(available) =
+      svd.matrixU().leftCols(available) * svd.singularValues().head(available).asDiagonal();
+  // Unit variance per dimension (the toolbox's scaling); degenerate columns get small noise.
+  std::mt19937 generator(17);
+  std::normal_distribution<double> normal(0.0, 1e-3);
+  for (int j = 0; j < q; ++j) {
+    const double sd = std::sqrt((X.col(j).array() - X.col(j).mean()).square().sum() /
+                                std::max<Eigen::Index>(1, X.rows() - 1));
+    if (sd > 1e-12) {
+      X.col(j) /= sd;
+    } else {
+      for (Eigen::Index i = 0; i < X.rows(); ++i) X(i, j) = normal(generator);
+    }
+  }
+  return X;
+}
+
+double columnVarianceMean(const Eigen::MatrixXd& centred) {
+  return centred.array().square().colwise().sum().mean() /
+         std::max<Eigen::Index>(1, centred.rows() - 1);
+}
+
+}  // namespace
+
+std::string latentModelName(LatentModelKind kind) {
+  switch (kind) {
+    case LatentModelKind::Gplvm:
+      return "gplvm";
+    case LatentModelKind::BayesianGplvm:
+      return "bgplvm";
+    case LatentModelKind::Vgpds:
+      return "vgpds";
+  }
+  return "unknown";
+}
+
+LatentModelKind parseLatentModelKind(const std::string& name) {
+  if (name == "gplvm") return LatentModelKind::Gplvm;
+  if (name == "bgplvm") return LatentModelKind::BayesianGplvm;
+  if (name == "vgpds") return LatentModelKind::Vgpds;
+  throw std::invalid_argument("unknown GP model '" + name + "' (expected gplvm, bgplvm or vgpds)");
+}
+
+struct GpLatentModel::Unpacked {
+  Eigen::MatrixXd a, b, Z;  // variational blocks and inducing inputs
+  Eigen::MatrixXd mu, S;    // latent means and variances
+  Eigen::VectorXd kernelParams;
+  double beta = 1.0;
+  TemporalPrior::Posterior posterior;  // VGPDS only
+};
+
+GpLatentModel::GpLatentModel(const Eigen::MatrixXd& Y, std::vector<RowRange> sequences,
+                             const Eigen::VectorXd& times, const GpTrainingOptions& options)
+    : options_(options), sequences_(std::move(sequences)), times_(times) {
+  const Eigen::Index n = Y.rows();
+  if (options.latentDim < 1) throw std::invalid_argument("latent dimension Q must be at least 1");
+  if (options.inducing < 1)
+    throw std::invalid_argument("the number of inducing points M must be at least 1");
+  if (options.inducing > n)
+    throw std::invalid_argument("M = " + std::to_string(options.inducing) +
+                                " inducing points exceed the " + std::to_string(n) +
+                                " training rows");
+  if (n < 2 || Y.cols() < 1)
+    throw std::invalid_argument("GP model needs at least 2 rows and 1 column of data");
+  for (Eigen::Index r = 0; r < n; ++r)
+    for (Eigen::Index c = 0; c < Y.cols(); ++c)
+      if (!std::isfinite(Y(r, c)))
+        throw std::invalid_argument("training data row " + std::to_string(r + 1) + " column " +
+                                    std::to_string(c + 1) + " is not a finite number");
+  if (options.iterations < 0 || options.fixedBetaIterations < 0)
+    throw std::invalid_argument("iteration counts must not be negative");
+  if (!(options.signalToNoise > 0))
+    throw std::invalid_argument("the signal-to-noise ratio must be positive");
+  if (sequences_.empty()) sequences_.push_back(RowRange{0, static_cast<int>(n)});
+  if (times_.size() == 0)
+    times_ = Eigen::VectorXd::LinSpaced(n, 0.0, 0.05 * static_cast<double>(n - 1));
+  if (times_.size() != n) throw std::invalid_argument("one time stamp per training row is needed");
+
+  bias_ = Y.colwise().mean();
+  Y_ = Y.rowwise() - bias_;
+  const int q = options.latentDim;
+  const Eigen::MatrixXd X = pcaLatents(Y_, q);
+  const double dataVariance = std::max(columnVarianceMean(Y_), 1e-12);
+
+  kernel_ = makeKernel(options.kernel, q);
+  std::string reason;
+  if (!psiStatisticsSupported(*kernel_, &reason))
+    throw std::invalid_argument("kernel '" + options.kernel +
+                                "' cannot be used as a mapping kernel: " + reason);
+  kernel_->setValues(
+      initialKernelValues(*kernel_, X, dataVariance, options.whiteVariance, dataVariance, 0.0));
+  beta_ = options.signalToNoise / dataVariance;
+
+  // Inducing inputs: a random subset of the initial latent means.
+  std::mt19937 generator(options.seed);
+  std::vector<int> order(static_cast<size_t>(n));
+  std::iota(order.begin(), order.end(), 0);
+  std::shuffle(order.begin(), order.end(), generator);
+  Z_.resize(options.inducing, q);
+  for (int m = 0; m < options.inducing; ++m) Z_.row(m) = X.row(order[static_cast<size_t>(m)]);
+
+  switch (options.kind) {
+    case LatentModelKind::Gplvm:
+      variationalA_ = X;
+      break;
+    case LatentModelKind::BayesianGplvm:
+      if (!(options.initialVariance > 0))
+        throw std::invalid_argument("the initial latent variance must be positive");
+      variationalA_ = X;
+      variationalB_ = Eigen::MatrixXd::Constant(n, q, std::log(options.initialVariance));
+      break;
+    case LatentModelKind::Vgpds: {
+      auto timeKernel = makeKernel(options.timeKernel, 1);
+      // The original demo's inverse width: 30 / range(t)^2 over the last sequence.
+      double width = options.timeInverseWidth;
+      if (width <= 0) {
+        const RowRange& last = sequences_.back();
+        const double range = times_.segment(last.start, last.size()).maxCoeff() -
+                             times_.segment(last.start, last.size()).minCoeff();
+        width = 30.0 / std::max(range * range, 1e-12);
+      }
+      timeKernel->setValues(initialKernelValues(*timeKernel, Eigen::MatrixXd::Zero(1, 1), 1.0,
+                                                options.timeWhiteVariance, options.timeBiasVariance,
+                                                width));
+      prior_ = std::make_unique<TemporalPrior>(*timeKernel, times_, sequences_);
+      variationalA_ = prior_->mubarFor(X);
+      if (!(options.medianS > 0))
+        throw std::invalid_argument("the calibrated median variance must be positive");
+      variationalB_ =
+          Eigen::MatrixXd::Constant(n, q, std::log(prior_->calibrateLambda(options.medianS, q)));
+      break;
+    }
+  }
+}
+
+GpLatentModel::GpLatentModel(const GpLatentModel& other)
+    : options_(other.options_),
+      Y_(other.Y_),
+      bias_(other.bias_),
+      sequences_(other.sequences_),
+      times_(other.times_),
+      kernel_(other.kernel_->clone()),
+      prior_(other.prior_ ? std::make_unique<TemporalPrior>(*other.prior_) : nullptr),
+      variationalA_(other.variationalA_),
+      variationalB_(other.variationalB_),
+      Z_(other.Z_),
+      beta_(other.beta_),
+      fixedMask_(other.fixedMask_) {}
+
+GpLatentModel& GpLatentModel::operator=(const GpLatentModel& other) {
+  if (this != &other) *this = GpLatentModel(other);
+  return *this;
+}
+
+GpLatentModel::~GpLatentModel() = default;
+
+int GpLatentModel::numParameters() const {
+  const int blocks = options_.kind == LatentModelKind::Gplvm ? 1 : 2;
+  return static_cast<int>(blocks * variationalA_.size() + Z_.size()) + kernel_->numParams() + 1;
+}
+
+Eigen::VectorXd GpLatentModel::parameters() const {
+  Eigen::VectorXd x(numParameters());
+  Eigen::Index offset = 0;
+  auto put = [&](const Eigen::MatrixXd& m) {
+    x.segment(offset, m.size()) = Eigen::Map<const Eigen::VectorXd>(m.data(), m.size());
+    offset += m.size();
+  };
+  put(variationalA_);
+  if (options_.kind != LatentModelKind::Gplvm) put(variationalB_);
+  put(Z_);
+  x.segment(offset, kernel_->numParams()) = kernel_->params();
+  offset += kernel_->numParams();
+  x(offset) = std::log(beta_);
+  return x;
+}
+
+GpLatentModel::Unpacked GpLatentModel::unpack(const Eigen::VectorXd& x) const {
+  if (x.size() != numParameters())
+    throw std::invalid_argument("parameter vector has " + std::to_string(x.size()) +
+                                " entries, the model " + std::to_string(numParameters()));
+  Unpacked u;
+  Eigen::Index offset = 0;
+  auto take = [&](Eigen::Index rows, Eigen::Index cols) {
+    Eigen::MatrixXd m = Eigen::Map<const Eigen::MatrixXd>(x.data() + offset, rows, cols);
+    offset += rows * cols;
+    return m;
+  };
+  const Eigen::Index n = variationalA_.rows(), q = variationalA_.cols();
+  u.a = take(n, q);
+  if (options_.kind != LatentModelKind::Gplvm) u.b = take(n, q);
+  u.Z = take(Z_.rows(), Z_.cols());
+  u.kernelParams = x.segment(offset, kernel_->numParams());
+  offset += kernel_->numParams();
+  u.beta = std::exp(x(offset));
+  switch (options_.kind) {
+    case LatentModelKind::Gplvm:
+      u.mu = u.a;
+      u.S = Eigen::MatrixXd::Zero(n, q);
+      break;
+    case LatentModelKind::BayesianGplvm:
+      u.mu = u.a;
+      u.S = u.b.array().exp();
+      break;
+    case LatentModelKind::Vgpds:
+      u.posterior = prior_->posterior(u.a, u.b.array().exp().matrix());
+      u.mu = u.posterior.mu;
+      u.S = u.posterior.S;
+      break;
+  }
+  return u;
+}
+
+void GpLatentModel::setParameters(const Eigen::VectorXd& x) {
+  const Unpacked u = unpack(x);
+  variationalA_ = u.a;
+  variationalB_ = u.b;
+  Z_ = u.Z;
+  kernel_->setParams(u.kernelParams);
+  beta_ = u.beta;
+}
+
+Eigen::MatrixXd GpLatentModel::kuu() const {
+  Eigen::MatrixXd K = kernel_->K(Z_);
+  K.diagonal().array() += kKuuJitter * std::max(K.diagonal().mean(), 1e-300);
+  return K;
+}
+
+double GpLatentModel::bound(const Eigen::VectorXd& x, Eigen::VectorXd* gradient) const {
+  const Unpacked u = unpack(x);
+  std::unique_ptr<Kernel> kernel = kernel_->clone();
+  kernel->setParams(u.kernelParams);
+  const PsiStatistics psi = computePsiStatistics(*kernel, u.mu, u.S, u.Z);
+  Eigen::MatrixXd K = kernel->K(u.Z);
+  const double jitter = kKuuJitter * std::max(K.diagonal().mean(), 1e-300);
+  K.diagonal().array() += jitter;
+  const VarDtcGradients g = varDtcBound(psi.psi0, psi.psi1, psi.psi2, K, Y_, u.beta);
+
+  double kl = 0.0;
+  switch (options_.kind) {
+    case LatentModelKind::Gplvm:
+      kl = 0.5 * u.mu.squaredNorm();
+      break;  // -log N(X | 0, I) + const
+    case LatentModelKind::BayesianGplvm:
+      kl = 0.5 * (u.mu.array().square() + u.S.array() - u.S.array().log() - 1.0).sum();
+      break;
+    case LatentModelKind::Vgpds:
+      kl = u.posterior.kl;
+      break;
+  }
+  const double value = g.bound - kl;
+  if (!gradient) return value;
+
+  const PsiGradients pg = computePsiGradients(*kernel, u.mu, u.S, u.Z, g.dPsi0, g.dPsi1, g.dPsi2);
+  gradient->resize(x.size());
+  Eigen::Index offset = 0;
+  auto put = [&](const Eigen::MatrixXd& m) {
+    gradient->segment(offset, m.size()) = Eigen::Map<const Eigen::VectorXd>(m.data(), m.size());
+    offset += m.size();
+  };
+  switch (options_.kind) {
+    case LatentModelKind::Gplvm:
+      put(pg.dMu - u.mu);
+      break;
+    case LatentModelKind::BayesianGplvm: {
+      put(pg.dMu - u.mu);
+      const Eigen::MatrixXd dS = pg.dS.array() - 0.5 * (1.0 - 1.0 / u.S.array());
+      put(dS.cwiseProduct(u.S));  // w.r.t. log S
+      break;
+    }
+    case LatentModelKind::Vgpds: {
+      const Eigen::MatrixXd lambda = u.b.array().exp();
+      Eigen::MatrixXd dMubar, dLambda;
+      prior_->gradients(u.posterior, u.a, lambda, pg.dMu, pg.dS, dMubar, dLambda);
+      put(dMubar);
+      put(dLambda.cwiseProduct(lambda));  // w.r.t. log lambda
+      break;
+    }
+  }
+  // The jitter is relative to mean(diag Kuu), so it carries a share of dF/dKuu on the diagonal.
+  Eigen::MatrixXd dK = g.dKuu;
+  dK.diagonal().array() += kKuuJitter * g.dKuu.trace() / static_cast<double>(K.rows());
+  put(pg.dZ + kernel->gradX(dK, u.Z));
+  gradient->segment(offset, kernel->numParams()) = pg.dTheta + kernel->gradParams(dK, u.Z);
+  offset += kernel->numParams();
+  (*gradient)(offset) = g.dBeta * u.beta;
+  for (size_t i = 0; i < fixedMask_.size(); ++i)
+    if (fixedMask_[i]) (*gradient)(static_cast<Eigen::Index>(i)) = 0.0;
+  return value;
+}
+
+FitReport GpLatentModel::fit(ProgressObserver* observer, int iterations) {
+  const auto start = std::chrono::steady_clock::now();
+  FitReport report;
+  const int total = iterations >= 0 ? iterations : options_.iterations;
+  const int warmUp = std::min(total, options_.fixedBetaIterations);
+  const Eigen::Index betaIndex = numParameters() - 1;
+  const Eigen::Index kernelOffset = betaIndex - kernel_->numParams();
+  int done = 0;
+  auto runPhase = [&](int phaseIterations, bool fixBeta) {
+    if (phaseIterations <= 0 || report.cancelled) return;
+    fixedMask_.assign(static_cast<size_t>(numParameters()), false);
+    if (fixBeta) {
+      fixedMask_[static_cast<size_t>(betaIndex)] = true;
+      // ... and the signal variance of the first stationary component.
+      forEachComponent(*kernel_, [&](const Kernel& component, int offset) {
+        if (isStationary(component.name()))
+          fixedMask_[static_cast<size_t>(kernelOffset + offset)] = true;
+      });
+    }
+    Eigen::VectorXd x = parameters();
+    OptimiserOptions optimiserOptions;
+    optimiserOptions.maxIterations = phaseIterations;
+    const OptimiserResult result = minimise(
+        [&](const Eigen::VectorXd& point, Eigen::VectorXd& gradient) {
+          const double value = bound(point, &gradient);
+          gradient = -gradient;
+          return -value;
+        },
+        x, optimiserOptions,
+        [&](int, double value) {
+          report.boundTrace.push_back(-value);
+          if (observer)
+            observer->progress(
+                std::min(1.0, static_cast<double>(done +
+                                                  static_cast<int>(report.boundTrace.size()) / 2) /
+                                  std::max(1, total)),
+                "bound " + std::to_string(-value));
+        },
+        observer);
+    setParameters(x);
+    done += result.iterations;
+    report.iterations += result.iterations;
+    report.evaluations += result.evaluations;
+    report.cancelled = result.cancelled;
+    report.stopReason = result.stopReason;
+  };
+  runPhase(warmUp, true);
+  runPhase(total - warmUp, false);
+  fixedMask_.clear();
+  report.finalBound = bound();
+  const double snr = columnVarianceMean(Y_) * beta_;
+  if (snr < 10)
+    report.warnings.push_back("signal-to-noise var(Y) * beta = " + std::to_string(snr) +
+                              " is below 10: the model may explain the data as noise");
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return report;
+}
+
+Eigen::MatrixXd GpLatentModel::latentMeans() const { return unpack(parameters()).mu; }
+Eigen::MatrixXd GpLatentModel::latentVariances() const { return unpack(parameters()).S; }
+
+Eigen::VectorXd GpLatentModel::ardWeights() const {
+  Eigen::VectorXd weights;
+  const Eigen::VectorXd values = kernel_->values();
+  forEachComponent(*kernel_, [&](const Kernel& component, int offset) {
+    if (weights.size() == 0 && isStationary(component.name()))
+      weights = values.segment(offset + 1, component.inputDim());
+    else if (weights.size() == 0 && component.name() == "linear")
+      weights = values.segment(offset, component.inputDim());
+  });
+  return weights;
+}
+
+std::vector<int> GpLatentModel::activeDimensions(double fraction) const {
+  const Eigen::VectorXd w = ardWeights();
+  std::vector<int> active;
+  if (w.size() == 0) return active;
+  for (Eigen::Index q = 0; q < w.size(); ++q)
+    if (w(q) >= fraction * w.maxCoeff()) active.push_back(static_cast<int>(q));
+  return active;
+}
+
+void GpLatentModel::predict(const Eigen::MatrixXd& mu, const Eigen::MatrixXd& S,
+                            Eigen::MatrixXd& mean, Eigen::MatrixXd* variance) const {
+  const Unpacked u = unpack(parameters());
+  const PsiStatistics train = computePsiStatistics(*kernel_, u.mu, u.S, Z_);
+  const VarDtcPosterior posterior = varDtcPosterior(train.psi1, train.psi2, kuu(), Y_, beta_);
+  const Eigen::Index rows = mu.rows();
+  mean.resize(rows, Y_.cols());
+  if (variance) variance->resize(rows, Y_.cols());
+  for (Eigen::Index r = 0; r < rows; ++r) {
+    const PsiStatistics point = computePsiStatistics(*kernel_, mu.row(r), S.row(r), Z_);
+    mean.row(r) = point.psi1 * posterior.alpha + bias_;
+    if (variance) {
+      // Var[y_d] = psi0 - tr((Kuu^-1 - Sigma^-1) Psi2) + alpha_d^T Psi2 alpha_d - (Psi1 alpha_d)^2
+      // + 1/beta.
+      const double shared =
+          point.psi0 -
+          ((posterior.kuuInverse - posterior.sigmaInverse).cwiseProduct(point.psi2)).sum() +
+          1.0 / beta_;
+      const Eigen::RowVectorXd m = point.psi1 * posterior.alpha;
+      const Eigen::RowVectorXd quadratic =
+          (posterior.alpha.array() * (point.psi2 * posterior.alpha).array()).colwise().sum();
+      variance->row(r) = (quadratic.array() - m.array().square() + shared).max(1.0 / beta_);
+    }
+  }
+}
+
+void GpLatentModel::predictFromTimes(size_t sequence, const Eigen::VectorXd& times,
+                                     Eigen::MatrixXd& mean, Eigen::MatrixXd* variance) const {
+  if (!prior_) throw std::invalid_argument("prediction from time stamps needs a VGPDS model");
+  if (sequence >= sequences_.size())
+    throw std::invalid_argument("no training sequence " + std::to_string(sequence));
+  Eigen::MatrixXd latentMean, latentVariance;
+  prior_->predict(sequence, times, variationalA_, variationalB_.array().exp().matrix(), latentMean,
+                  latentVariance);
+  predict(latentMean, latentVariance, mean, variance);
+}
+
+Reconstruction GpLatentModel::reconstruct(const Eigen::MatrixXd& test,
+                                          const Eigen::VectorXd& testTimes, int iterations,
+                                          ProgressObserver* observer) const {
+  const auto start = std::chrono::steady_clock::now();
+  const Eigen::Index t = test.rows(), d = Y_.cols(), q = latentDim();
+  if (test.cols() != d)
+    throw std::invalid_argument("test data have " + std::to_string(test.cols()) +
+                                " columns, the model " + std::to_string(d));
+  if (t < 1) throw std::invalid_argument("no test rows");
+  if (prior_ && testTimes.size() != t)
+    throw std::invalid_argument("one time stamp per test row is needed");
+  for (Eigen::Index r = 0; r < t; ++r)
+    for (Eigen::Index c = 0; c < d; ++c)
+      if (std::isinf(test(r, c))) throw std::invalid_argument("test data hold an infinite value");
+
+  // Columns grouped by which test rows observe them: each group is one VarDTC term.
+  const Eigen::MatrixXd centred = test.rowwise() - bias_;
+  std::map<std::vector<bool>, std::vector<int>> patterns;
+  for (Eigen::Index c = 0; c < d; ++c) {
+    std::vector<bool> observed(static_cast<size_t>(t));
+    for (Eigen::Index r = 0; r < t; ++r) observed[static_cast<size_t>(r)] = !std::isnan(test(r, c));
+    patterns[observed].push_back(static_cast<int>(c));
+  }
+  struct Group {
+    std::vector<int> columns, testRows;
+    Eigen::MatrixXd Y;  // training rows then observed test rows, the group's columns
+  };
+  std::vector<Group> groups;
+  for (const auto& [observed, columns] : patterns) {
+    Group g;
+    g.columns = columns;
+    for (Eigen::Index r = 0; r < t; ++r)
+      if (observed[static_cast<size_t>(r)]) g.testRows.push_back(static_cast<int>(r));
+    g.Y.resize(Y_.rows() + static_cast<Eigen::Index>(g.testRows.size()),
+               static_cast<Eigen::Index>(columns.size()));
+    for (size_t k = 0; k < columns.size(); ++k) {
+      g.Y.col(static_cast<Eigen::Index>(k)).head(Y_.rows()) = Y_.col(columns[k]);
+      for (size_t r = 0; r < g.testRows.size(); ++r)
+        g.Y(Y_.rows() + static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(k)) =
+            centred(g.testRows[r], columns[k]);
+    }
+    groups.push_back(std::move(g));
+  }
+
+  // Training statistics are fixed: compute them once.
+  const Unpacked u = unpack(parameters());
+  const PsiStatistics train = computePsiStatistics(*kernel_, u.mu, u.S, Z_);
+  const Eigen::MatrixXd K = kuu();
+
+  // Initialise every test row at the latent mean of the training row nearest on its present
+  // columns.
+  Eigen::MatrixXd initMu(t, q);
+  for (Eigen::Index r = 0; r < t; ++r) {
+    double best = std::numeric_limits<double>::infinity();
+    Eigen::Index bestRow = 0;
+    for (Eigen::Index n = 0; n < Y_.rows(); ++n) {
+      double distance = 0;
+      for (Eigen::Index c = 0; c < d; ++c)
+        if (!std::isnan(centred(r, c)))
+          distance += (Y_(n, c) - centred(r, c)) * (Y_(n, c) - centred(r, c));
+      if (distance < best) {
+        best = distance;
+        bestRow = n;
+      }
+    }
+    initMu.row(r) = u.mu.row(bestRow);
+  }
+  const bool map = options_.kind == LatentModelKind::Gplvm;
+  std::unique_ptr<TemporalPrior> testPrior;
+  Eigen::MatrixXd a = initMu, b;
+  if (prior_) {
+    testPrior = std::make_unique<TemporalPrior>(
+        prior_->kernel(), testTimes, std::vector<RowRange>{RowRange{0, static_cast<int>(t)}});
+    a = testPrior->mubarFor(initMu);
+    b = Eigen::MatrixXd::Constant(t, q,
+                                  std::log(testPrior->calibrateLambda(0.2, static_cast<int>(q))));
+  } else if (!map) {
+    b = Eigen::MatrixXd::Constant(t, q, std::log(0.2));
+  }
+
+  struct TestState {
+    Eigen::MatrixXd mu, S;
+    TemporalPrior::Posterior posterior;
+    double kl = 0;
+  };
+  auto state = [&](const Eigen::MatrixXd& aa, const Eigen::MatrixXd& bb) {
+    TestState s;
+    if (testPrior) {
+      s.posterior = testPrior->posterior(aa, bb.array().exp().matrix());
+      s.mu = s.posterior.mu;
+      s.S = s.posterior.S;
+      s.kl = s.posterior.kl;
+    } else if (map) {
+      s.mu = aa;
+      s.S = Eigen::MatrixXd::Zero(t, q);
+      s.kl = 0.5 * aa.squaredNorm();
+    } else {
+      s.mu = aa;
+      s.S = bb.array().exp();
+      s.kl = 0.5 * (s.mu.array().square() + s.S.array() - s.S.array().log() - 1.0).sum();
+    }
+    return s;
+  };
+  auto rowsOf = [](const Eigen::MatrixXd& m, const std::vector<int>& rows) {
+    Eigen::MatrixXd out(static_cast<Eigen::Index>(rows.size()), m.cols());
+    for (size_t r = 0; r < rows.size(); ++r) out.row(static_cast<Eigen::Index>(r)) = m.row(rows[r]);
+    return out;
+  };
+  const Eigen::Index blockSize = t * q;
+  auto objective = [&](const Eigen::VectorXd& x, Eigen::VectorXd& gradient) {
+    const Eigen::MatrixXd aa = Eigen::Map<const Eigen::MatrixXd>(x.data(), t, q);
+    const Eigen::MatrixXd bb =
+        map ? Eigen::MatrixXd() : Eigen::Map<const Eigen::MatrixXd>(x.data() + blockSize, t, q);
+    const TestState s = state(aa, bb);
+    double value = -s.kl;
+    Eigen::MatrixXd dMu = Eigen::MatrixXd::Zero(t, q), dS = Eigen::MatrixXd::Zero(t, q);
+    for (const Group& g : groups) {
+      const Eigen::MatrixXd muG = rowsOf(s.mu, g.testRows), sG = rowsOf(s.S, g.testRows);
+      const PsiStatistics testPsi = computePsiStatistics(*kernel_, muG, sG, Z_);
+      Eigen::MatrixXd psi1(train.psi1.rows() + testPsi.psi1.rows(), train.psi1.cols());
+      psi1 << train.psi1, testPsi.psi1;
+      const VarDtcGradients vg =
+          varDtcBound(train.psi0 + testPsi.psi0, psi1, train.psi2 + testPsi.psi2, K, g.Y, beta_);
+      value += vg.bound;
+      const PsiGradients pg = computePsiGradients(
+          *kernel_, muG, sG, Z_, vg.dPsi0, vg.dPsi1.bottomRows(testPsi.psi1.rows()), vg.dPsi2);
+      for (size_t r = 0; r < g.testRows.size(); ++r) {
+        dMu.row(g.testRows[r]) += pg.dMu.row(static_cast<Eigen::Index>(r));
+        dS.row(g.testRows[r]) += pg.dS.row(static_cast<Eigen::Index>(r));
+      }
+    }
+    gradient.resize(x.size());
+    if (testPrior) {
+      const Eigen::MatrixXd lambda = bb.array().exp();
+      Eigen::MatrixXd dA, dLambda;
+      testPrior->gradients(s.posterior, aa, lambda, dMu, dS, dA, dLambda);
+      gradient.head(blockSize) = Eigen::Map<const Eigen::VectorXd>(dA.data(), blockSize);
+      const Eigen::MatrixXd dB = dLambda.cwiseProduct(lambda);
+      gradient.tail(blockSize) = Eigen::Map<const Eigen::VectorXd>(dB.data(), blockSize);
+    } else if (map) {
+      const Eigen::MatrixXd dA = dMu - aa;
+      gradient = Eigen::Map<const Eigen::VectorXd>(dA.data(), blockSize);
+    } else {
+      const Eigen::MatrixXd dA = dMu - s.mu;
+      const Eigen::MatrixXd dB = (dS.array() - 0.5 * (1.0 - 1.0 / s.S.array())) * s.S.array();
+      gradient.head(blockSize) = Eigen::Map<const Eigen::VectorXd>(dA.data(), blockSize);
+      gradient.tail(blockSize) = Eigen::Map<const Eigen::VectorXd>(dB.data(), blockSize);
+    }
+    gradient = -gradient;
+    return -value;
+  };
+
+  Eigen::VectorXd x(map ? blockSize : 2 * blockSize);
+  x.head(blockSize) = Eigen::Map<const Eigen::VectorXd>(a.data(), blockSize);
+  if (!map) x.tail(blockSize) = Eigen::Map<const Eigen::VectorXd>(b.data(), blockSize);
+  Reconstruction result;
+  OptimiserOptions optimiserOptions;
+  optimiserOptions.maxIterations = iterations;
+  const OptimiserResult run = minimise(
+      objective, x, optimiserOptions,
+      [&](int evaluation, double value) {
+        result.report.boundTrace.push_back(-value);
+        if (observer)
+          observer->progress(std::min(1.0, 0.5 * evaluation / std::max(1, iterations)),
+                             "bound " + std::to_string(-value));
+      },
+      observer);
+  result.report.iterations = run.iterations;
+  result.report.evaluations = run.evaluations;
+  result.report.cancelled = run.cancelled;
+  result.report.stopReason = run.stopReason;
+  result.report.finalBound = -run.value;
+
+  const Eigen::MatrixXd aa = Eigen::Map<const Eigen::MatrixXd>(x.data(), t, q);
+  const Eigen::MatrixXd bb =
+      map ? Eigen::MatrixXd() : Eigen::Map<const Eigen::MatrixXd>(x.data() + blockSize, t, q);
+  const TestState s = state(aa, bb);
+  result.latentMean = s.mu;
+  result.latentVariance = s.S;
+  result.filled = test;
+  // Predict each group's columns at the rows it does not observe, from the posterior of that
+  // group (training rows plus the test rows that observe those columns).
+  const PsiStatistics all = computePsiStatistics(*kernel_, s.mu, s.S, Z_);
+  for (const Group& g : groups) {
+    if (static_cast<Eigen::Index>(g.testRows.size()) == t) continue;
+    const Eigen::MatrixXd muG = rowsOf(s.mu, g.testRows), sG = rowsOf(s.S, g.testRows);
+    const PsiStatistics testPsi = computePsiStatistics(*kernel_, muG, sG, Z_);
+    Eigen::MatrixXd psi1(train.psi1.rows() + testPsi.psi1.rows(), train.psi1.cols());
+    psi1 << train.psi1, testPsi.psi1;
+    const VarDtcPosterior posterior =
+        varDtcPosterior(psi1, train.psi2 + testPsi.psi2, K, g.Y, beta_);
+    std::set<int> observed(g.testRows.begin(), g.testRows.end());
+    for (Eigen::Index r = 0; r < t; ++r) {
+      if (observed.count(static_cast<int>(r))) continue;
+      const Eigen::RowVectorXd prediction = all.psi1.row(r) * posterior.alpha;
+      for (size_t k = 0; k < g.columns.size(); ++k)
+        result.filled(r, g.columns[k]) =
+            prediction(static_cast<Eigen::Index>(k)) + bias_(g.columns[k]);
+    }
+  }
+  result.report.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace motionlab

@@ -1,0 +1,131 @@
+#pragma once
+// Gaussian-process latent variable models sharing one sparse variational machinery:
+//  - Gplvm:          MAP latent points with a N(0, I) prior, sparse (DTC-variational) bound,
+//                    i.e. the Bayesian bound with the latent variances pinned at 0;
+//  - BayesianGplvm:  q(X) = prod N(mu_n, diag S_n), KL to N(0, I) (Titsias & Lawrence 2010);
+//  - Vgpds:          a GP prior over time per latent dimension with the reparameterised q(X)
+//                    (Damianou, Titsias & Lawrence 2011; see temporal_prior.h).
+// The data term is the VarDTC bound (vardtc.h) on the psi statistics (psi_statistics.h).
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/cmu35_representation.h"  // RowRange
+#include "core/kernel.h"
+#include "core/progress.h"
+#include "core/temporal_prior.h"
+
+namespace motionlab {
+
+enum class LatentModelKind { Gplvm, BayesianGplvm, Vgpds };
+std::string latentModelName(LatentModelKind kind);  // "gplvm", "bgplvm", "vgpds"
+LatentModelKind parseLatentModelKind(const std::string& name);
+
+struct GpTrainingOptions {
+  LatentModelKind kind = LatentModelKind::Vgpds;
+  int latentDim = 9;
+  int inducing = 100;
+  std::string kernel = "rbf+white";           // mapping kernel (psi statistics must exist)
+  std::string timeKernel = "rbf+bias+white";  // VGPDS only; held fixed during training
+  int iterations = 300;
+  int fixedBetaIterations = 50;  // first phase with beta and the signal variance fixed
+  unsigned seed = 1;
+  double signalToNoise = 100.0;  // initial var(Y) * beta
+  double initialVariance = 0.5;  // Bayesian GP-LVM: initial S
+  double medianS = 0.18;         // VGPDS: lambda calibrated so that median(S) is this
+  double whiteVariance = 0.135;  // initial white-noise variance of the mapping kernel
+  double timeBiasVariance = 0.135;
+  double timeWhiteVariance = 0.135;
+  double timeInverseWidth = 0;  // 0: 30 / range(t of the last sequence)^2, as the original demo
+};
+
+struct FitReport {
+  std::vector<double> boundTrace;  // bound after each evaluation
+  int iterations = 0;
+  int evaluations = 0;
+  double seconds = 0.0;
+  double finalBound = 0.0;
+  bool cancelled = false;
+  std::string stopReason;
+  std::vector<std::string> warnings;  // e.g. the signal-to-noise guard
+};
+
+struct Reconstruction {
+  Eigen::MatrixXd filled;      // the test data with every missing entry predicted (original units)
+  Eigen::MatrixXd latentMean;  // test rows x Q
+  Eigen::MatrixXd latentVariance;
+  FitReport report;
+};
+
+class GpLatentModel {
+ public:
+  // Y: N x D training data (rows are frames; centred internally). sequences/times describe
+  // the rows (needed by VGPDS; the static models ignore them). Throws std::invalid_argument on
+  // impossible options (Q < 1, M < 1 or M > N, unknown kernel, NaN in Y, size mismatches).
+  GpLatentModel(const Eigen::MatrixXd& Y, std::vector<RowRange> sequences,
+                const Eigen::VectorXd& times, const GpTrainingOptions& options);
+  GpLatentModel(const GpLatentModel& other);
+  GpLatentModel& operator=(const GpLatentModel& other);
+  GpLatentModel(GpLatentModel&&) noexcept = default;
+  GpLatentModel& operator=(GpLatentModel&&) noexcept = default;
+  ~GpLatentModel();
+
+  FitReport fit(ProgressObserver* observer = nullptr, int iterations = -1);
+
+  // The bound F and its gradient w.r.t. the flat parameter vector (unconstrained).
+  double bound(const Eigen::VectorXd& parameters, Eigen::VectorXd* gradient) const;
+  double bound() const { return bound(parameters(), nullptr); }
+  Eigen::VectorXd parameters() const;
+  void setParameters(const Eigen::VectorXd& parameters);
+  int numParameters() const;
+
+  const GpTrainingOptions& options() const { return options_; }
+  LatentModelKind kind() const { return options_.kind; }
+  int latentDim() const { return options_.latentDim; }
+  int outputDim() const { return static_cast<int>(Y_.cols()); }
+  int rows() const { return static_cast<int>(Y_.rows()); }
+  Eigen::MatrixXd latentMeans() const;
+  Eigen::MatrixXd latentVariances() const;
+  const Eigen::MatrixXd& inducingInputs() const { return Z_; }
+  const Kernel& kernel() const { return *kernel_; }
+  double noisePrecision() const { return beta_; }
+  const Eigen::RowVectorXd& dataMean() const { return bias_; }
+  // ARD weights: the inverse squared lengthscales of the first ARD component of the kernel.
+  Eigen::VectorXd ardWeights() const;
+  // Latent dimensions whose ARD weight is at least `fraction` of the largest.
+  std::vector<int> activeDimensions(double fraction = 0.05) const;
+
+  // Predictive mean (and per-output variance) of Y at uncertain latent inputs.
+  void predict(const Eigen::MatrixXd& mu, const Eigen::MatrixXd& S, Eigen::MatrixXd& mean,
+               Eigen::MatrixXd* variance = nullptr) const;
+  // VGPDS: latent posterior and Y at new time stamps of training sequence `sequence`.
+  void predictFromTimes(size_t sequence, const Eigen::VectorXd& times, Eigen::MatrixXd& mean,
+                        Eigen::MatrixXd* variance = nullptr) const;
+
+  // Fills the NaN entries of a new sequence `test` (rows x D, original units) by optimising
+  // the test block's variational parameters on the joint bound with training held fixed
+  // (for VGPDS the test rows form a new block of K_t with time stamps `testTimes`).
+  Reconstruction reconstruct(const Eigen::MatrixXd& test, const Eigen::VectorXd& testTimes,
+                             int iterations, ProgressObserver* observer = nullptr) const;
+
+ private:
+  struct Unpacked;
+  Unpacked unpack(const Eigen::VectorXd& parameters) const;
+  Eigen::MatrixXd kuu() const;
+
+  GpTrainingOptions options_;
+  Eigen::MatrixXd Y_;  // centred
+  Eigen::RowVectorXd bias_;
+  std::vector<RowRange> sequences_;
+  Eigen::VectorXd times_;
+  std::unique_ptr<Kernel> kernel_;
+  std::unique_ptr<TemporalPrior> prior_;
+  Eigen::MatrixXd variationalA_;  // mu (BGPLVM), mubar (VGPDS) or X (GPLVM)
+  Eigen::MatrixXd variationalB_;  // log S (BGPLVM), log lambda (VGPDS); unused for GPLVM
+  Eigen::MatrixXd Z_;
+  double beta_ = 1.0;
+  std::vector<bool> fixedMask_;  // parameters held fixed in the current phase
+};
+
+}  // namespace motionlab

@@ -1,0 +1,159 @@
+#include "core/temporal_prior.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "core/linalg.h"
+
+namespace motionlab {
+
+TemporalPrior::TemporalPrior(const Kernel& timeKernel, const Eigen::VectorXd& times,
+                             std::vector<RowRange> blocks)
+    : kernel_(timeKernel.clone()), times_(times), blocks_(std::move(blocks)) {
+  if (kernel_->inputDim() != 1)
+    throw std::invalid_argument("the time kernel must act on 1-D inputs");
+  int next = 0;
+  for (const RowRange& block : blocks_) {
+    if (block.start != next || block.end <= block.start)
+      throw std::invalid_argument("temporal prior: sequence blocks must tile the rows in order");
+    next = block.end;
+  }
+  if (next != times_.size())
+    throw std::invalid_argument("temporal prior: blocks cover " + std::to_string(next) +
+                                " rows, there are " + std::to_string(times_.size()) +
+                                " time stamps");
+  for (const RowRange& block : blocks_) {
+    const Eigen::MatrixXd t = times_.segment(block.start, block.size());
+    covariances_.push_back(kernel_->K(t));
+  }
+}
+
+TemporalPrior::Posterior TemporalPrior::posterior(const Eigen::MatrixXd& mubar,
+                                                  const Eigen::MatrixXd& lambda) const {
+  const Eigen::Index n = times_.size(), q = mubar.cols();
+  if (mubar.rows() != n || lambda.rows() != n || lambda.cols() != q)
+    throw std::invalid_argument("temporal prior: mubar and lambda must be N x Q");
+  Posterior result;
+  result.mu.resize(n, q);
+  result.S.resize(n, q);
+  result.fullS.assign(blocks_.size(), std::vector<Eigen::MatrixXd>(static_cast<size_t>(q)));
+  for (size_t b = 0; b < blocks_.size(); ++b) {
+    const RowRange& block = blocks_[b];
+    const Eigen::MatrixXd& K = covariances_[b];
+    const Eigen::Index size = block.size();
+    for (Eigen::Index j = 0; j < q; ++j) {
+      const Eigen::VectorXd mb = mubar.col(j).segment(block.start, size);
+      const Eigen::VectorXd lam = lambda.col(j).segment(block.start, size);
+      const Eigen::ArrayXd root = lam.array().sqrt();
+      // B = I + L^1/2 K L^1/2; V = LB^-1 L^1/2 K; S = K - V^T V.
+      Eigen::MatrixXd B = (root.matrix().asDiagonal() * K * root.matrix().asDiagonal());
+      B.diagonal().array() += 1.0;
+      double jitter = 0.0;
+      const Eigen::MatrixXd LB = jitteredCholesky(B, 0.0, jitter, "temporal B");
+      Eigen::MatrixXd V = root.matrix().asDiagonal() * K;
+      LB.triangularView<Eigen::Lower>().solveInPlace(V);
+      Eigen::MatrixXd S = K;
+      S.selfadjointView<Eigen::Lower>().rankUpdate(V.transpose(), -1.0);
+      Eigen::MatrixXd full = S.selfadjointView<Eigen::Lower>();
+      S = std::move(full);
+      const Eigen::VectorXd diagS = S.diagonal();
+      result.mu.col(j).segment(block.start, size) = K * mb;
+      result.S.col(j).segment(block.start, size) = diagS;
+      // tr(B^-1) = N - sum_j lambda_j S_jj (since B^-1 = I - L^1/2 S L^1/2).
+      const double traceBInverse = static_cast<double>(size) - lam.dot(diagS);
+      result.kl += 0.5 * (traceBInverse + mb.dot(K * mb) - static_cast<double>(size) +
+                          logDetFromCholesky(LB));
+      result.fullS[b][static_cast<size_t>(j)] = std::move(S);
+    }
+  }
+  if (!result.S.allFinite() || (result.S.array() <= 0).any())
+    throw NumericalError("temporal prior: variational variances are not positive");
+  return result;
+}
+
+void TemporalPrior::gradients(const Posterior& posterior, const Eigen::MatrixXd& mubar,
+                              const Eigen::MatrixXd& lambda, const Eigen::MatrixXd& dFhatdMu,
+                              const Eigen::MatrixXd& dFhatdS, Eigen::MatrixXd& dMubar,
+                              Eigen::MatrixXd& dLambda) const {
+  const Eigen::Index n = times_.size(), q = mubar.cols();
+  dMubar.resize(n, q);
+  dLambda.resize(n, q);
+  for (size_t b = 0; b < blocks_.size(); ++b) {
+    const RowRange& block = blocks_[b];
+    const Eigen::MatrixXd& K = covariances_[b];
+    for (Eigen::Index j = 0; j < q; ++j) {
+      const Eigen::Index size = block.size();
+      const Eigen::MatrixXd& S = posterior.fullS[b][static_cast<size_t>(j)];
+      dMubar.col(j).segment(block.start, size) = K * (dFhatdMu.col(j).segment(block.start, size) -
+                                                      mubar.col(j).segment(block.start, size));
+      const Eigen::VectorXd inner = dFhatdS.col(j).segment(block.start, size) +
+                                    0.5 * lambda.col(j).segment(block.start, size);
+      dLambda.col(j).segment(block.start, size) = -(S.array().square().matrix() * inner);
+    }
+  }
+}
+
+Eigen::MatrixXd TemporalPrior::mubarFor(const Eigen::MatrixXd& mu) const {
+  Eigen::MatrixXd mubar(mu.rows(), mu.cols());
+  for (size_t b = 0; b < blocks_.size(); ++b) {
+    const RowRange& block = blocks_[b];
+    double jitter = 0.0;
+    const Eigen::MatrixXd L = jitteredCholesky(covariances_[b], 1e-8, jitter, "K_t");
+    mubar.middleRows(block.start, block.size()) =
+        L.transpose().triangularView<Eigen::Upper>().solve(
+            L.triangularView<Eigen::Lower>().solve(mu.middleRows(block.start, block.size())));
+  }
+  return mubar;
+}
+
+double TemporalPrior::calibrateLambda(double medianS, int latentDim) const {
+  (void)latentDim;  // the prior is the same for every latent dimension
+  const Eigen::Index n = times_.size();
+  auto median = [&](double lambda) {
+    const Posterior p =
+        posterior(Eigen::MatrixXd::Zero(n, 1), Eigen::MatrixXd::Constant(n, 1, lambda));
+    std::vector<double> values(p.S.data(), p.S.data() + p.S.size());
+    std::nth_element(values.begin(),
+                     values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2), values.end());
+    return values[values.size() / 2];
+  };
+  // diag(S) falls monotonically from k(t, t) towards 0 as lambda grows: bisect on log lambda.
+  double low = std::log(1e-8), high = std::log(1e8);
+  if (median(std::exp(low)) < medianS) return std::exp(low);
+  if (median(std::exp(high)) > medianS) return std::exp(high);
+  for (int iteration = 0; iteration < 60; ++iteration) {
+    const double mid = 0.5 * (low + high);
+    (median(std::exp(mid)) > medianS ? low : high) = mid;
+  }
+  return std::exp(0.5 * (low + high));
+}
+
+void TemporalPrior::predict(size_t block, const Eigen::VectorXd& newTimes,
+                            const Eigen::MatrixXd& mubar, const Eigen::MatrixXd& lambda,
+                            Eigen::MatrixXd& mean, Eigen::MatrixXd& variance) const {
+  const RowRange& range = blocks_.at(block);
+  const Eigen::MatrixXd t = times_.segment(range.start, range.size());
+  const Eigen::MatrixXd ts = newTimes;
+  const Eigen::MatrixXd kStar = kernel_->K(ts, t);  // cross covariance: no white term
+  const Eigen::VectorXd kStarStar = kernel_->Kdiag(ts);
+  const Eigen::MatrixXd& K = covariances_[block];
+  const Eigen::Index q = mubar.cols();
+  mean.resize(newTimes.size(), q);
+  variance.resize(newTimes.size(), q);
+  for (Eigen::Index j = 0; j < q; ++j) {
+    mean.col(j) = kStar * mubar.col(j).segment(range.start, range.size());
+    // (K + Lambda^-1)^-1 = L^1/2 B^-1 L^1/2.
+    const Eigen::ArrayXd root = lambda.col(j).segment(range.start, range.size()).array().sqrt();
+    Eigen::MatrixXd B = root.matrix().asDiagonal() * K * root.matrix().asDiagonal();
+    B.diagonal().array() += 1.0;
+    double jitter = 0.0;
+    const Eigen::MatrixXd LB = jitteredCholesky(B, 0.0, jitter, "temporal B");
+    Eigen::MatrixXd W = (kStar * root.matrix().asDiagonal()).transpose();
+    LB.triangularView<Eigen::Lower>().solveInPlace(W);
+    variance.col(j) = kStarStar - W.colwise().squaredNorm().transpose();
+  }
+}
+
+}  // namespace motionlab

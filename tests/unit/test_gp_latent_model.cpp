@@ -1,0 +1,162 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "core/gp_latent_model.h"
+
+using namespace motionlab;
+
+namespace {
+
+// Two sequences of latent sine waves (two true dimensions) mapped through a random
+// nonlinear function into D outputs, plus noise.
+struct Synthetic {
+  Eigen::MatrixXd Y;
+  std::vector<RowRange> sequences;
+  Eigen::VectorXd times;
+};
+
+Synthetic synthetic(int perSequence, int d, double noise, unsigned seed, int sequences = 2) {
+  std::mt19937 generator(seed);
+  std::normal_distribution<double> normal;
+  Eigen::MatrixXd W1(2, 6), W2(6, d);
+  for (int i = 0; i < W1.size(); ++i) W1.data()[i] = normal(generator);
+  for (int i = 0; i < W2.size(); ++i) W2.data()[i] = normal(generator);
+  Synthetic s;
+  const int n = sequences * perSequence;
+  s.Y.resize(n, d);
+  s.times.resize(n);
+  for (int sequence = 0; sequence < sequences; ++sequence) {
+    s.sequences.push_back(RowRange{sequence * perSequence, (sequence + 1) * perSequence});
+    for (int i = 0; i < perSequence; ++i) {
+      const int row = sequence * perSequence + i;
+      const double t = 0.05 * i;
+      s.times(row) = t;
+      Eigen::RowVectorXd x(2);
+      x << std::sin(2.0 * t + sequence), std::cos(3.1 * t + 0.5 * sequence);
+      const Eigen::RowVectorXd hidden = (x * W1).array().tanh();
+      s.Y.row(row) = hidden * W2;
+      for (int c = 0; c < d; ++c) s.Y(row, c) += noise * normal(generator);
+    }
+  }
+  return s;
+}
+
+void checkGradient(LatentModelKind kind) {
+  const Synthetic s = synthetic(6, 3, 0.1, 1);
+  GpTrainingOptions options;
+  options.kind = kind;
+  options.latentDim = 2;
+  options.inducing = 4;
+  options.kernel = "rbf+white+bias";
+  const GpLatentModel model(s.Y, s.sequences, s.times, options);
+  std::mt19937 generator(3);
+  std::normal_distribution<double> normal(0.0, 0.1);
+  Eigen::VectorXd x = model.parameters();
+  for (Eigen::Index i = 0; i < x.size(); ++i) x(i) += normal(generator);
+  Eigen::VectorXd gradient;
+  model.bound(x, &gradient);
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    const double h = 1e-5;
+    Eigen::VectorXd plus = x, minus = x;
+    plus(i) += h;
+    minus(i) -= h;
+    const double numeric = (model.bound(plus, nullptr) - model.bound(minus, nullptr)) / (2 * h);
+    EXPECT_NEAR(gradient(i), numeric, 2e-5 * std::max(1.0, std::abs(numeric)))
+        << latentModelName(kind) << " parameter " << i << " of " << x.size();
+  }
+}
+
+double rmsError(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return std::sqrt((a - b).squaredNorm() / static_cast<double>(a.size()));
+}
+
+}  // namespace
+
+TEST(GpLatentModel, GplvmBoundGradientMatchesFiniteDifferences) {
+  checkGradient(LatentModelKind::Gplvm);
+}
+TEST(GpLatentModel, BayesianGplvmBoundGradientMatchesFiniteDifferences) {
+  checkGradient(LatentModelKind::BayesianGplvm);
+}
+TEST(GpLatentModel, VgpdsBoundGradientMatchesFiniteDifferences) {
+  checkGradient(LatentModelKind::Vgpds);
+}
+
+TEST(GpLatentModel, TrainingRaisesTheBoundAndKeepsItFinite) {
+  const Synthetic s = synthetic(30, 6, 0.05, 2);
+  GpTrainingOptions options;
+  options.kind = LatentModelKind::BayesianGplvm;
+  options.latentDim = 3;
+  options.inducing = 10;
+  options.iterations = 60;
+  options.fixedBetaIterations = 20;
+  GpLatentModel model(s.Y, s.sequences, s.times, options);
+  const double before = model.bound();
+  const FitReport report = model.fit();
+  EXPECT_GT(report.finalBound, before + 10.0);
+  EXPECT_TRUE(std::isfinite(report.finalBound));
+  EXPECT_FALSE(report.boundTrace.empty());
+  EXPECT_EQ(report.finalBound, model.bound());
+}
+
+TEST(GpLatentModel, VgpdsFindsTheLatentDimensionalityAndBeatsTheStaticModelOnHeldOutFrames) {
+  const Synthetic train = synthetic(60, 8, 0.05, 4);
+  GpTrainingOptions options;
+  options.latentDim = 5;
+  options.inducing = 15;
+  options.iterations = 250;
+  options.fixedBetaIterations = 30;
+  options.kind = LatentModelKind::Vgpds;
+  GpLatentModel dynamic(train.Y, train.sequences, train.times, options);
+  dynamic.fit();
+  options.kind = LatentModelKind::BayesianGplvm;
+  GpLatentModel staticModel(train.Y, train.sequences, train.times, options);
+  staticModel.fit();
+
+  // ARD: the two true latent dimensions stand out, the rest are switched off.
+  const std::vector<int> active = dynamic.activeDimensions(0.05);
+  EXPECT_GE(active.size(), 2u);
+  EXPECT_LE(active.size(), 3u);
+
+  // A new sequence (a third phase, never seen in training): in its second half only one of
+  // the eight outputs is observed, so a frame on its own is ambiguous and the dynamics must
+  // carry the first half's information forward.
+  const Synthetic three = synthetic(60, 8, 0.05, 4, 3);
+  const Eigen::MatrixXd test = three.Y.bottomRows(60).topRows(40);
+  const Eigen::VectorXd testTimes = three.times.tail(60).head(40);
+  Eigen::MatrixXd observed = test;
+  for (int r = 20; r < 40; ++r)
+    for (int c = 0; c < 7; ++c) observed(r, c) = std::nan("");
+  const Reconstruction vgpds = dynamic.reconstruct(observed, testTimes, 150);
+  const Reconstruction bgplvm = staticModel.reconstruct(observed, testTimes, 150);
+  const Eigen::MatrixXd truth = test.block(20, 0, 20, 7);
+  const double errorDynamic = rmsError(vgpds.filled.block(20, 0, 20, 7), truth);
+  const double errorStatic = rmsError(bgplvm.filled.block(20, 0, 20, 7), truth);
+  const Eigen::RowVectorXd trainMean = train.Y.leftCols(7).colwise().mean();
+  const double errorMean =
+      rmsError(Eigen::MatrixXd(truth.rowwise() - trainMean), Eigen::MatrixXd::Zero(20, 7));
+  EXPECT_LT(errorDynamic, 0.5 * errorMean) << "static " << errorStatic;
+  EXPECT_LT(errorDynamic, errorStatic) << "mean " << errorMean;
+  // Observed entries are returned untouched.
+  EXPECT_EQ(vgpds.filled.topRows(20), observed.topRows(20));
+}
+
+TEST(GpLatentModel, RejectsImpossibleOptionsAndBadData) {
+  const Synthetic s = synthetic(6, 3, 0.1, 5);
+  GpTrainingOptions options;
+  options.latentDim = 0;
+  EXPECT_THROW(GpLatentModel(s.Y, s.sequences, s.times, options), std::invalid_argument);
+  options.latentDim = 2;
+  options.inducing = 13;
+  EXPECT_THROW(GpLatentModel(s.Y, s.sequences, s.times, options), std::invalid_argument);
+  options.inducing = 4;
+  options.kernel = "wiggly";
+  EXPECT_THROW(GpLatentModel(s.Y, s.sequences, s.times, options), std::invalid_argument);
+  options.kernel = "rbf+white";
+  Eigen::MatrixXd bad = s.Y;
+  bad(3, 1) = std::nan("");
+  EXPECT_THROW(GpLatentModel(bad, s.sequences, s.times, options), std::invalid_argument);
+  EXPECT_THROW(parseLatentModelKind("gpxyz"), std::invalid_argument);
+}

@@ -1,0 +1,153 @@
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <random>
+
+#include "core/kernel.h"
+#include "core/temporal_prior.h"
+
+using namespace motionlab;
+
+namespace {
+
+std::unique_ptr<Kernel> timeKernel() {
+  auto kernel = makeKernel("rbf+bias+white", 1);
+  Eigen::VectorXd values(4);
+  values << 1.0, 1.1534, 0.135, 0.135;  // rbf variance, rbf inverse width, bias, white
+  kernel->setValues(values);
+  return kernel;
+}
+
+struct PriorSetup {
+  Eigen::VectorXd times;
+  std::vector<RowRange> blocks;
+  Eigen::MatrixXd mubar, lambda;
+};
+
+PriorSetup randomSetup(unsigned seed) {
+  std::mt19937 generator(seed);
+  std::normal_distribution<double> normal;
+  PriorSetup s;
+  const int lengths[] = {5, 4};
+  int row = 0;
+  s.times.resize(9);
+  for (int length : lengths) {
+    for (int i = 0; i < length; ++i) s.times(row + i) = 0.05 * 4 * i;
+    s.blocks.push_back(RowRange{row, row + length});
+    row += length;
+  }
+  s.mubar.resize(9, 2);
+  s.lambda.resize(9, 2);
+  for (int i = 0; i < 9; ++i)
+    for (int j = 0; j < 2; ++j) {
+      s.mubar(i, j) = normal(generator);
+      s.lambda(i, j) = std::exp(0.5 * normal(generator));
+    }
+  return s;
+}
+
+// A data term with known derivatives: Fhat = sum a.mu + 0.5 sum b.mu^2 + sum c.log S.
+struct DataTerm {
+  Eigen::MatrixXd a, b, c;
+  double value(const TemporalPrior::Posterior& p) const {
+    return (a.array() * p.mu.array() + 0.5 * b.array() * p.mu.array().square() +
+            c.array() * p.S.array().log())
+        .sum();
+  }
+};
+
+double objective(const TemporalPrior& prior, const DataTerm& term, const Eigen::MatrixXd& mubar,
+                 const Eigen::MatrixXd& lambda) {
+  const auto p = prior.posterior(mubar, lambda);
+  return term.value(p) - p.kl;
+}
+
+}  // namespace
+
+TEST(TemporalPrior, MatchesTheDirectFormulas) {
+  const PriorSetup s = randomSetup(1);
+  const TemporalPrior prior(*timeKernel(), s.times, s.blocks);
+  const auto p = prior.posterior(s.mubar, s.lambda);
+  double kl = 0;
+  for (size_t b = 0; b < s.blocks.size(); ++b) {
+    const RowRange& r = s.blocks[b];
+    const Eigen::MatrixXd K = prior.blockCovariance(b);
+    for (int j = 0; j < 2; ++j) {
+      const Eigen::VectorXd lam = s.lambda.col(j).segment(r.start, r.size());
+      const Eigen::MatrixXd S = (K.inverse() + Eigen::MatrixXd(lam.asDiagonal())).inverse();
+      const Eigen::VectorXd mu = K * s.mubar.col(j).segment(r.start, r.size());
+      EXPECT_LT((p.mu.col(j).segment(r.start, r.size()) - mu).norm(), 1e-10);
+      EXPECT_LT((p.S.col(j).segment(r.start, r.size()) - S.diagonal()).norm(), 1e-10);
+      // KL(N(mu, S) || N(0, K)).
+      kl += 0.5 * ((K.inverse() * S).trace() + mu.dot(K.inverse() * mu) - r.size() +
+                   std::log(K.determinant()) - std::log(S.determinant()));
+    }
+  }
+  EXPECT_NEAR(p.kl, kl, 1e-9 * std::abs(kl));
+}
+
+TEST(TemporalPrior, ChainRuleMatchesFiniteDifferences) {
+  const PriorSetup s = randomSetup(2);
+  const TemporalPrior prior(*timeKernel(), s.times, s.blocks);
+  std::mt19937 generator(9);
+  std::normal_distribution<double> normal;
+  DataTerm term;
+  term.a = Eigen::MatrixXd::NullaryExpr(9, 2, [&] { return normal(generator); });
+  term.b = Eigen::MatrixXd::NullaryExpr(9, 2, [&] { return normal(generator); });
+  term.c = Eigen::MatrixXd::NullaryExpr(9, 2, [&] { return normal(generator); });
+  const auto p = prior.posterior(s.mubar, s.lambda);
+  const Eigen::MatrixXd dMu = term.a.array() + term.b.array() * p.mu.array();
+  const Eigen::MatrixXd dS = term.c.array() / p.S.array();
+  Eigen::MatrixXd dMubar, dLambda;
+  prior.gradients(p, s.mubar, s.lambda, dMu, dS, dMubar, dLambda);
+  const double h = 1e-6;
+  for (int i = 0; i < 9; ++i)
+    for (int j = 0; j < 2; ++j) {
+      Eigen::MatrixXd plus = s.mubar, minus = s.mubar;
+      plus(i, j) += h;
+      minus(i, j) -= h;
+      const double numeric =
+          (objective(prior, term, plus, s.lambda) - objective(prior, term, minus, s.lambda)) /
+          (2 * h);
+      EXPECT_NEAR(dMubar(i, j), numeric, 1e-6 * std::max(1.0, std::abs(numeric)))
+          << "mubar " << i << "," << j;
+      Eigen::MatrixXd lplus = s.lambda, lminus = s.lambda;
+      lplus(i, j) += h;
+      lminus(i, j) -= h;
+      const double numericL =
+          (objective(prior, term, s.mubar, lplus) - objective(prior, term, s.mubar, lminus)) /
+          (2 * h);
+      EXPECT_NEAR(dLambda(i, j), numericL, 1e-6 * std::max(1.0, std::abs(numericL)))
+          << "lambda " << i << "," << j;
+    }
+}
+
+TEST(TemporalPrior, CalibrationAndInitialisationInvertTheReparameterisation) {
+  const PriorSetup s = randomSetup(3);
+  const TemporalPrior prior(*timeKernel(), s.times, s.blocks);
+  const double lambda = prior.calibrateLambda(0.18, 2);
+  const auto p = prior.posterior(s.mubar, Eigen::MatrixXd::Constant(9, 2, lambda));
+  std::vector<double> values(p.S.data(), p.S.data() + p.S.size());
+  std::sort(values.begin(), values.end());
+  EXPECT_NEAR(values[values.size() / 2], 0.18, 1e-6);
+  const Eigen::MatrixXd mu = Eigen::MatrixXd::Random(9, 2);
+  const auto back = prior.posterior(prior.mubarFor(mu), s.lambda);
+  EXPECT_LT((back.mu - mu).norm(), 1e-6);
+}
+
+TEST(TemporalPrior, PredictionAtTrainingTimesReproducesThePosteriorMean) {
+  const PriorSetup s = randomSetup(4);
+  const TemporalPrior prior(*timeKernel(), s.times, s.blocks);
+  const auto p = prior.posterior(s.mubar, s.lambda);
+  Eigen::MatrixXd mean, variance;
+  const RowRange& r = s.blocks[1];
+  prior.predict(1, s.times.segment(r.start, r.size()), s.mubar, s.lambda, mean, variance);
+  // The cross covariance has no white term, so the mean differs from K_t mubar by white * mubar.
+  const Eigen::MatrixXd expected =
+      p.mu.middleRows(r.start, r.size()) - 0.135 * s.mubar.middleRows(r.start, r.size());
+  EXPECT_LT((mean - expected).norm(), 1e-10);
+  EXPECT_TRUE((variance.array() > 0).all());
+  EXPECT_THROW(TemporalPrior(*timeKernel(), s.times, {RowRange{0, 4}, RowRange{5, 9}}),
+               std::invalid_argument);
+}
