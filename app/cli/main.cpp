@@ -1,36 +1,33 @@
 // motionlab-cli: the headless front end. Each verb parses its options, calls the core and
 // io layers, and prints results on stdout; errors go to stderr with a non-zero exit code
 // (1 for bad data or failed I/O, 2 for a misused command line).
-#include <cstdio>
-#include <filesystem>
-#include <functional>
 #include <iomanip>
 #include <iostream>
-#include <map>
-#include <sstream>
 
 #include "arguments.h"
-#include "core/cmu35_representation.h"
-#include "core/nearest_neighbour.h"
-#include "core/skeleton_conversion.h"
-#include "io/asf_amc.h"
-#include "io/bvh.h"
-#include "io/cmu35.h"
-#include "io/csv.h"
-#include "io/datasets.h"
-#include "io/parse_error.h"
+#include "verbs.h"
 
-namespace fs = std::filesystem;
-using namespace motionlab;
-using motionlab::cli::Arguments;
-using motionlab::cli::UsageError;
+namespace motionlab::cli {
+
+namespace {
+std::map<std::string, Verb>& table() {
+  static std::map<std::string, Verb> verbs;
+  return verbs;
+}
+}  // namespace
+
+bool registerVerbs(const std::vector<Verb>& verbs) {
+  for (const Verb& verb : verbs) table()[verb.name] = verb;
+  return true;
+}
+
+const std::map<std::string, Verb>& registeredVerbs() { return table(); }
+
+}  // namespace motionlab::cli
 
 namespace {
 
-struct Verb {
-  std::string usage;  // shown by --help and on misuse
-  std::function<int(const std::vector<std::string>&)> run;
-};
+using motionlab::cli::registeredVerbs;
 
 bool wantsHelp(const std::vector<std::string>& args) {
   for (const std::string& arg : args)
@@ -38,331 +35,11 @@ bool wantsHelp(const std::vector<std::string>& args) {
   return false;
 }
 
-std::string lowerExtension(const std::string& path) {
-  std::string extension = fs::path(path).extension().string();
-  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return extension;
-}
-
-std::string joined(const std::vector<std::string>& items, const std::string& separator = " ") {
-  std::string result;
-  for (const std::string& item : items) result += (result.empty() ? "" : separator) + item;
-  return result;
-}
-
-// ---- dataset info / export ---------------------------------------------------------------
-
-const char* const kDatasetInfoUsage =
-    "usage: motionlab-cli dataset info <file or built-in name> [--skeleton FILE.asf]\n"
-    "\n"
-    "Prints the sequences, frames, dimensions, frame rate and skeleton of a data set.\n"
-    "Built-in: cmu35 (CMU subject 35 walks and jogs, raw 62 channels at 30 fps).\n"
-    "Files: .bvh, .amc (its .asf is found beside it or given with --skeleton), .asf, .csv.\n";
-
-int datasetInfo(const std::vector<std::string>& args) {
-  const Arguments arguments(args, {"skeleton"}, {});
-  arguments.expectPositional(1, "data set (a file or 'cmu35')");
-  const Dataset dataset = openDataset(arguments.positional()[0], arguments.value("skeleton", ""));
-  std::cout << "Data set     " << dataset.name << "\n";
-  if (!dataset.description.empty()) std::cout << "Description  " << dataset.description << "\n";
-  std::cout << "Sequences    " << dataset.sequences.size() << "\n";
-  std::cout << "Frames       " << dataset.totalFrames() << "\n";
-  std::cout << "Dimensions   " << dataset.dimension() << "\n";
-  std::cout << "Frame rate   "
-            << (dataset.frameRate > 0 ? std::to_string(dataset.frameRate).substr(0, 6) + " fps"
-                                      : "unknown")
-            << "\n";
-  std::cout << "Skeleton     " << dataset.skeletonSummary() << "\n";
-  if (dataset.sequences.empty()) return 0;
-  std::cout << "\n"
-            << std::left << std::setw(16) << "sequence" << std::right << std::setw(8) << "frames"
-            << std::setw(10) << "seconds"
-            << "  labels\n";
-  for (const Sequence& sequence : dataset.sequences) {
-    std::cout << std::left << std::setw(16) << sequence.name << std::right << std::setw(8)
-              << sequence.frames.rows();
-    if (dataset.frameRate > 0)
-      std::cout << std::setw(10) << std::fixed << std::setprecision(2)
-                << sequence.frames.rows() / dataset.frameRate;
-    else
-      std::cout << std::setw(10) << "-";
-    std::cout << "  " << joined(sequence.labels) << "\n";
-  }
-  return 0;
-}
-
-const char* const kDatasetExportUsage =
-    "usage: motionlab-cli dataset export <file or cmu35> --out FILE.csv\n"
-    "                                    [--representation raw|gplvm59] [--split train|test|all]\n"
-    "\n"
-    "Writes a CSV: one header line of column names, then one row per frame, full precision.\n"
-    "  --representation raw      the data set's own channels (default), with a 'sequence' column\n"
-    "  --representation gplvm59  CMU-35 only: the 59-dim GP-LVM/VGPDS representation (radians);\n"
-    "                            --split train = 2613 rows of the 31 training trials,\n"
-    "                            --split test = 124 rows of trial 35_29\n"
-    "  --split                   cmu35: train, test or all (default all for raw, train for "
-    "gplvm59)\n";
-
-int datasetExport(const std::vector<std::string>& args) {
-  const Arguments arguments(args, {"out", "representation", "split", "skeleton"}, {});
-  arguments.expectPositional(1, "data set (a file or 'cmu35')");
-  const std::string source = arguments.positional()[0];
-  const std::string out = arguments.required("out");
-  const std::string representation = arguments.choice("representation", {"raw", "gplvm59"}, "raw");
-  if (representation == "gplvm59") {
-    if (source != "cmu35")
-      throw UsageError("--representation gplvm59 exists for the cmu35 data set only");
-    const std::string split = arguments.choice("split", {"train", "test"}, "train");
-    const Cmu35Benchmark benchmark = loadCmu35();
-    const Cmu35Gplvm59Split rows = cmu35Gplvm59Split(benchmark.train, benchmark.test);
-    const Cmu35Gplvm59& chosen = split == "train" ? rows.train : rows.test;
-    writeCsvFile(out, chosen.columnNames, chosen.values);
-    std::cerr << "wrote " << chosen.values.rows() << " x " << chosen.values.cols() << " ("
-              << chosen.sequenceNames.size() << " sequences) to " << out << "\n";
-    return 0;
-  }
-  const Dataset dataset = openDataset(source, arguments.value("skeleton", ""));
-  const std::string split = arguments.choice("split", {"train", "test", "all"}, "all");
-  std::vector<const Sequence*> chosen;
-  for (const Sequence& sequence : dataset.sequences) {
-    const bool inSplit = split == "all" || std::find(sequence.labels.begin(), sequence.labels.end(),
-                                                     split) != sequence.labels.end();
-    if (inSplit) chosen.push_back(&sequence);
-  }
-  if (chosen.empty())
-    throw UsageError("data set '" + dataset.name + "' has no sequence in split '" + split + "'");
-  // A leading text column names each row's sequence, so the CSV reads back into sequences.
-  std::vector<std::string> columns{"sequence"};
-  columns.insert(columns.end(), dataset.channelNames.begin(), dataset.channelNames.end());
-  Eigen::Index rows = 0;
-  for (const Sequence* sequence : chosen) rows += sequence->frames.rows();
-  Eigen::MatrixXd stacked(rows, dataset.dimension());
-  std::vector<std::string> names;
-  Eigen::Index row = 0;
-  for (const Sequence* sequence : chosen) {
-    stacked.middleRows(row, sequence->frames.rows()) = sequence->frames;
-    row += sequence->frames.rows();
-    names.insert(names.end(), static_cast<size_t>(sequence->frames.rows()), sequence->name);
-  }
-  writeCsvFile(out, columns, stacked, names);
-  std::cerr << "wrote " << stacked.rows() << " x " << stacked.cols() << " (" << chosen.size()
-            << " sequences) to " << out << "\n";
-  return 0;
-}
-
-// ---- convert ----------------------------------------------------------------------------
-
-const char* const kConvertUsage =
-    "usage: motionlab-cli convert IN --out OUT [--skeleton FILE.asf] [--fps F] [--order ZXY] "
-    "[--force]\n"
-    "\n"
-    "Converts motion between Acclaim (.asf + .amc) and BVH, preserving every joint position.\n"
-    "  IN.amc -> OUT.bvh   the skeleton is IN's .asf (found beside it, or --skeleton)\n"
-    "  IN.bvh -> OUT.amc   also writes OUT.asf beside OUT.amc (refuses to replace an existing\n"
-    "                      .asf unless --force)\n"
-    "  .amc -> .amc and .bvh -> .bvh rewrite the file in MotionLab's standard layout.\n"
-    "  --fps    frame rate written to a BVH made from an AMC (AMC stores none; default 120,\n"
-    "           the CMU capture rate)\n"
-    "  --order  BVH rotation channel order for converted joints (default ZXY)\n"
-    "Outputs are written atomically: on any error no partial file is left behind.\n";
-
-int convert(const std::vector<std::string>& args) {
-  const Arguments arguments(args, {"out", "skeleton", "fps", "order"}, {"force"});
-  arguments.expectPositional(1, "input file");
-  const std::string in = arguments.positional()[0];
-  const std::string out = arguments.required("out");
-  const std::string inType = lowerExtension(in), outType = lowerExtension(out);
-  if ((inType != ".amc" && inType != ".bvh") || (outType != ".amc" && outType != ".bvh"))
-    throw UsageError("convert reads and writes .amc or .bvh files");
-  std::error_code error;
-  if (fs::exists(out, error) && fs::equivalent(in, out, error))
-    throw UsageError("output would overwrite the input");
-  const double fps = arguments.number("fps", 120.0);
-  if (fps <= 0 || fps > 100000) throw UsageError("--fps must be positive and at most 100000");
-  const std::string order = arguments.value("order", "ZXY");
-  try {
-    parseRotationOrder(order);
-  } catch (const std::invalid_argument&) {
-    throw UsageError("--order '" + order + "' is not a permutation of XYZ");
-  }
-
-  if (inType == ".amc") {
-    const Dataset dataset = openDataset(in, arguments.value("skeleton", ""));
-    const AsfSkeleton& skeleton = std::get<AsfSkeleton>(*dataset.skeleton);
-    const Eigen::MatrixXd& frames = dataset.sequences.front().frames;
-    if (outType == ".amc") {
-      writeAmcFile(out, skeleton, frames);
-    } else {
-      BvhConversion converted = asfToBvh(skeleton, frames, order);
-      writeBvhFile(
-          out, BvhMotion{std::move(converted.skeleton), std::move(converted.frames), 1.0 / fps});
-    }
-    std::cerr << "wrote " << frames.rows() << " frames to " << out << "\n";
-    return 0;
-  }
-  BvhMotion motion = readBvh(in);
-  if (outType == ".bvh") {
-    writeBvhFile(out, motion);
-    std::cerr << "wrote " << motion.frames.rows() << " frames to " << out << "\n";
-    return 0;
-  }
-  AsfConversion converted;
-  try {
-    converted = bvhToAsf(motion.skeleton, motion.frames);
-  } catch (const std::invalid_argument& failure) {
-    throw ParseError(in, 0, failure.what());
-  }
-  const std::string asfPath =
-      (fs::path(out).parent_path() / (fs::path(out).stem().string() + ".asf")).string();
-  const bool asfExisted = fs::exists(asfPath, error);
-  if (asfExisted && !arguments.has("force"))
-    throw UsageError("'" + asfPath +
-                     "' exists; the AMC needs its own skeleton there (use --force to replace it)");
-  writeAsfFile(asfPath, converted.skeleton);
-  try {
-    writeAmcFile(out, converted.skeleton, converted.frames);
-  } catch (...) {
-    if (!asfExisted) fs::remove(asfPath, error);
-    throw;
-  }
-  std::cerr << "wrote " << converted.frames.rows() << " frames to " << out
-            << " and the skeleton to " << asfPath << " (the BVH's " << std::setprecision(6)
-            << 1.0 / motion.frameTime << " fps is not stored in AMC)\n";
-  return 0;
-}
-
-// ---- baseline and demo --------------------------------------------------------------------
-
-// The survey's figures as it prints them (its precision, not ours).
-struct PublishedRow {
-  std::string legSc, legRa, bodySc, bodyRa;
-};
-// The survey's Table 1 prints the normalised-distance figures under "NN sc." and the
-// centred-units ones under "NN" (see PREPROCESSING.md section 6); we name them by what
-// they compute and show the survey's label beside them.
-const std::map<std::string, PublishedRow> kPublished = {{"nn", {"13.5", "4.44", "20.8", "2.62"}},
-                                                        {"nn-scaled", {"14.0", "4.11", "30.9", "3.20"}}};
-
-NeighbourSpace spaceOf(const std::string& method) {
-  return method == "nn" ? NeighbourSpace::Normalised : NeighbourSpace::CentredOriginal;
-}
-
-std::string describe(const std::string& method) {
-  return method == "nn" ? "distances on normalised data; the survey's 'NN sc.' row"
-                        : "distances on centred original units; the survey's 'NN' row";
-}
-
-const char* const kBaselineUsage =
-    "usage: motionlab-cli baseline cmu35 --missing leg|body --method nn|nn-scaled [--predictions "
-    "FILE.csv]\n"
-    "\n"
-    "Nearest-neighbour reconstruction of frames 63..124 of test trial 35_29 with the right leg\n"
-    "(7 columns) or the upper body (30 columns) missing, scored with Taylor's scaled-space\n"
-    "error (SC) and the RMS angle error in degrees (RA).\n"
-    "  --method nn         distances on normalised data (the survey prints it as 'NN sc.')\n"
-    "  --method nn-scaled  distances on centred original units (the survey's 'NN')\n"
-    "  --predictions F     write the predicted block (62 frames x missing columns, radians) as "
-    "CSV\n";
-
-int baseline(const std::vector<std::string>& args) {
-  const Arguments arguments(args, {"missing", "method", "predictions"}, {});
-  arguments.expectPositional(1, "benchmark name (cmu35)");
-  if (arguments.positional()[0] != "cmu35") throw UsageError("the only benchmark is 'cmu35'");
-  const std::string missing = arguments.choice("missing", {"leg", "body"});
-  const std::string method = arguments.choice("method", {"nn", "nn-scaled"});
-  const Cmu35Benchmark benchmark = loadCmu35();
-  const Cmu35Gplvm59Split rows = cmu35Gplvm59Split(benchmark.train, benchmark.test);
-  const std::vector<int> columns = missing == "leg" ? legIndices() : bodyIndices();
-  const NearestNeighbourReconstruction result = nearestNeighbourReconstruction(
-      rows.train.values, rows.test.values, columns, benchmark.taylorScale, spaceOf(method));
-  const PublishedRow& published = kPublished.at(method);
-  std::cout << "CMU-35 " << missing << " reconstruction, method " << method << " ("
-            << describe(method) << ")\n";
-  std::cout << std::fixed << std::setprecision(4) << "SC " << result.errors.taylorScaled
-            << "   (published " << std::setprecision(2)
-            << (missing == "leg" ? published.legSc : published.bodySc) << ")\n"
-            << std::setprecision(4) << "RA " << result.errors.rmsAngleDegrees << "   (published "
-            << std::setprecision(2) << (missing == "leg" ? published.legRa : published.bodyRa)
-            << ")\n";
-  if (arguments.has("predictions")) {
-    std::vector<std::string> names;
-    for (int column : columns) names.push_back(rows.test.columnNames[static_cast<size_t>(column)]);
-    writeCsvFile(arguments.required("predictions"), names, result.predicted);
-  }
-  return 0;
-}
-
-const char* const kDemoUsage =
-    "usage: motionlab-cli demo\n"
-    "\n"
-    "The headless tour on the bundled data: summarises the CMU-35 benchmark and runs the\n"
-    "nearest-neighbour reconstruction baselines, side by side with the published figures.\n";
-
-int demo(const std::vector<std::string>& args) {
-  const Arguments arguments(args, {}, {});
-  arguments.expectPositional(0, "");
-  const Cmu35Benchmark benchmark = loadCmu35();
-  const Dataset dataset = cmu35Dataset(benchmark);
-  const Cmu35Gplvm59Split rows = cmu35Gplvm59Split(benchmark.train, benchmark.test);
-  int walks = 0, jogs = 0;
-  for (const Sequence& sequence : dataset.sequences)
-    (std::find(sequence.labels.begin(), sequence.labels.end(), "walk") != sequence.labels.end()
-         ? walks
-         : jogs)++;
-  std::cout << "CMU subject 35: " << dataset.sequences.size() << " sequences (" << walks
-            << " walks, " << jogs << " jogs), " << dataset.totalFrames() << " frames at "
-            << dataset.frameRate << " fps, " << dataset.dimension() << " channels; skeleton "
-            << dataset.skeletonSummary() << "\n";
-  std::cout << "GP-LVM representation: train " << rows.train.values.rows() << " x "
-            << rows.train.values.cols() << " in " << rows.train.sequenceNames.size()
-            << " sequences, test " << rows.test.values.rows() << " x " << rows.test.values.cols()
-            << " (trial 35_29)\n\n";
-  std::cout << "Reconstruction of frames 63-124 of 35_29 (SC: Taylor scaled-space error, RA: RMS "
-               "degrees)\n";
-  std::cout << std::left << std::setw(12) << "method" << std::right << std::setw(9) << "L SC"
-            << std::setw(9) << "L RA" << std::setw(9) << "B SC" << std::setw(9) << "B RA"
-            << "   published (L SC, L RA, B SC, B RA)\n";
-  for (const std::string method : {"nn", "nn-scaled"}) {
-    std::cout << std::left << std::setw(12) << method << std::right << std::fixed;
-    for (const auto& columns : {legIndices(), bodyIndices()}) {
-      const auto result = nearestNeighbourReconstruction(
-          rows.train.values, rows.test.values, columns, benchmark.taylorScale, spaceOf(method));
-      std::cout << std::setprecision(3) << std::setw(9) << result.errors.taylorScaled
-                << std::setprecision(4) << std::setw(9) << result.errors.rmsAngleDegrees;
-    }
-    const PublishedRow& p = kPublished.at(method);
-    std::cout << std::setprecision(2) << "   " << p.legSc << ", " << p.legRa << ", " << p.bodySc
-              << ", " << p.bodyRa << "\n";
-  }
-  std::cout
-      << "\nThe GP and CRBM models that improve on these rows arrive with their own commands.\n";
-  return 0;
-}
-
-// ---- dispatch ---------------------------------------------------------------------------
-
-const std::map<std::string, Verb>& verbs() {
-  static const std::map<std::string, Verb> table = {
-      {"dataset info", {kDatasetInfoUsage, datasetInfo}},
-      {"dataset export", {kDatasetExportUsage, datasetExport}},
-      {"convert", {kConvertUsage, convert}},
-      {"baseline", {kBaselineUsage, baseline}},
-      {"demo", {kDemoUsage, demo}},
-  };
-  return table;
-}
-
 void printOverview(std::ostream& out) {
   out << "usage: motionlab-cli <command> [options]   (motionlab-cli <command> --help for "
-         "details)\n\n"
-         "commands:\n"
-         "  dataset info <file|cmu35>       sequences, frames, dimensions, frame rate, skeleton\n"
-         "  dataset export <file|cmu35>     CSV export (raw channels or the 59-dim GP-LVM "
-         "representation)\n"
-         "  convert IN --out OUT            ASF/AMC <-> BVH conversion preserving joint positions\n"
-         "  baseline cmu35                  nearest-neighbour reconstruction baselines (SC and "
-         "RA)\n"
-         "  demo                            headless tour of the bundled CMU-35 benchmark\n";
+         "details)\n\ncommands:\n";
+  for (const auto& [name, verb] : registeredVerbs())
+    out << "  " << std::left << std::setw(18) << name << verb.summary << "\n";
 }
 
 }  // namespace
@@ -373,32 +50,35 @@ int main(int argc, char** argv) {
     printOverview(args.empty() ? std::cerr : std::cout);
     return args.empty() ? 2 : 0;
   }
+  // Two-word verbs ("dataset info") first, then one-word ones.
   std::string name = args[0];
   size_t consumed = 1;
-  if (name == "dataset") {
-    if (args.size() < 2 || args[1] == "--help" || args[1] == "-h") {
-      std::cout << kDatasetInfoUsage << "\n" << kDatasetExportUsage;
-      return args.size() < 2 ? 2 : 0;
-    }
-    name += " " + args[1];
+  if (args.size() >= 2 && registeredVerbs().count(args[0] + " " + args[1])) {
+    name = args[0] + " " + args[1];
     consumed = 2;
-  }
-  const auto verb = verbs().find(name);
-  if (verb == verbs().end()) {
+  } else if (!registeredVerbs().count(name)) {
+    bool group = false;
+    for (const auto& [verbName, verb] : registeredVerbs())
+      if (verbName.rfind(name + " ", 0) == 0) {
+        group = true;
+        (wantsHelp(args) ? std::cout : std::cerr) << verb.usage << "\n";
+      }
+    if (group) return wantsHelp(args) ? 0 : 2;
     std::cerr << "motionlab-cli: unknown command '" << name << "'\n";
     printOverview(std::cerr);
     return 2;
   }
+  const auto& verb = registeredVerbs().at(name);
   const std::vector<std::string> rest(args.begin() + static_cast<std::ptrdiff_t>(consumed),
                                       args.end());
   if (wantsHelp(rest)) {
-    std::cout << verb->second.usage;
+    std::cout << verb.usage;
     return 0;
   }
   try {
-    return verb->second.run(rest);
-  } catch (const UsageError& error) {
-    std::cerr << "motionlab-cli " << name << ": " << error.what() << "\n" << verb->second.usage;
+    return verb.run(rest);
+  } catch (const motionlab::cli::UsageError& error) {
+    std::cerr << "motionlab-cli " << name << ": " << error.what() << "\n" << verb.usage;
     return 2;
   } catch (const std::exception& error) {
     std::cerr << "motionlab-cli " << name << ": error: " << error.what() << "\n";
