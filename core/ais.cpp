@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <exception>
 #include <limits>
 #include <mutex>
@@ -150,6 +151,88 @@ AisEstimate cancelledEstimate() {
 
 // Ticks are reported every this many temperatures (also the cancellation latency).
 constexpr int kTickEvery = 128;
+
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// Eight independent xoshiro256++ streams stepped together, so the compiler turns one step
+// into a few SIMD instructions: AIS on a CRBM needs ~10^10 random numbers, and a scalar
+// generator (let alone std::mt19937_64 + std::normal_distribution) would dominate.
+class BulkRng {
+ public:
+  static constexpr int kLanes = 8;
+  BulkRng(std::uint64_t seed, std::uint64_t stream) {
+    std::uint64_t x = seed ^ (stream * 0xd1b54a32d192ed03ULL);
+    for (Lanes* s : {&s0_, &s1_, &s2_, &s3_})
+      for (int lane = 0; lane < kLanes; ++lane) (*s)[lane] = splitMix64(x);
+  }
+  // out[0..8): one value per lane (GCC/Clang vector extensions: one SIMD step for all lanes).
+  void next(std::uint64_t* out) {
+    const Lanes result = rotl(s0_ + s3_, 23) + s0_;
+    const Lanes t = s1_ << 17;
+    s2_ ^= s0_;
+    s3_ ^= s1_;
+    s1_ ^= s2_;
+    s0_ ^= s3_;
+    s2_ ^= t;
+    s3_ = rotl(s3_, 45);
+    std::memcpy(out, &result, sizeof result);
+  }
+  // n uniform 32-bit integers (both halves of every 64-bit output).
+  void fillUint32(std::uint32_t* out, std::size_t n) {
+    alignas(64) std::uint64_t r[kLanes];
+    std::size_t i = 0;
+    for (; i + 2 * kLanes <= n; i += 2 * kLanes) {
+      next(r);
+      for (int l = 0; l < kLanes; ++l) {
+        out[i + l] = static_cast<std::uint32_t>(r[l]);
+        out[i + kLanes + l] = static_cast<std::uint32_t>(r[l] >> 32);
+      }
+    }
+    if (i < n) {
+      next(r);
+      for (int l = 0; i < n; ++l, ++i)
+        out[i] = static_cast<std::uint32_t>(l < kLanes ? r[l] : r[l - kLanes] >> 32);
+    }
+  }
+  // n exact N(0, 1) values: Marsaglia's polar method on batches of candidate pairs, with the
+  // logarithms and square roots vectorised over the batch.
+  void fillNormal(double* out, Eigen::Index n) {
+    constexpr int kBatch = 256;  // candidate pairs per batch (a multiple of kLanes)
+    alignas(64) std::uint64_t r[kLanes];
+    Eigen::Array<double, kBatch, 1> u, w, s, f;
+    double accepted[2 * kBatch + 2];
+    Eigen::Index i = 0;
+    while (i < n) {
+      for (int b = 0; b < kBatch; b += kLanes) {
+        next(r);
+        for (int l = 0; l < kLanes; ++l) u(b + l) = toSigned(r[l]);
+        next(r);
+        for (int l = 0; l < kLanes; ++l) w(b + l) = toSigned(r[l]);
+      }
+      s = u.square() + w.square();
+      f = (-2.0 * s.log() / s).sqrt();
+      // Branch-free compaction of the accepted pairs (0 < s < 1, about 79%).
+      int m = 0;
+      for (int b = 0; b < kBatch; ++b) {
+        accepted[m] = u(b) * f(b);
+        accepted[m + 1] = w(b) * f(b);
+        m += (s(b) < 1.0 && s(b) > 0.0) ? 2 : 0;
+      }
+      const Eigen::Index take = std::min<Eigen::Index>(m, n - i);
+      std::memcpy(out + i, accepted, static_cast<std::size_t>(take) * sizeof(double));
+      i += take;
+    }
+  }
+
+ private:
+  using Lanes = std::uint64_t __attribute__((vector_size(8 * kLanes)));
+  static Lanes rotl(Lanes x, int k) { return (x << k) | (x >> (64 - k)); }
+  // Uniform on [-1, 1) with 53 random bits.
+  static double toSigned(std::uint64_t x) {
+    return static_cast<double>(static_cast<std::int64_t>(x) >> 11) * 0x1.0p-52;
+  }
+  Lanes s0_, s1_, s2_, s3_;
+};
 
 }  // namespace
 
@@ -344,37 +427,49 @@ AisBatchEstimate aisGaussian(const Eigen::MatrixXd& W, const Eigen::MatrixXd& vi
   const int blocks = (frames + framesPerBlock - 1) / framesPerBlock;
   Eigen::MatrixXd logWeights(frames, chains);
 
+  const RowMatrix Wr = W;  // row-major operands for the row-major chain matrices
+
   auto work = [&](int block, std::atomic<long long>& ticks, const std::atomic<bool>& cancel) {
     const int f0 = block * framesPerBlock;
     const int nf = std::min(framesPerBlock, frames - f0);
     const int rows = nf * chains;  // row = local frame * chains + chain
-    FastRng rng(options.seed, static_cast<std::uint64_t>(f0) + 1);
-    Eigen::MatrixXd vb(rows, D), hb(rows, H);
+    BulkRng rng(options.seed, static_cast<std::uint64_t>(f0) + 1);
+    RowMatrix vb(rows, D), hb(rows, H);
     for (int f = 0; f < nf; ++f) {
       vb.middleRows(f * chains, chains).rowwise() = visibleBias.row(f0 + f);
       hb.middleRows(f * chains, chains).rowwise() = hiddenBias.row(f0 + f);
     }
     // g = c* + W^T b*: the hidden marginal's linear term is h.g.
-    Eigen::MatrixXd g = hb;
-    g.noalias() += vb * W;
-    Eigen::MatrixXd h(rows, H), uh(rows, H), pre(rows, H), wh(rows, D), v(rows, D), noise(rows, D);
-    pre.setConstant(0.5);
-    bernoulli(pre, uh, h, rng);  // beta = 0: h uniform
+    RowMatrix g = hb;
+    g.noalias() += vb * Wr;
+    RowMatrix h(rows, H), e(rows, H), wh(rows, D), v(rows, D);
+    std::vector<std::uint32_t> bits(static_cast<std::size_t>(rows) * H);
+    // beta = 0: the hidden units are independent fair coins.
+    rng.fillUint32(bits.data(), bits.size());
+    for (std::size_t i = 0; i < bits.size(); ++i) h.data()[i] = static_cast<double>(bits[i] & 1U);
     Eigen::VectorXd logw = Eigen::VectorXd::Zero(rows);
     for (int k = 1; k <= K; ++k) {
       const double bk = betas[static_cast<std::size_t>(k)],
                    bprev = betas[static_cast<std::size_t>(k - 1)];
-      wh.noalias() = h * W.transpose();
+      wh.noalias() = h * Wr.transpose();
       logw += (bk - bprev) * h.cwiseProduct(g).rowwise().sum() +
               (0.5 * (bk * bk - bprev * bprev)) * wh.rowwise().squaredNorm();
       if (k < K) {
-        // Gibbs step of p_beta(v, h) ∝ exp(-0.5||v - b*||^2 + beta (c*.h + v.W h)).
-        rng.fillNormal(noise);
-        v = vb + bk * wh + noise;
-        pre.noalias() = v * W;
-        pre = bk * (pre + hb);
-        sigmoidInPlace(pre);
-        bernoulli(pre, uh, h, rng);
+        // Gibbs step of p_beta(v, h) ∝ exp(-0.5||v - b*||^2 + beta (c*.h + v.W h)):
+        // v ~ N(b* + beta W h, I), then h ~ sigmoid(beta (c* + W^T v)).
+        rng.fillNormal(v.data(), v.size());
+        v += vb + bk * wh;
+        e.noalias() = v * Wr;
+        e = (-bk * (e + hb).array()).exp().matrix();
+        // h_j = 1 iff u_j < sigmoid(x_j) = 1 / (1 + e_j), u_j uniform from 32 random bits.
+        rng.fillUint32(bits.data(), bits.size());
+        const double* ep = e.data();
+        double* hp = h.data();
+        const std::uint32_t* up = bits.data();
+        for (std::size_t i = 0; i < bits.size(); ++i) {
+          const double uniform = (static_cast<double>(up[i]) + 0.5) * 0x1.0p-32;
+          hp[i] = uniform * (1.0 + ep[i]) < 1.0 ? 1.0 : 0.0;
+        }
       }
       if (k % kTickEvery == 0) {
         ticks += static_cast<long long>(kTickEvery) * nf;

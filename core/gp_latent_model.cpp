@@ -115,7 +115,8 @@ struct GpLatentModel::Unpacked {
   Eigen::MatrixXd mu, S;    // latent means and variances
   Eigen::VectorXd kernelParams;
   double beta = 1.0;
-  TemporalPrior::Posterior posterior;  // VGPDS only
+  std::shared_ptr<TemporalPrior> prior;  // VGPDS: the prior with this vector's time kernel
+  TemporalPrior::Posterior posterior;    // VGPDS only
 };
 
 GpLatentModel::GpLatentModel(const Eigen::MatrixXd& Y, std::vector<RowRange> sequences,
@@ -145,6 +146,7 @@ GpLatentModel::GpLatentModel(const Eigen::MatrixXd& Y, std::vector<RowRange> seq
     times_ = Eigen::VectorXd::LinSpaced(n, 0.0, 0.05 * static_cast<double>(n - 1));
   if (times_.size() != n) throw std::invalid_argument("one time stamp per training row is needed");
 
+  original_ = Y;
   bias_ = Y.colwise().mean();
   Y_ = Y.rowwise() - bias_;
   const int q = options.latentDim;
@@ -204,6 +206,7 @@ GpLatentModel::GpLatentModel(const Eigen::MatrixXd& Y, std::vector<RowRange> seq
 
 GpLatentModel::GpLatentModel(const GpLatentModel& other)
     : options_(other.options_),
+      original_(other.original_),
       Y_(other.Y_),
       bias_(other.bias_),
       sequences_(other.sequences_),
@@ -214,7 +217,8 @@ GpLatentModel::GpLatentModel(const GpLatentModel& other)
       variationalB_(other.variationalB_),
       Z_(other.Z_),
       beta_(other.beta_),
-      fixedMask_(other.fixedMask_) {}
+      fixedMask_(other.fixedMask_),
+      trainedIterations_(other.trainedIterations_) {}
 
 GpLatentModel& GpLatentModel::operator=(const GpLatentModel& other) {
   if (this != &other) *this = GpLatentModel(other);
@@ -225,7 +229,8 @@ GpLatentModel::~GpLatentModel() = default;
 
 int GpLatentModel::numParameters() const {
   const int blocks = options_.kind == LatentModelKind::Gplvm ? 1 : 2;
-  return static_cast<int>(blocks * variationalA_.size() + Z_.size()) + kernel_->numParams() + 1;
+  return static_cast<int>(blocks * variationalA_.size() + Z_.size()) + kernel_->numParams() + 1 +
+         (prior_ ? prior_->kernel().numParams() : 0);
 }
 
 Eigen::VectorXd GpLatentModel::parameters() const {
@@ -241,6 +246,7 @@ Eigen::VectorXd GpLatentModel::parameters() const {
   x.segment(offset, kernel_->numParams()) = kernel_->params();
   offset += kernel_->numParams();
   x(offset) = std::log(beta_);
+  if (prior_) x.tail(prior_->kernel().numParams()) = prior_->kernel().params();
   return x;
 }
 
@@ -262,6 +268,11 @@ GpLatentModel::Unpacked GpLatentModel::unpack(const Eigen::VectorXd& x) const {
   u.kernelParams = x.segment(offset, kernel_->numParams());
   offset += kernel_->numParams();
   u.beta = std::exp(x(offset));
+  if (prior_) {
+    u.prior = std::make_shared<TemporalPrior>(*prior_);
+    const Eigen::VectorXd timeParams = x.tail(prior_->kernel().numParams());
+    if (timeParams != prior_->kernel().params()) u.prior->setKernelParams(timeParams);
+  }
   switch (options_.kind) {
     case LatentModelKind::Gplvm:
       u.mu = u.a;
@@ -272,7 +283,7 @@ GpLatentModel::Unpacked GpLatentModel::unpack(const Eigen::VectorXd& x) const {
       u.S = u.b.array().exp();
       break;
     case LatentModelKind::Vgpds:
-      u.posterior = prior_->posterior(u.a, u.b.array().exp().matrix());
+      u.posterior = u.prior->posterior(u.a, u.b.array().exp().matrix());
       u.mu = u.posterior.mu;
       u.S = u.posterior.S;
       break;
@@ -287,6 +298,7 @@ void GpLatentModel::setParameters(const Eigen::VectorXd& x) {
   Z_ = u.Z;
   kernel_->setParams(u.kernelParams);
   beta_ = u.beta;
+  if (prior_) prior_ = std::make_unique<TemporalPrior>(*u.prior);
 }
 
 Eigen::MatrixXd GpLatentModel::kuu() const {
@@ -340,7 +352,7 @@ double GpLatentModel::bound(const Eigen::VectorXd& x, Eigen::VectorXd* gradient)
     case LatentModelKind::Vgpds: {
       const Eigen::MatrixXd lambda = u.b.array().exp();
       Eigen::MatrixXd dMubar, dLambda;
-      prior_->gradients(u.posterior, u.a, lambda, pg.dMu, pg.dS, dMubar, dLambda);
+      u.prior->gradients(u.posterior, u.a, lambda, pg.dMu, pg.dS, dMubar, dLambda);
       put(dMubar);
       put(dLambda.cwiseProduct(lambda));  // w.r.t. log lambda
       break;
@@ -353,6 +365,11 @@ double GpLatentModel::bound(const Eigen::VectorXd& x, Eigen::VectorXd* gradient)
   gradient->segment(offset, kernel->numParams()) = pg.dTheta + kernel->gradParams(dK, u.Z);
   offset += kernel->numParams();
   (*gradient)(offset) = g.dBeta * u.beta;
+  if (u.prior) {
+    const Eigen::MatrixXd lambda = u.b.array().exp();
+    gradient->tail(u.prior->kernel().numParams()) =
+        u.prior->kernelGradient(u.posterior, u.a, lambda, pg.dMu, pg.dS);
+  }
   for (size_t i = 0; i < fixedMask_.size(); ++i)
     if (fixedMask_[i]) (*gradient)(static_cast<Eigen::Index>(i)) = 0.0;
   return value;
@@ -362,13 +379,26 @@ FitReport GpLatentModel::fit(ProgressObserver* observer, int iterations) {
   const auto start = std::chrono::steady_clock::now();
   FitReport report;
   const int total = iterations >= 0 ? iterations : options_.iterations;
-  const int warmUp = std::min(total, options_.fixedBetaIterations);
-  const Eigen::Index betaIndex = numParameters() - 1;
+  // The warm-up counts across calls, so fitting in chunks (as the GUI does) matches one call.
+  const int warmUp = std::clamp(options_.fixedBetaIterations - trainedIterations_, 0, total);
+  const int timeParams = prior_ ? prior_->kernel().numParams() : 0;
+  const Eigen::Index betaIndex = numParameters() - 1 - timeParams;
   const Eigen::Index kernelOffset = betaIndex - kernel_->numParams();
   int done = 0;
   auto runPhase = [&](int phaseIterations, bool fixBeta) {
     if (phaseIterations <= 0 || report.cancelled) return;
     fixedMask_.assign(static_cast<size_t>(numParameters()), false);
+    // The time kernel's signal variance stays fixed (it trades off against the mapping's
+    // scale), as in the original VGPDS; the rest of it is learned unless switched off.
+    if (prior_) {
+      forEachComponent(prior_->kernel(), [&](const Kernel& component, int offset) {
+        if (isStationary(component.name()))
+          fixedMask_[static_cast<size_t>(betaIndex + 1 + offset)] = true;
+      });
+      if (!options_.learnTimeKernel)
+        for (int i = 0; i < timeParams; ++i)
+          fixedMask_[static_cast<size_t>(betaIndex + 1 + i)] = true;
+    }
     if (fixBeta) {
       fixedMask_[static_cast<size_t>(betaIndex)] = true;
       // ... and the signal variance of the first stationary component.
@@ -406,6 +436,7 @@ FitReport GpLatentModel::fit(ProgressObserver* observer, int iterations) {
   };
   runPhase(warmUp, true);
   runPhase(total - warmUp, false);
+  trainedIterations_ += report.iterations;
   fixedMask_.clear();
   report.finalBound = bound();
   const double snr = columnVarianceMean(Y_) * beta_;
@@ -415,6 +446,49 @@ FitReport GpLatentModel::fit(ProgressObserver* observer, int iterations) {
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;
 }
+
+GpLatentModelState GpLatentModel::state() const {
+  GpLatentModelState state;
+  state.variationalA = variationalA_;
+  state.variationalB = variationalB_;
+  state.inducing = Z_;
+  state.kernelValues = kernel_->values();
+  state.beta = beta_;
+  state.trainedIterations = trainedIterations_;
+  if (prior_) state.timeKernelValues = prior_->kernel().values();
+  return state;
+}
+
+void GpLatentModel::setState(const GpLatentModelState& state) {
+  const bool needsB = options_.kind != LatentModelKind::Gplvm;
+  if (state.variationalA.rows() != variationalA_.rows() ||
+      state.variationalA.cols() != variationalA_.cols() ||
+      (needsB && (state.variationalB.rows() != variationalA_.rows() ||
+                  state.variationalB.cols() != variationalA_.cols())) ||
+      state.inducing.rows() != Z_.rows() || state.inducing.cols() != Z_.cols() ||
+      state.kernelValues.size() != kernel_->numParams())
+    throw std::invalid_argument("model state does not fit the model (wrong sizes)");
+  if (!(state.beta > 0) || !std::isfinite(state.beta))
+    throw std::invalid_argument("model state: beta must be positive");
+  if (!state.variationalA.allFinite() || !state.variationalB.allFinite() ||
+      !state.inducing.allFinite())
+    throw std::invalid_argument("model state holds NaN or infinite values");
+  if (prior_) {
+    if (state.timeKernelValues.size() != prior_->kernel().numParams())
+      throw std::invalid_argument("model state: wrong number of time-kernel values");
+    std::unique_ptr<Kernel> timeKernel = prior_->kernel().clone();
+    timeKernel->setValues(state.timeKernelValues);
+    prior_->setKernelParams(timeKernel->params());
+  }
+  kernel_->setValues(state.kernelValues);
+  variationalA_ = state.variationalA;
+  variationalB_ = needsB ? state.variationalB : Eigen::MatrixXd();
+  Z_ = state.inducing;
+  beta_ = state.beta;
+  trainedIterations_ = state.trainedIterations;
+}
+
+Eigen::MatrixXd GpLatentModel::trainingData() const { return original_; }
 
 Eigen::MatrixXd GpLatentModel::latentMeans() const { return unpack(parameters()).mu; }
 Eigen::MatrixXd GpLatentModel::latentVariances() const { return unpack(parameters()).S; }
@@ -477,10 +551,68 @@ void GpLatentModel::predictFromTimes(size_t sequence, const Eigen::VectorXd& tim
   predict(latentMean, latentVariance, mean, variance);
 }
 
-Reconstruction GpLatentModel::reconstruct(const Eigen::MatrixXd& test,
-                                          const Eigen::VectorXd& testTimes, int iterations,
-                                          ProgressObserver* observer) const {
-  const auto start = std::chrono::steady_clock::now();
+// Everything the reconstruction objective needs that does not change while it is optimised.
+struct GpLatentModel::ReconstructionSetup {
+  struct Group {
+    std::vector<int> columns, testRows;
+    Eigen::MatrixXd Y;  // training rows then observed test rows, the group's columns (centred)
+  };
+  Eigen::Index rows = 0, latent = 0;
+  bool map = false;
+  std::vector<Group> groups;
+  PsiStatistics train;                   // fixed training statistics
+  Eigen::MatrixXd K;                     // Kuu with jitter
+  std::unique_ptr<TemporalPrior> prior;  // VGPDS: the test sequence as a new block of K_t
+  Eigen::VectorXd start;                 // initial free parameters
+  Eigen::Index blockSize() const { return rows * latent; }
+
+  struct State {
+    Eigen::MatrixXd mu, S;
+    TemporalPrior::Posterior posterior;
+    double kl = 0;
+  };
+  State state(const Eigen::VectorXd& x) const {
+    const Eigen::MatrixXd a = Eigen::Map<const Eigen::MatrixXd>(x.data(), rows, latent);
+    State s;
+    if (prior) {
+      const Eigen::MatrixXd lambda =
+          Eigen::Map<const Eigen::MatrixXd>(x.data() + blockSize(), rows, latent).array().exp();
+      s.posterior = prior->posterior(a, lambda);
+      s.mu = s.posterior.mu;
+      s.S = s.posterior.S;
+      s.kl = s.posterior.kl;
+    } else if (map) {
+      s.mu = a;
+      s.S = Eigen::MatrixXd::Zero(rows, latent);
+      s.kl = 0.5 * a.squaredNorm();
+    } else {
+      s.mu = a;
+      s.S = Eigen::Map<const Eigen::MatrixXd>(x.data() + blockSize(), rows, latent).array().exp();
+      s.kl = 0.5 * (s.mu.array().square() + s.S.array() - s.S.array().log() - 1.0).sum();
+    }
+    return s;
+  }
+};
+
+namespace {
+
+double medianOf(const Eigen::VectorXd& values) {
+  std::vector<double> sorted(values.data(), values.data() + values.size());
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2),
+                   sorted.end());
+  return sorted[sorted.size() / 2];
+}
+
+Eigen::MatrixXd selectRows(const Eigen::MatrixXd& m, const std::vector<int>& rows) {
+  Eigen::MatrixXd out(static_cast<Eigen::Index>(rows.size()), m.cols());
+  for (size_t r = 0; r < rows.size(); ++r) out.row(static_cast<Eigen::Index>(r)) = m.row(rows[r]);
+  return out;
+}
+
+}  // namespace
+
+std::shared_ptr<const GpLatentModel::ReconstructionSetup> GpLatentModel::prepareReconstruction(
+    const Eigen::MatrixXd& test, const Eigen::VectorXd& testTimes) const {
   const Eigen::Index t = test.rows(), d = Y_.cols(), q = latentDim();
   if (test.cols() != d)
     throw std::invalid_argument("test data have " + std::to_string(test.cols()) +
@@ -492,6 +624,10 @@ Reconstruction GpLatentModel::reconstruct(const Eigen::MatrixXd& test,
     for (Eigen::Index c = 0; c < d; ++c)
       if (std::isinf(test(r, c))) throw std::invalid_argument("test data hold an infinite value");
 
+  auto setup = std::make_shared<ReconstructionSetup>();
+  setup->rows = t;
+  setup->latent = q;
+  setup->map = options_.kind == LatentModelKind::Gplvm;
   // Columns grouped by which test rows observe them: each group is one VarDTC term.
   const Eigen::MatrixXd centred = test.rowwise() - bias_;
   std::map<std::vector<bool>, std::vector<int>> patterns;
@@ -500,13 +636,8 @@ Reconstruction GpLatentModel::reconstruct(const Eigen::MatrixXd& test,
     for (Eigen::Index r = 0; r < t; ++r) observed[static_cast<size_t>(r)] = !std::isnan(test(r, c));
     patterns[observed].push_back(static_cast<int>(c));
   }
-  struct Group {
-    std::vector<int> columns, testRows;
-    Eigen::MatrixXd Y;  // training rows then observed test rows, the group's columns
-  };
-  std::vector<Group> groups;
   for (const auto& [observed, columns] : patterns) {
-    Group g;
+    ReconstructionSetup::Group g;
     g.columns = columns;
     for (Eigen::Index r = 0; r < t; ++r)
       if (observed[static_cast<size_t>(r)]) g.testRows.push_back(static_cast<int>(r));
@@ -518,16 +649,14 @@ Reconstruction GpLatentModel::reconstruct(const Eigen::MatrixXd& test,
         g.Y(Y_.rows() + static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(k)) =
             centred(g.testRows[r], columns[k]);
     }
-    groups.push_back(std::move(g));
+    setup->groups.push_back(std::move(g));
   }
 
-  // Training statistics are fixed: compute them once.
   const Unpacked u = unpack(parameters());
-  const PsiStatistics train = computePsiStatistics(*kernel_, u.mu, u.S, Z_);
-  const Eigen::MatrixXd K = kuu();
+  setup->train = computePsiStatistics(*kernel_, u.mu, u.S, Z_);
+  setup->K = kuu();
 
-  // Initialise every test row at the latent mean of the training row nearest on its present
-  // columns.
+  // Every test row starts at the latent mean of the training row nearest on its present columns.
   Eigen::MatrixXd initMu(t, q);
   for (Eigen::Index r = 0; r < t; ++r) {
     double best = std::numeric_limits<double>::infinity();
@@ -544,99 +673,100 @@ Reconstruction GpLatentModel::reconstruct(const Eigen::MatrixXd& test,
     }
     initMu.row(r) = u.mu.row(bestRow);
   }
-  const bool map = options_.kind == LatentModelKind::Gplvm;
-  std::unique_ptr<TemporalPrior> testPrior;
-  Eigen::MatrixXd a = initMu, b;
+  const Eigen::Index block = setup->blockSize();
+  setup->start.resize(setup->map ? block : 2 * block);
   if (prior_) {
-    testPrior = std::make_unique<TemporalPrior>(
+    setup->prior = std::make_unique<TemporalPrior>(
         prior_->kernel(), testTimes, std::vector<RowRange>{RowRange{0, static_cast<int>(t)}});
-    a = testPrior->mubarFor(initMu);
-    b = Eigen::MatrixXd::Constant(t, q,
-                                  std::log(testPrior->calibrateLambda(0.2, static_cast<int>(q))));
-  } else if (!map) {
-    b = Eigen::MatrixXd::Constant(t, q, std::log(0.2));
+    const Eigen::MatrixXd mubar = setup->prior->mubarFor(initMu);
+    setup->start.head(block) = Eigen::Map<const Eigen::VectorXd>(mubar.data(), block);
+    // Test precisions start where training ended: the median trained lambda per dimension.
+    for (Eigen::Index j = 0; j < q; ++j)
+      setup->start.segment(block + j * t, t).setConstant(medianOf(variationalB_.col(j)));
+  } else {
+    setup->start.head(block) = Eigen::Map<const Eigen::VectorXd>(initMu.data(), block);
+    // Test variances start at the median trained variance per dimension.
+    if (!setup->map)
+      for (Eigen::Index j = 0; j < q; ++j)
+        setup->start.segment(block + j * t, t).setConstant(medianOf(variationalB_.col(j)));
   }
+  return setup;
+}
 
-  struct TestState {
-    Eigen::MatrixXd mu, S;
-    TemporalPrior::Posterior posterior;
-    double kl = 0;
-  };
-  auto state = [&](const Eigen::MatrixXd& aa, const Eigen::MatrixXd& bb) {
-    TestState s;
-    if (testPrior) {
-      s.posterior = testPrior->posterior(aa, bb.array().exp().matrix());
-      s.mu = s.posterior.mu;
-      s.S = s.posterior.S;
-      s.kl = s.posterior.kl;
-    } else if (map) {
-      s.mu = aa;
-      s.S = Eigen::MatrixXd::Zero(t, q);
-      s.kl = 0.5 * aa.squaredNorm();
-    } else {
-      s.mu = aa;
-      s.S = bb.array().exp();
-      s.kl = 0.5 * (s.mu.array().square() + s.S.array() - s.S.array().log() - 1.0).sum();
+double GpLatentModel::reconstructionBound(const ReconstructionSetup& setup,
+                                          const Eigen::VectorXd& x,
+                                          Eigen::VectorXd* gradient) const {
+  const Eigen::Index t = setup.rows, q = setup.latent, block = setup.blockSize();
+  const ReconstructionSetup::State s = setup.state(x);
+  double value = -s.kl;
+  Eigen::MatrixXd dMu = Eigen::MatrixXd::Zero(t, q), dS = Eigen::MatrixXd::Zero(t, q);
+  for (const ReconstructionSetup::Group& g : setup.groups) {
+    const Eigen::MatrixXd muG = selectRows(s.mu, g.testRows), sG = selectRows(s.S, g.testRows);
+    const PsiStatistics testPsi = computePsiStatistics(*kernel_, muG, sG, Z_);
+    Eigen::MatrixXd psi1(setup.train.psi1.rows() + testPsi.psi1.rows(), setup.train.psi1.cols());
+    psi1 << setup.train.psi1, testPsi.psi1;
+    const VarDtcGradients vg = varDtcBound(setup.train.psi0 + testPsi.psi0, psi1,
+                                           setup.train.psi2 + testPsi.psi2, setup.K, g.Y, beta_);
+    value += vg.bound;
+    if (!gradient || g.testRows.empty()) continue;
+    const PsiGradients pg = computePsiGradients(*kernel_, muG, sG, Z_, vg.dPsi0,
+                                                vg.dPsi1.bottomRows(testPsi.psi1.rows()), vg.dPsi2);
+    for (size_t r = 0; r < g.testRows.size(); ++r) {
+      dMu.row(g.testRows[r]) += pg.dMu.row(static_cast<Eigen::Index>(r));
+      dS.row(g.testRows[r]) += pg.dS.row(static_cast<Eigen::Index>(r));
     }
-    return s;
-  };
-  auto rowsOf = [](const Eigen::MatrixXd& m, const std::vector<int>& rows) {
-    Eigen::MatrixXd out(static_cast<Eigen::Index>(rows.size()), m.cols());
-    for (size_t r = 0; r < rows.size(); ++r) out.row(static_cast<Eigen::Index>(r)) = m.row(rows[r]);
-    return out;
-  };
-  const Eigen::Index blockSize = t * q;
-  auto objective = [&](const Eigen::VectorXd& x, Eigen::VectorXd& gradient) {
-    const Eigen::MatrixXd aa = Eigen::Map<const Eigen::MatrixXd>(x.data(), t, q);
-    const Eigen::MatrixXd bb =
-        map ? Eigen::MatrixXd() : Eigen::Map<const Eigen::MatrixXd>(x.data() + blockSize, t, q);
-    const TestState s = state(aa, bb);
-    double value = -s.kl;
-    Eigen::MatrixXd dMu = Eigen::MatrixXd::Zero(t, q), dS = Eigen::MatrixXd::Zero(t, q);
-    for (const Group& g : groups) {
-      const Eigen::MatrixXd muG = rowsOf(s.mu, g.testRows), sG = rowsOf(s.S, g.testRows);
-      const PsiStatistics testPsi = computePsiStatistics(*kernel_, muG, sG, Z_);
-      Eigen::MatrixXd psi1(train.psi1.rows() + testPsi.psi1.rows(), train.psi1.cols());
-      psi1 << train.psi1, testPsi.psi1;
-      const VarDtcGradients vg =
-          varDtcBound(train.psi0 + testPsi.psi0, psi1, train.psi2 + testPsi.psi2, K, g.Y, beta_);
-      value += vg.bound;
-      const PsiGradients pg = computePsiGradients(
-          *kernel_, muG, sG, Z_, vg.dPsi0, vg.dPsi1.bottomRows(testPsi.psi1.rows()), vg.dPsi2);
-      for (size_t r = 0; r < g.testRows.size(); ++r) {
-        dMu.row(g.testRows[r]) += pg.dMu.row(static_cast<Eigen::Index>(r));
-        dS.row(g.testRows[r]) += pg.dS.row(static_cast<Eigen::Index>(r));
-      }
-    }
-    gradient.resize(x.size());
-    if (testPrior) {
-      const Eigen::MatrixXd lambda = bb.array().exp();
-      Eigen::MatrixXd dA, dLambda;
-      testPrior->gradients(s.posterior, aa, lambda, dMu, dS, dA, dLambda);
-      gradient.head(blockSize) = Eigen::Map<const Eigen::VectorXd>(dA.data(), blockSize);
-      const Eigen::MatrixXd dB = dLambda.cwiseProduct(lambda);
-      gradient.tail(blockSize) = Eigen::Map<const Eigen::VectorXd>(dB.data(), blockSize);
-    } else if (map) {
-      const Eigen::MatrixXd dA = dMu - aa;
-      gradient = Eigen::Map<const Eigen::VectorXd>(dA.data(), blockSize);
-    } else {
-      const Eigen::MatrixXd dA = dMu - s.mu;
-      const Eigen::MatrixXd dB = (dS.array() - 0.5 * (1.0 - 1.0 / s.S.array())) * s.S.array();
-      gradient.head(blockSize) = Eigen::Map<const Eigen::VectorXd>(dA.data(), blockSize);
-      gradient.tail(blockSize) = Eigen::Map<const Eigen::VectorXd>(dB.data(), blockSize);
-    }
-    gradient = -gradient;
-    return -value;
-  };
+  }
+  if (!gradient) return value;
+  gradient->resize(x.size());
+  const Eigen::MatrixXd a = Eigen::Map<const Eigen::MatrixXd>(x.data(), t, q);
+  if (setup.prior) {
+    const Eigen::MatrixXd lambda =
+        Eigen::Map<const Eigen::MatrixXd>(x.data() + block, t, q).array().exp();
+    Eigen::MatrixXd dA, dLambda;
+    setup.prior->gradients(s.posterior, a, lambda, dMu, dS, dA, dLambda);
+    gradient->head(block) = Eigen::Map<const Eigen::VectorXd>(dA.data(), block);
+    const Eigen::MatrixXd dB = dLambda.cwiseProduct(lambda);
+    gradient->tail(block) = Eigen::Map<const Eigen::VectorXd>(dB.data(), block);
+  } else if (setup.map) {
+    const Eigen::MatrixXd dA = dMu - a;
+    *gradient = Eigen::Map<const Eigen::VectorXd>(dA.data(), block);
+  } else {
+    const Eigen::MatrixXd dA = dMu - s.mu;
+    const Eigen::MatrixXd dB = (dS.array() - 0.5 * (1.0 - 1.0 / s.S.array())) * s.S.array();
+    gradient->head(block) = Eigen::Map<const Eigen::VectorXd>(dA.data(), block);
+    gradient->tail(block) = Eigen::Map<const Eigen::VectorXd>(dB.data(), block);
+  }
+  return value;
+}
 
-  Eigen::VectorXd x(map ? blockSize : 2 * blockSize);
-  x.head(blockSize) = Eigen::Map<const Eigen::VectorXd>(a.data(), blockSize);
-  if (!map) x.tail(blockSize) = Eigen::Map<const Eigen::VectorXd>(b.data(), blockSize);
+double GpLatentModel::reconstructionBound(const Eigen::MatrixXd& test,
+                                          const Eigen::VectorXd& testTimes,
+                                          const Eigen::VectorXd& x,
+                                          Eigen::VectorXd* gradient) const {
+  return reconstructionBound(*prepareReconstruction(test, testTimes), x, gradient);
+}
+
+Eigen::VectorXd GpLatentModel::reconstructionStart(const Eigen::MatrixXd& test,
+                                                   const Eigen::VectorXd& testTimes) const {
+  return prepareReconstruction(test, testTimes)->start;
+}
+
+Reconstruction GpLatentModel::reconstruct(const Eigen::MatrixXd& test,
+                                          const Eigen::VectorXd& testTimes, int iterations,
+                                          ProgressObserver* observer) const {
+  const auto startTime = std::chrono::steady_clock::now();
+  const auto setup = prepareReconstruction(test, testTimes);
+  Eigen::VectorXd x = setup->start;
   Reconstruction result;
   OptimiserOptions optimiserOptions;
   optimiserOptions.maxIterations = iterations;
   const OptimiserResult run = minimise(
-      objective, x, optimiserOptions,
+      [&](const Eigen::VectorXd& point, Eigen::VectorXd& gradient) {
+        const double value = reconstructionBound(*setup, point, &gradient);
+        gradient = -gradient;
+        return -value;
+      },
+      x, optimiserOptions,
       [&](int evaluation, double value) {
         result.report.boundTrace.push_back(-value);
         if (observer)
@@ -650,24 +780,22 @@ Reconstruction GpLatentModel::reconstruct(const Eigen::MatrixXd& test,
   result.report.stopReason = run.stopReason;
   result.report.finalBound = -run.value;
 
-  const Eigen::MatrixXd aa = Eigen::Map<const Eigen::MatrixXd>(x.data(), t, q);
-  const Eigen::MatrixXd bb =
-      map ? Eigen::MatrixXd() : Eigen::Map<const Eigen::MatrixXd>(x.data() + blockSize, t, q);
-  const TestState s = state(aa, bb);
+  const ReconstructionSetup::State s = setup->state(x);
   result.latentMean = s.mu;
   result.latentVariance = s.S;
   result.filled = test;
-  // Predict each group's columns at the rows it does not observe, from the posterior of that
-  // group (training rows plus the test rows that observe those columns).
+  // Each group's columns are predicted at the rows it does not observe, from the posterior of
+  // that group (training rows plus the test rows that observe those columns).
+  const Eigen::Index t = setup->rows;
   const PsiStatistics all = computePsiStatistics(*kernel_, s.mu, s.S, Z_);
-  for (const Group& g : groups) {
+  for (const ReconstructionSetup::Group& g : setup->groups) {
     if (static_cast<Eigen::Index>(g.testRows.size()) == t) continue;
-    const Eigen::MatrixXd muG = rowsOf(s.mu, g.testRows), sG = rowsOf(s.S, g.testRows);
+    const Eigen::MatrixXd muG = selectRows(s.mu, g.testRows), sG = selectRows(s.S, g.testRows);
     const PsiStatistics testPsi = computePsiStatistics(*kernel_, muG, sG, Z_);
-    Eigen::MatrixXd psi1(train.psi1.rows() + testPsi.psi1.rows(), train.psi1.cols());
-    psi1 << train.psi1, testPsi.psi1;
+    Eigen::MatrixXd psi1(setup->train.psi1.rows() + testPsi.psi1.rows(), setup->train.psi1.cols());
+    psi1 << setup->train.psi1, testPsi.psi1;
     const VarDtcPosterior posterior =
-        varDtcPosterior(psi1, train.psi2 + testPsi.psi2, K, g.Y, beta_);
+        varDtcPosterior(psi1, setup->train.psi2 + testPsi.psi2, setup->K, g.Y, beta_);
     std::set<int> observed(g.testRows.begin(), g.testRows.end());
     for (Eigen::Index r = 0; r < t; ++r) {
       if (observed.count(static_cast<int>(r))) continue;
@@ -678,7 +806,7 @@ Reconstruction GpLatentModel::reconstruct(const Eigen::MatrixXd& test,
     }
   }
   result.report.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - startTime).count();
   return result;
 }
 

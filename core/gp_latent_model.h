@@ -27,7 +27,8 @@ struct GpTrainingOptions {
   int latentDim = 9;
   int inducing = 100;
   std::string kernel = "rbf+white";           // mapping kernel (psi statistics must exist)
-  std::string timeKernel = "rbf+bias+white";  // VGPDS only; held fixed during training
+  std::string timeKernel = "rbf+bias+white";  // VGPDS only
+  bool learnTimeKernel = true;  // VGPDS: learn the time kernel (its signal variance stays fixed)
   int iterations = 300;
   int fixedBetaIterations = 50;  // first phase with beta and the signal variance fixed
   unsigned seed = 1;
@@ -51,6 +52,17 @@ struct FitReport {
   std::vector<std::string> warnings;  // e.g. the signal-to-noise guard
 };
 
+// Everything a trained model learned, for saving and restoring (training data excluded).
+struct GpLatentModelState {
+  Eigen::MatrixXd variationalA;      // mu (bgplvm), mubar (vgpds) or X (gplvm)
+  Eigen::MatrixXd variationalB;      // log S (bgplvm), log lambda (vgpds); empty for gplvm
+  Eigen::MatrixXd inducing;          // Z
+  Eigen::VectorXd kernelValues;      // positive hyperparameter values
+  Eigen::VectorXd timeKernelValues;  // VGPDS only
+  double beta = 1.0;
+  int trainedIterations = 0;
+};
+
 struct Reconstruction {
   Eigen::MatrixXd filled;      // the test data with every missing entry predicted (original units)
   Eigen::MatrixXd latentMean;  // test rows x Q
@@ -71,7 +83,18 @@ class GpLatentModel {
   GpLatentModel& operator=(GpLatentModel&&) noexcept = default;
   ~GpLatentModel();
 
+  // Runs `iterations` optimiser iterations (default: options().iterations). Repeated calls
+  // continue where the last stopped; the fixed-beta warm-up covers the first
+  // options().fixedBetaIterations iterations in total.
   FitReport fit(ProgressObserver* observer = nullptr, int iterations = -1);
+  int trainedIterations() const { return trainedIterations_; }
+  GpLatentModelState state() const;
+  // Throws std::invalid_argument when the shapes do not fit this model.
+  void setState(const GpLatentModelState& state);
+  const std::vector<RowRange>& sequences() const { return sequences_; }
+  const Eigen::VectorXd& times() const { return times_; }
+  // The training data in original units (the model stores them centred).
+  Eigen::MatrixXd trainingData() const;
 
   // The bound F and its gradient w.r.t. the flat parameter vector (unconstrained).
   double bound(const Eigen::VectorXd& parameters, Eigen::VectorXd* gradient) const;
@@ -108,14 +131,26 @@ class GpLatentModel {
   // (for VGPDS the test rows form a new block of K_t with time stamps `testTimes`).
   Reconstruction reconstruct(const Eigen::MatrixXd& test, const Eigen::VectorXd& testTimes,
                              int iterations, ProgressObserver* observer = nullptr) const;
+  // The joint bound that reconstruct() maximises, as a function of the test block's free
+  // parameters (exposed for gradient checks), and its starting point.
+  double reconstructionBound(const Eigen::MatrixXd& test, const Eigen::VectorXd& testTimes,
+                             const Eigen::VectorXd& x, Eigen::VectorXd* gradient) const;
+  Eigen::VectorXd reconstructionStart(const Eigen::MatrixXd& test,
+                                      const Eigen::VectorXd& testTimes) const;
 
  private:
   struct Unpacked;
+  struct ReconstructionSetup;
+  std::shared_ptr<const ReconstructionSetup> prepareReconstruction(
+      const Eigen::MatrixXd& test, const Eigen::VectorXd& testTimes) const;
+  double reconstructionBound(const ReconstructionSetup& setup, const Eigen::VectorXd& x,
+                             Eigen::VectorXd* gradient) const;
   Unpacked unpack(const Eigen::VectorXd& parameters) const;
   Eigen::MatrixXd kuu() const;
 
   GpTrainingOptions options_;
-  Eigen::MatrixXd Y_;  // centred
+  Eigen::MatrixXd original_;  // the training data as given (saved with the model)
+  Eigen::MatrixXd Y_;         // centred
   Eigen::RowVectorXd bias_;
   std::vector<RowRange> sequences_;
   Eigen::VectorXd times_;
@@ -126,6 +161,7 @@ class GpLatentModel {
   Eigen::MatrixXd Z_;
   double beta_ = 1.0;
   std::vector<bool> fixedMask_;  // parameters held fixed in the current phase
+  int trainedIterations_ = 0;    // optimiser iterations run so far (all calls to fit)
 };
 
 }  // namespace motionlab

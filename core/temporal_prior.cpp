@@ -95,6 +95,54 @@ void TemporalPrior::gradients(const Posterior& posterior, const Eigen::MatrixXd&
   }
 }
 
+void TemporalPrior::setKernelParams(const Eigen::VectorXd& params) {
+  std::unique_ptr<Kernel> kernel = kernel_->clone();
+  kernel->setParams(params);
+  kernel_ = std::move(kernel);
+  for (size_t b = 0; b < blocks_.size(); ++b) {
+    const Eigen::MatrixXd t = times_.segment(blocks_[b].start, blocks_[b].size());
+    covariances_[b] = kernel_->K(t);
+  }
+}
+
+Eigen::VectorXd TemporalPrior::kernelGradient(const Posterior& posterior,
+                                              const Eigen::MatrixXd& mubar,
+                                              const Eigen::MatrixXd& lambda,
+                                              const Eigen::MatrixXd& dFhatdMu,
+                                              const Eigen::MatrixXd& dFhatdS) const {
+  Eigen::VectorXd gradient = Eigen::VectorXd::Zero(kernel_->numParams());
+  const Eigen::Index q = mubar.cols();
+  for (size_t b = 0; b < blocks_.size(); ++b) {
+    const RowRange& block = blocks_[b];
+    const Eigen::Index size = block.size();
+    const Eigen::MatrixXd& K = covariances_[b];
+    Eigen::MatrixXd G = Eigen::MatrixXd::Zero(size, size);  // dF/dK_t for this block
+    for (Eigen::Index j = 0; j < q; ++j) {
+      const Eigen::VectorXd mb = mubar.col(j).segment(block.start, size);
+      const Eigen::VectorXd gMu = dFhatdMu.col(j).segment(block.start, size);
+      const Eigen::VectorXd gS = dFhatdS.col(j).segment(block.start, size);
+      const Eigen::ArrayXd root = lambda.col(j).segment(block.start, size).array().sqrt();
+      Eigen::MatrixXd B = root.matrix().asDiagonal() * K * root.matrix().asDiagonal();
+      B.diagonal().array() += 1.0;
+      double jitter = 0.0;
+      const Eigen::MatrixXd LB = jitteredCholesky(B, 0.0, jitter, "temporal B");
+      const Eigen::MatrixXd Binv = inverseFromCholesky(LB);
+      // P = K^-1 S = I - L^1/2 B^-1 L^1/2 K; dFhat through S is P diag(gS) P^T.
+      Eigen::MatrixXd P = -(root.matrix().asDiagonal() * Binv * root.matrix().asDiagonal() * K);
+      P.diagonal().array() += 1.0;
+      G += gMu * mb.transpose();                 // through mu = K mubar
+      G += P * gS.asDiagonal() * P.transpose();  // through diag(S)
+      // KL = 0.5 [tr(B^-1) + mubar^T K mubar - N + log|B|].
+      G -= 0.5 * (root.matrix().asDiagonal() * (Binv - Binv * Binv) * root.matrix().asDiagonal() +
+                  mb * mb.transpose());
+    }
+    (void)posterior;
+    const Eigen::MatrixXd t = times_.segment(block.start, size);
+    gradient += kernel_->gradParams(G, t);
+  }
+  return gradient;
+}
+
 Eigen::MatrixXd TemporalPrior::mubarFor(const Eigen::MatrixXd& mu) const {
   Eigen::MatrixXd mubar(mu.rows(), mu.cols());
   for (size_t b = 0; b < blocks_.size(); ++b) {

@@ -44,6 +44,14 @@ class TemporalPrior {
                  const Eigen::MatrixXd& dFhatdS, Eigen::MatrixXd& dMubar,
                  Eigen::MatrixXd& dLambda) const;
 
+  // Replaces the time kernel's unconstrained parameters and recomputes the K_t blocks.
+  void setKernelParams(const Eigen::VectorXd& params);
+  // dF/dtheta of F = Fhat - KL w.r.t. the time kernel's unconstrained parameters, through both
+  // mu = K_t mubar and S = (K_t^-1 + Lambda)^-1 and the KL term.
+  Eigen::VectorXd kernelGradient(const Posterior& posterior, const Eigen::MatrixXd& mubar,
+                                 const Eigen::MatrixXd& lambda, const Eigen::MatrixXd& dFhatdMu,
+                                 const Eigen::MatrixXd& dFhatdS) const;
+
   // mubar such that K_t mubar = mu (block by block, with jitter where K_t is ill-conditioned).
   Eigen::MatrixXd mubarFor(const Eigen::MatrixXd& mu) const;
   // The constant lambda for which the median of diag(S) over all rows equals `medianS`

@@ -12,6 +12,16 @@ if [ ! -x "$app" ]; then
 fi
 mkdir -p docs/screenshots
 # A virtual X server: GLX through Mesa llvmpipe, no desktop needed.
-QT_QPA_PLATFORM=xcb xvfb-run -a -s "-screen 0 1280x1024x24" \
-  "$app" --screenshot docs/screenshots/main_window.png
+shoot() {
+  QT_QPA_PLATFORM=xcb xvfb-run -a -s "-screen 0 1280x1024x24" "$app" "$@"
+}
+shoot --screenshot docs/screenshots/main_window.png
 echo "screenshots: wrote docs/screenshots/main_window.png"
+# The dashboard mid-run: a CRBM on CMU-35 after 30 epochs (AIS estimates every 10 epochs).
+shoot --train crbm --epochs 200 --screenshot-after 30 \
+  --screenshot docs/screenshots/training_dashboard.png
+echo "screenshots: wrote docs/screenshots/training_dashboard.png"
+# The latent space after a short VGPDS fit (8 sequences, 40 iterations; seconds).
+shoot --train vgpds --sequences 8 --iterations 40 \
+  --screenshot docs/screenshots/latent_view.png
+echo "screenshots: wrote docs/screenshots/latent_view.png"

@@ -1,5 +1,5 @@
 # Qt 6 widgets and VTK views. Depends on core and io, Qt Widgets/OpenGLWidgets, VTK, QCustomPlot.
-find_package(Qt6 6.2 REQUIRED COMPONENTS Widgets OpenGL OpenGLWidgets PrintSupport)
+find_package(Qt6 6.2 REQUIRED COMPONENTS Widgets OpenGL OpenGLWidgets PrintSupport Concurrent)
 # QCustomPlot's package expects Qt6::PrintSupport to exist already.
 find_package(QCustomPlotQt6 REQUIRED)
 # An explicit list: without COMPONENTS VTK drags in GUISupportQt, which loads Qt 5.
@@ -19,7 +19,7 @@ set_target_properties(motionlab_widgets PROPERTIES AUTOMOC ON)
 # Qt and VTK are imported targets, so their include directories are SYSTEM: project code
 # keeps its warnings, third-party headers add none.
 target_link_libraries(motionlab_widgets
-  PUBLIC motionlab_io Qt6::Widgets Qt6::OpenGLWidgets Qt6::OpenGL Qt6::PrintSupport
+  PUBLIC motionlab_io Qt6::Widgets Qt6::OpenGLWidgets Qt6::OpenGL Qt6::PrintSupport Qt6::Concurrent
          QCustomPlotQt6::QCustomPlotQt6 ${VTK_LIBRARIES}
   PRIVATE motionlab_warnings)
 vtk_module_autoinit(TARGETS motionlab_widgets MODULES ${VTK_LIBRARIES})

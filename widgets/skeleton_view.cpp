@@ -61,45 +61,91 @@ double niceStep(double value) {
 
 }  // namespace
 
-// One poly data holds every joint (points) and bone (lines): a tube filter turns the lines
-// into bones and a glyph mapper puts a sphere on every point, so a pose costs two actors
-// however many bones it has.
-struct SkeletonView::Scene {
+// One poly data holds every joint (points) and bones (lines) of a skeleton: a tube filter turns
+// the lines into bones and a glyph mapper puts a sphere on every point, so a pose costs two
+// actors however many bones it has.
+namespace {
+
+struct SkeletonActors {
   vtkSmartPointer<vtkPolyData> skeleton = vtkSmartPointer<vtkPolyData>::New();
   vtkSmartPointer<vtkTubeFilter> tubes = vtkSmartPointer<vtkTubeFilter>::New();
   vtkSmartPointer<vtkSphereSource> sphere = vtkSmartPointer<vtkSphereSource>::New();
   vtkSmartPointer<vtkActor> bones = vtkSmartPointer<vtkActor>::New();
   vtkSmartPointer<vtkActor> joints = vtkSmartPointer<vtkActor>::New();
+
+  SkeletonActors(const std::array<double, 3>& boneColour, const std::array<double, 3>& jointColour,
+                 double opacity) {
+    skeleton->SetPoints(vtkSmartPointer<vtkPoints>::New());
+    skeleton->SetLines(vtkSmartPointer<vtkCellArray>::New());
+    tubes->SetInputData(skeleton);
+    tubes->SetNumberOfSides(12);
+    tubes->CappingOn();
+    auto boneMapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+    boneMapper->SetInputConnection(tubes->GetOutputPort());
+    bones->SetMapper(boneMapper);
+    bones->GetProperty()->SetColor(boneColour[0], boneColour[1], boneColour[2]);
+    bones->GetProperty()->SetSpecular(0.3);
+    bones->GetProperty()->SetSpecularPower(20.0);
+    bones->GetProperty()->SetOpacity(opacity);
+    sphere->SetThetaResolution(16);
+    sphere->SetPhiResolution(12);
+    auto jointMapper = vtkSmartPointer<vtkGlyph3DMapper>::New();
+    jointMapper->SetInputData(skeleton);
+    jointMapper->SetSourceConnection(sphere->GetOutputPort());
+    jointMapper->ScalingOff();
+    joints->SetMapper(jointMapper);
+    joints->GetProperty()->SetColor(jointColour[0], jointColour[1], jointColour[2]);
+    joints->GetProperty()->SetOpacity(opacity);
+  }
+
+  // Bones share end points exactly (FK hands the parent's end to every child): merge them
+  // so that each joint gets one sphere. `size` sets the tube and sphere radii.
+  void show(const BoneSegments& segments, double size) {
+    auto points = vtkSmartPointer<vtkPoints>::New();
+    auto lines = vtkSmartPointer<vtkCellArray>::New();
+    std::map<std::array<double, 3>, vtkIdType> ids;
+    auto pointId = [&](const Eigen::Vector3d& p) {
+      const std::array<double, 3> key{p.x(), p.y(), p.z()};
+      auto found = ids.find(key);
+      if (found != ids.end()) return found->second;
+      const vtkIdType id = points->InsertNextPoint(key.data());
+      ids.emplace(key, id);
+      return id;
+    };
+    for (const BoneSegment& segment : segments) {
+      const vtkIdType a = pointId(segment.first);
+      const vtkIdType b = pointId(segment.second);
+      // Zero-length bones (CMU has a few) would only make the tube filter complain.
+      if ((segment.second - segment.first).norm() > 1e-9 * size) {
+        const vtkIdType line[2] = {a, b};
+        lines->InsertNextCell(2, line);
+      }
+    }
+    skeleton->SetPoints(points);
+    skeleton->SetLines(lines);
+    skeleton->Modified();
+    // Sizes relative to the skeleton, whatever its length unit.
+    tubes->SetRadius(0.009 * size);
+    sphere->SetRadius(0.016 * size);
+    bones->SetVisibility(!segments.empty());
+    joints->SetVisibility(!segments.empty());
+  }
+};
+
+}  // namespace
+
+struct SkeletonView::Scene {
+  SkeletonActors primary{{0.20, 0.42, 0.72}, {0.93, 0.52, 0.16}, 1.0};
+  SkeletonActors overlay{{0.80, 0.15, 0.45}, {0.45, 0.75, 0.20}, 0.75};
   vtkSmartPointer<vtkPolyData> grid = vtkSmartPointer<vtkPolyData>::New();
   vtkSmartPointer<vtkActor> gridActor = vtkSmartPointer<vtkActor>::New();
   std::array<double, 6> bounds{};
+  bool hasBounds = false;
 };
 
 SkeletonView::SkeletonView(QWidget* parent)
     : VtkViewWidget(parent), scene_(std::make_unique<Scene>()) {
   Scene& s = *scene_;
-  s.skeleton->SetPoints(vtkSmartPointer<vtkPoints>::New());
-  s.skeleton->SetLines(vtkSmartPointer<vtkCellArray>::New());
-
-  s.tubes->SetInputData(s.skeleton);
-  s.tubes->SetNumberOfSides(12);
-  s.tubes->CappingOn();
-  auto boneMapper = vtkSmartPointer<vtkPolyDataMapper>::New();
-  boneMapper->SetInputConnection(s.tubes->GetOutputPort());
-  s.bones->SetMapper(boneMapper);
-  s.bones->GetProperty()->SetColor(0.20, 0.42, 0.72);
-  s.bones->GetProperty()->SetSpecular(0.3);
-  s.bones->GetProperty()->SetSpecularPower(20.0);
-
-  s.sphere->SetThetaResolution(16);
-  s.sphere->SetPhiResolution(12);
-  auto jointMapper = vtkSmartPointer<vtkGlyph3DMapper>::New();
-  jointMapper->SetInputData(s.skeleton);
-  jointMapper->SetSourceConnection(s.sphere->GetOutputPort());
-  jointMapper->ScalingOff();
-  s.joints->SetMapper(jointMapper);
-  s.joints->GetProperty()->SetColor(0.93, 0.52, 0.16);
-
   auto gridMapper = vtkSmartPointer<vtkPolyDataMapper>::New();
   gridMapper->SetInputData(s.grid);
   s.gridActor->SetMapper(gridMapper);
@@ -109,8 +155,10 @@ SkeletonView::SkeletonView(QWidget* parent)
 
   vtkRenderer* view = renderer();
   view->AddActor(s.gridActor);
-  view->AddActor(s.bones);
-  view->AddActor(s.joints);
+  view->AddActor(s.primary.bones);
+  view->AddActor(s.primary.joints);
+  view->AddActor(s.overlay.bones);
+  view->AddActor(s.overlay.joints);
   // A light gradient: dark bones read well on it and a failed render (black) stands out.
   view->GradientBackgroundOn();
   view->SetBackground(0.80, 0.83, 0.87);   // bottom
@@ -121,49 +169,25 @@ SkeletonView::SkeletonView(QWidget* parent)
 
 SkeletonView::~SkeletonView() = default;
 
-void SkeletonView::setSegments(const BoneSegments& segments) {
+void SkeletonView::setSegments(const BoneSegments& segments) { setPose(segments, {}, false); }
+
+void SkeletonView::setPose(const BoneSegments& segments, const BoneSegments& overlay,
+                           bool followCamera) {
   segments_ = segments;
+  overlay_ = overlay;
   Scene& s = *scene_;
 
-  // Bones share end points exactly (FK hands the parent's end to every child): merge them
-  // so that each joint gets one sphere.
-  auto points = vtkSmartPointer<vtkPoints>::New();
-  auto lines = vtkSmartPointer<vtkCellArray>::New();
-  std::map<std::array<double, 3>, vtkIdType> ids;
-  auto pointId = [&](const Eigen::Vector3d& p) {
-    const std::array<double, 3> key{p.x(), p.y(), p.z()};
-    auto found = ids.find(key);
-    if (found != ids.end()) return found->second;
-    const vtkIdType id = points->InsertNextPoint(key.data());
-    ids.emplace(key, id);
-    return id;
-  };
   Eigen::Vector3d lower = Eigen::Vector3d::Constant(1e300);
   Eigen::Vector3d upper = Eigen::Vector3d::Constant(-1e300);
-  for (const BoneSegment& segment : segments) {
-    lower = lower.cwiseMin(segment.first).cwiseMin(segment.second);
-    upper = upper.cwiseMax(segment.first).cwiseMax(segment.second);
-  }
-  const bool empty = segments.empty();
-  const double size = empty ? 1.0 : std::max((upper - lower).norm(), 1e-6);
-  for (const BoneSegment& segment : segments) {
-    const vtkIdType a = pointId(segment.first);
-    const vtkIdType b = pointId(segment.second);
-    // Zero-length bones (CMU has a few) would only make the tube filter complain.
-    if ((segment.second - segment.first).norm() > 1e-9 * size) {
-      const vtkIdType line[2] = {a, b};
-      lines->InsertNextCell(2, line);
+  for (const BoneSegments* list : {&segments, &overlay})
+    for (const BoneSegment& segment : *list) {
+      lower = lower.cwiseMin(segment.first).cwiseMin(segment.second);
+      upper = upper.cwiseMax(segment.first).cwiseMax(segment.second);
     }
-  }
-  s.skeleton->SetPoints(points);
-  s.skeleton->SetLines(lines);
-  s.skeleton->Modified();
-
-  // Sizes relative to the skeleton, whatever its length unit.
-  s.tubes->SetRadius(0.009 * size);
-  s.sphere->SetRadius(0.016 * size);
-  s.bones->SetVisibility(!empty);
-  s.joints->SetVisibility(!empty);
+  const bool empty = segments.empty() && overlay.empty();
+  const double size = empty ? 1.0 : std::max((upper - lower).norm(), 1e-6);
+  s.primary.show(segments, size);
+  s.overlay.show(overlay, size);
 
   // The ground: a square grid under the lowest point, centred below the skeleton.
   auto gridPoints = vtkSmartPointer<vtkPoints>::New();
@@ -190,8 +214,24 @@ void SkeletonView::setSegments(const BoneSegments& segments) {
   s.gridActor->SetVisibility(!empty);
 
   if (!empty) {
+    const std::array<double, 6> before = s.bounds;
     s.bounds = {lower.x(), upper.x(), lower.y(), upper.y(), lower.z(), upper.z()};
-    resetCamera();
+    if (followCamera && s.hasBounds) {
+      // Keep the user's angle and zoom; move with the skeleton's centre.
+      const Eigen::Vector3d shift(0.5 * (s.bounds[0] + s.bounds[1] - before[0] - before[1]),
+                                  0.5 * (s.bounds[2] + s.bounds[3] - before[2] - before[3]),
+                                  0.5 * (s.bounds[4] + s.bounds[5] - before[4] - before[5]));
+      vtkCamera* camera = renderer()->GetActiveCamera();
+      Eigen::Vector3d focal, position;
+      camera->GetFocalPoint(focal.data());
+      camera->GetPosition(position.data());
+      camera->SetFocalPoint((focal + shift).eval().data());
+      camera->SetPosition((position + shift).eval().data());
+      renderer()->ResetCameraClippingRange();
+    } else {
+      resetCamera();
+    }
+    s.hasBounds = true;
   }
   requestRender();
 }

@@ -33,6 +33,11 @@ class SkeletonView : public VtkViewWidget {
   // Shows these bones (Y up, as in CMU ASF) and frames them; an empty list clears the view.
   void setSegments(const BoneSegments& segments);
   const BoneSegments& segments() const { return segments_; }
+  // Shows a pose and, unless `overlay` is empty, a second skeleton in another colour (a
+  // model's reconstruction or generation). With followCamera the camera keeps its angle and
+  // zoom and moves with the skeleton (playback); otherwise it frames the pose.
+  void setPose(const BoneSegments& segments, const BoneSegments& overlay, bool followCamera);
+  const BoneSegments& overlaySegments() const { return overlay_; }
   // Looks at the skeleton from the front-right, slightly above, Y up.
   void resetCamera();
 
@@ -40,6 +45,7 @@ class SkeletonView : public VtkViewWidget {
   struct Scene;
   std::unique_ptr<Scene> scene_;
   BoneSegments segments_;
+  BoneSegments overlay_;
 };
 
 }  // namespace motionlab

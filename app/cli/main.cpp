@@ -10,14 +10,51 @@
 namespace motionlab::cli {
 
 namespace {
+std::map<std::string, std::vector<Verb>>& registrations() {
+  static std::map<std::string, std::vector<Verb>> verbs;
+  return verbs;
+}
 std::map<std::string, Verb>& table() {
   static std::map<std::string, Verb> verbs;
   return verbs;
 }
 }  // namespace
 
+std::string optionValue(const std::vector<std::string>& args, const std::string& name) {
+  for (size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--" + name && i + 1 < args.size()) return args[i + 1];
+    if (args[i].rfind("--" + name + "=", 0) == 0) return args[i].substr(name.size() + 3);
+  }
+  return "";
+}
+
 bool registerVerbs(const std::vector<Verb>& verbs) {
-  for (const Verb& verb : verbs) table()[verb.name] = verb;
+  for (const Verb& verb : verbs) {
+    std::vector<Verb>& same = registrations()[verb.name];
+    same.push_back(verb);
+    if (same.size() == 1) {
+      table()[verb.name] = verb;
+      continue;
+    }
+    // Combine: dispatch on `accepts`, fall back to the one without it.
+    Verb combined = same.front();
+    combined.usage.clear();
+    combined.summary.clear();
+    for (const Verb& v : same) {
+      combined.usage += (combined.usage.empty() ? "" : "\n") + v.usage;
+      combined.summary += (combined.summary.empty() ? "" : "; ") + v.summary;
+    }
+    const std::vector<Verb> candidates = same;
+    combined.run = [candidates](const std::vector<std::string>& args) {
+      for (const Verb& v : candidates)
+        if (v.accepts && v.accepts(args)) return v.run(args);
+      for (const Verb& v : candidates)
+        if (!v.accepts) return v.run(args);
+      return candidates.front().run(args);
+    };
+    combined.accepts = {};
+    table()[verb.name] = combined;
+  }
   return true;
 }
 

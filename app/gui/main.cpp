@@ -2,27 +2,104 @@
 #include <QApplication>
 #include <QCommandLineOption>
 #include <QCommandLineParser>
+#include <QElapsedTimer>
 #include <QImage>
 #include <QPainter>
 #include <QTimer>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <memory>
+#include <vector>
 
 #include "app/gui/main_window.h"
-#include "widgets/skeleton_view.h"
+#include "widgets/latent_view.h"
+#include "widgets/training_dashboard.h"
+#include "widgets/vtk_view_widget.h"
 
 namespace {
 
-// The window as it looks on screen. QWidget::grab leaves the GL view to chance, so the
-// view's own framebuffer is painted over its place.
+// The window as it looks on screen. QWidget::grab leaves GL views to chance, so each view's
+// own framebuffer is painted over its place.
 QImage grabWindow(motionlab::MainWindow& window) {
   QImage image = window.grab().toImage().convertToFormat(QImage::Format_RGB32);
-  motionlab::SkeletonView* view = window.skeletonView();
   QPainter painter(&image);
-  const QRect target(view->mapTo(&window, QPoint(0, 0)), view->size());
-  painter.drawImage(target, view->grabFramebuffer());
+  for (motionlab::VtkViewWidget* view : window.findChildren<motionlab::VtkViewWidget*>()) {
+    if (!view->isVisible()) continue;
+    const QRect target(view->mapTo(&window, QPoint(0, 0)), view->size());
+    painter.drawImage(target, view->grabFramebuffer());
+  }
   return image;
 }
+
+bool parseFamily(const QString& name, motionlab::ModelFamily& family) {
+  const QString n = name.toLower();
+  if (n == "vgpds")
+    family = motionlab::ModelFamily::Vgpds;
+  else if (n == "bgplvm")
+    family = motionlab::ModelFamily::BayesianGplvm;
+  else if (n == "gplvm")
+    family = motionlab::ModelFamily::Gplvm;
+  else if (n == "crbm")
+    family = motionlab::ModelFamily::Crbm;
+  else
+    return false;
+  return true;
+}
+
+// Gaps between the ticks of a 5 ms timer: how long the event loop was kept from running.
+class LatencyProbe : public QObject {
+ public:
+  explicit LatencyProbe(QObject* parent) : QObject(parent) {
+    timer_.setTimerType(Qt::PreciseTimer);
+    timer_.setInterval(5);
+    connect(&timer_, &QTimer::timeout, this, [this] {
+      const qint64 now = clock_.nsecsElapsed();
+      if (last_ >= 0) {
+        gaps_.push_back((now - last_) / 1e6);
+        if (gaps_.back() > slowest_) {
+          slowest_ = gaps_.back();
+          slowestAt_ = now / 1e9;
+        }
+      }
+      last_ = now;
+    });
+  }
+  void start() {
+    clock_.start();
+    timer_.start();
+  }
+  void report(int updates) {
+    timer_.stop();
+    std::vector<double> sorted = gaps_;
+    std::sort(sorted.begin(), sorted.end());
+    if (sorted.empty()) {
+      std::printf("latency: no ticks recorded\n");
+      return;
+    }
+    const double p99 = sorted[std::min(
+        sorted.size() - 1, static_cast<std::size_t>(std::ceil(0.99 * sorted.size())) - 1)];
+    const double p50 = sorted[sorted.size() / 2];
+    std::printf("latency: %zu ticks over %.1f s (5 ms timer), %d training updates\n", sorted.size(),
+                clock_.nsecsElapsed() / 1e9, updates);
+    const auto over = [&sorted](double ms) {
+      return sorted.end() - std::upper_bound(sorted.begin(), sorted.end(), ms);
+    };
+    std::printf("latency: gap median %.2f ms, 99th percentile %.2f ms, max %.2f ms (at %.1f s)\n",
+                p50, p99, sorted.back(), slowestAt_);
+    std::printf("latency: gaps over 50 ms: %td, over 100 ms: %td, over 500 ms: %td\n", over(50),
+                over(100), over(500));
+    std::fflush(stdout);
+  }
+
+ private:
+  QTimer timer_;
+  QElapsedTimer clock_;
+  qint64 last_ = -1;
+  std::vector<double> gaps_;
+  double slowest_ = 0.0, slowestAt_ = 0.0;
+};
 
 }  // namespace
 
@@ -39,11 +116,51 @@ int main(int argc, char* argv[]) {
   parser.addVersionOption();
   const QCommandLineOption screenshotOption(
       QStringLiteral("screenshot"),
-      QStringLiteral("Open the CMU-35 benchmark, save the window as <file> (PNG) and exit."),
+      QStringLiteral("Open the CMU-35 benchmark, save the window as <file> (PNG) and exit; with "
+                     "--train, once training has finished (or after --screenshot-after updates)."),
       QStringLiteral("file"));
-  parser.addOption(screenshotOption);
+  const QCommandLineOption trainOption(
+      QStringLiteral("train"),
+      QStringLiteral("Train <model> (vgpds, bgplvm, gplvm, crbm) from the dashboard once CMU-35 "
+                     "is open."),
+      QStringLiteral("model"));
+  const QCommandLineOption iterationsOption(QStringLiteral("iterations"),
+                                            QStringLiteral("GP iterations (default 300)."),
+                                            QStringLiteral("n"));
+  const QCommandLineOption epochsOption(
+      QStringLiteral("epochs"), QStringLiteral("CRBM epochs (default 100)."), QStringLiteral("n"));
+  const QCommandLineOption sequencesOption(
+      QStringLiteral("sequences"),
+      QStringLiteral("Train on the first <n> sequences (default all)."), QStringLiteral("n"));
+  const QCommandLineOption afterOption(
+      QStringLiteral("screenshot-after"),
+      QStringLiteral("With --train: take the screenshot after <n> live updates, mid-run."),
+      QStringLiteral("n"));
+  const QCommandLineOption latencyOption(
+      QStringLiteral("measure-latency"),
+      QStringLiteral("With --train: measure the event loop's latency for <seconds> while the "
+                     "model trains, print the figures and exit."),
+      QStringLiteral("seconds"));
+  parser.addOptions({screenshotOption, trainOption, iterationsOption, epochsOption, sequencesOption,
+                     afterOption, latencyOption});
   parser.process(app);
   const QString screenshot = parser.value(screenshotOption);
+  const double latencySeconds = parser.value(latencyOption).toDouble();
+  const int screenshotAfter = parser.value(afterOption).toInt();
+  motionlab::TrainingSettings settings;
+  const bool train = parser.isSet(trainOption);
+  if (train && !parseFamily(parser.value(trainOption), settings.family)) {
+    std::fprintf(stderr, "motionlab: unknown model '%s' (vgpds, bgplvm, gplvm, crbm)\n",
+                 qUtf8Printable(parser.value(trainOption)));
+    return 2;
+  }
+  if (parser.isSet(iterationsOption)) settings.iterations = parser.value(iterationsOption).toInt();
+  if (parser.isSet(epochsOption)) settings.epochs = parser.value(epochsOption).toInt();
+  if (parser.isSet(sequencesOption)) settings.maxSequences = parser.value(sequencesOption).toInt();
+  if (latencySeconds > 0 && !train) {
+    std::fprintf(stderr, "motionlab: --measure-latency needs --train\n");
+    return 2;
+  }
 
   if (!motionlab::VtkViewWidget::isOpenGLAvailable()) {
     std::fprintf(stderr,
@@ -55,22 +172,62 @@ int main(int argc, char* argv[]) {
 
   motionlab::MainWindow window;
   window.resize(1280, 800);
-  window.setInteractive(screenshot.isEmpty());
-  if (!screenshot.isEmpty()) {
-    QObject::connect(&window, &motionlab::MainWindow::datasetLoadFinished, &app,
-                     [&window, screenshot](bool succeeded) {
-                       // Let the layout settle and the view paint the new pose first.
-                       QTimer::singleShot(200, &window, [&window, screenshot, succeeded] {
-                         if (!grabWindow(window).save(screenshot, "PNG")) {
-                           std::fprintf(stderr, "motionlab: cannot write %s\n",
-                                        qUtf8Printable(screenshot));
-                           QApplication::exit(2);
-                           return;
-                         }
-                         QApplication::exit(succeeded ? 0 : 1);
-                       });
+  const bool scripted = !screenshot.isEmpty() || latencySeconds > 0;
+  window.setInteractive(!scripted);
+  motionlab::TrainingDashboard* dashboard = window.dashboard();
+
+  auto saveAndExit = [&window, screenshot](int code) {
+    // Let the layout settle and the views paint first.
+    QTimer::singleShot(300, &window, [&window, screenshot, code] {
+      if (!grabWindow(window).save(screenshot, "PNG")) {
+        std::fprintf(stderr, "motionlab: cannot write %s\n", qUtf8Printable(screenshot));
+        QApplication::exit(2);
+        return;
+      }
+      QApplication::exit(code);
+    });
+  };
+
+  int updates = 0;
+  auto* probe = new LatencyProbe(&app);
+  if (train) {
+    auto onUpdate = [&] {
+      ++updates;
+      if (!screenshot.isEmpty() && screenshotAfter > 0 && updates == screenshotAfter)
+        saveAndExit(0);
+    };
+    QObject::connect(dashboard, &motionlab::TrainingDashboard::gpSnapshot, &app,
+                     [onUpdate] { onUpdate(); });
+    QObject::connect(dashboard, &motionlab::TrainingDashboard::crbmEpoch, &app,
+                     [onUpdate] { onUpdate(); });
+    QObject::connect(dashboard, &motionlab::TrainingDashboard::trainingFinished, &app,
+                     [&, screenshot](bool, const QString& error) {
+                       if (!error.isEmpty())
+                         std::fprintf(stderr, "motionlab: training failed: %s\n",
+                                      qUtf8Printable(error));
+                       if (!screenshot.isEmpty() && screenshotAfter <= 0)
+                         saveAndExit(error.isEmpty() ? 0 : 1);
                      });
   }
+  QObject::connect(&window, &motionlab::MainWindow::datasetLoadFinished, &app, [&](bool succeeded) {
+    if (!succeeded && scripted) {
+      QApplication::exit(1);
+      return;
+    }
+    if (!train) {
+      if (!screenshot.isEmpty()) saveAndExit(succeeded ? 0 : 1);
+      return;
+    }
+    dashboard->setSettings(settings);
+    dashboard->start();
+    if (latencySeconds > 0) {
+      probe->start();
+      QTimer::singleShot(static_cast<int>(latencySeconds * 1000), &app, [&] {
+        probe->report(updates);
+        QApplication::exit(0);
+      });
+    }
+  });
   window.show();
   window.openDatasetInBackground(QStringLiteral("cmu35"));
   return QApplication::exec();

@@ -2,6 +2,7 @@
 
 #include <QAction>
 #include <QApplication>
+#include <QComboBox>
 #include <QDir>
 #include <QDockWidget>
 #include <QFileDialog>
@@ -14,18 +15,26 @@
 #include <QStatusBar>
 #include <QStringList>
 #include <QTreeWidget>
+#include <QVBoxLayout>
 #include <QtConcurrent/QtConcurrentRun>
 
 #include <vtkVersion.h>
 
+#include <algorithm>
 #include <exception>
 #include <type_traits>
 #include <utility>
 #include <variant>
 
+#include "core/crbm.h"
 #include "core/dataset.h"
+#include "core/gp_latent_model.h"
 #include "io/datasets.h"
+#include "widgets/latent_view.h"
+#include "widgets/playback_controls.h"
 #include "widgets/skeleton_view.h"
+#include "widgets/training_dashboard.h"
+#include "widgets/training_data.h"
 
 namespace motionlab {
 
@@ -41,13 +50,46 @@ struct LoadResult {
   QString error;
 };
 
+// A model's version of the shown sequence, decoded to raw frames on the thread pool.
+struct OverlayResult {
+  int request = 0;
+  Eigen::MatrixXd frames;  // raw channels
+  int start = 0;           // raw frame of row 0
+  QString error;
+};
+
+// The bones of one raw frame, whatever the skeleton kind (none: no bones).
+BoneSegments segmentsOf(const Dataset& data, const Eigen::VectorXd& frame) {
+  if (!data.skeleton) return {};
+  return std::visit(
+      [&frame](const auto& skeleton) -> BoneSegments {
+        using T = std::decay_t<decltype(skeleton)>;
+        if constexpr (std::is_same_v<T, std::monostate>) {
+          return {};
+        } else {
+          return skeletonSegments(skeleton, frame);
+        }
+      },
+      *data.skeleton);
+}
+
 }  // namespace
 
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   setWindowTitle(tr("MotionLab"));
 
-  view_ = new SkeletonView(this);
-  setCentralWidget(view_);
+  view_ = new SkeletonView;
+  playback_ = new PlaybackControls;
+  playback_->setEnabled(false);
+  auto* centre = new QWidget;
+  auto* centreLayout = new QVBoxLayout(centre);
+  centreLayout->setContentsMargins(0, 0, 0, 0);
+  centreLayout->setSpacing(0);
+  centreLayout->addWidget(view_, 1);
+  centreLayout->addWidget(playback_);
+  setCentralWidget(centre);
+  connect(playback_, &PlaybackControls::frameChanged, this, &MainWindow::showFrame);
+  connect(playback_, &PlaybackControls::overlayChoiceChanged, this, &MainWindow::recomputeOverlay);
 
   tree_ = new QTreeWidget;
   tree_->setColumnCount(3);
@@ -63,11 +105,35 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   datasetsDock_->setWidget(tree_);
   addDockWidget(Qt::LeftDockWidgetArea, datasetsDock_);
 
+  dashboard_ = new TrainingDashboard;
   trainingDock_ = new QDockWidget(tr("Training"), this);
   trainingDock_->setObjectName("trainingDock");
-  trainingDock_->setWidget(new QWidget);
+  trainingDock_->setWidget(dashboard_);
   addDockWidget(Qt::RightDockWidgetArea, trainingDock_);
-  resizeDocks({datasetsDock_, trainingDock_}, {300, 260}, Qt::Horizontal);
+  connect(dashboard_, &TrainingDashboard::trainingStarted, this, [this] {
+    trainedDataset_ = dashboardDataset_;
+    statusBar()->showMessage(tr("Training…"));
+  });
+  connect(dashboard_, &TrainingDashboard::gpSnapshot, this, &MainWindow::onGpSnapshot);
+  connect(dashboard_, &TrainingDashboard::crbmEpoch, this, &MainWindow::onCrbmEpoch);
+  connect(dashboard_, &TrainingDashboard::trainingFinished, this,
+          [this](bool cancelled, const QString& error) {
+            statusBar()->showMessage(!error.isEmpty() ? tr("Training failed: %1").arg(error)
+                                     : cancelled      ? tr("Training cancelled")
+                                                      : tr("Training finished"));
+          });
+
+  latentPanel_ = new LatentPanel;
+  latentDock_ = new QDockWidget(tr("Latent space"), this);
+  latentDock_->setObjectName("latentDock");
+  latentDock_->setWidget(latentPanel_);
+  addDockWidget(Qt::BottomDockWidgetArea, latentDock_);
+  connect(latentPanel_->view(), &LatentView::pointPicked, this, &MainWindow::onLatentPicked);
+  // The side docks run the full height; the latent space sits under the pose.
+  setCorner(Qt::BottomLeftCorner, Qt::LeftDockWidgetArea);
+  setCorner(Qt::BottomRightCorner, Qt::RightDockWidgetArea);
+  resizeDocks({datasetsDock_, trainingDock_}, {280, 430}, Qt::Horizontal);
+  resizeDocks({latentDock_}, {360}, Qt::Vertical);
 
   createMenus();
   statusBar()->showMessage(tr("Ready"));
@@ -87,6 +153,7 @@ void MainWindow::createMenus() {
   QMenu* viewMenu = menuBar()->addMenu(tr("&View"));
   viewMenu->addAction(datasetsDock_->toggleViewAction());
   viewMenu->addAction(trainingDock_->toggleViewAction());
+  viewMenu->addAction(latentDock_->toggleViewAction());
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));
   help->addAction(tr("&About MotionLab"), this, &MainWindow::showAbout);
@@ -183,6 +250,8 @@ void MainWindow::addDataset(std::shared_ptr<const Dataset> dataset) {
                                .arg(data.sequences.size())
                                .arg(data.totalFrames())
                                .arg(QString::fromStdString(data.skeletonSummary())));
+  dashboardDataset_ = datasetIndex;
+  dashboard_->setDataset(datasets_.back());
   tree_->setCurrentItem(top->childCount() > 0 ? top->child(0) : top);
   if (top->childCount() == 0) showRestPose(data);  // an .asf alone: its skeleton, unposed
 }
@@ -204,42 +273,174 @@ void MainWindow::onCurrentItemChanged(QTreeWidgetItem* current) {
   if (!current) return;
   const int sequence = current->data(0, kSequenceRole).toInt();
   if (sequence < 0) return;  // a data set row: keep showing what is shown
-  showFirstFrame(current->data(0, kDatasetRole).toInt(), sequence);
+  showSequence(current->data(0, kDatasetRole).toInt(), sequence);
 }
 
-void MainWindow::showFirstFrame(int datasetIndex, int sequenceIndex) {
+void MainWindow::showSequence(int datasetIndex, int sequenceIndex) {
   const Dataset& data = *datasets_.at(static_cast<std::size_t>(datasetIndex));
   const Sequence& sequence = data.sequences.at(static_cast<std::size_t>(sequenceIndex));
+  currentDataset_ = datasetIndex;
+  currentSequence_ = sequenceIndex;
+  reframe_ = true;
+  overlayFrames_.resize(0, 0);
+  playback_->setSequence(static_cast<int>(sequence.frames.rows()), data.frameRate);
+  recomputeOverlay();
+  showFrame(0);
+}
+
+void MainWindow::showFrame(int frame) {
+  if (currentDataset_ < 0) return;
+  const Dataset& data = *datasets_.at(static_cast<std::size_t>(currentDataset_));
+  const Sequence& sequence = data.sequences.at(static_cast<std::size_t>(currentSequence_));
   const QString name = QString::fromStdString(sequence.name);
-  if (sequence.frames.rows() == 0) {
+  const int frames = static_cast<int>(sequence.frames.rows());
+  if (frames == 0) {
     view_->setSegments({});
     statusBar()->showMessage(tr("%1 has no frames").arg(name));
     return;
   }
   if (!data.skeleton) {
     view_->setSegments({});
-    statusBar()->showMessage(
-        tr("%1: %2 frames, no skeleton to show").arg(name).arg(sequence.frames.rows()));
+    statusBar()->showMessage(tr("%1: %2 frames, no skeleton to show").arg(name).arg(frames));
     return;
   }
+  frame = std::clamp(frame, 0, frames - 1);
   try {
-    const Eigen::VectorXd frame = sequence.frames.row(0).transpose();
-    BoneSegments segments = std::visit(
-        [&frame](const auto& skeleton) -> BoneSegments {
-          using T = std::decay_t<decltype(skeleton)>;
-          if constexpr (std::is_same_v<T, std::monostate>) {
-            return {};
-          } else {
-            return skeletonSegments(skeleton, frame);
-          }
-        },
-        *data.skeleton);
-    view_->setSegments(segments);
-    statusBar()->showMessage(tr("%1: frame 1 of %2").arg(name).arg(sequence.frames.rows()));
+    const BoneSegments segments = segmentsOf(data, sequence.frames.row(frame).transpose());
+    BoneSegments overlay;
+    const int row = frame - overlayStart_;
+    if (row >= 0 && row < overlayFrames_.rows())
+      overlay = segmentsOf(data, overlayFrames_.row(row).transpose());
+    view_->setPose(segments, overlay, !reframe_);
+    reframe_ = false;
+    if (!playback_->isPlaying())
+      statusBar()->showMessage(tr("%1: frame %2 of %3").arg(name).arg(frame + 1).arg(frames));
   } catch (const std::exception& error) {
     view_->setSegments({});
     reportError(tr("Cannot show %1").arg(name), QString::fromUtf8(error.what()));
   }
+  // The same frame in the latent space, when the latest GP model was trained on it.
+  const TrainingData* trained = gp_.data.get();
+  const int t = trainingSequenceOf(trained, currentDataset_, currentSequence_);
+  if (t >= 0)
+    latentPanel_->view()->setSelected(t, frame - trained->rawFrameOffset);
+  else
+    latentPanel_->view()->setSelected(-1, -1);
+}
+
+int MainWindow::trainingSequenceOf(const TrainingData* data, int datasetIndex,
+                                   int sequenceIndex) const {
+  if (!data || datasetIndex != trainedDataset_) return -1;
+  for (std::size_t t = 0; t < data->datasetSequence.size(); ++t)
+    if (data->datasetSequence[t] == sequenceIndex) return static_cast<int>(t);
+  return -1;
+}
+
+void MainWindow::selectFrame(int datasetIndex, int sequenceIndex, int frame) {
+  QTreeWidgetItem* top = tree_->topLevelItem(datasetIndex);
+  if (!top || sequenceIndex < 0 || sequenceIndex >= top->childCount()) return;
+  tree_->setCurrentItem(top->child(sequenceIndex));  // shows the sequence if it is new
+  playback_->pause();
+  playback_->setCurrentFrame(frame);
+  showFrame(playback_->currentFrame());
+}
+
+void MainWindow::onGpSnapshot(const GpSnapshot& snapshot) {
+  gp_ = snapshot;
+  latentPanel_->showSnapshot(snapshot);
+  updateOverlayChoices();
+  if (playback_->overlayBox()->currentText() == tr("GP reconstruction")) recomputeOverlay();
+}
+
+void MainWindow::onCrbmEpoch(const CrbmEpochUpdate& update) {
+  crbm_ = update;
+  updateOverlayChoices();
+  // Generating a sequence costs more than an epoch of a small model: refresh now and then.
+  if (playback_->overlayBox()->currentText() == tr("CRBM generation") &&
+      (update.epoch % 10 == 0 || update.epoch == update.totalEpochs))
+    recomputeOverlay();
+}
+
+void MainWindow::onLatentPicked(int trainingSequence, int row) {
+  const TrainingData* data = gp_.data.get();
+  if (!data || trainingSequence < 0 || trainingSequence >= data->sequenceCount()) return;
+  // The overlay then shows the pose the picked latent point decodes to.
+  const int gpChoice = playback_->overlayBox()->findText(tr("GP reconstruction"));
+  if (gpChoice > 0) playback_->overlayBox()->setCurrentIndex(gpChoice);
+  selectFrame(trainedDataset_, data->datasetSequence[static_cast<std::size_t>(trainingSequence)],
+              rawFrameOfRow(*data, row));
+}
+
+void MainWindow::updateOverlayChoices() {
+  QStringList choices;
+  if (gp_.model) choices << tr("GP reconstruction");
+  if (crbm_.model) choices << tr("CRBM generation");
+  if (playback_->overlayBox()->count() != choices.size() + 1) playback_->setOverlayChoices(choices);
+}
+
+void MainWindow::recomputeOverlay() {
+  const int request = ++overlayRequest_;
+  const QString choice = playback_->overlayBox()->currentText();
+  const bool gp = choice == tr("GP reconstruction") && gp_.model;
+  const bool crbm = choice == tr("CRBM generation") && crbm_.model;
+  const std::shared_ptr<const TrainingData> data = gp ? gp_.data : crbm ? crbm_.data : nullptr;
+  const int t = trainingSequenceOf(data.get(), currentDataset_, currentSequence_);
+  if (t < 0) {
+    if (overlayFrames_.size() > 0) {
+      overlayFrames_.resize(0, 0);
+      showFrame(playback_->currentFrame());
+    }
+    return;
+  }
+  const Eigen::MatrixXd raw = datasets_[static_cast<std::size_t>(currentDataset_)]
+                                  ->sequences[static_cast<std::size_t>(currentSequence_)]
+                                  .frames;
+  const RowRange range = data->ranges[static_cast<std::size_t>(t)];
+  const GpSnapshot gpSnapshot = gp ? gp_ : GpSnapshot{};
+  const std::shared_ptr<const Crbm> crbmModel = crbm ? crbm_.model : nullptr;
+  auto* watcher = new QFutureWatcher<OverlayResult>(this);
+  connect(watcher, &QFutureWatcher<OverlayResult>::finished, this, [this, watcher] {
+    const OverlayResult result = watcher->result();
+    watcher->deleteLater();
+    if (result.request != overlayRequest_) return;  // a newer one is on its way
+    if (!result.error.isEmpty()) statusBar()->showMessage(result.error);
+    overlayFrames_ = result.frames;
+    overlayStart_ = result.start;
+    showFrame(playback_->currentFrame());
+  });
+  watcher->setFuture(
+      QtConcurrent::run([request, data, raw, range, gpSnapshot, crbmModel]() -> OverlayResult {
+        OverlayResult result;
+        result.request = request;
+        try {
+          if (gpSnapshot.model) {
+            // predict(mu, S) row by row: each latent point decodes to one pose.
+            const Eigen::MatrixXd mu = gpSnapshot.means.middleRows(range.start, range.size());
+            Eigen::MatrixXd S = Eigen::MatrixXd::Zero(mu.rows(), mu.cols());
+            if (gpSnapshot.variances.rows() == gpSnapshot.means.rows())
+              S = gpSnapshot.variances.middleRows(range.start, range.size());
+            Eigen::MatrixXd mean;
+            gpSnapshot.model->predict(mu, S, mean);
+            const int previous = std::max(0, data->rawFrameOffset - 1);
+            result.frames = decodeToRaw(*data, mean, raw.row(previous).transpose());
+            result.start = data->rawFrameOffset;
+          } else if (crbmModel) {
+            const int order = crbmModel->order;
+            const int count = range.size() - order;
+            if (count > 0) {
+              const Eigen::MatrixXd seed = data->rows.middleRows(range.start, order);
+              const Eigen::MatrixXd generated = generateCrbm(*crbmModel, seed, count, {});
+              const int previous = std::max(0, order + data->rawFrameOffset - 1);
+              result.frames = decodeToRaw(*data, generated, raw.row(previous).transpose());
+              result.start = order + data->rawFrameOffset;
+            }
+          }
+        } catch (const std::exception& error) {
+          result.frames.resize(0, 0);
+          result.error = QString::fromUtf8(error.what());
+        }
+        return result;
+      }));
 }
 
 void MainWindow::reportError(const QString& title, const QString& message) {

@@ -1,8 +1,11 @@
 #pragma once
 // The main window: data-set browser on the left, the pose in the middle, training on the right.
+#include <Eigen/Core>
 #include <QMainWindow>
 #include <memory>
 #include <vector>
+
+#include "widgets/training_types.h"
 
 class QDockWidget;
 class QTreeWidget;
@@ -11,7 +14,10 @@ class QTreeWidgetItem;
 namespace motionlab {
 
 struct Dataset;
+class LatentPanel;
+class PlaybackControls;
 class SkeletonView;
+class TrainingDashboard;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -26,6 +32,13 @@ class MainWindow : public QMainWindow {
   // Off for scripted runs: errors go to stderr instead of modal message boxes.
   void setInteractive(bool interactive) { interactive_ = interactive; }
   SkeletonView* skeletonView() const { return view_; }
+  TrainingDashboard* dashboard() const { return dashboard_; }
+  LatentPanel* latentPanel() const { return latentPanel_; }
+  PlaybackControls* playback() const { return playback_; }
+  // Selects a frame everywhere: the browser's sequence, the playback position, the latent mark.
+  void selectFrame(int datasetIndex, int sequenceIndex, int frame);
+  int currentDatasetIndex() const { return currentDataset_; }
+  int currentSequenceIndex() const { return currentSequence_; }
 
  signals:
   void datasetLoadFinished(bool succeeded);
@@ -37,11 +50,34 @@ class MainWindow : public QMainWindow {
   void showAbout();
   void onCurrentItemChanged(QTreeWidgetItem* current);
   void addDataset(std::shared_ptr<const Dataset> dataset);
-  void showFirstFrame(int datasetIndex, int sequenceIndex);
+  void showSequence(int datasetIndex, int sequenceIndex);
+  void showFrame(int frame);
   void showRestPose(const Dataset& data);
+  void onGpSnapshot(const GpSnapshot& snapshot);
+  void onCrbmEpoch(const CrbmEpochUpdate& update);
+  void onLatentPicked(int trainingSequence, int row);
+  void updateOverlayChoices();
+  void recomputeOverlay();
+  // The training sequence (of the latest model's data) that shows this data-set sequence.
+  int trainingSequenceOf(const TrainingData* data, int datasetIndex, int sequenceIndex) const;
   void reportError(const QString& title, const QString& message);
 
   SkeletonView* view_ = nullptr;
+  PlaybackControls* playback_ = nullptr;
+  TrainingDashboard* dashboard_ = nullptr;
+  LatentPanel* latentPanel_ = nullptr;
+  QDockWidget* latentDock_ = nullptr;
+  int currentDataset_ = -1;
+  int currentSequence_ = -1;
+  // The latest models from the dashboard (immutable copies) and the overlay they give.
+  GpSnapshot gp_;
+  CrbmEpochUpdate crbm_;
+  Eigen::MatrixXd overlayFrames_;  // raw frames of the overlay
+  int overlayStart_ = 0;           // raw frame of overlayFrames_ row 0
+  int overlayRequest_ = 0;         // newest request; older results are dropped
+  int dashboardDataset_ = -1;      // what the dashboard trains on next
+  int trainedDataset_ = -1;        // what the latest run trained on
+  bool reframe_ = true;            // the next pose frames the camera
   QTreeWidget* tree_ = nullptr;
   QDockWidget* datasetsDock_ = nullptr;
   QDockWidget* trainingDock_ = nullptr;

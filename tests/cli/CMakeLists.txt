@@ -6,3 +6,19 @@ foreach(case help dataset-info dataset-export baseline demo convert bad-input)
   set_tests_properties(cli.${case} PROPERTIES LABELS cli
                        ENVIRONMENT "MOTIONLAB_DATA_DIR=${MOTIONLAB_SOURCE_DATA_DIR}")
 endforeach()
+
+# The CRBM verbs (train, ais, generate) end to end, with small models.
+foreach(case crbm-train crbm-ais crbm-generate crbm-bad-options crbm-bad-model)
+  add_test(NAME cli.${case}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/crbm_cases.sh $<TARGET_FILE:motionlab-cli> ${case})
+  set_tests_properties(cli.${case} PROPERTIES LABELS cli TIMEOUT 120
+                       ENVIRONMENT "MOTIONLAB_DATA_DIR=${MOTIONLAB_SOURCE_DATA_DIR}")
+endforeach()
+
+# The GP verbs (train, reconstruct, reproduce --quick) end to end.
+foreach(case train-reconstruct bad-options reproduce-quick)
+  add_test(NAME cli.gp-${case}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gp_cases.sh $<TARGET_FILE:motionlab-cli> ${case})
+  set_tests_properties(cli.gp-${case} PROPERTIES LABELS cli TIMEOUT 300
+                       ENVIRONMENT "MOTIONLAB_DATA_DIR=${MOTIONLAB_SOURCE_DATA_DIR}")
+endforeach()

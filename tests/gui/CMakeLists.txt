@@ -1,19 +1,36 @@
 # Tier 3 (VTK views): QtTest executables that need a real GL context, run under Xvfb.
+# Tier 2 (widgets without GL): QtTest on the offscreen platform.
 find_package(Qt6 6.2 REQUIRED COMPONENTS Widgets Test)
 find_package(VTK 9.1 REQUIRED COMPONENTS ${MOTIONLAB_VTK_COMPONENTS})
 find_program(XVFB_RUN xvfb-run)
 
-add_executable(test_vtk_view test_vtk_view.cpp)
-set_target_properties(test_vtk_view PROPERTIES AUTOMOC ON)
-target_link_libraries(test_vtk_view PRIVATE motionlab_widgets Qt6::Test motionlab_warnings)
-vtk_module_autoinit(TARGETS test_vtk_view MODULES ${MOTIONLAB_VTK_LIBRARIES})
+function(motionlab_gui_test target)
+  add_executable(${target} ${ARGN})
+  set_target_properties(${target} PROPERTIES AUTOMOC ON)
+  target_link_libraries(${target} PRIVATE motionlab_widgets Qt6::Test motionlab_warnings)
+  vtk_module_autoinit(TARGETS ${target} MODULES ${MOTIONLAB_VTK_LIBRARIES})
+endfunction()
+
+motionlab_gui_test(test_vtk_view test_vtk_view.cpp)
+motionlab_gui_test(test_latent_view test_latent_view.cpp)
+motionlab_gui_test(test_training_dashboard test_training_dashboard.cpp)
+# The whole window: main_window.cpp is part of the app, not of a library.
+motionlab_gui_test(test_app_smoke test_app_smoke.cpp ${PROJECT_SOURCE_DIR}/app/gui/main_window.cpp
+  ${PROJECT_SOURCE_DIR}/app/gui/main_window.h)
+
+# No GL in the dashboard: it runs on the offscreen platform, no X server needed.
+add_test(NAME gui.training_dashboard COMMAND test_training_dashboard)
+set_tests_properties(gui.training_dashboard PROPERTIES
+  ENVIRONMENT "QT_QPA_PLATFORM=offscreen" LABELS gui TIMEOUT 120)
 
 if(XVFB_RUN)
-  add_test(NAME gui.vtk_view
-    COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:test_vtk_view>)
-  # Debian's GLEW is GLX-only: QOpenGLWidget must run on xcb, never on offscreen.
-  set_tests_properties(gui.vtk_view PROPERTIES
-    ENVIRONMENT "QT_QPA_PLATFORM=xcb" LABELS gui TIMEOUT 120)
+  foreach(name vtk_view latent_view app_smoke)
+    add_test(NAME gui.${name}
+      COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:test_${name}>)
+    # Debian's GLEW is GLX-only: QOpenGLWidget must run on xcb, never on offscreen.
+    set_tests_properties(gui.${name} PROPERTIES
+      ENVIRONMENT "QT_QPA_PLATFORM=xcb" LABELS gui TIMEOUT 120)
+  endforeach()
 else()
-  message(STATUS "xvfb-run not found: gui.vtk_view is not registered")
+  message(STATUS "xvfb-run not found: the GL tests (gui.vtk_view, gui.latent_view, gui.app_smoke) are not registered")
 endif()

@@ -196,3 +196,41 @@ TEST(Ais, BadOptionsThrowAndCancellationIsReported) {
   EXPECT_TRUE(e.cancelled);
   EXPECT_TRUE(std::isnan(e.logZ));
 }
+
+// The bulk samplers of aisGaussian (vectorised xoshiro lanes, batched polar normals, 32-bit
+// Bernoulli thresholds) on shapes that leave partial SIMD groups and partial normal batches:
+// odd D, H and chain counts, and several frames per block. Any bias in the random numbers
+// would move the estimates out of their bands on a model this strongly coupled.
+TEST(Ais, BulkSamplersStayExactOnOddShapes) {
+  const int D = 59, H = 13, frames = 7;
+  const Rbm shared = randomModel(VisibleUnits::Gaussian, D, H, 0.15, 0.5, 33);
+  std::mt19937_64 rng(8);
+  std::normal_distribution<double> normal(0.0, 0.5);
+  Eigen::MatrixXd vb(frames, D), hb(frames, H);
+  for (Eigen::Index i = 0; i < vb.size(); ++i) vb.data()[i] = normal(rng);
+  for (Eigen::Index i = 0; i < hb.size(); ++i) hb.data()[i] = normal(rng);
+  AisOptions options;
+  options.chains = 77;  // 6 frames per block: 462 rows, 462 x 59 normals, 462 x 13 uniforms
+  options.betas = aisSchedule(3000);
+  options.seed = 4;
+  const AisBatchEstimate batch = aisGaussian(shared.W, vb, hb, options);
+  ASSERT_EQ(batch.frames.size(), static_cast<std::size_t>(frames));
+  double worst = 0.0;
+  for (int f = 0; f < frames; ++f) {
+    Rbm frameModel = shared;
+    frameModel.b = vb.row(f).transpose();
+    frameModel.c = hb.row(f).transpose();
+    const double exact = exactLogPartition(frameModel);
+    const AisEstimate& e = batch.frames[static_cast<std::size_t>(f)];
+    EXPECT_LE(e.logZLow, exact) << "frame " << f << " AIS " << e.logZ << " exact " << exact;
+    EXPECT_GE(e.logZHigh, exact) << "frame " << f << " AIS " << e.logZ << " exact " << exact;
+    worst = std::max(worst, std::abs(e.logZ - exact));
+  }
+  EXPECT_LT(worst, 0.1);
+  // Reproducible for a seed; another seed gives other (but equally good) weights.
+  const AisBatchEstimate again = aisGaussian(shared.W, vb, hb, options);
+  EXPECT_EQ(again.frames[3].logWeights, batch.frames[3].logWeights);
+  options.seed = 5;
+  const AisBatchEstimate other = aisGaussian(shared.W, vb, hb, options);
+  EXPECT_NE(other.frames[3].logWeights, batch.frames[3].logWeights);
+}

@@ -160,3 +160,39 @@ TEST(GpLatentModel, RejectsImpossibleOptionsAndBadData) {
   EXPECT_THROW(GpLatentModel(bad, s.sequences, s.times, options), std::invalid_argument);
   EXPECT_THROW(parseLatentModelKind("gpxyz"), std::invalid_argument);
 }
+
+TEST(GpLatentModel, ReconstructionBoundGradientMatchesFiniteDifferences) {
+  for (LatentModelKind kind :
+       {LatentModelKind::Gplvm, LatentModelKind::BayesianGplvm, LatentModelKind::Vgpds}) {
+    const Synthetic s = synthetic(8, 4, 0.1, 6, 3);
+    GpTrainingOptions options;
+    options.kind = kind;
+    options.latentDim = 2;
+    options.inducing = 5;
+    options.iterations = 5;
+    options.fixedBetaIterations = 2;
+    GpLatentModel model(s.Y.topRows(16), {RowRange{0, 8}, RowRange{8, 16}}, s.times.head(16),
+                        options);
+    model.fit();
+    Eigen::MatrixXd test = s.Y.bottomRows(8);
+    for (int r = 4; r < 8; ++r) test(r, 1) = test(r, 3) = std::nan("");
+    const Eigen::VectorXd times = s.times.tail(8);
+    std::mt19937 generator(8);
+    std::normal_distribution<double> normal(0.0, 0.1);
+    Eigen::VectorXd x = model.reconstructionStart(test, times);
+    for (Eigen::Index i = 0; i < x.size(); ++i) x(i) += normal(generator);
+    Eigen::VectorXd gradient;
+    model.reconstructionBound(test, times, x, &gradient);
+    for (Eigen::Index i = 0; i < x.size(); ++i) {
+      const double h = 1e-5;
+      Eigen::VectorXd plus = x, minus = x;
+      plus(i) += h;
+      minus(i) -= h;
+      const double numeric = (model.reconstructionBound(test, times, plus, nullptr) -
+                              model.reconstructionBound(test, times, minus, nullptr)) /
+                             (2 * h);
+      EXPECT_NEAR(gradient(i), numeric, 2e-5 * std::max(1.0, std::abs(numeric)))
+          << latentModelName(kind) << " test parameter " << i;
+    }
+  }
+}

@@ -151,3 +151,33 @@ TEST(TemporalPrior, PredictionAtTrainingTimesReproducesThePosteriorMean) {
   EXPECT_THROW(TemporalPrior(*timeKernel(), s.times, {RowRange{0, 4}, RowRange{5, 9}}),
                std::invalid_argument);
 }
+
+TEST(TemporalPrior, TimeKernelGradientMatchesFiniteDifferences) {
+  const PriorSetup s = randomSetup(5);
+  TemporalPrior prior(*timeKernel(), s.times, s.blocks);
+  std::mt19937 generator(10);
+  std::normal_distribution<double> normal;
+  DataTerm term;
+  term.a = Eigen::MatrixXd::NullaryExpr(9, 2, [&] { return normal(generator); });
+  term.b = Eigen::MatrixXd::NullaryExpr(9, 2, [&] { return normal(generator); });
+  term.c = Eigen::MatrixXd::NullaryExpr(9, 2, [&] { return normal(generator); });
+  const auto p = prior.posterior(s.mubar, s.lambda);
+  const Eigen::MatrixXd dMu = term.a.array() + term.b.array() * p.mu.array();
+  const Eigen::MatrixXd dS = term.c.array() / p.S.array();
+  const Eigen::VectorXd gradient = prior.kernelGradient(p, s.mubar, s.lambda, dMu, dS);
+  const Eigen::VectorXd params = prior.kernel().params();
+  for (Eigen::Index i = 0; i < params.size(); ++i) {
+    const double h = 1e-6;
+    Eigen::VectorXd plus = params, minus = params;
+    plus(i) += h;
+    minus(i) -= h;
+    TemporalPrior up = prior, down = prior;
+    up.setKernelParams(plus);
+    down.setKernelParams(minus);
+    const double numeric =
+        (objective(up, term, s.mubar, s.lambda) - objective(down, term, s.mubar, s.lambda)) /
+        (2 * h);
+    EXPECT_NEAR(gradient(i), numeric, 1e-6 * std::max(1.0, std::abs(numeric)))
+        << "time kernel parameter " << i;
+  }
+}

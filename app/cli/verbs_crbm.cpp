@@ -1,0 +1,463 @@
+// motionlab-cli verbs for the CRBM family: train (rbm, crbm, cdbn), ais (held-out
+// log-likelihood through annealed importance sampling) and generate (BVH, AMC or CSV).
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <limits>
+#include <sstream>
+
+#include "arguments.h"
+#include "core/ais.h"
+#include "core/cmu35_representation.h"
+#include "core/conditional_dbn.h"
+#include "core/crbm.h"
+#include "core/progress.h"
+#include "core/rbm.h"
+#include "core/skeleton_conversion.h"
+#include "io/asf_amc.h"
+#include "io/bvh.h"
+#include "io/cmu35.h"
+#include "io/crbm_file.h"
+#include "io/csv.h"
+#include "io/parse_error.h"
+#include "progress_bar.h"
+#include "verbs.h"
+
+namespace fs = std::filesystem;
+using namespace motionlab;
+using motionlab::cli::Arguments;
+using motionlab::cli::ProgressBar;
+using motionlab::cli::registerVerbs;
+using motionlab::cli::UsageError;
+
+namespace {
+
+// ---- shared helpers ----------------------------------------------------------------------
+
+int intOption(const Arguments& arguments, const std::string& option, int fallback, int minimum,
+              int maximum) {
+  if (!arguments.has(option)) return fallback;
+  const std::string text = arguments.required(option);
+  std::size_t used = 0;
+  long long value = 0;
+  try {
+    value = std::stoll(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || text.empty())
+    throw UsageError("--" + option + " must be an integer, got '" + text + "'");
+  if (value < minimum || value > maximum)
+    throw UsageError("--" + option + " must be between " + std::to_string(minimum) + " and " +
+                     std::to_string(maximum) + ", got " + text);
+  return static_cast<int>(value);
+}
+
+std::string lowerExtension(const std::string& path) {
+  std::string extension = fs::path(path).extension().string();
+  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return extension;
+}
+
+std::vector<Sequence> sequencesOf(const Cmu35Gplvm59& rows) {
+  std::vector<Sequence> sequences;
+  for (std::size_t s = 0; s < rows.ranges.size(); ++s) {
+    const RowRange& range = rows.ranges[s];
+    sequences.push_back(
+        Sequence{rows.sequenceNames[s], rows.values.middleRows(range.start, range.size()), {}});
+  }
+  return sequences;
+}
+
+void requireCmu35(const Arguments& arguments) {
+  const std::string data = arguments.value("data", "cmu35");
+  if (data != "cmu35") throw UsageError("--data '" + data + "' is not available; use cmu35");
+}
+
+// The first token of a model file tells a CRBM ("motionlab-crbm") from a conditional DBN.
+enum class ModelKind { Crbm, Cdbn };
+ModelKind modelKindOf(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ParseError(path, 0, "cannot open the file for reading");
+  std::string header;
+  in >> header;
+  if (header == "motionlab-cdbn") return ModelKind::Cdbn;
+  if (header == "motionlab-crbm") return ModelKind::Crbm;
+  throw ParseError(path, 1, "not a MotionLab CRBM or conditional-DBN model file");
+}
+
+std::string number(double value, int precision = 4) {
+  if (std::isnan(value)) return "n/a";
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(precision) << value;
+  return out.str();
+}
+
+// ---- train ------------------------------------------------------------------------------
+
+const char* const kTrainUsage =
+    "usage: motionlab-cli train --model rbm|crbm|cdbn --data cmu35 --out MODEL\n"
+    "                           [--order n] [--hidden H] [--cd k] [--persistent]\n"
+    "                           [--fast-weights] [--epochs E] [--batch B] [--learning-rate LR]\n"
+    "                           [--seed S]\n"
+    "\n"
+    "Trains a model of human motion with contrastive divergence (docs/MODELS.md section 1) on\n"
+    "the 31 training trials of CMU subject 35 and saves it to MODEL (versioned text format).\n"
+    "Data: the 59-dim GP-LVM representation (2613 frames, radians; root as frame-to-frame\n"
+    "ground-plane differences, height, and sin/cos of the root rotations), z-scored by the\n"
+    "model. It is used instead of the raw 62 channels because the raw absolute root position\n"
+    "and heading are not stationary (a walk across the room never revisits them), which an\n"
+    "autoregressive model cannot learn from 31 short trials; the differenced root is, and the\n"
+    "folded angles avoid 360-degree wraps. The same rows are what the reconstruction benchmark\n"
+    "scores. 'generate' turns them back into raw channels.\n"
+    "  --model rbm    a Gaussian-visible RBM on single frames (saved as an order-1 CRBM with\n"
+    "                 zero history weights, which is the same distribution)\n"
+    "  --model crbm   conditional RBM of order n (default)\n"
+    "  --model cdbn   two-layer conditional DBN, both layers of order n and H hidden units\n"
+    "  --order n      history length in frames (default 3)\n"
+    "  --hidden H     hidden units (default 150)\n"
+    "  --cd k         Gibbs steps per update (default 1)\n"
+    "  --persistent   persistent CD (one chain per training frame)\n"
+    "  --fast-weights fast-weights persistent CD (implies --persistent)\n"
+    "  --epochs E     passes over the data (default 100)\n"
+    "  --batch B      mini-batch size (default 100)\n"
+    "  --learning-rate LR (default 1e-3; the autoregressive weights use LR too)\n"
+    "  --seed S       initialisation and sampling seed (default 1)\n"
+    "Progress goes to stderr; the summary (epochs, final reconstruction error, free-energy gap\n"
+    "between the held-out trial 35_29 and the training frames, seconds) to stdout.\n";
+
+int train(const std::vector<std::string>& args) {
+  const Arguments arguments(
+      args,
+      {"model", "data", "order", "hidden", "cd", "epochs", "batch", "learning-rate", "seed", "out"},
+      {"persistent", "fast-weights"});
+  arguments.expectPositional(0, "");
+  const std::string model = arguments.choice("model", {"rbm", "crbm", "cdbn"}, "crbm");
+  if (!arguments.has("data")) throw UsageError("missing required option --data");
+  requireCmu35(arguments);
+  const std::string out = arguments.required("out");
+  const int order = intOption(arguments, "order", 3, 1, 100);
+  const int hidden = intOption(arguments, "hidden", 150, 1, 100000);
+  CdTrainingOptions options;
+  options.cdSteps = intOption(arguments, "cd", 1, 1, 10000);
+  options.epochs = intOption(arguments, "epochs", 100, 1, 10000000);
+  options.batchSize = intOption(arguments, "batch", 100, 1, 1000000);
+  options.seed = static_cast<std::uint64_t>(intOption(arguments, "seed", 1, 0, 2147483647));
+  options.learningRate = arguments.number("learning-rate", 1e-3);
+  if (!(options.learningRate > 0.0) || !std::isfinite(options.learningRate))
+    throw UsageError("--learning-rate must be positive");
+  if (arguments.has("fast-weights"))
+    options.method = CdMethod::FastPersistent;
+  else if (arguments.has("persistent"))
+    options.method = CdMethod::Persistent;
+  if (model == "rbm" && arguments.has("order"))
+    throw UsageError("--order applies to crbm and cdbn models, not rbm");
+  // Checked before the (slow) data load so a bad directory fails at once.
+  const fs::path parent = fs::path(out).parent_path();
+  std::error_code error;
+  if (!parent.empty() && !fs::is_directory(parent, error))
+    throw std::runtime_error(out + ": the folder '" + parent.string() + "' does not exist");
+
+  const Cmu35Benchmark benchmark = loadCmu35();
+  const Cmu35Gplvm59Split rows = cmu35Gplvm59Split(benchmark.train, benchmark.test);
+  const std::vector<Sequence> training = sequencesOf(rows.train);
+  const std::vector<Sequence> heldOut = sequencesOf(rows.test);
+
+  const auto start = std::chrono::steady_clock::now();
+  TrainingReport report;
+  bool cancelled = false;
+  ProgressBar bar("train " + model);
+  if (model == "crbm") {
+    Crbm crbm = initCrbm(training, order, hidden, options);
+    report = trainCrbm(crbm, training, options, &bar, &heldOut);
+    bar.finish();
+    saveCrbmFile(out, crbm);
+  } else if (model == "rbm") {
+    // z-score with the same normalisation a CRBM would use, train a static RBM on the
+    // frames, and store it as an order-1 CRBM with A = B = 0.
+    Crbm crbm = initCrbm(training, 1, hidden, options);
+    const Eigen::MatrixXd data = crbm.normalisation.normalise(rows.train.values);
+    const Eigen::MatrixXd held = crbm.normalisation.normalise(rows.test.values);
+    Rbm rbm;
+    rbm.visible = VisibleUnits::Gaussian;
+    report = trainRbm(rbm, data, options, hidden, &bar, &held);
+    bar.finish();
+    crbm.W = rbm.W;
+    crbm.b = rbm.b;
+    crbm.c = rbm.c;
+    crbm.A.setZero();
+    crbm.B.setZero();
+    crbm.training = options;
+    crbm.trainedEpochs = static_cast<int>(report.epochs.size());
+    saveCrbmFile(out, crbm);
+  } else {
+    ConditionalDbn dbn;
+    const ConditionalDbnTrainingReport two =
+        trainConditionalDbn(dbn, training, order, hidden, order, hidden, options, options, &bar);
+    bar.finish();
+    cancelled = two.cancelled;
+    report = two.layer1;
+    if (!two.layer2.epochs.empty()) report = two.layer2;
+    saveConditionalDbnFile(out, dbn);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::cout << "Model            cdbn (order " << order << " + " << order << ", " << hidden
+              << " + " << hidden << " hidden, " << toString(options.method) << "-"
+              << options.cdSteps << ")\n"
+              << "Epochs           " << two.layer1.epochs.size() << " + "
+              << two.layer2.epochs.size() << "\n"
+              << "Reconstruction   layer 1 "
+              << number(two.layer1.epochs.empty() ? std::nan("")
+                                                  : two.layer1.epochs.back().reconstructionError)
+              << ", layer 2 "
+              << number(two.layer2.epochs.empty() ? std::nan("")
+                                                  : two.layer2.epochs.back().reconstructionError)
+              << "\n"
+              << "Free-energy gap  n/a (held-out frames are not monitored for the DBN)\n"
+              << "Seconds          " << number(seconds, 2) << "\n"
+              << "Saved            " << out << "\n";
+    return cancelled ? 1 : 0;
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const TrainingEpoch last = report.epochs.empty() ? TrainingEpoch{} : report.epochs.back();
+  std::cout << "Model            " << model;
+  if (model == "crbm")
+    std::cout << " (order " << order;
+  else
+    std::cout << " (static";
+  std::cout << ", " << hidden << " hidden, " << toString(options.method) << "-" << options.cdSteps
+            << ", data cmu35 gplvm59: " << rows.train.values.rows() << " frames in "
+            << training.size() << " trials)\n"
+            << "Epochs           " << report.epochs.size() << "\n"
+            << "Reconstruction   " << number(last.reconstructionError)
+            << " (mean squared one-step error per frame, z-scored units)\n"
+            << "Free-energy gap  " << number(last.freeEnergyGap)
+            << " (held-out 35_29 minus training; growing = overfitting)\n"
+            << "Seconds          " << number(seconds, 2) << "\n"
+            << "Saved            " << out << "\n";
+  return 0;
+}
+
+// ---- ais --------------------------------------------------------------------------------
+
+const char* const kAisUsage =
+    "usage: motionlab-cli ais --model MODEL --data cmu35 --split test|train [--chains C]\n"
+    "                         [--betas K] [--seed S] [--threads T]\n"
+    "\n"
+    "Estimates the partition function of a CRBM (or RBM) model for every usable frame of the\n"
+    "chosen CMU-35 split (59-dim representation) with annealed importance sampling\n"
+    "(docs/MODELS.md section 2), and prints the mean held-out log-likelihood per frame\n"
+    "log p(v_t | v_<t), with a band from each log Z's +/- 3 standard-error band.\n"
+    "  --split test   trial 35_29 (default); train: the 31 training trials (slow)\n"
+    "  --chains C     AIS chains per frame (default 100)\n"
+    "  --betas K      number of temperature transitions, the MODELS.md three-piece shape\n"
+    "                 (default 14500: the full schedule)\n"
+    "  --seed S       sampling seed (default 1)\n"
+    "  --threads T    worker threads (default: all cores; results do not depend on it)\n"
+    "Log-likelihoods are reported in the model's z-scored units and in the data's own units\n"
+    "(radians etc.: z-scored minus the sum of the log scales). Conditional DBN files are\n"
+    "refused: their likelihood is not a per-frame partition function.\n";
+
+int ais(const std::vector<std::string>& args) {
+  const Arguments arguments(args, {"model", "data", "split", "chains", "betas", "seed", "threads"},
+                            {});
+  arguments.expectPositional(0, "");
+  const std::string path = arguments.required("model");
+  if (!arguments.has("data")) throw UsageError("missing required option --data");
+  requireCmu35(arguments);
+  const std::string split = arguments.choice("split", {"test", "train"}, "test");
+  AisOptions options;
+  options.chains = intOption(arguments, "chains", 100, 1, 1000000);
+  const int transitions = intOption(arguments, "betas", 14500, 3, 100000000);
+  options.seed = static_cast<std::uint64_t>(intOption(arguments, "seed", 1, 0, 2147483647));
+  options.threads = intOption(arguments, "threads", 0, 0, 1024);
+  options.betas = transitions == 14500 ? defaultAisSchedule() : aisSchedule(transitions);
+
+  if (modelKindOf(path) == ModelKind::Cdbn)
+    throw std::runtime_error(path +
+                             ": a conditional DBN has no per-frame partition function; ais "
+                             "needs a crbm or rbm model");
+  const Crbm crbm = loadCrbmFile(path);
+  if (crbm.visible != VisibleUnits::Gaussian)
+    throw std::runtime_error(path + ": ais needs a Gaussian-visible model");
+  const Cmu35Benchmark benchmark = loadCmu35();
+  const Cmu35Gplvm59Split rows = cmu35Gplvm59Split(benchmark.train, benchmark.test);
+  const std::vector<Sequence> sequences = sequencesOf(split == "test" ? rows.test : rows.train);
+  if (crbm.inputDimension() != kCmu35Gplvm59Columns)
+    throw std::runtime_error(path + ": the model has " + std::to_string(crbm.inputDimension()) +
+                             " inputs, the cmu35 representation " +
+                             std::to_string(kCmu35Gplvm59Columns));
+
+  const auto start = std::chrono::steady_clock::now();
+  ProgressBar bar("ais");
+  const CrbmLogLikelihood result = crbmLogLikelihood(crbm, sequences, options, &bar);
+  bar.finish();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (result.cancelled) throw std::runtime_error("AIS was cancelled");
+  const auto& frames = result.partition.frames;
+  const int n = static_cast<int>(frames.size());
+  double meanLogZ = 0.0, maxWidth = 0.0, meanWidth = 0.0;
+  int unbounded = 0;
+  for (const AisEstimate& e : frames) {
+    meanLogZ += e.logZ;
+    if (std::isinf(e.logZLow)) {
+      ++unbounded;
+    } else {
+      maxWidth = std::max(maxWidth, e.logZHigh - e.logZLow);
+      meanWidth += e.logZHigh - e.logZLow;
+    }
+  }
+  meanLogZ /= n;
+  if (n > unbounded) meanWidth /= (n - unbounded);
+  const double meanLow = result.low.mean(), meanHigh = result.high.mean();
+  std::cout << "Model            " << path << " (order " << crbm.order << ", " << crbm.hiddenCount()
+            << " hidden)\n"
+            << "Frames           " << n << " usable frames of the " << split << " split\n"
+            << "AIS              " << options.chains << " chains x " << options.betas.size() - 1
+            << " transitions, " << number(seconds, 2) << " seconds\n"
+            << "log Z            mean " << number(meanLogZ) << ", band width mean "
+            << number(meanWidth) << " max " << number(maxWidth);
+  if (unbounded > 0) std::cout << " (" << unbounded << " frames with no lower edge)";
+  std::cout << "\n"
+            << "Log-likelihood   " << number(result.meanLogLikelihood) << " per frame ["
+            << number(meanLow) << ", " << number(meanHigh) << "] (z-scored units)\n"
+            << "                 " << number(result.meanLogLikelihood + result.logJacobian)
+            << " per frame [" << number(meanLow + result.logJacobian) << ", "
+            << number(meanHigh + result.logJacobian) << "] (data units)\n";
+  return 0;
+}
+
+// ---- generate ---------------------------------------------------------------------------
+
+const char* const kGenerateUsage =
+    "usage: motionlab-cli generate --model MODEL --seed-from cmu35:TRIAL --frames N\n"
+    "                              --out FILE.bvh|FILE.amc|FILE.csv [--seed S] [--gibbs G]\n"
+    "\n"
+    "Generates N frames from a crbm, rbm or cdbn model file. The model is seeded with the\n"
+    "first frames of a CMU-35 trial (59-dim representation; a CRBM needs `order` frames, a\n"
+    "conditional DBN order1 + order2), the generated rows are turned back into the 62 raw\n"
+    "channels (root position integrated from the seed trial's first frame) and written as:\n"
+    "  .bvh  BVH with the CMU-35 skeleton, 30 fps\n"
+    "  .amc  Acclaim motion for 35.asf (in resources/data/cmu35)\n"
+    "  .csv  the 62 raw channels, one row per frame\n"
+    "  --seed-from cmu35:35_01   any trial name of the benchmark (35_01..35_34)\n"
+    "  --seed S   sampling seed (default 1)\n"
+    "  --gibbs G  alternating Gibbs steps per frame (default 30)\n";
+
+int generate(const std::vector<std::string>& args) {
+  const Arguments arguments(args, {"model", "seed-from", "frames", "out", "seed", "gibbs"}, {});
+  arguments.expectPositional(0, "");
+  const std::string path = arguments.required("model");
+  const std::string seedFrom = arguments.required("seed-from");
+  if (!arguments.has("frames")) throw UsageError("missing required option --frames");
+  const int count = intOption(arguments, "frames", 600, 1, 10000000);
+  const std::string out = arguments.required("out");
+  const std::string type = lowerExtension(out);
+  if (type != ".bvh" && type != ".amc" && type != ".csv")
+    throw UsageError("--out must end in .bvh, .amc or .csv, got '" + out + "'");
+  if (seedFrom.rfind("cmu35:", 0) != 0)
+    throw UsageError("--seed-from must look like cmu35:35_01, got '" + seedFrom + "'");
+  const std::string trial = seedFrom.substr(6);
+  CrbmGenerationOptions options;
+  options.seed = static_cast<std::uint64_t>(intOption(arguments, "seed", 1, 0, 2147483647));
+  options.gibbsSteps = intOption(arguments, "gibbs", 30, 1, 100000);
+
+  const ModelKind kind = modelKindOf(path);
+  Crbm crbm;
+  ConditionalDbn dbn;
+  int seedLength = 0, inputs = 0;
+  if (kind == ModelKind::Crbm) {
+    crbm = loadCrbmFile(path);
+    seedLength = crbm.order;
+    inputs = crbm.inputDimension();
+  } else {
+    dbn = loadConditionalDbnFile(path);
+    seedLength = dbn.seedLength();
+    inputs = dbn.layer1.inputDimension();
+  }
+  if (inputs != kCmu35Gplvm59Columns)
+    throw std::runtime_error(path + ": the model has " + std::to_string(inputs) +
+                             " inputs, the cmu35 representation " +
+                             std::to_string(kCmu35Gplvm59Columns));
+
+  const Cmu35Benchmark benchmark = loadCmu35();
+  const Cmu35Gplvm59Split rows = cmu35Gplvm59Split(benchmark.train, benchmark.test);
+  // The trial's 59-dim rows (train or test split) and its raw frames.
+  const Cmu35Gplvm59* source = nullptr;
+  RowRange range;
+  for (const Cmu35Gplvm59* split : {&rows.train, &rows.test})
+    for (std::size_t s = 0; s < split->sequenceNames.size(); ++s)
+      if (split->sequenceNames[s] == trial) {
+        source = split;
+        range = split->ranges[s];
+      }
+  const Sequence* raw = nullptr;
+  for (const auto* list : {&benchmark.train, &benchmark.test})
+    for (const Sequence& sequence : *list)
+      if (sequence.name == trial) raw = &sequence;
+  if (source == nullptr || raw == nullptr) {
+    std::string names;
+    for (const Cmu35Gplvm59* split : {&rows.train, &rows.test})
+      for (const std::string& name : split->sequenceNames)
+        names += (names.empty() ? "" : " ") + name;
+    throw UsageError("--seed-from: cmu35 has no trial '" + trial +
+                     "' (trials with 59-dim rows: " + names + ")");
+  }
+  if (range.size() < seedLength)
+    throw std::runtime_error("trial " + trial + " has " + std::to_string(range.size()) +
+                             " frames, the model needs " + std::to_string(seedLength) +
+                             " seed frames");
+  const Eigen::MatrixXd seed = source->values.middleRows(range.start, seedLength);
+
+  ProgressBar bar("generate");
+  const Eigen::MatrixXd generated = kind == ModelKind::Crbm
+                                        ? generateCrbm(crbm, seed, count, options, &bar)
+                                        : generateConditionalDbn(dbn, seed, count, options, &bar);
+  bar.finish();
+  // Integrate the root through the seed, then keep only the generated frames.
+  Eigen::MatrixXd all(seedLength + count, kCmu35Gplvm59Columns);
+  all << seed, generated;
+  const std::vector<std::string>& names = cmu35RawChannelNames();
+  auto channel = [&](const std::string& name) {
+    for (std::size_t i = 0; i < names.size(); ++i)
+      if (names[i] == name) return static_cast<Eigen::Index>(i);
+    throw std::logic_error("no raw channel " + name);
+  };
+  Cmu35RootState initial;
+  initial.x = raw->frames(0, channel("root.TX"));
+  initial.z = raw->frames(0, channel("root.TZ"));
+  initial.ryDegrees = raw->frames(0, channel("root.RY"));
+  const Eigen::MatrixXd raw62 =
+      fromGplvm59(all, source->constantChannelValues, initial).bottomRows(count);
+
+  if (type == ".csv") {
+    writeCsvFile(out, names, raw62);
+  } else if (type == ".amc") {
+    writeAmcFile(out, benchmark.skeleton, raw62);
+  } else {
+    BvhConversion converted = asfToBvh(benchmark.skeleton, raw62);
+    writeBvhFile(out,
+                 BvhMotion{std::move(converted.skeleton), std::move(converted.frames), 1.0 / 30.0});
+  }
+  std::cerr << "wrote " << count << " generated frames (seeded with " << seedLength << " frames of "
+            << trial << ") to " << out << "\n";
+  return 0;
+}
+
+}  // namespace
+
+const bool kCrbmVerbsRegistered = registerVerbs({
+    {"train", "train an RBM, CRBM or conditional DBN on cmu35 (contrastive divergence)",
+     kTrainUsage, train},
+    {"ais", "held-out log-likelihood of a CRBM by annealed importance sampling", kAisUsage, ais},
+    {"generate", "generate motion from a CRBM / DBN model to BVH, AMC or CSV", kGenerateUsage,
+     generate},
+});

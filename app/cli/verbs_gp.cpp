@@ -1,0 +1,346 @@
+// motionlab-cli verbs for the Gaussian-process family: train (gplvm, bgplvm, vgpds),
+// reconstruct (the CMU-35 missing-data task with a saved model) and reproduce (the survey's
+// Table 1, every method side by side with the published figures).
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <set>
+#include <sstream>
+
+#include "arguments.h"
+#include "core/cmu35_experiment.h"
+#include "core/gp_latent_model.h"
+#include "io/atomic_file.h"
+#include "io/cmu35.h"
+#include "io/csv.h"
+#include "io/gp_model_file.h"
+#include "io/number_format.h"
+#include "progress_bar.h"
+#include "verbs.h"
+
+namespace fs = std::filesystem;
+using namespace motionlab;
+using motionlab::cli::Arguments;
+using motionlab::cli::ProgressBar;
+using motionlab::cli::registerVerbs;
+using motionlab::cli::UsageError;
+
+namespace {
+
+const std::set<std::string> kGpModels = {"gplvm", "bgplvm", "vgpds"};
+
+Cmu35Problem cmu35Problem() {
+  const Cmu35Benchmark benchmark = loadCmu35();
+  const Cmu35Gplvm59Split split = cmu35Gplvm59Split(benchmark.train, benchmark.test);
+  return Cmu35Problem{split.train, split.test, benchmark.taylorScale};
+}
+
+int integerOption(const Arguments& arguments, const std::string& name, int fallback, int low,
+                  int high) {
+  const double value = arguments.number(name, fallback);
+  if (value != std::floor(value) || value < low || value > high)
+    throw UsageError("--" + name + " " + arguments.value(name, "") + " must be an integer in [" +
+                     std::to_string(low) + ", " + std::to_string(high) + "]");
+  return static_cast<int>(value);
+}
+
+// ---- train ------------------------------------------------------------------------------
+
+const char* const kTrainUsage =
+    "usage: motionlab-cli train --model gplvm|bgplvm|vgpds --data cmu35 --out MODEL\n"
+    "                           [--latent Q] [--inducing M] [--kernel K] [--time-kernel T]\n"
+    "                           [--iters N] [--seed S]\n"
+    "\n"
+    "Fits a GP latent variable model to the 2613 x 59 CMU-35 training matrix (31 sequences,\n"
+    "time stamps 0.05 s apart restarting per sequence); progress on stderr, summary on stdout.\n"
+    "  --latent Q        latent dimensions before ARD (default 9)\n"
+    "  --inducing M      inducing points, 1 <= M <= 2613 (default 100)\n"
+    "  --kernel K        mapping kernel: a sum of rbf, linear, bias, white (default rbf+white)\n"
+    "  --time-kernel T   vgpds: rbf, matern32, matern52, periodic or rbf+periodic; bias and white\n"
+    "                    are added (default rbf)\n"
+    "  --iters N         optimiser iterations (default 300; the first 50 hold beta fixed)\n"
+    "  --seed S          seed of the inducing-point choice (default 1)\n";
+
+std::string timeKernelName(const std::string& choice) { return choice + "+bias+white"; }
+
+int train(const std::vector<std::string>& args) {
+  const Arguments arguments(
+      args,
+      {"model", "data", "latent", "inducing", "kernel", "time-kernel", "iters", "seed", "out"}, {});
+  arguments.expectPositional(0, "");
+  const std::string model = arguments.choice("model", {"gplvm", "bgplvm", "vgpds"});
+  if (arguments.required("data") != "cmu35")
+    throw UsageError("--data: the GP models train on 'cmu35'");
+  const std::string out = arguments.required("out");
+  GpTrainingOptions options;
+  options.kind = parseLatentModelKind(model);
+  options.latentDim = integerOption(arguments, "latent", 9, 1, 100);
+  options.inducing = integerOption(arguments, "inducing", 100, 1, 1000000);
+  options.kernel = arguments.value("kernel", "rbf+white");
+  options.timeKernel = timeKernelName(arguments.choice(
+      "time-kernel", {"rbf", "matern32", "matern52", "periodic", "rbf+periodic"}, "rbf"));
+  options.iterations = integerOption(arguments, "iters", 300, 0, 1000000);
+  options.fixedBetaIterations = std::min(50, options.iterations / 2);
+  options.seed = static_cast<unsigned>(integerOption(arguments, "seed", 1, 0, 2147483647));
+  const Cmu35Problem problem = cmu35Problem();
+  std::unique_ptr<GpLatentModel> trained;
+  try {
+    trained = std::make_unique<GpLatentModel>(problem.train.values, problem.train.ranges,
+                                              problem.train.times, options);
+  } catch (const std::invalid_argument& error) {
+    throw UsageError(error.what());  // an impossible option, named by the model
+  }
+  ProgressBar bar("train " + model);
+  const FitReport report = trained->fit(&bar);
+  bar.finish();
+  std::ostringstream description;
+  description << "cmu35 " << model << " Q=" << options.latentDim << " M=" << options.inducing
+              << " kernel " << options.kernel
+              << (options.kind == LatentModelKind::Vgpds ? " time " + options.timeKernel : "")
+              << " iters " << options.iterations << " seed " << options.seed;
+  saveGpModelFile(out, *trained, description.str());
+  const Eigen::VectorXd ard = trained->ardWeights();
+  std::cout << "model          " << description.str() << "\n"
+            << "iterations     " << report.iterations << " (" << report.evaluations
+            << " evaluations, stop: " << report.stopReason << ")\n"
+            << "bound          " << std::setprecision(10) << report.finalBound << "\n"
+            << "noise          beta " << std::setprecision(6) << trained->noisePrecision()
+            << " (noise variance " << 1.0 / trained->noisePrecision() << ")\n"
+            << "ARD weights   ";
+  for (Eigen::Index q = 0; q < ard.size(); ++q) std::cout << " " << std::setprecision(4) << ard(q);
+  std::cout << "\nactive dims    " << trained->activeDimensions().size() << " of "
+            << options.latentDim << "\n"
+            << "seconds        " << std::fixed << std::setprecision(1) << report.seconds << "\n"
+            << "saved          " << out << "\n";
+  for (const std::string& warning : report.warnings) std::cerr << "warning: " << warning << "\n";
+  return 0;
+}
+
+// ---- reconstruct ------------------------------------------------------------------------
+
+const char* const kReconstructUsage =
+    "usage: motionlab-cli reconstruct --model MODEL --data cmu35 --missing leg|body --out "
+    "PRED.csv\n"
+    "                                 [--variant joint] [--iters N]\n"
+    "\n"
+    "Reconstructs frames 63..124 of test trial 35_29 with the right leg (7 columns) or the upper\n"
+    "body (30 columns) missing, with a model saved by 'train'. Writes the predicted block (a "
+    "header\n"
+    "naming the 59-dim columns, one row per frame, radians) and prints SC and RA.\n"
+    "  --variant joint   optimise the test block's variational parameters on the joint bound with\n"
+    "                    the training part fixed (the only variant implemented so far)\n"
+    "  --iters N         test-time optimiser iterations (default 150)\n";
+
+void writeBlock(const std::string& path, const Cmu35Problem& problem,
+                const std::vector<int>& columns, const Eigen::MatrixXd& predicted) {
+  std::vector<std::string> names;
+  for (int column : columns) names.push_back(problem.test.columnNames[static_cast<size_t>(column)]);
+  writeCsvFile(path, names, predicted);
+}
+
+int reconstruct(const std::vector<std::string>& args) {
+  const Arguments arguments(args, {"model", "data", "missing", "variant", "iters", "out"}, {});
+  arguments.expectPositional(0, "");
+  const std::string path = arguments.required("model");
+  if (arguments.required("data") != "cmu35")
+    throw UsageError("--data: the reconstruction task is defined on 'cmu35'");
+  const std::string block = arguments.choice("missing", {"leg", "body"});
+  if (arguments.value("variant", "joint") != "joint")
+    throw UsageError(
+        "--variant '" + arguments.value("variant", "") +
+        "': only the joint variant is implemented (the decoupled one is not available yet)");
+  const int iterations = integerOption(arguments, "iters", 150, 0, 1000000);
+  const std::string out = arguments.required("out");
+  const GpLatentModel model = loadGpModelFile(path);
+  const Cmu35Problem problem = cmu35Problem();
+  if (model.outputDim() != 59)
+    throw UsageError("model '" + path + "' has " + std::to_string(model.outputDim()) +
+                     " outputs, cmu35 needs 59");
+  const std::vector<int> columns = cmu35MissingColumns(block);
+  ProgressBar bar("reconstruct " + block);
+  const Reconstruction r =
+      model.reconstruct(cmu35MaskedTest(problem, columns), problem.test.times, iterations, &bar);
+  bar.finish();
+  const Cmu35BlockResult score = cmu35Score(problem, columns, r.filled);
+  writeBlock(out, problem, columns, score.predicted);
+  std::cout << std::fixed << "SC " << std::setprecision(4) << score.sc << "\nRA " << score.ra
+            << "\n";
+  return 0;
+}
+
+// ---- reproduce --------------------------------------------------------------------------
+
+const char* const kReproduceUsage =
+    "usage: motionlab-cli reproduce cmu35 [--methods LIST] [--quick] [--seeds LIST] [--json "
+    "OUT.json]\n"
+    "                                     [--predictions DIR]\n"
+    "\n"
+    "Runs the survey's Table 1 experiment end to end and prints it beside the published figures:\n"
+    "methods x (L SC, L RA, B SC, B RA), the latent dimensions ARD kept and the seconds each "
+    "took.\n"
+    "  --methods LIST    comma-separated, from nn, nn-scaled, gplvm3, gplvm4, gplvm5, bgplvm,\n"
+    "                    vgpds-rbf, vgpds-matern, crbm (default: all)\n"
+    "  --quick           short training runs (for tests; the figures are then not the real ones)\n"
+    "  --seeds LIST      comma-separated seeds; with several, each figure is mean +- half-range\n"
+    "  --json F          the results as JSON\n"
+    "  --predictions D   each method's predictions as D/<method>_<leg|body>.csv (reconstruct "
+    "format)\n";
+
+std::vector<std::string> splitList(const std::string& text) {
+  std::vector<std::string> items;
+  std::stringstream stream(text);
+  for (std::string item; std::getline(stream, item, ',');)
+    if (!item.empty()) items.push_back(item);
+  return items;
+}
+
+struct Spread {
+  double mean = 0, low = 0, high = 0;
+};
+Spread spreadOf(const std::vector<double>& values) {
+  Spread s;
+  s.low = *std::min_element(values.begin(), values.end());
+  s.high = *std::max_element(values.begin(), values.end());
+  for (double v : values) s.mean += v / static_cast<double>(values.size());
+  return s;
+}
+
+std::string cell(const Spread& s, int precision) {
+  std::ostringstream text;
+  text << std::fixed << std::setprecision(precision) << s.mean;
+  if (s.high > s.low) text << "±" << std::setprecision(precision) << 0.5 * (s.high - s.low);
+  return text.str();
+}
+
+int reproduce(const std::vector<std::string>& args) {
+  const Arguments arguments(args, {"methods", "seeds", "json", "predictions"}, {"quick"});
+  arguments.expectPositional(1, "benchmark name (cmu35)");
+  if (arguments.positional()[0] != "cmu35") throw UsageError("the only benchmark is 'cmu35'");
+  const auto& methods = cmu35Methods();
+  std::vector<std::string> chosen;
+  if (arguments.has("methods")) {
+    chosen = splitList(arguments.required("methods"));
+    for (const std::string& name : chosen)
+      if (!methods.count(name)) {
+        std::string list;
+        for (const auto& [known, unused] : methods) list += (list.empty() ? "" : ", ") + known;
+        throw UsageError("unknown method '" + name + "' (known: " + list + ")");
+      }
+  } else {
+    for (const std::string name : {"nn", "nn-scaled", "gplvm3", "gplvm4", "gplvm5", "bgplvm",
+                                   "vgpds-rbf", "vgpds-matern", "crbm"})
+      chosen.push_back(name);
+  }
+  std::vector<unsigned> seeds;
+  for (const std::string& item : splitList(arguments.value("seeds", "1"))) {
+    char* end = nullptr;
+    const long value = std::strtol(item.c_str(), &end, 10);
+    if (*end != '\0' || value < 0) throw UsageError("--seeds: '" + item + "' is not a seed");
+    seeds.push_back(static_cast<unsigned>(value));
+  }
+  if (seeds.empty()) throw UsageError("--seeds needs at least one seed");
+  const std::string predictions = arguments.value("predictions", "");
+  if (!predictions.empty()) {
+    std::error_code error;
+    fs::create_directories(predictions, error);
+    if (error) throw std::runtime_error(predictions + ": cannot create folder: " + error.message());
+  }
+  const Cmu35Problem problem = cmu35Problem();
+  Cmu35RunOptions options;
+  options.quick = arguments.has("quick");
+
+  std::ostringstream table, json;
+  table << std::left << std::setw(14) << "method" << std::right << std::setw(13) << "L SC"
+        << std::setw(13) << "L RA" << std::setw(13) << "B SC" << std::setw(13) << "B RA"
+        << std::setw(8) << "ARD" << std::setw(9) << "seconds"
+        << "   published (L SC, L RA, B SC, B RA; ARD)\n";
+  json << "{\n  \"benchmark\": \"cmu35\",\n  \"quick\": " << (options.quick ? "true" : "false")
+       << ",\n  \"methods\": [";
+  for (size_t m = 0; m < chosen.size(); ++m) {
+    const std::string& name = chosen[m];
+    std::vector<double> legSc, legRa, bodySc, bodyRa, seconds;
+    std::string ard = "-";
+    // The nearest-neighbour rows are deterministic: one run is enough.
+    const bool seeded = name.rfind("nn", 0) != 0;
+    for (unsigned seed : seeded ? seeds : std::vector<unsigned>{seeds.front()}) {
+      options.seed = seed;
+      ProgressBar bar(name + " (seed " + std::to_string(seed) + ")");
+      const Cmu35MethodResult r = methods.at(name)(problem, options, &bar);
+      bar.finish();
+      legSc.push_back(r.leg.sc);
+      legRa.push_back(r.leg.ra);
+      bodySc.push_back(r.body.sc);
+      bodyRa.push_back(r.body.ra);
+      seconds.push_back(r.seconds);
+      if (r.latentDim > 0)
+        ard = std::to_string(r.activeDims.size()) + "/" + std::to_string(r.latentDim);
+      if (!predictions.empty()) {
+        const std::string stem =
+            predictions + "/" + name + (seeds.size() > 1 ? "_seed" + std::to_string(seed) : "");
+        writeBlock(stem + "_leg.csv", problem, cmu35MissingColumns("leg"), r.leg.predicted);
+        writeBlock(stem + "_body.csv", problem, cmu35MissingColumns("body"), r.body.predicted);
+      }
+    }
+    const auto published = cmu35PublishedFigures().find(name);
+    table << std::left << std::setw(14) << name << std::right << std::setw(13)
+          << cell(spreadOf(legSc), 3) << std::setw(13) << cell(spreadOf(legRa), 3) << std::setw(13)
+          << cell(spreadOf(bodySc), 3) << std::setw(13) << cell(spreadOf(bodyRa), 3) << std::setw(8)
+          << ard << std::setw(9) << std::fixed << std::setprecision(1) << spreadOf(seconds).mean;
+    if (published != cmu35PublishedFigures().end()) {
+      const Cmu35Published& p = published->second;
+      table << "   " << p.legSc << ", " << p.legRa << ", " << p.bodySc << ", " << p.bodyRa
+            << (p.keptDims.empty() ? "" : "; " + p.keptDims);
+    } else {
+      table << "   (no published row)";
+    }
+    table << "\n";
+    auto list = [](const std::vector<double>& values) {
+      std::string text = "[";
+      for (size_t i = 0; i < values.size(); ++i)
+        text += (i ? ", " : "") + formatShortest(values[i]);
+      return text + "]";
+    };
+    json << (m ? "," : "") << "\n    {\"method\": \"" << name << "\", \"legSC\": " << list(legSc)
+         << ", \"legRA\": " << list(legRa) << ", \"bodySC\": " << list(bodySc)
+         << ", \"bodyRA\": " << list(bodyRa) << ", \"ard\": \"" << ard
+         << "\", \"seconds\": " << list(seconds) << "}";
+    std::cerr << name << " done\n";
+  }
+  json << "\n  ]\n}\n";
+  std::cout << "CMU-35 missing-data reconstruction (frames 63-124 of 35_29), SC: Taylor "
+               "scaled-space error, "
+               "RA: RMS angle error (degrees)"
+            << (options.quick ? " -- QUICK RUN, not the real figures" : "") << "\n"
+            << table.str();
+  if (arguments.has("json")) {
+    const std::string text = json.str();
+    writeFileAtomically(arguments.required("json"), [&](std::ostream& out) { out << text; });
+  }
+  return 0;
+}
+
+bool isGpModelRequest(const std::vector<std::string>& args) {
+  return kGpModels.count(motionlab::cli::optionValue(args, "model")) > 0;
+}
+
+// A saved GP model file starts with its magic word.
+bool isGpModelFile(const std::vector<std::string>& args) {
+  std::ifstream in(motionlab::cli::optionValue(args, "model"));
+  std::string magic;
+  in >> magic;
+  return magic == "motionlab-gp-model";
+}
+
+}  // namespace
+
+const bool kGpVerbsRegistered = registerVerbs({
+    {"train", "train a GP model (gplvm, bgplvm, vgpds) on cmu35", kTrainUsage, train,
+     isGpModelRequest},
+    {"reconstruct", "CMU-35 missing-data reconstruction with a saved GP model", kReconstructUsage,
+     reconstruct, isGpModelFile},
+    {"reproduce", "the survey's Table 1 on cmu35, side by side with the published figures",
+     kReproduceUsage, reproduce},
+});

@@ -1,0 +1,48 @@
+// Times one VGPDS bound + gradient evaluation on the CMU-35 training set (N = 2613, D = 59,
+// Q = 9, M = 100), the figure issue 3 targets (<= 0.1 s), and its parts.
+// Usage: motionlab_bench_vgpds [repetitions]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
+
+#include "core/gp_latent_model.h"
+#include "io/cmu35.h"
+
+using namespace motionlab;
+
+int main(int argc, char** argv) {
+  const int repetitions = argc > 1 ? std::max(1, std::atoi(argv[1])) : 11;
+  const Cmu35Benchmark benchmark = loadCmu35();
+  const Cmu35Gplvm59Split split = cmu35Gplvm59Split(benchmark.train, benchmark.test);
+  for (const LatentModelKind kind : {LatentModelKind::BayesianGplvm, LatentModelKind::Vgpds}) {
+    GpTrainingOptions options;
+    options.kind = kind;
+    options.latentDim = 9;
+    options.inducing = 100;
+    const GpLatentModel model(split.train.values, split.train.ranges, split.train.times, options);
+    const Eigen::VectorXd x = model.parameters();
+    Eigen::VectorXd gradient;
+    std::vector<double> withGradient, valueOnly;
+    for (int r = 0; r < repetitions; ++r) {
+      auto start = std::chrono::steady_clock::now();
+      model.bound(x, &gradient);
+      withGradient.push_back(
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      start = std::chrono::steady_clock::now();
+      model.bound(x, nullptr);
+      valueOnly.push_back(
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    }
+    std::sort(withGradient.begin(), withGradient.end());
+    std::sort(valueOnly.begin(), valueOnly.end());
+    std::printf(
+        "%-7s N=%d D=%d Q=9 M=100: bound+gradient median %.4f s (min %.4f), bound only %.4f s, %d "
+        "params\n",
+        latentModelName(kind).c_str(), model.rows(), model.outputDim(),
+        withGradient[withGradient.size() / 2], withGradient.front(),
+        valueOnly[valueOnly.size() / 2], static_cast<int>(x.size()));
+  }
+  return 0;
+}

@@ -1,0 +1,19 @@
+#pragma once
+// Saved GP models (GP-LVM, Bayesian GP-LVM, VGPDS): a versioned text file holding the training
+// options, the training data and their sequences and time stamps, and everything the model
+// learned, so that a loaded model predicts exactly as the saved one did.
+#include <string>
+
+#include "core/gp_latent_model.h"
+
+namespace motionlab {
+
+constexpr int kGpModelFileVersion = 1;
+
+// Atomic: a failed save leaves no partial file. `description` is free text (data set, command).
+void saveGpModelFile(const std::string& path, const GpLatentModel& model,
+                     const std::string& description = "");
+// Throws ParseError naming the file and line for a damaged, truncated, foreign or newer file.
+GpLatentModel loadGpModelFile(const std::string& path, std::string* description = nullptr);
+
+}  // namespace motionlab

@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# End-to-end cases for the GP verbs of motionlab-cli. Usage: gp_cases.sh CLI CASE
+set -uo pipefail
+cli="$1"; case="$2"
+work="$(mktemp -d)"; trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL [$case]: $*"; exit 1; }
+run() {
+  local expected="$1"; shift
+  "$cli" "$@" >"$work/out" 2>"$work/err"; local code=$?
+  out="$(cat "$work/out")"; err="$(cat "$work/err")"
+  [ "$code" -eq "$expected" ] || fail "'$*' exited $code, expected $expected; stderr: $err"
+}
+contains() { grep -qE -- "$2" <<<"$1" || fail "expected /$2/ in: $1"; }
+
+case "$case" in
+  train-reconstruct)
+    run 0 train --model vgpds --data cmu35 --latent 4 --inducing 20 --iters 6 --out "$work/v.model"
+    contains "$out" "^iterations +[0-9]+"; contains "$out" "^saved +"; [ -s "$work/v.model" ] || fail "no model file"
+    head -1 "$work/v.model" | grep -q "^motionlab-gp-model 1$" || fail "model header"
+    run 0 reconstruct --model "$work/v.model" --data cmu35 --missing leg --iters 3 --out "$work/leg.csv"
+    contains "$out" "^SC [0-9]+\.[0-9]+$"; contains "$out" "^RA [0-9]+\.[0-9]+$"
+    [ "$(wc -l <"$work/leg.csv")" -eq 63 ] || fail "prediction CSV: 1 + 62 lines"
+    head -1 "$work/leg.csv" | grep -q "^ang:rfemur.rx," || fail "prediction header: $(head -1 "$work/leg.csv")"
+    run 0 train --model gplvm --data cmu35 --latent 3 --inducing 15 --iters 4 --out "$work/g.model"
+    run 0 reconstruct --model "$work/g.model" --data cmu35 --missing body --iters 2 --out "$work/body.csv"
+    [ "$(head -1 "$work/body.csv" | tr ',' '\n' | wc -l)" -eq 30 ] || fail "body block has 30 columns"
+    ;;
+  bad-options)
+    run 2 train --model vgpds --data cmu35 --latent 0 --out "$work/x.model"; contains "$err" "--latent 0"
+    run 2 train --model vgpds --data cmu35 --inducing 5000 --out "$work/x.model"; contains "$err" "exceed the 2613 training rows"
+    run 2 train --model vgpds --data cmu35 --time-kernel cubic --out "$work/x.model"; contains "$err" "not one of"
+    run 2 train --model bgplvm --data cmu35 --kernel wiggly --iters 1 --out "$work/x.model"; contains "$err" "wiggly"
+    run 2 train --model vgpds --data mnist --out "$work/x.model"
+    [ ! -e "$work/x.model" ] || fail "a refused training left a model file"
+    printf 'motionlab-gp-model 7\n' >"$work/new.model"
+    run 1 reconstruct --model "$work/new.model" --data cmu35 --missing leg --out "$work/p.csv"; contains "$err" "newer"
+    run 2 reconstruct --model "$work/new.model" --data cmu35 --missing arm --out "$work/p.csv"
+    run 2 reconstruct --model "$work/new.model" --data cmu35 --missing leg --variant decoupled --out "$work/p.csv"
+    [ ! -e "$work/p.csv" ] || fail "a failed reconstruction left a file"
+    run 2 reproduce cmu35 --methods nn,magic; contains "$err" "unknown method 'magic'"
+    ;;
+  reproduce-quick)
+    run 0 reproduce cmu35 --methods nn,nn-scaled,gplvm3,bgplvm,vgpds-rbf --quick --json "$work/r.json" --predictions "$work/p"
+    contains "$out" "QUICK RUN"; contains "$out" "^nn +13\.498 +4\.444 +20\.856 +2\.622"
+    for m in nn nn-scaled gplvm3 bgplvm vgpds-rbf; do
+      [ "$(wc -l <"$work/p/${m}_leg.csv")" -eq 63 ] || fail "$m leg predictions"
+      [ -s "$work/p/${m}_body.csv" ] || fail "$m body predictions"
+    done
+    grep -q '"method": "vgpds-rbf"' "$work/r.json" || fail "json"
+    # The sparse GP-LVM row beats nearest neighbour on the leg block even in the quick run.
+    # (The quick VGPDS row does not, and is not asserted: see docs/BENCHMARKS.md.)
+    gplvm_leg=$(awk '$1=="gplvm3"{print $2}' <<<"$out"); nn_leg=$(awk '$1=="nn"{print $2}' <<<"$out")
+    awk -v a="$gplvm_leg" -v b="$nn_leg" 'BEGIN{exit !(a < b)}' || fail "gplvm3 leg SC $gplvm_leg not below NN $nn_leg"
+    ;;
+  *) fail "unknown case" ;;
+esac
+echo "ok [$case]"

@@ -1,0 +1,95 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "io/gp_model_file.h"
+#include "io/parse_error.h"
+
+using namespace motionlab;
+
+namespace {
+
+GpLatentModel trainedModel(LatentModelKind kind) {
+  std::mt19937 generator(11);
+  std::normal_distribution<double> normal;
+  const int n = 24, d = 4;
+  Eigen::MatrixXd Y(n, d);
+  Eigen::VectorXd times(n);
+  for (int i = 0; i < n; ++i) {
+    times(i) = 0.05 * (i % 12);
+    for (int c = 0; c < d; ++c) Y(i, c) = std::sin(0.3 * i + c) + 0.05 * normal(generator);
+  }
+  GpTrainingOptions options;
+  options.kind = kind;
+  options.latentDim = 2;
+  options.inducing = 6;
+  options.iterations = 15;
+  options.fixedBetaIterations = 5;
+  GpLatentModel model(Y, {RowRange{0, 12}, RowRange{12, 24}}, times, options);
+  model.fit();
+  return model;
+}
+
+std::string temp(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("motionlab_gp_" + name)).string();
+}
+
+}  // namespace
+
+TEST(GpModelFile, RoundTripGivesIdenticalBoundsAndPredictions) {
+  for (LatentModelKind kind :
+       {LatentModelKind::Gplvm, LatentModelKind::BayesianGplvm, LatentModelKind::Vgpds}) {
+    const GpLatentModel model = trainedModel(kind);
+    const std::string path = temp(latentModelName(kind) + ".model");
+    saveGpModelFile(path, model, "unit test\nwith a line break");
+    std::string description;
+    const GpLatentModel loaded = loadGpModelFile(path, &description);
+    EXPECT_EQ(description, "unit test with a line break");
+    EXPECT_EQ(loaded.kind(), kind);
+    EXPECT_EQ(loaded.trainedIterations(), model.trainedIterations());
+    EXPECT_EQ(loaded.bound(), model.bound()) << latentModelName(kind);
+    Eigen::MatrixXd test = model.trainingData().topRows(12);
+    for (int r = 6; r < 12; ++r) test(r, 2) = std::nan("");
+    const Eigen::VectorXd times = model.times().head(12);
+    const Reconstruction a = model.reconstruct(test, times, 5),
+                         b = loaded.reconstruct(test, times, 5);
+    EXPECT_EQ(a.filled, b.filled) << latentModelName(kind);
+    std::filesystem::remove(path);
+  }
+}
+
+TEST(GpModelFile, DamagedForeignAndNewerFilesGiveClearErrors) {
+  const GpLatentModel model = trainedModel(LatentModelKind::Vgpds);
+  const std::string path = temp("good.model");
+  saveGpModelFile(path, model);
+  std::ifstream in(path);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  auto expectError = [&](const std::string& content, const std::string& fragment) {
+    const std::string bad = temp("bad.model");
+    std::ofstream(bad) << content;
+    try {
+      loadGpModelFile(bad);
+      ADD_FAILURE() << "no error for " << fragment;
+    } catch (const ParseError& error) {
+      EXPECT_NE(std::string(error.what()).find("motionlab_gp_bad.model"), std::string::npos)
+          << error.what();
+      EXPECT_NE(std::string(error.what()).find(fragment), std::string::npos) << error.what();
+    }
+    std::filesystem::remove(bad);
+  };
+  expectError(text.substr(0, text.size() / 2), "");  // truncated
+  expectError("motionlab-gp-model 2\n" + text.substr(text.find('\n') + 1), "newer");
+  expectError("hello\n", "not a MotionLab GP model file");
+  std::string nan = text;
+  const size_t beta = nan.find("\nbeta ") + 6;
+  nan.replace(beta, nan.find('\n', beta) - beta, "nan");
+  expectError(nan, "not a finite number");
+  EXPECT_THROW(loadGpModelFile(temp("does-not-exist.model")), ParseError);
+  std::filesystem::remove(path);
+}

@@ -1,0 +1,577 @@
+#include "widgets/training_dashboard.h"
+
+#include <qcustomplot.h>
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFile>
+#include <QFileDialog>
+#include <QFormLayout>
+#include <QFutureWatcher>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QStackedWidget>
+#include <QTextStream>
+#include <QThread>
+#include <QVBoxLayout>
+#include <QtConcurrent/QtConcurrentRun>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "core/ais.h"
+#include "core/crbm.h"
+#include "core/dataset.h"
+#include "core/progress.h"
+#include "widgets/training_worker.h"
+
+namespace motionlab {
+
+namespace {
+
+QSpinBox* spinBox(int minimum, int maximum, int value, const QString& name) {
+  auto* box = new QSpinBox;
+  box->setRange(minimum, maximum);
+  box->setValue(value);
+  box->setObjectName(name);
+  return box;
+}
+
+void stylePlot(QCustomPlot* plot, const QString& title) {
+  plot->setMinimumHeight(150);
+  plot->plotLayout()->insertRow(0);
+  auto* heading = new QCPTextElement(plot, title, QFont(plot->font().family(), 9, QFont::Bold));
+  plot->plotLayout()->addElement(0, 0, heading);
+  plot->legend->setFont(QFont(plot->font().family(), 8));
+  plot->axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignTop | Qt::AlignRight);
+  plot->setInteractions(QCP::iRangeDrag | QCP::iRangeZoom);
+}
+
+QCPGraph* addGraph(QCustomPlot* plot, const QString& name, const QColor& colour,
+                   QCPAxis* valueAxis = nullptr) {
+  QCPGraph* graph = plot->addGraph(plot->xAxis, valueAxis ? valueAxis : plot->yAxis);
+  graph->setName(name);
+  graph->setPen(QPen(colour, 1.6));
+  return graph;
+}
+
+QCPGraph* graphNamed(QCustomPlot* plot, const QString& name) {
+  for (int i = 0; i < plot->graphCount(); ++i)
+    if (plot->graph(i)->name() == name) return plot->graph(i);
+  return nullptr;
+}
+
+// -inf (an AIS band edge below zero weight) and NaN are gaps in a plot.
+double plottable(double value) {
+  return std::isfinite(value) ? value : std::numeric_limits<double>::quiet_NaN();
+}
+
+double finiteMean(const Eigen::VectorXd& values) {
+  double sum = 0.0;
+  int count = 0;
+  for (Eigen::Index i = 0; i < values.size(); ++i)
+    if (std::isfinite(values(i))) {
+      sum += values(i);
+      ++count;
+    }
+  return count > 0 ? sum / count : std::numeric_limits<double>::quiet_NaN();
+}
+
+}  // namespace
+
+TrainingDashboard::TrainingDashboard(QWidget* parent) : QWidget(parent) {
+  qRegisterMetaType<GpSnapshot>();
+  qRegisterMetaType<CrbmEpochUpdate>();
+  qRegisterMetaType<AisUpdate>();
+  buildForm();
+  buildPlots();
+  preparePlots(settings().family);
+  updateButtons();
+}
+
+TrainingDashboard::~TrainingDashboard() {
+  if (aisCancel_) aisCancel_->requestCancel();
+  if (worker_) {
+    disconnect(worker_, nullptr, this, nullptr);
+    disconnect(thread_, nullptr, nullptr, nullptr);
+    worker_->requestCancel();
+    thread_->quit();
+    thread_->wait();
+    delete worker_;
+    delete thread_;
+  }
+}
+
+void TrainingDashboard::buildForm() {
+  model_ = new QComboBox;
+  model_->setObjectName("modelCombo");
+  for (ModelFamily family :
+       {ModelFamily::Vgpds, ModelFamily::BayesianGplvm, ModelFamily::Gplvm, ModelFamily::Crbm})
+    model_->addItem(modelFamilyName(family), static_cast<int>(family));
+  sequences_ = spinBox(0, 1000, 0, "sequencesSpin");
+  sequences_->setSpecialValueText(tr("all"));
+  sequences_->setToolTip(tr("Train on the first N training sequences (all: the whole set)"));
+
+  const TrainingSettings defaults;
+  auto* gpPage = new QWidget;
+  auto* gpForm = new QFormLayout(gpPage);
+  gpForm->setContentsMargins(0, 0, 0, 0);
+  latentDim_ = spinBox(1, 30, defaults.latentDim, "latentDimSpin");
+  inducing_ = spinBox(1, 2000, defaults.inducing, "inducingSpin");
+  iterations_ = spinBox(1, 100000, defaults.iterations, "iterationsSpin");
+  chunk_ = spinBox(1, 1000, defaults.chunkIterations, "chunkSpin");
+  chunk_->setToolTip(tr("Iterations between live updates of the plots and the latent view"));
+  gpForm->addRow(tr("Latent dimensions Q"), latentDim_);
+  gpForm->addRow(tr("Inducing points M"), inducing_);
+  gpForm->addRow(tr("Iterations"), iterations_);
+  gpForm->addRow(tr("Update every"), chunk_);
+
+  auto* crbmPage = new QWidget;
+  auto* crbmForm = new QFormLayout(crbmPage);
+  crbmForm->setContentsMargins(0, 0, 0, 0);
+  order_ = spinBox(1, 30, defaults.order, "orderSpin");
+  hidden_ = spinBox(1, 5000, defaults.hidden, "hiddenSpin");
+  cdSteps_ = spinBox(1, 100, defaults.cdSteps, "cdStepsSpin");
+  persistent_ = new QCheckBox(tr("persistent chains (PCD)"));
+  persistent_->setObjectName("persistentCheck");
+  persistent_->setChecked(defaults.persistent);
+  epochs_ = spinBox(1, 100000, defaults.epochs, "epochsSpin");
+  learningRate_ = new QDoubleSpinBox;
+  learningRate_->setObjectName("learningRateSpin");
+  learningRate_->setDecimals(5);
+  learningRate_->setRange(1e-5, 1.0);
+  learningRate_->setSingleStep(1e-4);
+  learningRate_->setValue(defaults.learningRate);
+  aisEveryBox_ = spinBox(0, 10000, defaults.aisEveryEpochs, "aisEverySpin");
+  aisEveryBox_->setSpecialValueText(tr("never"));
+  aisEveryBox_->setSuffix(tr(" epochs"));
+  aisEveryBox_->setToolTip(
+      tr("Estimate the held-out log-likelihood by AIS (%1 chains) in the background")
+          .arg(defaults.aisChains));
+  crbmForm->addRow(tr("Order"), order_);
+  crbmForm->addRow(tr("Hidden units"), hidden_);
+  crbmForm->addRow(tr("CD-k steps"), cdSteps_);
+  crbmForm->addRow(QString(), persistent_);
+  crbmForm->addRow(tr("Epochs"), epochs_);
+  crbmForm->addRow(tr("Learning rate"), learningRate_);
+  crbmForm->addRow(tr("AIS every"), aisEveryBox_);
+
+  pages_ = new QStackedWidget;
+  pages_->addWidget(gpPage);
+  pages_->addWidget(crbmPage);
+  connect(model_, &QComboBox::currentIndexChanged, this, [this] {
+    const auto family = static_cast<ModelFamily>(model_->currentData().toInt());
+    pages_->setCurrentIndex(isGpFamily(family) ? 0 : 1);
+    if (!isRunning()) preparePlots(family);
+  });
+
+  startButton_ = new QPushButton(tr("Start"));
+  startButton_->setObjectName("startButton");
+  pauseButton_ = new QPushButton(tr("Pause"));
+  pauseButton_->setObjectName("pauseButton");
+  resumeButton_ = new QPushButton(tr("Resume"));
+  resumeButton_->setObjectName("resumeButton");
+  cancelButton_ = new QPushButton(tr("Cancel"));
+  cancelButton_->setObjectName("cancelButton");
+  connect(startButton_, &QPushButton::clicked, this, &TrainingDashboard::start);
+  connect(pauseButton_, &QPushButton::clicked, this, &TrainingDashboard::pause);
+  connect(resumeButton_, &QPushButton::clicked, this, &TrainingDashboard::resume);
+  connect(cancelButton_, &QPushButton::clicked, this, &TrainingDashboard::cancel);
+  pngButton_ = new QPushButton(tr("Export PNG…"));
+  pngButton_->setObjectName("pngButton");
+  csvButton_ = new QPushButton(tr("Export CSV…"));
+  csvButton_->setObjectName("csvButton");
+  connect(pngButton_, &QPushButton::clicked, this, &TrainingDashboard::exportPngInteractive);
+  connect(csvButton_, &QPushButton::clicked, this, &TrainingDashboard::exportCsvInteractive);
+
+  progress_ = new QProgressBar;
+  progress_->setObjectName("trainingProgress");
+  progress_->setRange(0, 1);
+  progress_->setValue(0);
+  status_ = new QLabel(tr("Open a data set to train on it."));
+  status_->setObjectName("trainingStatus");
+  status_->setWordWrap(true);
+
+  auto* common = new QFormLayout;
+  common->setContentsMargins(0, 0, 0, 0);
+  common->addRow(tr("Model"), model_);
+  common->addRow(tr("Sequences"), sequences_);
+  auto* buttons = new QHBoxLayout;
+  buttons->addWidget(startButton_);
+  buttons->addWidget(pauseButton_);
+  buttons->addWidget(resumeButton_);
+  buttons->addWidget(cancelButton_);
+  auto* exports = new QHBoxLayout;
+  exports->addWidget(pngButton_);
+  exports->addWidget(csvButton_);
+
+  auto* layout = new QVBoxLayout(this);
+  layout->addLayout(common);
+  layout->addWidget(pages_);
+  layout->addLayout(buttons);
+  layout->addWidget(progress_);
+  layout->addWidget(status_);
+  plotArea_ = new QWidget;
+  layout->addWidget(plotArea_, 1);
+  layout->addLayout(exports);
+}
+
+void TrainingDashboard::buildPlots() {
+  objectivePlot_ = new QCustomPlot;
+  objectivePlot_->setObjectName("objectivePlot");
+  detailPlot_ = new QCustomPlot;
+  detailPlot_->setObjectName("detailPlot");
+  ratePlot_ = new QCustomPlot;
+  ratePlot_->setObjectName("ratePlot");
+  auto* layout = new QVBoxLayout(plotArea_);
+  layout->setContentsMargins(0, 0, 0, 0);
+  layout->addWidget(objectivePlot_, 3);
+  layout->addWidget(detailPlot_, 3);
+  layout->addWidget(ratePlot_, 2);
+  stylePlot(objectivePlot_, tr("Objective"));
+  stylePlot(detailPlot_, tr("Details"));
+  stylePlot(ratePlot_, tr("Speed"));
+}
+
+// Empties the plots and sets them up for this model family.
+void TrainingDashboard::preparePlots(ModelFamily family) {
+  for (QCustomPlot* plot : {objectivePlot_, detailPlot_, ratePlot_}) {
+    plot->clearPlottables();
+    plot->yAxis2->setVisible(false);
+    plot->legend->setVisible(false);
+  }
+  ardBars_ = nullptr;
+  auto setTitle = [](QCustomPlot* plot, const QString& title) {
+    if (auto* heading = qobject_cast<QCPTextElement*>(plot->plotLayout()->element(0, 0)))
+      heading->setText(title);
+  };
+  if (isGpFamily(family)) {
+    setTitle(objectivePlot_, tr("Variational lower bound"));
+    objectivePlot_->xAxis->setLabel(tr("bound evaluation"));
+    objectivePlot_->yAxis->setLabel(tr("bound"));
+    addGraph(objectivePlot_, tr("bound"), QColor(31, 119, 180));
+    setTitle(detailPlot_, tr("ARD weights (inverse squared lengthscales)"));
+    detailPlot_->xAxis->setLabel(tr("latent dimension"));
+    detailPlot_->yAxis->setLabel(tr("weight"));
+    ardBars_ = new QCPBars(detailPlot_->xAxis, detailPlot_->yAxis);
+    ardBars_->setName(tr("ARD weight"));
+    ardBars_->setPen(QPen(QColor(44, 100, 44)));
+    ardBars_->setBrush(QColor(44, 160, 44, 170));
+    ardBars_->setWidth(0.7);
+    setTitle(ratePlot_, tr("Iterations per second"));
+    ratePlot_->xAxis->setLabel(tr("iteration"));
+    ratePlot_->yAxis->setLabel(tr("it/s"));
+    addGraph(ratePlot_, tr("iterations per second"), QColor(120, 120, 120));
+  } else {
+    setTitle(objectivePlot_, tr("Reconstruction error and free energies"));
+    objectivePlot_->xAxis->setLabel(tr("epoch"));
+    objectivePlot_->yAxis->setLabel(tr("reconstruction error"));
+    objectivePlot_->yAxis2->setLabel(tr("mean free energy"));
+    objectivePlot_->yAxis2->setVisible(true);
+    addGraph(objectivePlot_, tr("reconstruction error"), QColor(31, 119, 180));
+    addGraph(objectivePlot_, tr("train free energy"), QColor(214, 39, 40), objectivePlot_->yAxis2);
+    addGraph(objectivePlot_, tr("held-out free energy"), QColor(255, 127, 14),
+             objectivePlot_->yAxis2);
+    objectivePlot_->legend->setVisible(true);
+    setTitle(detailPlot_, tr("Held-out log-likelihood per frame (AIS, ±3σ)"));
+    detailPlot_->xAxis->setLabel(tr("epoch"));
+    detailPlot_->yAxis->setLabel(tr("log p(v_t | history)"));
+    QCPGraph* low = addGraph(detailPlot_, tr("AIS low"), QColor(148, 103, 189, 120));
+    QCPGraph* high = addGraph(detailPlot_, tr("AIS high"), QColor(148, 103, 189, 120));
+    high->setBrush(QColor(148, 103, 189, 60));
+    high->setChannelFillGraph(low);
+    QCPGraph* mean = addGraph(detailPlot_, tr("AIS mean"), QColor(148, 103, 189));
+    mean->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssDisc, 6));
+    setTitle(ratePlot_, tr("Epochs per second"));
+    ratePlot_->xAxis->setLabel(tr("epoch"));
+    ratePlot_->yAxis->setLabel(tr("epochs/s"));
+    addGraph(ratePlot_, tr("epochs per second"), QColor(120, 120, 120));
+  }
+  for (QCustomPlot* plot : {objectivePlot_, detailPlot_, ratePlot_})
+    plot->replot(QCustomPlot::rpQueuedReplot);
+}
+
+void TrainingDashboard::setDataset(std::shared_ptr<const Dataset> dataset) {
+  dataset_ = std::move(dataset);
+  if (!isRunning())
+    status_->setText(dataset_ ? tr("Ready to train on %1 (%2 sequences).")
+                                    .arg(QString::fromStdString(dataset_->name))
+                                    .arg(dataset_->sequences.size())
+                              : tr("Open a data set to train on it."));
+  updateButtons();
+}
+
+TrainingSettings TrainingDashboard::settings() const {
+  TrainingSettings s = base_;  // what the form has no field for
+  s.family = static_cast<ModelFamily>(model_->currentData().toInt());
+  s.maxSequences = sequences_->value();
+  s.latentDim = latentDim_->value();
+  s.inducing = inducing_->value();
+  s.iterations = iterations_->value();
+  s.fixedBetaIterations = std::min(base_.fixedBetaIterations, s.iterations / 2);
+  s.chunkIterations = chunk_->value();
+  s.order = order_->value();
+  s.hidden = hidden_->value();
+  s.cdSteps = cdSteps_->value();
+  s.persistent = persistent_->isChecked();
+  s.epochs = epochs_->value();
+  s.learningRate = learningRate_->value();
+  s.aisEveryEpochs = aisEveryBox_->value();
+  return s;
+}
+
+void TrainingDashboard::setSettings(const TrainingSettings& s) {
+  base_ = s;
+  model_->setCurrentIndex(model_->findData(static_cast<int>(s.family)));
+  sequences_->setValue(s.maxSequences);
+  latentDim_->setValue(s.latentDim);
+  inducing_->setValue(s.inducing);
+  iterations_->setValue(s.iterations);
+  chunk_->setValue(s.chunkIterations);
+  order_->setValue(s.order);
+  hidden_->setValue(s.hidden);
+  cdSteps_->setValue(s.cdSteps);
+  persistent_->setChecked(s.persistent);
+  epochs_->setValue(s.epochs);
+  learningRate_->setValue(s.learningRate);
+  aisEveryBox_->setValue(s.aisEveryEpochs);
+}
+
+bool TrainingDashboard::isAisRunning() const { return aisRunning_ > 0; }
+
+void TrainingDashboard::updateButtons() {
+  const bool running = isRunning();
+  startButton_->setEnabled(!running && dataset_ != nullptr);
+  pauseButton_->setEnabled(running && !paused_ && !cancelling_);
+  resumeButton_->setEnabled(running && paused_ && !cancelling_);
+  cancelButton_->setEnabled(running && !cancelling_);
+  model_->setEnabled(!running);
+  sequences_->setEnabled(!running);
+  pages_->setEnabled(!running);
+}
+
+void TrainingDashboard::start() {
+  if (isRunning() || !dataset_) return;
+  const TrainingSettings s = settings();
+  runningFamily_ = s.family;
+  evaluations_ = 0;
+  aisEvery_ = s.aisEveryEpochs;
+  paused_ = false;
+  cancelling_ = false;
+  aisCancel_ = std::make_shared<CancellableObserver>();
+  preparePlots(s.family);
+  progress_->setRange(0, isGpFamily(s.family) ? s.iterations : s.epochs);
+  progress_->setValue(0);
+
+  thread_ = new QThread;
+  thread_->setObjectName("training");
+  worker_ = new TrainingWorker(s, dataset_);
+  worker_->moveToThread(thread_);
+  connect(thread_, &QThread::started, worker_, &TrainingWorker::run);
+  connect(thread_, &QThread::finished, worker_, &QObject::deleteLater);
+  connect(thread_, &QThread::finished, thread_, &QObject::deleteLater);
+  connect(worker_, &TrainingWorker::gpSnapshot, this, &TrainingDashboard::onGpSnapshot);
+  connect(worker_, &TrainingWorker::crbmEpoch, this, &TrainingDashboard::onCrbmEpoch);
+  connect(worker_, &TrainingWorker::statusMessage, status_, &QLabel::setText);
+  connect(worker_, &TrainingWorker::paused, this, [this] { status_->setText(tr("Paused.")); });
+  connect(worker_, &TrainingWorker::resumed, this, [this] { status_->setText(tr("Resumed.")); });
+  connect(worker_, &TrainingWorker::finished, this, &TrainingDashboard::onFinished);
+  thread_->start(QThread::LowPriority);
+  status_->setText(tr("Starting %1…").arg(modelFamilyName(s.family)));
+  updateButtons();
+  emit trainingStarted(s.family);
+}
+
+void TrainingDashboard::pause() {
+  if (!worker_ || paused_) return;
+  worker_->requestPause();
+  paused_ = true;
+  status_->setText(isGpFamily(runningFamily_) ? tr("Pausing after this chunk…")
+                                              : tr("Pausing after this epoch…"));
+  updateButtons();
+}
+
+void TrainingDashboard::resume() {
+  if (!worker_ || !paused_) return;
+  worker_->requestResume();
+  paused_ = false;
+  updateButtons();
+}
+
+void TrainingDashboard::cancel() {
+  if (!worker_ || cancelling_) return;
+  worker_->requestCancel();
+  if (aisCancel_) aisCancel_->requestCancel();
+  cancelling_ = true;
+  status_->setText(tr("Cancelling…"));
+  updateButtons();
+}
+
+void TrainingDashboard::onGpSnapshot(const GpSnapshot& snapshot) {
+  if (QCPGraph* bound = graphNamed(objectivePlot_, tr("bound"))) {
+    for (double value : snapshot.newBounds) bound->addData(evaluations_++, value);
+    objectivePlot_->rescaleAxes();
+    objectivePlot_->replot(QCustomPlot::rpQueuedReplot);
+  }
+  if (ardBars_ && snapshot.ardWeights.size() > 0) {
+    QVector<double> keys, values;
+    for (Eigen::Index q = 0; q < snapshot.ardWeights.size(); ++q) {
+      keys << static_cast<double>(q + 1);
+      values << snapshot.ardWeights(q);
+    }
+    ardBars_->setData(keys, values);
+    detailPlot_->rescaleAxes();
+    detailPlot_->xAxis->setRange(0.3, snapshot.ardWeights.size() + 0.7);
+    detailPlot_->yAxis->setRangeLower(0.0);
+    detailPlot_->replot(QCustomPlot::rpQueuedReplot);
+  }
+  if (snapshot.iteration > 0 && snapshot.iterationsPerSecond > 0) {
+    ratePlot_->graph(0)->addData(snapshot.iteration, snapshot.iterationsPerSecond);
+    ratePlot_->rescaleAxes();
+    ratePlot_->yAxis->setRangeLower(0.0);
+    ratePlot_->replot(QCustomPlot::rpQueuedReplot);
+  }
+  progress_->setValue(snapshot.iteration);
+  if (!snapshot.newBounds.empty() && !paused_ && !cancelling_)
+    status_->setText(tr("Iteration %1 of %2: bound %3, %4 it/s")
+                         .arg(snapshot.iteration)
+                         .arg(snapshot.totalIterations)
+                         .arg(snapshot.newBounds.back(), 0, 'f', 1)
+                         .arg(snapshot.iterationsPerSecond, 0, 'g', 3));
+  emit gpSnapshot(snapshot);
+}
+
+void TrainingDashboard::onCrbmEpoch(const CrbmEpochUpdate& update) {
+  objectivePlot_->graph(0)->addData(update.epoch, plottable(update.reconstructionError));
+  objectivePlot_->graph(1)->addData(update.epoch, plottable(update.trainFreeEnergy));
+  objectivePlot_->graph(2)->addData(update.epoch, plottable(update.heldOutFreeEnergy));
+  objectivePlot_->rescaleAxes();
+  objectivePlot_->replot(QCustomPlot::rpQueuedReplot);
+  ratePlot_->graph(0)->addData(update.epoch, update.epochsPerSecond);
+  ratePlot_->rescaleAxes();
+  ratePlot_->yAxis->setRangeLower(0.0);
+  ratePlot_->replot(QCustomPlot::rpQueuedReplot);
+  progress_->setValue(update.epoch);
+  if (!paused_ && !cancelling_)
+    status_->setText(tr("Epoch %1 of %2: reconstruction error %3, %4 epochs/s")
+                         .arg(update.epoch)
+                         .arg(update.totalEpochs)
+                         .arg(update.reconstructionError, 0, 'g', 4)
+                         .arg(update.epochsPerSecond, 0, 'g', 3));
+  const bool due =
+      aisEvery_ > 0 && (update.epoch % aisEvery_ == 0 || update.epoch == update.totalEpochs);
+  if (due && update.data && !update.data->heldOut.empty()) startAis(update);
+  emit crbmEpoch(update);
+}
+
+// A quick AIS estimate on a copy of the model, on the thread pool, one at a time: an epoch
+// that falls due while an estimate is still running is skipped.
+void TrainingDashboard::startAis(const CrbmEpochUpdate& update) {
+  if (aisRunning_ > 0) return;
+  ++aisRunning_;
+  const TrainingSettings s = settings();
+  AisOptions options;
+  options.chains = s.aisChains;
+  options.betas = aisSchedule(s.aisTransitions);
+  options.seed = static_cast<std::uint64_t>(update.epoch);
+  options.threads = 1;  // leave a core to the training and the GUI
+  std::shared_ptr<const Crbm> model = update.model;
+  std::shared_ptr<const TrainingData> data = update.data;
+  std::shared_ptr<CancellableObserver> cancel = aisCancel_;
+  const int epoch = update.epoch;
+  auto* watcher = new QFutureWatcher<AisUpdate>(this);
+  connect(watcher, &QFutureWatcher<AisUpdate>::finished, this, [this, watcher] {
+    const AisUpdate result = watcher->result();
+    watcher->deleteLater();
+    --aisRunning_;
+    if (!std::isfinite(result.meanLogLikelihood)) return;  // cancelled
+    detailPlot_->graph(0)->addData(result.epoch, plottable(result.low));
+    detailPlot_->graph(1)->addData(result.epoch, plottable(result.high));
+    detailPlot_->graph(2)->addData(result.epoch, result.meanLogLikelihood);
+    detailPlot_->rescaleAxes();
+    detailPlot_->xAxis->setRange(0, std::max(1.0, detailPlot_->xAxis->range().upper + 1));
+    detailPlot_->replot(QCustomPlot::rpQueuedReplot);
+    emit aisUpdated(result);
+  });
+  watcher->setFuture(QtConcurrent::run([model, data, cancel, options, epoch]() -> AisUpdate {
+    const auto begin = std::chrono::steady_clock::now();
+    AisUpdate result;
+    result.epoch = epoch;
+    result.meanLogLikelihood = std::numeric_limits<double>::quiet_NaN();
+    try {
+      const CrbmLogLikelihood ll = crbmLogLikelihood(*model, data->heldOut, options, cancel.get());
+      if (ll.cancelled) return result;
+      result.meanLogLikelihood = ll.meanLogLikelihood;
+      result.low = finiteMean(ll.low);
+      result.high = finiteMean(ll.high);
+    } catch (const std::exception&) {
+      return result;
+    }
+    result.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+    return result;
+  }));
+}
+
+void TrainingDashboard::onFinished(bool cancelled, const QString& error) {
+  thread_->quit();  // worker and thread delete themselves once the thread has ended
+  worker_ = nullptr;
+  thread_ = nullptr;
+  paused_ = false;
+  cancelling_ = false;
+  if (!error.isEmpty())
+    status_->setText(tr("Training failed: %1").arg(error));
+  else if (cancelled)
+    status_->setText(tr("Cancelled after %1.").arg(progress_->value()));
+  else
+    status_->setText(tr("Finished %1.").arg(modelFamilyName(runningFamily_)));
+  updateButtons();
+  emit trainingFinished(cancelled, error);
+}
+
+bool TrainingDashboard::exportPng(const QString& path) {
+  return plotArea_->grab().save(path, "PNG");
+}
+
+bool TrainingDashboard::exportCsv(const QString& path) const {
+  QFile file(path);
+  if (!file.open(QIODevice::WriteOnly | QIODevice::Text | QIODevice::Truncate)) return false;
+  QTextStream out(&file);
+  out << "series,x,y\n";
+  for (QCustomPlot* plot : {objectivePlot_, detailPlot_, ratePlot_}) {
+    for (int i = 0; i < plot->plottableCount(); ++i) {
+      QCPAbstractPlottable* plottableItem = plot->plottable(i);
+      const QString name =
+          QString(plottableItem->name()).replace(QLatin1Char(','), QLatin1Char(';'));
+      if (auto* graph = qobject_cast<QCPGraph*>(plottableItem)) {
+        for (auto it = graph->data()->constBegin(); it != graph->data()->constEnd(); ++it)
+          out << name << ',' << QString::number(it->key, 'g', 10) << ','
+              << QString::number(it->value, 'g', 10) << '\n';
+      } else if (auto* bars = qobject_cast<QCPBars*>(plottableItem)) {
+        for (auto it = bars->data()->constBegin(); it != bars->data()->constEnd(); ++it)
+          out << name << ',' << QString::number(it->key, 'g', 10) << ','
+              << QString::number(it->value, 'g', 10) << '\n';
+      }
+    }
+  }
+  out.flush();
+  return file.error() == QFileDevice::NoError;
+}
+
+void TrainingDashboard::exportPngInteractive() {
+  const QString path = QFileDialog::getSaveFileName(
+      this, tr("Export plots"), QStringLiteral("training.png"), tr("PNG image (*.png)"));
+  if (!path.isEmpty() && !exportPng(path)) status_->setText(tr("Cannot write %1").arg(path));
+}
+
+void TrainingDashboard::exportCsvInteractive() {
+  const QString path = QFileDialog::getSaveFileName(
+      this, tr("Export curves"), QStringLiteral("training.csv"), tr("CSV (*.csv)"));
+  if (!path.isEmpty() && !exportCsv(path)) status_->setText(tr("Cannot write %1").arg(path));
+}
+
+}  // namespace motionlab

@@ -1,0 +1,119 @@
+#pragma once
+// The training dock: pick a model and its settings, start / pause / resume / cancel, and watch
+// live plots (bound or reconstruction error and free energies, ARD weights, speed, the CRBM's
+// AIS held-out log-likelihood with its band). Training runs on a worker thread
+// (training_worker.h); only value types come back.
+#include <QWidget>
+#include <memory>
+
+#include "widgets/training_types.h"
+
+class QCheckBox;
+class QComboBox;
+class QCPBars;
+class QCPGraph;
+class QCustomPlot;
+class QDoubleSpinBox;
+class QLabel;
+class QProgressBar;
+class QPushButton;
+class QSpinBox;
+class QStackedWidget;
+class QThread;
+
+namespace motionlab {
+
+struct Dataset;
+class CancellableObserver;
+class TrainingWorker;
+
+class TrainingDashboard : public QWidget {
+  Q_OBJECT
+
+ public:
+  explicit TrainingDashboard(QWidget* parent = nullptr);
+  // Cancels a run that is under way and waits for its worker thread to end.
+  ~TrainingDashboard() override;
+
+  // The data set the next run trains on (null: Start is disabled).
+  void setDataset(std::shared_ptr<const Dataset> dataset);
+  // The form's values; setSettings fills the form (the model picks its page).
+  TrainingSettings settings() const;
+  void setSettings(const TrainingSettings& settings);
+
+  bool isRunning() const { return worker_ != nullptr; }
+  bool isPaused() const { return paused_; }
+  bool isAisRunning() const;
+
+  // The plots as one PNG; the curves as CSV (series,x,y[,low,high]). False when writing fails.
+  bool exportPng(const QString& path);
+  bool exportCsv(const QString& path) const;
+
+ public slots:
+  void start();
+  void pause();
+  void resume();
+  void cancel();
+
+ signals:
+  void trainingStarted(motionlab::ModelFamily family);
+  void gpSnapshot(const motionlab::GpSnapshot& snapshot);
+  void crbmEpoch(const motionlab::CrbmEpochUpdate& update);
+  void aisUpdated(const motionlab::AisUpdate& update);
+  void trainingFinished(bool cancelled, const QString& error);
+
+ private:
+  void buildForm();
+  void buildPlots();
+  void preparePlots(ModelFamily family);
+  void updateButtons();
+  void onGpSnapshot(const GpSnapshot& snapshot);
+  void onCrbmEpoch(const CrbmEpochUpdate& update);
+  void startAis(const CrbmEpochUpdate& update);
+  void onFinished(bool cancelled, const QString& error);
+  void exportPngInteractive();
+  void exportCsvInteractive();
+
+  std::shared_ptr<const Dataset> dataset_;
+  TrainingSettings base_;
+  TrainingWorker* worker_ = nullptr;
+  QThread* thread_ = nullptr;
+  bool paused_ = false;
+  bool cancelling_ = false;
+  ModelFamily runningFamily_ = ModelFamily::Vgpds;
+  int evaluations_ = 0;
+  int aisEvery_ = 0;
+  std::shared_ptr<CancellableObserver> aisCancel_;
+  int aisRunning_ = 0;
+
+  QComboBox* model_ = nullptr;
+  QSpinBox* sequences_ = nullptr;
+  QStackedWidget* pages_ = nullptr;
+  QSpinBox* latentDim_ = nullptr;
+  QSpinBox* inducing_ = nullptr;
+  QSpinBox* iterations_ = nullptr;
+  QSpinBox* chunk_ = nullptr;
+  QSpinBox* order_ = nullptr;
+  QSpinBox* hidden_ = nullptr;
+  QSpinBox* cdSteps_ = nullptr;
+  QCheckBox* persistent_ = nullptr;
+  QSpinBox* epochs_ = nullptr;
+  QDoubleSpinBox* learningRate_ = nullptr;
+  QSpinBox* aisEveryBox_ = nullptr;
+  QPushButton* startButton_ = nullptr;
+  QPushButton* pauseButton_ = nullptr;
+  QPushButton* resumeButton_ = nullptr;
+  QPushButton* cancelButton_ = nullptr;
+  QPushButton* pngButton_ = nullptr;
+  QPushButton* csvButton_ = nullptr;
+  QProgressBar* progress_ = nullptr;
+  QLabel* status_ = nullptr;
+
+  QWidget* plotArea_ = nullptr;
+  QCustomPlot* objectivePlot_ = nullptr;  // GP bound; CRBM reconstruction and free energies
+  QCustomPlot* detailPlot_ = nullptr;     // GP ARD weights; CRBM AIS estimate
+  QCustomPlot* ratePlot_ = nullptr;       // iterations or epochs per second
+  QCPBars* ardBars_ = nullptr;
+};
+
+}  // namespace motionlab

@@ -1,0 +1,133 @@
+#include "widgets/training_data.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "core/dataset.h"
+
+namespace motionlab {
+
+QString modelFamilyName(ModelFamily family) {
+  switch (family) {
+    case ModelFamily::Vgpds:
+      return QStringLiteral("VGPDS");
+    case ModelFamily::BayesianGplvm:
+      return QStringLiteral("Bayesian GP-LVM");
+    case ModelFamily::Gplvm:
+      return QStringLiteral("GP-LVM");
+    case ModelFamily::Crbm:
+      return QStringLiteral("CRBM");
+  }
+  return {};
+}
+
+bool isGpFamily(ModelFamily family) { return family != ModelFamily::Crbm; }
+
+std::vector<Sequence> TrainingData::sequences() const {
+  std::vector<Sequence> out;
+  out.reserve(ranges.size());
+  for (std::size_t s = 0; s < ranges.size(); ++s) {
+    Sequence sequence;
+    sequence.name = names[s];
+    sequence.frames = rows.middleRows(ranges[s].start, ranges[s].size());
+    if (!labels[s].empty()) sequence.labels = {labels[s]};
+    out.push_back(std::move(sequence));
+  }
+  return out;
+}
+
+namespace {
+
+bool hasLabel(const Sequence& sequence, const char* label) {
+  return std::find(sequence.labels.begin(), sequence.labels.end(), label) != sequence.labels.end();
+}
+
+std::string motionLabel(const Sequence& sequence) {
+  if (hasLabel(sequence, "walk")) return "walk";
+  if (hasLabel(sequence, "jog")) return "jog";
+  return {};
+}
+
+// Raw channels 0, 2 and 4 of a CMU frame are root.TX, root.TZ and root.RY.
+Cmu35RootState rootState(const Eigen::VectorXd& rawFrame) {
+  Cmu35RootState state;
+  state.x = rawFrame(0);
+  state.z = rawFrame(2);
+  state.ryDegrees = rawFrame(4);
+  return state;
+}
+
+}  // namespace
+
+TrainingData prepareTrainingData(const Dataset& dataset, int maxSequences) {
+  std::vector<int> trainIndices, testIndices;
+  const bool labelled = std::any_of(dataset.sequences.begin(), dataset.sequences.end(),
+                                    [](const Sequence& s) { return hasLabel(s, "train"); });
+  for (std::size_t s = 0; s < dataset.sequences.size(); ++s) {
+    const Sequence& sequence = dataset.sequences[s];
+    if (sequence.frames.rows() < 2) continue;
+    if (!labelled || hasLabel(sequence, "train"))
+      trainIndices.push_back(static_cast<int>(s));
+    else if (hasLabel(sequence, "test"))
+      testIndices.push_back(static_cast<int>(s));
+  }
+  if (maxSequences > 0 && static_cast<int>(trainIndices.size()) > maxSequences)
+    trainIndices.resize(static_cast<std::size_t>(maxSequences));
+  if (trainIndices.empty())
+    throw std::invalid_argument(dataset.name + " has no sequence with two or more frames");
+
+  TrainingData data;
+  data.datasetName = dataset.name;
+  data.datasetSequence = trainIndices;
+  std::vector<Sequence> train, test;
+  for (int s : trainIndices) train.push_back(dataset.sequences[static_cast<std::size_t>(s)]);
+  for (int s : testIndices) test.push_back(dataset.sequences[static_cast<std::size_t>(s)]);
+  for (const Sequence& s : train) {
+    data.names.push_back(s.name);
+    data.labels.push_back(motionLabel(s));
+  }
+
+  data.cmu35 = dataset.channelNames == cmu35RawChannelNames();
+  if (data.cmu35) {
+    const Cmu35Gplvm59 representation = toGplvm59(train);
+    data.rows = representation.values;
+    data.ranges = representation.ranges;
+    data.times = representation.times;
+    data.constantChannelValues = representation.constantChannelValues;
+    data.rawFrameOffset = 1;
+    if (!test.empty()) {
+      const Cmu35Gplvm59 held = toGplvm59(test);
+      for (std::size_t s = 0; s < held.ranges.size(); ++s) {
+        Sequence sequence;
+        sequence.name = held.sequenceNames[s];
+        sequence.frames = held.values.middleRows(held.ranges[s].start, held.ranges[s].size());
+        data.heldOut.push_back(std::move(sequence));
+      }
+    }
+    return data;
+  }
+
+  const double step = dataset.frameRate > 0 ? 1.0 / dataset.frameRate : 1.0 / 30.0;
+  int total = 0;
+  for (const Sequence& s : train) total += static_cast<int>(s.frames.rows());
+  data.rows.resize(total, dataset.dimension());
+  data.times.resize(total);
+  int row = 0;
+  for (const Sequence& s : train) {
+    const int n = static_cast<int>(s.frames.rows());
+    data.rows.middleRows(row, n) = s.frames;
+    for (int f = 0; f < n; ++f) data.times(row + f) = f * step;
+    data.ranges.push_back({row, row + n});
+    row += n;
+  }
+  data.heldOut = test;
+  return data;
+}
+
+Eigen::MatrixXd decodeToRaw(const TrainingData& data, const Eigen::MatrixXd& modelRows,
+                            const Eigen::VectorXd& previousRawFrame) {
+  if (!data.cmu35) return modelRows;
+  return fromGplvm59(modelRows, data.constantChannelValues, rootState(previousRawFrame));
+}
+
+}  // namespace motionlab

@@ -1,0 +1,28 @@
+#pragma once
+// From a Dataset to the rows a model trains on, and from model rows back to raw channels.
+// Only calls into core (the CMU-35 59-column representation); no modelling here.
+#include <Eigen/Core>
+
+#include "widgets/training_types.h"
+
+namespace motionlab {
+
+struct Dataset;
+
+// The CMU-35 benchmark (62 CMU channels) becomes the 59-column representation of its
+// sequences labelled "train" (all sequences if none is), with those labelled "test" held out;
+// any other data set is used as it is (times from its frame rate). maxSequences > 0 keeps
+// only the first training sequences. Throws std::invalid_argument when nothing is left.
+TrainingData prepareTrainingData(const Dataset& dataset, int maxSequences = 0);
+
+// Model rows (m x D) of one training sequence back to raw channels (m x raw channels), given
+// the raw frame just before the first row (the CMU-35 representation stores root motion as
+// differences to it; other data ignore it).
+Eigen::MatrixXd decodeToRaw(const TrainingData& data, const Eigen::MatrixXd& modelRows,
+                            const Eigen::VectorXd& previousRawFrame);
+
+// The raw frame (index into the data set's sequence) that row `row` of a training sequence
+// was built from.
+inline int rawFrameOfRow(const TrainingData& data, int row) { return row + data.rawFrameOffset; }
+
+}  // namespace motionlab

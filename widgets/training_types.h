@@ -1,0 +1,109 @@
+#pragma once
+// Value types that cross from the training worker thread to the GUI thread through queued
+// signals. Everything here is copied (or shared immutably): the GUI never touches a model
+// that a worker is still changing.
+#include <Eigen/Core>
+#include <QMetaType>
+#include <QString>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/cmu35_representation.h"
+#include "core/dataset.h"
+
+namespace motionlab {
+
+class GpLatentModel;
+struct Crbm;
+
+enum class ModelFamily { Vgpds, BayesianGplvm, Gplvm, Crbm };
+QString modelFamilyName(ModelFamily family);  // "VGPDS", "Bayesian GP-LVM", ...
+bool isGpFamily(ModelFamily family);
+
+// What the dashboard's form holds. Defaults follow the papers (GP: Q 9, M 100; CRBM: order 3,
+// 150 hidden units, CD-1, persistent chains).
+struct TrainingSettings {
+  ModelFamily family = ModelFamily::Vgpds;
+  int maxSequences = 0;  // the first N training sequences; 0 = all
+  unsigned seed = 1;
+  // GP family
+  int latentDim = 9;
+  int inducing = 100;
+  int iterations = 300;
+  int fixedBetaIterations = 50;
+  int chunkIterations = 5;  // iterations between live updates (and pause points)
+  // CRBM
+  int order = 3;
+  int hidden = 150;
+  int cdSteps = 1;
+  bool persistent = true;
+  int epochs = 100;
+  int batchSize = 100;
+  double learningRate = 1e-3;
+  int aisEveryEpochs = 10;  // 0: no AIS estimate
+  int aisChains = 16;
+  int aisTransitions = 300;
+};
+
+// The data a model is trained on, in the model's representation, with what is needed to map
+// model output back to the raw channels of the data set for the skeleton view.
+struct TrainingData {
+  std::string datasetName;
+  Eigen::MatrixXd rows;              // N x D, all training sequences stacked
+  std::vector<RowRange> ranges;      // rows of each training sequence
+  Eigen::VectorXd times;             // per row
+  std::vector<std::string> names;    // per training sequence
+  std::vector<std::string> labels;   // per training sequence: "walk", "jog" or ""
+  std::vector<int> datasetSequence;  // per training sequence: its index in the Dataset
+  std::vector<Sequence> heldOut;     // model representation (CRBM held-out monitor and AIS)
+  // CMU-35 59-column representation: row r of a sequence is raw frame r + 1.
+  bool cmu35 = false;
+  Eigen::VectorXd constantChannelValues;
+  int rawFrameOffset = 0;  // raw frame of row 0 of each sequence
+
+  int sequenceCount() const { return static_cast<int>(ranges.size()); }
+  // The training sequences as Sequence values (CRBM input).
+  std::vector<Sequence> sequences() const;
+};
+
+// A GP model between two chunks of fitting.
+struct GpSnapshot {
+  int iteration = 0;  // iterations done so far
+  int totalIterations = 0;
+  std::vector<double> newBounds;  // bound after each evaluation of the last chunk
+  double iterationsPerSecond = 0.0;
+  Eigen::MatrixXd means;      // N x Q
+  Eigen::MatrixXd variances;  // N x Q (zeros for the GP-LVM)
+  Eigen::VectorXd ardWeights;
+  double noisePrecision = 0.0;
+  std::shared_ptr<const GpLatentModel> model;  // an immutable copy, for decoding poses
+  std::shared_ptr<const TrainingData> data;
+};
+
+// One CRBM epoch.
+struct CrbmEpochUpdate {
+  int epoch = 0;
+  int totalEpochs = 0;
+  double reconstructionError = 0.0;
+  double trainFreeEnergy = 0.0;
+  double heldOutFreeEnergy = 0.0;  // NaN without held-out data
+  double epochsPerSecond = 0.0;
+  std::shared_ptr<const Crbm> model;  // an immutable copy
+  std::shared_ptr<const TrainingData> data;
+};
+
+// A held-out log-likelihood estimate (AIS), mean per frame with its +/- 3 sigma band.
+struct AisUpdate {
+  int epoch = 0;
+  double meanLogLikelihood = 0.0;
+  double low = 0.0;
+  double high = 0.0;
+  double seconds = 0.0;
+};
+
+}  // namespace motionlab
+
+Q_DECLARE_METATYPE(motionlab::GpSnapshot)
+Q_DECLARE_METATYPE(motionlab::CrbmEpochUpdate)
+Q_DECLARE_METATYPE(motionlab::AisUpdate)

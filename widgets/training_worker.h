@@ -1,0 +1,60 @@
+#pragma once
+// Trains one model off the GUI thread. Lives on a QThread: run() is its whole life. Progress
+// and results leave as value types through (queued) signals; pause, resume and cancel may be
+// called from any thread.
+#include <QObject>
+#include <QString>
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+
+#include "core/progress.h"
+#include "widgets/training_types.h"
+
+namespace motionlab {
+
+struct Dataset;
+
+class TrainingWorker : public QObject {
+  Q_OBJECT
+
+ public:
+  TrainingWorker(const TrainingSettings& settings, std::shared_ptr<const Dataset> dataset);
+  ~TrainingWorker() override;
+
+  // Thread-safe. Pause takes effect between chunks (GP) or epochs (CRBM): the worker then
+  // waits until resumed or cancelled. Cancel also stops a chunk that is under way.
+  void requestPause();
+  void requestResume();
+  void requestCancel();
+
+ public slots:
+  void run();
+
+ signals:
+  void gpSnapshot(const motionlab::GpSnapshot& snapshot);
+  void crbmEpoch(const motionlab::CrbmEpochUpdate& update);
+  void statusMessage(const QString& message);
+  void paused();
+  void resumed();
+  // Emitted last. error is empty unless training threw.
+  void finished(bool cancelled, const QString& error);
+
+ private:
+  void runGp(const std::shared_ptr<const TrainingData>& data);
+  void runCrbm(const std::shared_ptr<const TrainingData>& data);
+  // Blocks while paused; false once cancelled.
+  bool waitWhilePaused();
+
+  class GpObserver;
+  class CrbmObserver;
+
+  TrainingSettings settings_;
+  std::shared_ptr<const Dataset> dataset_;
+  CancellableObserver cancel_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool pauseRequested_ = false;
+};
+
+}  // namespace motionlab
