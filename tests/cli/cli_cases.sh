@@ -6,15 +6,8 @@ cli="$1"; data="$2"; case="$3"
 work="$(mktemp -d)"; trap 'rm -rf "$work"' EXIT
 cmu="$(cd "$data/../.." && pwd)/resources/data/cmu35"
 
-fail() { echo "FAIL [$case]: $*"; exit 1; }
-# run EXPECTED_CODE ARGS...: runs the CLI, keeps stdout/stderr in $out/$err
-run() {
-  local expected="$1"; shift
-  "$cli" "$@" >"$work/out" 2>"$work/err"; local code=$?
-  out="$(cat "$work/out")"; err="$(cat "$work/err")"
-  [ "$code" -eq "$expected" ] || fail "'$*' exited $code, expected $expected; stderr: $err"
-}
-contains() { grep -qE -- "$2" <<<"$1" || fail "expected /$2/ in: $1"; }
+# shellcheck source=common.sh
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
 case "$case" in
   help)

@@ -6,15 +6,8 @@ set -uo pipefail
 cli="$1"; case="$2"
 work="$(mktemp -d)"; trap 'rm -rf "$work"' EXIT
 
-fail() { echo "FAIL [$case]: $*"; exit 1; }
-# run EXPECTED_CODE ARGS...: runs the CLI, keeps stdout/stderr in $out/$err
-run() {
-  local expected="$1"; shift
-  "$cli" "$@" >"$work/out" 2>"$work/err"; local code=$?
-  out="$(cat "$work/out")"; err="$(cat "$work/err")"
-  [ "$code" -eq "$expected" ] || fail "'$*' exited $code, expected $expected; stderr: $err"
-}
-contains() { grep -qE -- "$2" <<<"$1" || fail "expected /$2/ in: $1"; }
+# shellcheck source=common.sh
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 small_crbm() {  # a small CRBM in $work/small.crbm
   run 0 train --model crbm --data cmu35 --order 2 --hidden 20 --epochs 3 --seed 5 --out "$work/small.crbm"
 }

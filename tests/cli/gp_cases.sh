@@ -3,14 +3,8 @@
 set -uo pipefail
 cli="$1"; case="$2"
 work="$(mktemp -d)"; trap 'rm -rf "$work"' EXIT
-fail() { echo "FAIL [$case]: $*"; exit 1; }
-run() {
-  local expected="$1"; shift
-  "$cli" "$@" >"$work/out" 2>"$work/err"; local code=$?
-  out="$(cat "$work/out")"; err="$(cat "$work/err")"
-  [ "$code" -eq "$expected" ] || fail "'$*' exited $code, expected $expected; stderr: $err"
-}
-contains() { grep -qE -- "$2" <<<"$1" || fail "expected /$2/ in: $1"; }
+# shellcheck source=common.sh
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
 case "$case" in
   train-reconstruct)

@@ -217,13 +217,12 @@ struct BadFile {
   const char* fragment;
 };
 
-class AsfBadInput : public ::testing::TestWithParam<BadFile> {};
-
-TEST_P(AsfBadInput, GivesClearError) {
-  const BadFile bad = GetParam();
+// Runs `read` on a corpus file and checks the ParseError it must throw.
+template <typename Read>
+void expectClearError(const BadFile& bad, Read read) {
   const std::string path = kTestData + "/bad/" + bad.name;
   try {
-    readAsf(path);
+    read(path);
     FAIL() << "no error for " << path;
   } catch (const ParseError& error) {
     const std::string what = error.what();
@@ -231,6 +230,12 @@ TEST_P(AsfBadInput, GivesClearError) {
     EXPECT_EQ(error.line(), bad.line) << what;
     EXPECT_NE(what.find(bad.fragment), std::string::npos) << what;
   }
+}
+
+class AsfBadInput : public ::testing::TestWithParam<BadFile> {};
+
+TEST_P(AsfBadInput, GivesClearError) {
+  expectClearError(GetParam(), [](const std::string& path) { readAsf(path); });
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -255,18 +260,8 @@ INSTANTIATE_TEST_SUITE_P(
 class AmcBadInput : public ::testing::TestWithParam<BadFile> {};
 
 TEST_P(AmcBadInput, GivesClearError) {
-  const BadFile bad = GetParam();
   const AsfSkeleton skeleton = readAsf(kTestData + "/asf/tiny.asf");
-  const std::string path = kTestData + "/bad/" + bad.name;
-  try {
-    readAmc(path, skeleton);
-    FAIL() << "no error for " << path;
-  } catch (const ParseError& error) {
-    const std::string what = error.what();
-    EXPECT_NE(what.find(bad.name), std::string::npos) << what;
-    EXPECT_EQ(error.line(), bad.line) << what;
-    EXPECT_NE(what.find(bad.fragment), std::string::npos) << what;
-  }
+  expectClearError(GetParam(), [&](const std::string& path) { readAmc(path, skeleton); });
 }
 
 INSTANTIATE_TEST_SUITE_P(

@@ -1,0 +1,10 @@
+# Shared by the *_cases.sh scripts (sourced): needs $cli, $case and $work set by the caller.
+fail() { echo "FAIL [$case]: $*"; exit 1; }
+# run EXPECTED_CODE ARGS...: runs the CLI, keeps stdout/stderr in $out/$err
+run() {
+  local expected="$1"; shift
+  "$cli" "$@" >"$work/out" 2>"$work/err"; local code=$?
+  out="$(cat "$work/out")"; err="$(cat "$work/err")"
+  [ "$code" -eq "$expected" ] || fail "'$*' exited $code, expected $expected; stderr: $err"
+}
+contains() { grep -qE -- "$2" <<<"$1" || fail "expected /$2/ in: $1"; }
