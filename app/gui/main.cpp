@@ -108,6 +108,7 @@ int main(int argc, char* argv[]) {
   motionlab::VtkViewWidget::prepareApplication();
   QApplication app(argc, argv);
   QApplication::setApplicationName(QStringLiteral("MotionLab"));
+  QApplication::setOrganizationName(QStringLiteral("MotionLab"));
   QApplication::setApplicationVersion(QStringLiteral(MOTIONLAB_VERSION));
 
   QCommandLineParser parser;

@@ -1,4 +1,10 @@
 #include "app/gui/main_window.h"
+#include <QCloseEvent>
+#include <QDragEnterEvent>
+#include <QDropEvent>
+#include <QMimeData>
+#include <QSettings>
+#include <QUrl>
 
 #include <QAction>
 #include <QApplication>
@@ -136,7 +142,61 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   resizeDocks({latentDock_}, {360}, Qt::Vertical);
 
   createMenus();
+  setAcceptDrops(true);
+  QSettings settings;
+  restoreGeometry(settings.value(QStringLiteral("window/geometry")).toByteArray());
+  restoreState(settings.value(QStringLiteral("window/state")).toByteArray());
   statusBar()->showMessage(tr("Ready"));
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  QSettings settings;
+  settings.setValue(QStringLiteral("window/geometry"), saveGeometry());
+  settings.setValue(QStringLiteral("window/state"), saveState());
+  QMainWindow::closeEvent(event);
+}
+
+void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
+  for (const QUrl& url : event->mimeData()->urls())
+    if (url.isLocalFile()) {
+      event->acceptProposedAction();
+      return;
+    }
+}
+
+void MainWindow::dropEvent(QDropEvent* event) {
+  for (const QUrl& url : event->mimeData()->urls())
+    if (url.isLocalFile()) openDatasetInBackground(url.toLocalFile());
+  event->acceptProposedAction();
+}
+
+QStringList MainWindow::recentFiles() const {
+  return QSettings().value(QStringLiteral("recentFiles")).toStringList();
+}
+
+// An entry is the path, or "path\nskeleton" for an AMC opened with a chosen ASF.
+void MainWindow::rememberRecent(const QString& path, const QString& skeletonPath) {
+  const QString entry = skeletonPath.isEmpty() ? path : path + QLatin1Char('\n') + skeletonPath;
+  QStringList files = recentFiles();
+  files.removeAll(entry);
+  files.prepend(entry);
+  while (files.size() > kMaxRecentFiles) files.removeLast();
+  QSettings().setValue(QStringLiteral("recentFiles"), files);
+  rebuildRecentMenu();
+}
+
+void MainWindow::rebuildRecentMenu() {
+  recentMenu_->clear();
+  const QStringList files = recentFiles();
+  for (const QString& entry : files) {
+    const QString path = entry.section(QLatin1Char('\n'), 0, 0);
+    const QString skeleton = entry.section(QLatin1Char('\n'), 1, 1);
+    recentMenu_
+        ->addAction(QFileInfo(path).fileName(), this,
+                    [this, path, skeleton] { openDatasetInBackground(path, skeleton); })
+        ->setToolTip(path);
+  }
+  recentMenu_->setEnabled(!files.isEmpty());
 }
 
 MainWindow::~MainWindow() = default;
@@ -146,6 +206,8 @@ void MainWindow::createMenus() {
   QAction* open = file->addAction(tr("&Open…"), this, &MainWindow::openFile);
   open->setShortcut(QKeySequence::Open);
   file->addAction(tr("Open CMU-35 &benchmark"), this, &MainWindow::openBenchmark);
+  recentMenu_ = file->addMenu(tr("Open &recent"));
+  rebuildRecentMenu();
   file->addSeparator();
   QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
   quit->setShortcut(QKeySequence::Quit);
@@ -165,18 +227,22 @@ void MainWindow::openDatasetInBackground(const QString& nameOrPath, const QStrin
   const std::string skeleton = skeletonPath.toStdString();
   // Parsing 33 motion files takes long enough to freeze the window: do it on the pool.
   auto* watcher = new QFutureWatcher<LoadResult>(this);
-  connect(watcher, &QFutureWatcher<LoadResult>::finished, this, [this, watcher, nameOrPath] {
-    const LoadResult result = watcher->result();
-    watcher->deleteLater();
-    if (result.dataset) {
-      addDataset(result.dataset);
-      emit datasetLoadFinished(true);
-    } else {
-      statusBar()->showMessage(tr("Could not open %1").arg(nameOrPath));
-      reportError(tr("Could not open %1").arg(nameOrPath), result.error);
-      emit datasetLoadFinished(false);
-    }
-  });
+  const QString skeletonForRecent = skeletonPath;
+  connect(watcher, &QFutureWatcher<LoadResult>::finished, this,
+          [this, watcher, nameOrPath, skeletonForRecent] {
+            const LoadResult result = watcher->result();
+            watcher->deleteLater();
+            if (result.dataset) {
+              if (nameOrPath != QStringLiteral("cmu35"))
+                rememberRecent(nameOrPath, skeletonForRecent);
+              addDataset(result.dataset);
+              emit datasetLoadFinished(true);
+            } else {
+              statusBar()->showMessage(tr("Could not open %1").arg(nameOrPath));
+              reportError(tr("Could not open %1").arg(nameOrPath), result.error);
+              emit datasetLoadFinished(false);
+            }
+          });
   watcher->setFuture(QtConcurrent::run([source, skeleton]() -> LoadResult {
     try {
       return {std::make_shared<const Dataset>(openDataset(source, skeleton)), {}};

@@ -8,6 +8,7 @@
 #include "widgets/training_types.h"
 
 class QDockWidget;
+class QMenu;
 class QTreeWidget;
 class QTreeWidgetItem;
 
@@ -39,12 +40,25 @@ class MainWindow : public QMainWindow {
   void selectFrame(int datasetIndex, int sequenceIndex, int frame);
   int currentDatasetIndex() const { return currentDataset_; }
   int currentSequenceIndex() const { return currentSequence_; }
+  // Files opened successfully, newest first (kept in QSettings, at most kMaxRecentFiles).
+  QStringList recentFiles() const;
+  static constexpr int kMaxRecentFiles = 8;
+
+ protected:
+  // The dock layout and window geometry are saved here and restored by the constructor.
+  void closeEvent(QCloseEvent* event) override;
+  // Files dropped on the window open as data sets (an .amc finds its .asf beside it).
+  void dragEnterEvent(QDragEnterEvent* event) override;
+  void dropEvent(QDropEvent* event) override;
 
  signals:
   void datasetLoadFinished(bool succeeded);
 
  private:
   void createMenus();
+  void rememberRecent(const QString& path, const QString& skeletonPath);
+  void rebuildRecentMenu();
+  QMenu* recentMenu_ = nullptr;
   void openFile();
   void openBenchmark();
   void showAbout();

@@ -17,6 +17,9 @@ motionlab_gui_test(test_training_dashboard test_training_dashboard.cpp)
 # The whole window: main_window.cpp is part of the app, not of a library.
 motionlab_gui_test(test_app_smoke test_app_smoke.cpp ${PROJECT_SOURCE_DIR}/app/gui/main_window.cpp
   ${PROJECT_SOURCE_DIR}/app/gui/main_window.h)
+motionlab_gui_test(test_main_window_state test_main_window_state.cpp ${PROJECT_SOURCE_DIR}/app/gui/main_window.cpp
+  ${PROJECT_SOURCE_DIR}/app/gui/main_window.h)
+target_compile_definitions(test_main_window_state PRIVATE MOTIONLAB_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 
 # No GL in the dashboard: it runs on the offscreen platform, no X server needed.
 add_test(NAME gui.training_dashboard COMMAND test_training_dashboard)
@@ -24,7 +27,7 @@ set_tests_properties(gui.training_dashboard PROPERTIES
   ENVIRONMENT "QT_QPA_PLATFORM=offscreen" LABELS gui TIMEOUT 120)
 
 if(XVFB_RUN)
-  foreach(name vtk_view latent_view app_smoke)
+  foreach(name vtk_view latent_view app_smoke main_window_state)
     add_test(NAME gui.${name}
       COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:test_${name}>)
     # Debian's GLEW is GLX-only: QOpenGLWidget must run on xcb, never on offscreen.
