@@ -253,8 +253,8 @@ int reproduce(const std::vector<std::string>& args) {
   options.quick = arguments.has("quick");
 
   std::ostringstream table, json;
-  table << std::left << std::setw(14) << "method" << std::right << std::setw(13) << "L SC"
-        << std::setw(13) << "L RA" << std::setw(13) << "B SC" << std::setw(13) << "B RA"
+  table << std::left << std::setw(14) << "method" << std::right << std::setw(16) << "L SC"
+        << std::setw(16) << "L RA" << std::setw(16) << "B SC" << std::setw(16) << "B RA"
         << std::setw(8) << "ARD" << std::setw(9) << "seconds"
         << "   published (L SC, L RA, B SC, B RA; ARD)\n";
   json << "{\n  \"benchmark\": \"cmu35\",\n  \"quick\": " << (options.quick ? "true" : "false")
@@ -285,9 +285,9 @@ int reproduce(const std::vector<std::string>& args) {
       }
     }
     const auto published = cmu35PublishedFigures().find(name);
-    table << std::left << std::setw(14) << name << std::right << std::setw(13)
-          << cell(spreadOf(legSc), 3) << std::setw(13) << cell(spreadOf(legRa), 3) << std::setw(13)
-          << cell(spreadOf(bodySc), 3) << std::setw(13) << cell(spreadOf(bodyRa), 3) << std::setw(8)
+    table << std::left << std::setw(14) << name << std::right << std::setw(16)
+          << cell(spreadOf(legSc), 3) << std::setw(16) << cell(spreadOf(legRa), 3) << std::setw(16)
+          << cell(spreadOf(bodySc), 3) << std::setw(16) << cell(spreadOf(bodyRa), 3) << std::setw(8)
           << ard << std::setw(9) << std::fixed << std::setprecision(1) << spreadOf(seconds).mean;
     if (published != cmu35PublishedFigures().end()) {
       const Cmu35Published& p = published->second;
