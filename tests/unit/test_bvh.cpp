@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "test_support.h"
+
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -10,35 +12,12 @@
 #include "io/parse_error.h"
 
 using namespace motionlab;
+using motionlab::test_support::TempPath;
 
 namespace {
 
-std::string bvhData(const std::string& name) {
-  return std::string(MOTIONLAB_TEST_DATA_DIR) + "/bvh/" + name;
-}
-std::string badData(const std::string& name) {
-  return std::string(MOTIONLAB_TEST_DATA_DIR) + "/bad/" + name;
-}
-
-// A file name in the temporary folder, removed (with any leftovers) when the test ends.
-class TempPath {
- public:
-  explicit TempPath(const std::string& name) {
-    std::random_device device;
-    path_ = std::filesystem::temp_directory_path() /
-            ("motionlab_bvh_" + std::to_string(device()) + "_" + name);
-  }
-  ~TempPath() {
-    std::error_code ignored;
-    std::filesystem::remove(path_, ignored);
-  }
-  TempPath(const TempPath&) = delete;
-  TempPath& operator=(const TempPath&) = delete;
-  std::string str() const { return path_.string(); }
-
- private:
-  std::filesystem::path path_;
-};
+std::string bvhData(const std::string& name) { return motionlab::test_support::testData("bvh/" + name); }
+std::string badData(const std::string& name) { return motionlab::test_support::testData("bad/" + name); }
 
 void writeText(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "test_support.h"
+
 #include <cstdio>
 #include <filesystem>
 #include <random>
@@ -9,34 +11,12 @@
 #include "io/bvh.h"
 
 using namespace motionlab;
+using motionlab::test_support::TempPath;
 
 namespace {
 
-std::string bvhData(const std::string& name) {
-  return std::string(MOTIONLAB_TEST_DATA_DIR) + "/bvh/" + name;
-}
-std::string cmuData(const std::string& name) {
-  return std::string(MOTIONLAB_SOURCE_DATA_DIR) + "/cmu35/" + name;
-}
-
-class TempPath {
- public:
-  explicit TempPath(const std::string& name) {
-    std::random_device device;
-    path_ = std::filesystem::temp_directory_path() /
-            ("motionlab_conversion_" + std::to_string(device()) + "_" + name);
-  }
-  ~TempPath() {
-    std::error_code ignored;
-    std::filesystem::remove(path_, ignored);
-  }
-  TempPath(const TempPath&) = delete;
-  TempPath& operator=(const TempPath&) = delete;
-  std::string str() const { return path_.string(); }
-
- private:
-  std::filesystem::path path_;
-};
+std::string bvhData(const std::string& name) { return motionlab::test_support::testData("bvh/" + name); }
+using motionlab::test_support::cmuData;
 
 double maxBoneLength(const AsfSkeleton& skeleton) {
   double scale = 0.0;

@@ -1,0 +1,36 @@
+#pragma once
+// Helpers shared by the unit tests: where the fixtures are, and temporary files that clean up.
+#include <filesystem>
+#include <random>
+#include <string>
+
+namespace motionlab::test_support {
+
+inline std::string testData(const std::string& relative) {
+  return std::string(MOTIONLAB_TEST_DATA_DIR) + "/" + relative;
+}
+inline std::string cmuData(const std::string& name) {
+  return std::string(MOTIONLAB_SOURCE_DATA_DIR) + "/cmu35/" + name;
+}
+
+// A unique file name in the temporary folder, removed when the object goes out of scope.
+class TempPath {
+ public:
+  explicit TempPath(const std::string& name) {
+    std::random_device device;
+    path_ = std::filesystem::temp_directory_path() /
+            ("motionlab_" + std::to_string(device()) + "_" + name);
+  }
+  ~TempPath() {
+    std::error_code ignored;
+    std::filesystem::remove(path_, ignored);
+  }
+  TempPath(const TempPath&) = delete;
+  TempPath& operator=(const TempPath&) = delete;
+  std::string str() const { return path_.string(); }
+
+ private:
+  std::filesystem::path path_;
+};
+
+}  // namespace motionlab::test_support
