@@ -84,6 +84,26 @@ Eigen::MatrixXd pcaLatents(const Eigen::MatrixXd& centred, int q) {
   return X;
 }
 
+// KL(N(mu, diag S) || N(0, I)), summed over rows and dimensions.
+double standardNormalKl(const Eigen::MatrixXd& mu, const Eigen::MatrixXd& S) {
+  return 0.5 * (mu.array().square() + S.array() - S.array().log() - 1.0).sum();
+}
+
+// d(Fhat - KL)/d(log S) for that KL, given dFhat/dS.
+Eigen::MatrixXd logVarianceGradient(const Eigen::MatrixXd& dFhatdS, const Eigen::MatrixXd& S) {
+  return ((dFhatdS.array() - 0.5 * (1.0 - 1.0 / S.array())) * S.array()).matrix();
+}
+
+// Statistics over the training rows (fixed) and some test rows: sums, and Psi1 stacked.
+PsiStatistics stacked(const PsiStatistics& train, const PsiStatistics& test) {
+  PsiStatistics joint;
+  joint.psi0 = train.psi0 + test.psi0;
+  joint.psi1.resize(train.psi1.rows() + test.psi1.rows(), train.psi1.cols());
+  joint.psi1 << train.psi1, test.psi1;
+  joint.psi2 = train.psi2 + test.psi2;
+  return joint;
+}
+
 double columnVarianceMean(const Eigen::MatrixXd& centred) {
   return centred.array().square().colwise().sum().mean() /
          std::max<Eigen::Index>(1, centred.rows() - 1);
@@ -198,7 +218,7 @@ GpLatentModel::GpLatentModel(const Eigen::MatrixXd& Y, std::vector<RowRange> seq
       if (!(options.medianS > 0))
         throw std::invalid_argument("the calibrated median variance must be positive");
       variationalB_ =
-          Eigen::MatrixXd::Constant(n, q, std::log(prior_->calibrateLambda(options.medianS, q)));
+          Eigen::MatrixXd::Constant(n, q, std::log(prior_->calibrateLambda(options.medianS)));
       break;
     }
   }
@@ -323,7 +343,7 @@ double GpLatentModel::bound(const Eigen::VectorXd& x, Eigen::VectorXd* gradient)
       kl = 0.5 * u.mu.squaredNorm();
       break;  // -log N(X | 0, I) + const
     case LatentModelKind::BayesianGplvm:
-      kl = 0.5 * (u.mu.array().square() + u.S.array() - u.S.array().log() - 1.0).sum();
+      kl = standardNormalKl(u.mu, u.S);
       break;
     case LatentModelKind::Vgpds:
       kl = u.posterior.kl;
@@ -345,8 +365,7 @@ double GpLatentModel::bound(const Eigen::VectorXd& x, Eigen::VectorXd* gradient)
       break;
     case LatentModelKind::BayesianGplvm: {
       put(pg.dMu - u.mu);
-      const Eigen::MatrixXd dS = pg.dS.array() - 0.5 * (1.0 - 1.0 / u.S.array());
-      put(dS.cwiseProduct(u.S));  // w.r.t. log S
+      put(logVarianceGradient(pg.dS, u.S));
       break;
     }
     case LatentModelKind::Vgpds: {
@@ -368,7 +387,7 @@ double GpLatentModel::bound(const Eigen::VectorXd& x, Eigen::VectorXd* gradient)
   if (u.prior) {
     const Eigen::MatrixXd lambda = u.b.array().exp();
     gradient->tail(u.prior->kernel().numParams()) =
-        u.prior->kernelGradient(u.posterior, u.a, lambda, pg.dMu, pg.dS);
+        u.prior->kernelGradient(u.a, lambda, pg.dMu, pg.dS);
   }
   for (size_t i = 0; i < fixedMask_.size(); ++i)
     if (fixedMask_[i]) (*gradient)(static_cast<Eigen::Index>(i)) = 0.0;
@@ -588,7 +607,7 @@ struct GpLatentModel::ReconstructionSetup {
     } else {
       s.mu = a;
       s.S = Eigen::Map<const Eigen::MatrixXd>(x.data() + blockSize(), rows, latent).array().exp();
-      s.kl = 0.5 * (s.mu.array().square() + s.S.array() - s.S.array().log() - 1.0).sum();
+      s.kl = standardNormalKl(s.mu, s.S);
     }
     return s;
   }
@@ -703,10 +722,8 @@ double GpLatentModel::reconstructionBound(const ReconstructionSetup& setup,
   for (const ReconstructionSetup::Group& g : setup.groups) {
     const Eigen::MatrixXd muG = selectRows(s.mu, g.testRows), sG = selectRows(s.S, g.testRows);
     const PsiStatistics testPsi = computePsiStatistics(*kernel_, muG, sG, Z_);
-    Eigen::MatrixXd psi1(setup.train.psi1.rows() + testPsi.psi1.rows(), setup.train.psi1.cols());
-    psi1 << setup.train.psi1, testPsi.psi1;
-    const VarDtcGradients vg = varDtcBound(setup.train.psi0 + testPsi.psi0, psi1,
-                                           setup.train.psi2 + testPsi.psi2, setup.K, g.Y, beta_);
+    const PsiStatistics joint = stacked(setup.train, testPsi);
+    const VarDtcGradients vg = varDtcBound(joint.psi0, joint.psi1, joint.psi2, setup.K, g.Y, beta_);
     value += vg.bound;
     if (!gradient || g.testRows.empty()) continue;
     const PsiGradients pg = computePsiGradients(*kernel_, muG, sG, Z_, vg.dPsi0,
@@ -732,7 +749,7 @@ double GpLatentModel::reconstructionBound(const ReconstructionSetup& setup,
     *gradient = Eigen::Map<const Eigen::VectorXd>(dA.data(), block);
   } else {
     const Eigen::MatrixXd dA = dMu - s.mu;
-    const Eigen::MatrixXd dB = (dS.array() - 0.5 * (1.0 - 1.0 / s.S.array())) * s.S.array();
+    const Eigen::MatrixXd dB = logVarianceGradient(dS, s.S);
     gradient->head(block) = Eigen::Map<const Eigen::VectorXd>(dA.data(), block);
     gradient->tail(block) = Eigen::Map<const Eigen::VectorXd>(dB.data(), block);
   }
@@ -791,11 +808,8 @@ Reconstruction GpLatentModel::reconstruct(const Eigen::MatrixXd& test,
   for (const ReconstructionSetup::Group& g : setup->groups) {
     if (static_cast<Eigen::Index>(g.testRows.size()) == t) continue;
     const Eigen::MatrixXd muG = selectRows(s.mu, g.testRows), sG = selectRows(s.S, g.testRows);
-    const PsiStatistics testPsi = computePsiStatistics(*kernel_, muG, sG, Z_);
-    Eigen::MatrixXd psi1(setup->train.psi1.rows() + testPsi.psi1.rows(), setup->train.psi1.cols());
-    psi1 << setup->train.psi1, testPsi.psi1;
-    const VarDtcPosterior posterior =
-        varDtcPosterior(psi1, setup->train.psi2 + testPsi.psi2, setup->K, g.Y, beta_);
+    const PsiStatistics joint = stacked(setup->train, computePsiStatistics(*kernel_, muG, sG, Z_));
+    const VarDtcPosterior posterior = varDtcPosterior(joint.psi1, joint.psi2, setup->K, g.Y, beta_);
     std::set<int> observed(g.testRows.begin(), g.testRows.end());
     for (Eigen::Index r = 0; r < t; ++r) {
       if (observed.count(static_cast<int>(r))) continue;

@@ -105,8 +105,7 @@ void TemporalPrior::setKernelParams(const Eigen::VectorXd& params) {
   }
 }
 
-Eigen::VectorXd TemporalPrior::kernelGradient(const Posterior& posterior,
-                                              const Eigen::MatrixXd& mubar,
+Eigen::VectorXd TemporalPrior::kernelGradient(const Eigen::MatrixXd& mubar,
                                               const Eigen::MatrixXd& lambda,
                                               const Eigen::MatrixXd& dFhatdMu,
                                               const Eigen::MatrixXd& dFhatdS) const {
@@ -136,7 +135,6 @@ Eigen::VectorXd TemporalPrior::kernelGradient(const Posterior& posterior,
       G -= 0.5 * (root.matrix().asDiagonal() * (Binv - Binv * Binv) * root.matrix().asDiagonal() +
                   mb * mb.transpose());
     }
-    (void)posterior;
     const Eigen::MatrixXd t = times_.segment(block.start, size);
     gradient += kernel_->gradParams(G, t);
   }
@@ -156,8 +154,7 @@ Eigen::MatrixXd TemporalPrior::mubarFor(const Eigen::MatrixXd& mu) const {
   return mubar;
 }
 
-double TemporalPrior::calibrateLambda(double medianS, int latentDim) const {
-  (void)latentDim;  // the prior is the same for every latent dimension
+double TemporalPrior::calibrateLambda(double medianS) const {
   const Eigen::Index n = times_.size();
   auto median = [&](double lambda) {
     const Posterior p =

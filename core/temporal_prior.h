@@ -48,15 +48,15 @@ class TemporalPrior {
   void setKernelParams(const Eigen::VectorXd& params);
   // dF/dtheta of F = Fhat - KL w.r.t. the time kernel's unconstrained parameters, through both
   // mu = K_t mubar and S = (K_t^-1 + Lambda)^-1 and the KL term.
-  Eigen::VectorXd kernelGradient(const Posterior& posterior, const Eigen::MatrixXd& mubar,
-                                 const Eigen::MatrixXd& lambda, const Eigen::MatrixXd& dFhatdMu,
+  Eigen::VectorXd kernelGradient(const Eigen::MatrixXd& mubar, const Eigen::MatrixXd& lambda,
+                                 const Eigen::MatrixXd& dFhatdMu,
                                  const Eigen::MatrixXd& dFhatdS) const;
 
   // mubar such that K_t mubar = mu (block by block, with jitter where K_t is ill-conditioned).
   Eigen::MatrixXd mubarFor(const Eigen::MatrixXd& mu) const;
   // The constant lambda for which the median of diag(S) over all rows equals `medianS`
   // (what the MATLAB toolbox calls calibrating the variational variances).
-  double calibrateLambda(double medianS, int latentDim) const;
+  double calibrateLambda(double medianS) const;
 
   // Prior-posterior prediction at new time stamps of the same sequence as `block`:
   // mean = K_*N mubar, var = k_** - diag(K_*N (K_t + Lambda^-1)^-1 K_N*).

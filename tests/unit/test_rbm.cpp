@@ -5,20 +5,13 @@
 
 #include "core/progress.h"
 #include "core/rbm.h"
+#include "rbm_test_support.h"
 
 using namespace motionlab;
 
 namespace {
 
-Rbm randomModel(VisibleUnits units, int d, int h, double weightStd, double biasStd,
-                std::uint64_t seed) {
-  Rbm rbm = randomRbm(units, d, h, weightStd, seed);
-  std::mt19937_64 rng(seed + 100);
-  std::normal_distribution<double> normal(0.0, biasStd);
-  for (int i = 0; i < d; ++i) rbm.b(i) = normal(rng);
-  for (int j = 0; j < h; ++j) rbm.c(j) = normal(rng);
-  return rbm;
-}
+using motionlab::test_support::randomModel;
 
 Eigen::VectorXd bits(int code, int n) {
   Eigen::VectorXd v(n);

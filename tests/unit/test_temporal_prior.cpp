@@ -50,6 +50,21 @@ PriorSetup randomSetup(unsigned seed) {
 // A data term with known derivatives: Fhat = sum a.mu + 0.5 sum b.mu^2 + sum c.log S.
 struct DataTerm {
   Eigen::MatrixXd a, b, c;
+  static DataTerm random(unsigned seed) {
+    std::mt19937 generator(seed);
+    std::normal_distribution<double> normal;
+    DataTerm term;
+    term.a = Eigen::MatrixXd::NullaryExpr(9, 2, [&] { return normal(generator); });
+    term.b = Eigen::MatrixXd::NullaryExpr(9, 2, [&] { return normal(generator); });
+    term.c = Eigen::MatrixXd::NullaryExpr(9, 2, [&] { return normal(generator); });
+    return term;
+  }
+  // dFhat/dmu and dFhat/dS at the posterior p.
+  void gradients(const TemporalPrior::Posterior& p, Eigen::MatrixXd& dMu,
+                 Eigen::MatrixXd& dS) const {
+    dMu = a.array() + b.array() * p.mu.array();
+    dS = c.array() / p.S.array();
+  }
   double value(const TemporalPrior::Posterior& p) const {
     return (a.array() * p.mu.array() + 0.5 * b.array() * p.mu.array().square() +
             c.array() * p.S.array().log())
@@ -90,15 +105,10 @@ TEST(TemporalPrior, MatchesTheDirectFormulas) {
 TEST(TemporalPrior, ChainRuleMatchesFiniteDifferences) {
   const PriorSetup s = randomSetup(2);
   const TemporalPrior prior(*timeKernel(), s.times, s.blocks);
-  std::mt19937 generator(9);
-  std::normal_distribution<double> normal;
-  DataTerm term;
-  term.a = Eigen::MatrixXd::NullaryExpr(9, 2, [&] { return normal(generator); });
-  term.b = Eigen::MatrixXd::NullaryExpr(9, 2, [&] { return normal(generator); });
-  term.c = Eigen::MatrixXd::NullaryExpr(9, 2, [&] { return normal(generator); });
+  const DataTerm term = DataTerm::random(9);
   const auto p = prior.posterior(s.mubar, s.lambda);
-  const Eigen::MatrixXd dMu = term.a.array() + term.b.array() * p.mu.array();
-  const Eigen::MatrixXd dS = term.c.array() / p.S.array();
+  Eigen::MatrixXd dMu, dS;
+  term.gradients(p, dMu, dS);
   Eigen::MatrixXd dMubar, dLambda;
   prior.gradients(p, s.mubar, s.lambda, dMu, dS, dMubar, dLambda);
   const double h = 1e-6;
@@ -126,7 +136,7 @@ TEST(TemporalPrior, ChainRuleMatchesFiniteDifferences) {
 TEST(TemporalPrior, CalibrationAndInitialisationInvertTheReparameterisation) {
   const PriorSetup s = randomSetup(3);
   const TemporalPrior prior(*timeKernel(), s.times, s.blocks);
-  const double lambda = prior.calibrateLambda(0.18, 2);
+  const double lambda = prior.calibrateLambda(0.18);
   const auto p = prior.posterior(s.mubar, Eigen::MatrixXd::Constant(9, 2, lambda));
   std::vector<double> values(p.S.data(), p.S.data() + p.S.size());
   std::sort(values.begin(), values.end());
@@ -155,16 +165,11 @@ TEST(TemporalPrior, PredictionAtTrainingTimesReproducesThePosteriorMean) {
 TEST(TemporalPrior, TimeKernelGradientMatchesFiniteDifferences) {
   const PriorSetup s = randomSetup(5);
   TemporalPrior prior(*timeKernel(), s.times, s.blocks);
-  std::mt19937 generator(10);
-  std::normal_distribution<double> normal;
-  DataTerm term;
-  term.a = Eigen::MatrixXd::NullaryExpr(9, 2, [&] { return normal(generator); });
-  term.b = Eigen::MatrixXd::NullaryExpr(9, 2, [&] { return normal(generator); });
-  term.c = Eigen::MatrixXd::NullaryExpr(9, 2, [&] { return normal(generator); });
+  const DataTerm term = DataTerm::random(10);
   const auto p = prior.posterior(s.mubar, s.lambda);
-  const Eigen::MatrixXd dMu = term.a.array() + term.b.array() * p.mu.array();
-  const Eigen::MatrixXd dS = term.c.array() / p.S.array();
-  const Eigen::VectorXd gradient = prior.kernelGradient(p, s.mubar, s.lambda, dMu, dS);
+  Eigen::MatrixXd dMu, dS;
+  term.gradients(p, dMu, dS);
+  const Eigen::VectorXd gradient = prior.kernelGradient(s.mubar, s.lambda, dMu, dS);
   const Eigen::VectorXd params = prior.kernel().params();
   for (Eigen::Index i = 0; i < params.size(); ++i) {
     const double h = 1e-6;
