@@ -387,7 +387,7 @@ double GpLatentModel::bound(const Eigen::VectorXd& x, Eigen::VectorXd* gradient)
   if (u.prior) {
     const Eigen::MatrixXd lambda = u.b.array().exp();
     gradient->tail(u.prior->kernel().numParams()) =
-        u.prior->kernelGradient(u.a, lambda, pg.dMu, pg.dS);
+        u.prior->kernelGradient(u.posterior, u.a, lambda, pg.dMu, pg.dS);
   }
   for (size_t i = 0; i < fixedMask_.size(); ++i)
     if (fixedMask_[i]) (*gradient)(static_cast<Eigen::Index>(i)) = 0.0;
@@ -578,8 +578,10 @@ struct GpLatentModel::ReconstructionSetup {
   };
   Eigen::Index rows = 0, latent = 0;
   bool map = false;
+  ReconstructionVariant variant = ReconstructionVariant::Joint;
   std::vector<Group> groups;
   PsiStatistics train;                   // fixed training statistics
+  VarDtcPosterior trained;               // decoupled: the training posterior of u
   Eigen::MatrixXd K;                     // Kuu with jitter
   std::unique_ptr<TemporalPrior> prior;  // VGPDS: the test sequence as a new block of K_t
   Eigen::VectorXd start;                 // initial free parameters
@@ -628,10 +630,60 @@ Eigen::MatrixXd selectRows(const Eigen::MatrixXd& m, const std::vector<int>& row
   return out;
 }
 
+Eigen::MatrixXd selectColumns(const Eigen::MatrixXd& m, const std::vector<int>& columns) {
+  Eigen::MatrixXd out(m.rows(), static_cast<Eigen::Index>(columns.size()));
+  for (size_t k = 0; k < columns.size(); ++k)
+    out.col(static_cast<Eigen::Index>(k)) = m.col(columns[k]);
+  return out;
+}
+
+constexpr double kPi = 3.14159265358979323846;
+
+// The decoupled objective of one column group: the expected log-likelihood of its observed test
+// entries under the trained posterior of u, E[log N(y | f(x), 1/beta)] summed over rows and
+// columns, with E[(y - f)^2] = y^2 - 2 y psi1 alpha + alpha' Psi2 alpha + psi0 - tr(B Psi2),
+// B = Kuu^-1 - Sigma^-1 (the part of f's variance not explained by u's posterior).
+// y: the group's observed test entries (rows x columns, centred).
+struct DecoupledTerm {
+  double value = 0, dPsi0 = 0;
+  Eigen::MatrixXd dPsi1, dPsi2;
+};
+DecoupledTerm decoupledTerm(const VarDtcPosterior& trained, const PsiStatistics& testPsi,
+                            const std::vector<int>& groupColumns,
+                            const Eigen::Ref<const Eigen::MatrixXd>& y, double beta) {
+  const Eigen::Index rows = y.rows();
+  const double columns = static_cast<double>(groupColumns.size());
+  const Eigen::MatrixXd alpha = selectColumns(trained.alpha, groupColumns);
+  const Eigen::MatrixXd B = trained.kuuInverse - trained.sigmaInverse;
+  const Eigen::MatrixXd alphaOuter = alpha * alpha.transpose();
+  DecoupledTerm term;
+  const double squared = y.squaredNorm() - 2.0 * (testPsi.psi1 * alpha).cwiseProduct(y).sum() +
+                         alphaOuter.cwiseProduct(testPsi.psi2).sum() +
+                         columns * (testPsi.psi0 - B.cwiseProduct(testPsi.psi2).sum());
+  term.value = -0.5 * static_cast<double>(rows) * columns * std::log(2.0 * kPi / beta) -
+               0.5 * beta * squared;
+  term.dPsi0 = -0.5 * beta * columns;
+  term.dPsi1 = beta * y * alpha.transpose();
+  term.dPsi2 = -0.5 * beta * (alphaOuter - columns * B);
+  return term;
+}
+
 }  // namespace
 
+std::string reconstructionVariantName(ReconstructionVariant variant) {
+  return variant == ReconstructionVariant::Joint ? "joint" : "decoupled";
+}
+
+ReconstructionVariant parseReconstructionVariant(const std::string& name) {
+  if (name == "joint") return ReconstructionVariant::Joint;
+  if (name == "decoupled") return ReconstructionVariant::Decoupled;
+  throw std::invalid_argument("unknown reconstruction variant '" + name +
+                              "' (expected joint or decoupled)");
+}
+
 std::shared_ptr<const GpLatentModel::ReconstructionSetup> GpLatentModel::prepareReconstruction(
-    const Eigen::MatrixXd& test, const Eigen::VectorXd& testTimes) const {
+    const Eigen::MatrixXd& test, const Eigen::VectorXd& testTimes,
+    ReconstructionVariant variant) const {
   const Eigen::Index t = test.rows(), d = Y_.cols(), q = latentDim();
   if (test.cols() != d)
     throw std::invalid_argument("test data have " + std::to_string(test.cols()) +
@@ -647,6 +699,7 @@ std::shared_ptr<const GpLatentModel::ReconstructionSetup> GpLatentModel::prepare
   setup->rows = t;
   setup->latent = q;
   setup->map = options_.kind == LatentModelKind::Gplvm;
+  setup->variant = variant;
   // Columns grouped by which test rows observe them: each group is one VarDTC term.
   const Eigen::MatrixXd centred = test.rowwise() - bias_;
   std::map<std::vector<bool>, std::vector<int>> patterns;
@@ -674,6 +727,8 @@ std::shared_ptr<const GpLatentModel::ReconstructionSetup> GpLatentModel::prepare
   const Unpacked u = unpack(parameters());
   setup->train = computePsiStatistics(*kernel_, u.mu, u.S, Z_);
   setup->K = kuu();
+  if (variant == ReconstructionVariant::Decoupled)
+    setup->trained = varDtcPosterior(setup->train.psi1, setup->train.psi2, setup->K, Y_, beta_);
 
   // Every test row starts at the latent mean of the training row nearest on its present columns.
   Eigen::MatrixXd initMu(t, q);
@@ -720,8 +775,23 @@ double GpLatentModel::reconstructionBound(const ReconstructionSetup& setup,
   double value = -s.kl;
   Eigen::MatrixXd dMu = Eigen::MatrixXd::Zero(t, q), dS = Eigen::MatrixXd::Zero(t, q);
   for (const ReconstructionSetup::Group& g : setup.groups) {
+    const bool decoupled = setup.variant == ReconstructionVariant::Decoupled;
+    if (decoupled && g.testRows.empty()) continue;  // no term: nothing observed
     const Eigen::MatrixXd muG = selectRows(s.mu, g.testRows), sG = selectRows(s.S, g.testRows);
     const PsiStatistics testPsi = computePsiStatistics(*kernel_, muG, sG, Z_);
+    if (decoupled) {
+      const DecoupledTerm term = decoupledTerm(setup.trained, testPsi, g.columns,
+                                               g.Y.bottomRows(testPsi.psi1.rows()), beta_);
+      value += term.value;
+      if (!gradient) continue;
+      const PsiGradients pg =
+          computePsiGradients(*kernel_, muG, sG, Z_, term.dPsi0, term.dPsi1, term.dPsi2);
+      for (size_t r = 0; r < g.testRows.size(); ++r) {
+        dMu.row(g.testRows[r]) += pg.dMu.row(static_cast<Eigen::Index>(r));
+        dS.row(g.testRows[r]) += pg.dS.row(static_cast<Eigen::Index>(r));
+      }
+      continue;
+    }
     const PsiStatistics joint = stacked(setup.train, testPsi);
     const VarDtcGradients vg = varDtcBound(joint.psi0, joint.psi1, joint.psi2, setup.K, g.Y, beta_);
     value += vg.bound;
@@ -758,9 +828,9 @@ double GpLatentModel::reconstructionBound(const ReconstructionSetup& setup,
 
 double GpLatentModel::reconstructionBound(const Eigen::MatrixXd& test,
                                           const Eigen::VectorXd& testTimes,
-                                          const Eigen::VectorXd& x,
-                                          Eigen::VectorXd* gradient) const {
-  return reconstructionBound(*prepareReconstruction(test, testTimes), x, gradient);
+                                          const Eigen::VectorXd& x, Eigen::VectorXd* gradient,
+                                          ReconstructionVariant variant) const {
+  return reconstructionBound(*prepareReconstruction(test, testTimes, variant), x, gradient);
 }
 
 Eigen::VectorXd GpLatentModel::reconstructionStart(const Eigen::MatrixXd& test,
@@ -770,9 +840,10 @@ Eigen::VectorXd GpLatentModel::reconstructionStart(const Eigen::MatrixXd& test,
 
 Reconstruction GpLatentModel::reconstruct(const Eigen::MatrixXd& test,
                                           const Eigen::VectorXd& testTimes, int iterations,
-                                          ProgressObserver* observer) const {
+                                          ProgressObserver* observer,
+                                          ReconstructionVariant variant) const {
   const auto startTime = std::chrono::steady_clock::now();
-  const auto setup = prepareReconstruction(test, testTimes);
+  const auto setup = prepareReconstruction(test, testTimes, variant);
   Eigen::VectorXd x = setup->start;
   Reconstruction result;
   OptimiserOptions optimiserOptions;
@@ -807,9 +878,15 @@ Reconstruction GpLatentModel::reconstruct(const Eigen::MatrixXd& test,
   const PsiStatistics all = computePsiStatistics(*kernel_, s.mu, s.S, Z_);
   for (const ReconstructionSetup::Group& g : setup->groups) {
     if (static_cast<Eigen::Index>(g.testRows.size()) == t) continue;
-    const Eigen::MatrixXd muG = selectRows(s.mu, g.testRows), sG = selectRows(s.S, g.testRows);
-    const PsiStatistics joint = stacked(setup->train, computePsiStatistics(*kernel_, muG, sG, Z_));
-    const VarDtcPosterior posterior = varDtcPosterior(joint.psi1, joint.psi2, setup->K, g.Y, beta_);
+    VarDtcPosterior posterior;
+    if (setup->variant == ReconstructionVariant::Decoupled) {
+      posterior.alpha = selectColumns(setup->trained.alpha, g.columns);
+    } else {
+      const Eigen::MatrixXd muG = selectRows(s.mu, g.testRows), sG = selectRows(s.S, g.testRows);
+      const PsiStatistics joint =
+          stacked(setup->train, computePsiStatistics(*kernel_, muG, sG, Z_));
+      posterior = varDtcPosterior(joint.psi1, joint.psi2, setup->K, g.Y, beta_);
+    }
     std::set<int> observed(g.testRows.begin(), g.testRows.end());
     for (Eigen::Index r = 0; r < t; ++r) {
       if (observed.count(static_cast<int>(r))) continue;

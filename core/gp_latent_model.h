@@ -63,6 +63,16 @@ struct GpLatentModelState {
   int trainedIterations = 0;
 };
 
+// How reconstruct() treats the test block (survey §"reconstruction"):
+//  - Joint:     q(X, X*) on the joint bound of training and test data, training held fixed;
+//               the inducing posterior of every column group includes the test rows observing it;
+//  - Decoupled: q(X) q(X*): the test block maximises the expected log-likelihood of its
+//               observed entries under the trained (fixed) posterior, minus its KL (the kind of
+//               GPy's infer_newX); cheaper, as nothing of size N is recomputed per iteration.
+enum class ReconstructionVariant { Joint, Decoupled };
+std::string reconstructionVariantName(ReconstructionVariant variant);  // "joint", "decoupled"
+ReconstructionVariant parseReconstructionVariant(const std::string& name);
+
 struct Reconstruction {
   Eigen::MatrixXd filled;      // the test data with every missing entry predicted (original units)
   Eigen::MatrixXd latentMean;  // test rows x Q
@@ -130,11 +140,13 @@ class GpLatentModel {
   // the test block's variational parameters on the joint bound with training held fixed
   // (for VGPDS the test rows form a new block of K_t with time stamps `testTimes`).
   Reconstruction reconstruct(const Eigen::MatrixXd& test, const Eigen::VectorXd& testTimes,
-                             int iterations, ProgressObserver* observer = nullptr) const;
+                             int iterations, ProgressObserver* observer = nullptr,
+                             ReconstructionVariant variant = ReconstructionVariant::Joint) const;
   // The joint bound that reconstruct() maximises, as a function of the test block's free
   // parameters (exposed for gradient checks), and its starting point.
   double reconstructionBound(const Eigen::MatrixXd& test, const Eigen::VectorXd& testTimes,
-                             const Eigen::VectorXd& x, Eigen::VectorXd* gradient) const;
+                             const Eigen::VectorXd& x, Eigen::VectorXd* gradient,
+                             ReconstructionVariant variant = ReconstructionVariant::Joint) const;
   Eigen::VectorXd reconstructionStart(const Eigen::MatrixXd& test,
                                       const Eigen::VectorXd& testTimes) const;
 
@@ -142,7 +154,8 @@ class GpLatentModel {
   struct Unpacked;
   struct ReconstructionSetup;
   std::shared_ptr<const ReconstructionSetup> prepareReconstruction(
-      const Eigen::MatrixXd& test, const Eigen::VectorXd& testTimes) const;
+      const Eigen::MatrixXd& test, const Eigen::VectorXd& testTimes,
+      ReconstructionVariant variant = ReconstructionVariant::Joint) const;
   double reconstructionBound(const ReconstructionSetup& setup, const Eigen::VectorXd& x,
                              Eigen::VectorXd* gradient) const;
   Unpacked unpack(const Eigen::VectorXd& parameters) const;

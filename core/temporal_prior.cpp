@@ -105,7 +105,8 @@ void TemporalPrior::setKernelParams(const Eigen::VectorXd& params) {
   }
 }
 
-Eigen::VectorXd TemporalPrior::kernelGradient(const Eigen::MatrixXd& mubar,
+Eigen::VectorXd TemporalPrior::kernelGradient(const Posterior& posterior,
+                                              const Eigen::MatrixXd& mubar,
                                               const Eigen::MatrixXd& lambda,
                                               const Eigen::MatrixXd& dFhatdMu,
                                               const Eigen::MatrixXd& dFhatdS) const {
@@ -115,25 +116,25 @@ Eigen::VectorXd TemporalPrior::kernelGradient(const Eigen::MatrixXd& mubar,
     const RowRange& block = blocks_[b];
     const Eigen::Index size = block.size();
     const Eigen::MatrixXd& K = covariances_[b];
-    Eigen::MatrixXd G = Eigen::MatrixXd::Zero(size, size);  // dF/dK_t for this block
+    // dF/dK_t for this block. Everything comes from the posterior's S = (K^-1 + Lambda)^-1
+    // with B^-1 = I - L^1/2 S L^1/2, so no factorisation is repeated:
+    //   R = L^1/2 B^-1 L^1/2 = Lambda - Lambda S Lambda,  P = K^-1 S = I - R K.
+    const auto mb = mubar.middleRows(block.start, size);
+    Eigen::MatrixXd G = (dFhatdMu.middleRows(block.start, size) - 0.5 * mb) * mb.transpose();
+    Eigen::MatrixXd R(size, size), P(size, size), TS(size, size);
     for (Eigen::Index j = 0; j < q; ++j) {
-      const Eigen::VectorXd mb = mubar.col(j).segment(block.start, size);
-      const Eigen::VectorXd gMu = dFhatdMu.col(j).segment(block.start, size);
+      const Eigen::VectorXd lam = lambda.col(j).segment(block.start, size);
       const Eigen::VectorXd gS = dFhatdS.col(j).segment(block.start, size);
-      const Eigen::ArrayXd root = lambda.col(j).segment(block.start, size).array().sqrt();
-      Eigen::MatrixXd B = root.matrix().asDiagonal() * K * root.matrix().asDiagonal();
-      B.diagonal().array() += 1.0;
-      double jitter = 0.0;
-      const Eigen::MatrixXd LB = jitteredCholesky(B, 0.0, jitter, "temporal B");
-      const Eigen::MatrixXd Binv = inverseFromCholesky(LB);
-      // P = K^-1 S = I - L^1/2 B^-1 L^1/2 K; dFhat through S is P diag(gS) P^T.
-      Eigen::MatrixXd P = -(root.matrix().asDiagonal() * Binv * root.matrix().asDiagonal() * K);
-      P.diagonal().array() += 1.0;
-      G += gMu * mb.transpose();                 // through mu = K mubar
-      G += P * gS.asDiagonal() * P.transpose();  // through diag(S)
-      // KL = 0.5 [tr(B^-1) + mubar^T K mubar - N + log|B|].
-      G -= 0.5 * (root.matrix().asDiagonal() * (Binv - Binv * Binv) * root.matrix().asDiagonal() +
-                  mb * mb.transpose());
+      const Eigen::MatrixXd& S = posterior.fullS[b][static_cast<size_t>(j)];
+      R.noalias() = -(lam.asDiagonal() * S * lam.asDiagonal());  // R - Lambda = -Lambda S Lambda
+      P.noalias() = -(R * K);                                    // Lambda S Lambda K
+      P -= lam.asDiagonal() * K;
+      P.diagonal().array() += 1.0;                         // P = I - (Lambda - Lambda S Lambda) K
+      G.noalias() += P * gS.asDiagonal() * P.transpose();  // through diag(S)
+      // KL = 0.5 [tr(B^-1) + mubar^T K mubar - N + log|B|]; its K-derivative term
+      // L^1/2 (B^-1 - B^-2) L^1/2 = Lambda S Lambda - Lambda S Lambda S Lambda.
+      TS.noalias() = R * S;  // -Lambda S Lambda S
+      G.noalias() += 0.5 * (R - TS * lam.asDiagonal());
     }
     const Eigen::MatrixXd t = times_.segment(block.start, size);
     gradient += kernel_->gradParams(G, t);

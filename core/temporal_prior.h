@@ -48,8 +48,9 @@ class TemporalPrior {
   void setKernelParams(const Eigen::VectorXd& params);
   // dF/dtheta of F = Fhat - KL w.r.t. the time kernel's unconstrained parameters, through both
   // mu = K_t mubar and S = (K_t^-1 + Lambda)^-1 and the KL term.
-  Eigen::VectorXd kernelGradient(const Eigen::MatrixXd& mubar, const Eigen::MatrixXd& lambda,
-                                 const Eigen::MatrixXd& dFhatdMu,
+  // `posterior` is posterior(mubar, lambda) (its full S blocks are reused).
+  Eigen::VectorXd kernelGradient(const Posterior& posterior, const Eigen::MatrixXd& mubar,
+                                 const Eigen::MatrixXd& lambda, const Eigen::MatrixXd& dFhatdMu,
                                  const Eigen::MatrixXd& dFhatdS) const;
 
   // mubar such that K_t mubar = mu (block by block, with jitter where K_t is ill-conditioned).

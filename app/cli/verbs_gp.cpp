@@ -124,14 +124,17 @@ int train(const std::vector<std::string>& args) {
 const char* const kReconstructUsage =
     "usage: motionlab-cli reconstruct --model MODEL --data cmu35 --missing leg|body --out "
     "PRED.csv\n"
-    "                                 [--variant joint] [--iters N]\n"
+    "                                 [--variant joint|decoupled] [--iters N]\n"
     "\n"
     "Reconstructs frames 63..124 of test trial 35_29 with the right leg (7 columns) or the upper\n"
     "body (30 columns) missing, with a model saved by 'train'. Writes the predicted block (a "
     "header\n"
     "naming the 59-dim columns, one row per frame, radians) and prints SC and RA.\n"
     "  --variant joint   optimise the test block's variational parameters on the joint bound with\n"
-    "                    the training part fixed (the only variant implemented so far)\n"
+    "                    the training part fixed (default)\n"
+    "  --variant decoupled\n"
+    "                    q(X) q(X*): fit the test block to its observed entries under the trained\n"
+    "                    posterior (faster: nothing of the training size is recomputed)\n"
     "  --iters N         test-time optimiser iterations (default 150)\n";
 
 void writeBlock(const std::string& path, const Cmu35Problem& problem,
@@ -148,10 +151,8 @@ int reconstruct(const std::vector<std::string>& args) {
   if (arguments.required("data") != "cmu35")
     throw UsageError("--data: the reconstruction task is defined on 'cmu35'");
   const std::string block = arguments.choice("missing", {"leg", "body"});
-  if (arguments.value("variant", "joint") != "joint")
-    throw UsageError(
-        "--variant '" + arguments.value("variant", "") +
-        "': only the joint variant is implemented (the decoupled one is not available yet)");
+  const ReconstructionVariant variant =
+      parseReconstructionVariant(arguments.choice("variant", {"joint", "decoupled"}, "joint"));
   const int iterations = integerOption(arguments, "iters", 150, 0, 1000000);
   const std::string out = arguments.required("out");
   const GpLatentModel model = loadGpModelFile(path);
@@ -161,8 +162,8 @@ int reconstruct(const std::vector<std::string>& args) {
                      " outputs, cmu35 needs 59");
   const std::vector<int> columns = cmu35MissingColumns(block);
   ProgressBar bar("reconstruct " + block);
-  const Reconstruction r =
-      model.reconstruct(cmu35MaskedTest(problem, columns), problem.test.times, iterations, &bar);
+  const Reconstruction r = model.reconstruct(cmu35MaskedTest(problem, columns), problem.test.times,
+                                             iterations, &bar, variant);
   bar.finish();
   const Cmu35BlockResult score = cmu35Score(problem, columns, r.filled);
   writeBlock(out, problem, columns, score.predicted);

@@ -139,6 +139,11 @@ TEST(GpLatentModel, VgpdsFindsTheLatentDimensionalityAndBeatsTheStaticModelOnHel
       rmsError(Eigen::MatrixXd(truth.rowwise() - trainMean), Eigen::MatrixXd::Zero(20, 7));
   EXPECT_LT(errorDynamic, 0.5 * errorMean) << "static " << errorStatic;
   EXPECT_LT(errorDynamic, errorStatic) << "mean " << errorMean;
+  // The decoupled variant keeps the training posterior fixed; the dynamics still carry it.
+  const Reconstruction decoupled =
+      dynamic.reconstruct(observed, testTimes, 150, nullptr, ReconstructionVariant::Decoupled);
+  EXPECT_LT(rmsError(decoupled.filled.block(20, 0, 20, 7), truth), 0.5 * errorMean);
+  EXPECT_EQ(decoupled.filled.topRows(20), observed.topRows(20));
   // Observed entries are returned untouched.
   EXPECT_EQ(vgpds.filled.topRows(20), observed.topRows(20));
 }
@@ -162,37 +167,78 @@ TEST(GpLatentModel, RejectsImpossibleOptionsAndBadData) {
 }
 
 TEST(GpLatentModel, ReconstructionBoundGradientMatchesFiniteDifferences) {
-  for (LatentModelKind kind :
-       {LatentModelKind::Gplvm, LatentModelKind::BayesianGplvm, LatentModelKind::Vgpds}) {
-    const Synthetic s = synthetic(8, 4, 0.1, 6, 3);
-    GpTrainingOptions options;
-    options.kind = kind;
-    options.latentDim = 2;
-    options.inducing = 5;
-    options.iterations = 5;
-    options.fixedBetaIterations = 2;
-    GpLatentModel model(s.Y.topRows(16), {RowRange{0, 8}, RowRange{8, 16}}, s.times.head(16),
-                        options);
-    model.fit();
-    Eigen::MatrixXd test = s.Y.bottomRows(8);
-    for (int r = 4; r < 8; ++r) test(r, 1) = test(r, 3) = std::nan("");
-    const Eigen::VectorXd times = s.times.tail(8);
-    std::mt19937 generator(8);
-    std::normal_distribution<double> normal(0.0, 0.1);
-    Eigen::VectorXd x = model.reconstructionStart(test, times);
-    for (Eigen::Index i = 0; i < x.size(); ++i) x(i) += normal(generator);
-    Eigen::VectorXd gradient;
-    model.reconstructionBound(test, times, x, &gradient);
-    for (Eigen::Index i = 0; i < x.size(); ++i) {
-      const double h = 1e-5;
-      Eigen::VectorXd plus = x, minus = x;
-      plus(i) += h;
-      minus(i) -= h;
-      const double numeric = (model.reconstructionBound(test, times, plus, nullptr) -
-                              model.reconstructionBound(test, times, minus, nullptr)) /
-                             (2 * h);
-      EXPECT_NEAR(gradient(i), numeric, 2e-5 * std::max(1.0, std::abs(numeric)))
-          << latentModelName(kind) << " test parameter " << i;
+  for (const ReconstructionVariant variant :
+       {ReconstructionVariant::Joint, ReconstructionVariant::Decoupled})
+    for (LatentModelKind kind :
+         {LatentModelKind::Gplvm, LatentModelKind::BayesianGplvm, LatentModelKind::Vgpds}) {
+      const Synthetic s = synthetic(8, 4, 0.1, 6, 3);
+      GpTrainingOptions options;
+      options.kind = kind;
+      options.latentDim = 2;
+      options.inducing = 5;
+      options.iterations = 5;
+      options.fixedBetaIterations = 2;
+      GpLatentModel model(s.Y.topRows(16), {RowRange{0, 8}, RowRange{8, 16}}, s.times.head(16),
+                          options);
+      model.fit();
+      Eigen::MatrixXd test = s.Y.bottomRows(8);
+      for (int r = 4; r < 8; ++r) test(r, 1) = test(r, 3) = std::nan("");
+      const Eigen::VectorXd times = s.times.tail(8);
+      std::mt19937 generator(8);
+      std::normal_distribution<double> normal(0.0, 0.1);
+      Eigen::VectorXd x = model.reconstructionStart(test, times);
+      for (Eigen::Index i = 0; i < x.size(); ++i) x(i) += normal(generator);
+      Eigen::VectorXd gradient;
+      model.reconstructionBound(test, times, x, &gradient, variant);
+      for (Eigen::Index i = 0; i < x.size(); ++i) {
+        const double h = 1e-5;
+        Eigen::VectorXd plus = x, minus = x;
+        plus(i) += h;
+        minus(i) -= h;
+        const double numeric = (model.reconstructionBound(test, times, plus, nullptr, variant) -
+                                model.reconstructionBound(test, times, minus, nullptr, variant)) /
+                               (2 * h);
+        EXPECT_NEAR(gradient(i), numeric, 2e-5 * std::max(1.0, std::abs(numeric)))
+            << latentModelName(kind) << " " << reconstructionVariantName(variant)
+            << " test parameter " << i;
+      }
     }
-  }
+}
+
+// With point latents (GP-LVM) the decoupled objective is, entry by entry, the expected Gaussian
+// log-likelihood under the trained predictive: -0.5 log(2 pi / beta) - beta/2 ((y - m)^2 + v_f),
+// v_f the predictive variance of f (the predictive variance of y less the noise), minus the
+// prior term 0.5 ||x||^2.
+TEST(GpLatentModel, DecoupledObjectiveIsTheExpectedLogLikelihoodUnderTheTrainedPredictive) {
+  const Synthetic s = synthetic(10, 4, 0.1, 6, 3);
+  GpTrainingOptions options;
+  options.kind = LatentModelKind::Gplvm;
+  options.latentDim = 2;
+  options.inducing = 6;
+  options.iterations = 10;
+  options.fixedBetaIterations = 3;
+  GpLatentModel model(s.Y.topRows(20), {RowRange{0, 10}, RowRange{10, 20}}, s.times.head(20),
+                      options);
+  model.fit();
+  Eigen::MatrixXd test = s.Y.bottomRows(10);
+  for (int r = 5; r < 10; ++r) test(r, 0) = test(r, 2) = std::nan("");
+  const Eigen::VectorXd times = s.times.tail(10);
+  Eigen::VectorXd x = model.reconstructionStart(test, times);
+  x.array() += 0.05;
+  const double objective =
+      model.reconstructionBound(test, times, x, nullptr, ReconstructionVariant::Decoupled);
+  const Eigen::MatrixXd latent = Eigen::Map<const Eigen::MatrixXd>(x.data(), 10, 2);
+  Eigen::MatrixXd mean, variance;
+  model.predict(latent, Eigen::MatrixXd::Zero(10, 2), mean, &variance);
+  const double beta = model.noisePrecision();
+  double expected = -0.5 * latent.squaredNorm();
+  for (int r = 0; r < 10; ++r)
+    for (int c = 0; c < 4; ++c) {
+      if (std::isnan(test(r, c))) continue;
+      const double residual = test(r, c) - mean(r, c), fVariance = variance(r, c) - 1.0 / beta;
+      expected += -0.5 * std::log(2.0 * 3.14159265358979323846 / beta) -
+                  0.5 * beta * (residual * residual + fVariance);
+    }
+  EXPECT_NEAR(objective, expected, 1e-8 * std::abs(expected));
+  EXPECT_THROW(parseReconstructionVariant("coupled"), std::invalid_argument);
 }

@@ -169,7 +169,7 @@ TEST(TemporalPrior, TimeKernelGradientMatchesFiniteDifferences) {
   const auto p = prior.posterior(s.mubar, s.lambda);
   Eigen::MatrixXd dMu, dS;
   term.gradients(p, dMu, dS);
-  const Eigen::VectorXd gradient = prior.kernelGradient(s.mubar, s.lambda, dMu, dS);
+  const Eigen::VectorXd gradient = prior.kernelGradient(p, s.mubar, s.lambda, dMu, dS);
   const Eigen::VectorXd params = prior.kernel().params();
   for (Eigen::Index i = 0; i < params.size(); ++i) {
     const double h = 1e-6;
