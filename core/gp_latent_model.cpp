@@ -570,6 +570,25 @@ void GpLatentModel::predictFromTimes(size_t sequence, const Eigen::VectorXd& tim
   predict(latentMean, latentVariance, mean, variance);
 }
 
+GpLatentModel::SampledSequence GpLatentModel::sampleSequence(size_t sequence,
+                                                             const Eigen::VectorXd& times,
+                                                             std::uint64_t seed) const {
+  if (!prior_) throw std::invalid_argument("sampling a sequence needs a VGPDS model");
+  if (sequence >= sequences_.size())
+    throw std::invalid_argument("no training sequence " + std::to_string(sequence));
+  if (times.size() < 1 || !times.allFinite())
+    throw std::invalid_argument("sampling needs at least one finite time stamp");
+  std::mt19937_64 generator(seed);
+  std::normal_distribution<double> normal;
+  Eigen::MatrixXd normals(times.size(), latentDim());
+  for (Eigen::Index i = 0; i < normals.size(); ++i) normals.data()[i] = normal(generator);
+  SampledSequence result;
+  result.latent =
+      prior_->sample(sequence, times, variationalA_, variationalB_.array().exp().matrix(), normals);
+  predict(result.latent, Eigen::MatrixXd::Zero(times.size(), latentDim()), result.frames);
+  return result;
+}
+
 // Everything the reconstruction objective needs that does not change while it is optimised.
 struct GpLatentModel::ReconstructionSetup {
   struct Group {

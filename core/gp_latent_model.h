@@ -7,6 +7,7 @@
 //                    (Damianou, Titsias & Lawrence 2011; see temporal_prior.h).
 // The data term is the VarDTC bound (vardtc.h) on the psi statistics (psi_statistics.h).
 #include <Eigen/Core>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -135,6 +136,17 @@ class GpLatentModel {
   // VGPDS: latent posterior and Y at new time stamps of training sequence `sequence`.
   void predictFromTimes(size_t sequence, const Eigen::VectorXd& times, Eigen::MatrixXd& mean,
                         Eigen::MatrixXd* variance = nullptr) const;
+
+  // VGPDS: a new sequence at `times` from training sequence `sequence`'s temporal posterior
+  // (continued beyond its last frame, or re-drawn within it): one joint draw of the latent
+  // trajectories (full covariance over time), mapped through the predictive mean of Y.
+  // Reproducible for a given seed.
+  struct SampledSequence {
+    Eigen::MatrixXd latent;  // times x Q
+    Eigen::MatrixXd frames;  // times x D, original units
+  };
+  SampledSequence sampleSequence(size_t sequence, const Eigen::VectorXd& times,
+                                 std::uint64_t seed) const;
 
   // Fills the NaN entries of a new sequence `test` (rows x D, original units) by optimising
   // the test block's variational parameters on the joint bound with training held fixed

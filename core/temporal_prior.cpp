@@ -202,4 +202,33 @@ void TemporalPrior::predict(size_t block, const Eigen::VectorXd& newTimes,
   }
 }
 
+Eigen::MatrixXd TemporalPrior::sample(size_t block, const Eigen::VectorXd& newTimes,
+                                      const Eigen::MatrixXd& mubar, const Eigen::MatrixXd& lambda,
+                                      const Eigen::MatrixXd& normals) const {
+  const RowRange& range = blocks_.at(block);
+  const Eigen::Index q = mubar.cols(), m = newTimes.size();
+  if (normals.rows() != m || normals.cols() != q)
+    throw std::invalid_argument("temporal prior: one normal number per new time and dimension");
+  const Eigen::MatrixXd t = times_.segment(range.start, range.size());
+  const Eigen::MatrixXd ts = newTimes;
+  const Eigen::MatrixXd kStar = kernel_->K(ts, t);
+  const Eigen::MatrixXd kStarStar = kernel_->K(ts);  // with the white term: x(t) includes it
+  const Eigen::MatrixXd& K = covariances_[block];
+  Eigen::MatrixXd draw(m, q);
+  for (Eigen::Index j = 0; j < q; ++j) {
+    const Eigen::ArrayXd root = lambda.col(j).segment(range.start, range.size()).array().sqrt();
+    Eigen::MatrixXd B = root.matrix().asDiagonal() * K * root.matrix().asDiagonal();
+    B.diagonal().array() += 1.0;
+    double jitter = 0.0;
+    const Eigen::MatrixXd LB = jitteredCholesky(B, 0.0, jitter, "temporal B");
+    Eigen::MatrixXd W = (kStar * root.matrix().asDiagonal()).transpose();
+    LB.triangularView<Eigen::Lower>().solveInPlace(W);
+    Eigen::MatrixXd covariance = kStarStar;
+    covariance.noalias() -= W.transpose() * W;
+    const Eigen::MatrixXd L = jitteredCholesky(covariance, 1e-10, jitter, "latent sample");
+    draw.col(j) = kStar * mubar.col(j).segment(range.start, range.size()) + L * normals.col(j);
+  }
+  return draw;
+}
+
 }  // namespace motionlab

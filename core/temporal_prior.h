@@ -64,6 +64,12 @@ class TemporalPrior {
   void predict(size_t block, const Eigen::VectorXd& newTimes, const Eigen::MatrixXd& mubar,
                const Eigen::MatrixXd& lambda, Eigen::MatrixXd& mean,
                Eigen::MatrixXd& variance) const;
+  // One joint draw of the latent trajectories at `newTimes` (newTimes x Q) from the same
+  // posterior as predict(), with its full covariance K_** - K_*N (K_t + Lambda^-1)^-1 K_N*
+  // per dimension. `normals` holds newTimes x Q standard normal numbers (the caller's RNG).
+  Eigen::MatrixXd sample(size_t block, const Eigen::VectorXd& newTimes,
+                         const Eigen::MatrixXd& mubar, const Eigen::MatrixXd& lambda,
+                         const Eigen::MatrixXd& normals) const;
 
  private:
   std::shared_ptr<const Kernel> kernel_;  // immutable, so copies of the prior may share it

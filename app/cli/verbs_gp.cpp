@@ -15,6 +15,7 @@
 #include "core/gp_latent_model.h"
 #include "io/atomic_file.h"
 #include "io/cmu35.h"
+#include "io/cmu35_export.h"
 #include "io/csv.h"
 #include "io/gp_model_file.h"
 #include "io/number_format.h"
@@ -169,6 +170,86 @@ int reconstruct(const std::vector<std::string>& args) {
   writeBlock(out, problem, columns, score.predicted);
   std::cout << std::fixed << "SC " << std::setprecision(4) << score.sc << "\nRA " << score.ra
             << "\n";
+  return 0;
+}
+
+// ---- sample -----------------------------------------------------------------------------
+
+const char* const kSampleUsage =
+    "usage: motionlab-cli sample --model VGPDS_MODEL --data cmu35 --sequence TRIAL --out "
+    "FILE.bvh|.amc|.csv\n"
+    "                            [--frames N] [--from continue|start] [--seed S]\n"
+    "\n"
+    "Draws a new sequence from a VGPDS model trained on cmu35: one joint sample of the latent\n"
+    "trajectories from the temporal posterior of training trial TRIAL (e.g. 35_01), mapped\n"
+    "through the predictive mean of the 59 outputs, written on the subject-35 skeleton.\n"
+    "  --frames N        frames to draw (default 600, 20 s at 30 fps)\n"
+    "  --from continue   time stamps after the trial's last frame: the sequence continues it\n"
+    "                    (default; far beyond the data the draw follows the temporal prior)\n"
+    "  --from start      time stamps from the trial's first frame: a variation of the trial\n"
+    "  --seed S          random seed (default 1); the same seed gives the same file\n";
+
+int sample(const std::vector<std::string>& args) {
+  const Arguments arguments(args, {"model", "data", "sequence", "frames", "from", "seed", "out"},
+                            {});
+  arguments.expectPositional(0, "");
+  const std::string path = arguments.required("model");
+  if (arguments.required("data") != "cmu35")
+    throw UsageError("--data: sampling is available for models trained on 'cmu35'");
+  const std::string trialName = arguments.required("sequence");
+  const int frames = integerOption(arguments, "frames", 600, 1, 100000);
+  const std::string from = arguments.choice("from", {"continue", "start"}, "continue");
+  const int seed = integerOption(arguments, "seed", 1, 0, 2147483647);
+  const std::string out = arguments.required("out");
+  const std::string type = fs::path(out).extension().string();
+  if (type != ".bvh" && type != ".amc" && type != ".csv")
+    throw UsageError("--out must end in .bvh, .amc or .csv, got '" + out + "'");
+
+  const GpLatentModel model = loadGpModelFile(path);
+  if (model.kind() != LatentModelKind::Vgpds)
+    throw UsageError("model '" + path + "' is a " + latentModelName(model.kind()) +
+                     " model: sampling a sequence needs the dynamics of a vgpds model");
+  const Cmu35Benchmark benchmark = loadCmu35();
+  const Cmu35Gplvm59Split split = cmu35Gplvm59Split(benchmark.train, benchmark.test);
+  if (model.outputDim() != kCmu35Gplvm59Columns ||
+      model.sequences().size() != split.train.ranges.size() ||
+      model.rows() != split.train.values.rows())
+    throw UsageError("model '" + path + "' was not trained on the cmu35 training split (" +
+                     std::to_string(model.sequences().size()) + " sequences, " +
+                     std::to_string(model.rows()) + " x " + std::to_string(model.outputDim()) +
+                     ")");
+  Cmu35Trial trial;
+  try {
+    trial = findCmu35Trial(benchmark, split, trialName);
+  } catch (const std::invalid_argument& error) {
+    throw UsageError(std::string("--sequence: ") + error.what());
+  }
+  if (trial.split != &split.train)
+    throw UsageError(
+        "--sequence " + trialName +
+        " is a test trial: the model has a temporal posterior for training trials only");
+
+  const RowRange range = model.sequences()[trial.index];
+  const Eigen::VectorXd trialTimes = model.times().segment(range.start, range.size());
+  const double step = range.size() > 1 ? trialTimes(1) - trialTimes(0) : 0.05;
+  const double first =
+      from == "continue" ? trialTimes(trialTimes.size() - 1) + step : trialTimes(0);
+  const Eigen::VectorXd times =
+      Eigen::VectorXd::LinSpaced(frames, first, first + step * (frames - 1));
+  const GpLatentModel::SampledSequence drawn =
+      model.sampleSequence(trial.index, times, static_cast<std::uint64_t>(seed));
+  const Eigen::MatrixXd preceding =
+      from == "continue" ? Eigen::MatrixXd(split.train.values.middleRows(range.start, range.size()))
+                         : Eigen::MatrixXd();
+  writeCmu35Motion(out, benchmark, trial, preceding, drawn.frames);
+  std::cout << "sampled        " << frames << " frames of " << trialName << " ("
+            << (from == "continue" ? "continuing after its last frame" : "from its first frame")
+            << ", seed " << seed << ")\n"
+            << "latent range  ";
+  for (int q : model.activeDimensions())
+    std::cout << " x" << q << " [" << std::setprecision(3) << drawn.latent.col(q).minCoeff() << ", "
+              << drawn.latent.col(q).maxCoeff() << "]";
+  std::cout << "\nwrote          " << out << "\n";
   return 0;
 }
 
@@ -344,4 +425,6 @@ const bool kGpVerbsRegistered = registerVerbs({
      reconstruct, isGpModelFile},
     {"reproduce", "the survey's Table 1 on cmu35, side by side with the published figures",
      kReproduceUsage, reproduce},
+    {"sample", "draw a new motion sequence from a VGPDS model (continue or vary a trial)",
+     kSampleUsage, sample},
 });

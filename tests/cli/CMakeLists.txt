@@ -15,8 +15,8 @@ foreach(case crbm-train crbm-ais crbm-generate crbm-bad-options crbm-bad-model)
                        ENVIRONMENT "MOTIONLAB_DATA_DIR=${MOTIONLAB_SOURCE_DATA_DIR}")
 endforeach()
 
-# The GP verbs (train, reconstruct, reproduce --quick) end to end.
-foreach(case train-reconstruct bad-options reproduce-quick)
+# The GP verbs (train, reconstruct, sample, reproduce --quick) end to end.
+foreach(case train-reconstruct sample bad-options reproduce-quick)
   add_test(NAME cli.gp-${case}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gp_cases.sh $<TARGET_FILE:motionlab-cli> ${case})
   set_tests_properties(cli.gp-${case} PROPERTIES LABELS cli TIMEOUT 300

@@ -23,6 +23,25 @@ case "$case" in
     run 0 reconstruct --model "$work/g.model" --data cmu35 --missing body --iters 2 --out "$work/body.csv"
     [ "$(head -1 "$work/body.csv" | tr ',' '\n' | wc -l)" -eq 30 ] || fail "body block has 30 columns"
     ;;
+  sample)
+    run 0 train --model vgpds --data cmu35 --latent 3 --inducing 15 --iters 4 --out "$work/v.model"
+    run 0 sample --model "$work/v.model" --data cmu35 --sequence 35_01 --frames 90 --seed 3 --out "$work/a.bvh"
+    contains "$out" "^sampled +90 frames of 35_01"; contains "$out" "^wrote +"
+    grep -q "^Frames: 90$" "$work/a.bvh" || fail "the BVH does not hold 90 frames"
+    run 0 sample --model "$work/v.model" --data cmu35 --sequence 35_01 --frames 90 --seed 3 --out "$work/b.bvh"
+    cmp -s "$work/a.bvh" "$work/b.bvh" || fail "the same seed gave a different file"
+    run 0 sample --model "$work/v.model" --data cmu35 --sequence 35_01 --frames 90 --seed 4 --out "$work/c.bvh"
+    cmp -s "$work/a.bvh" "$work/c.bvh" && fail "another seed gave the same file"
+    run 0 sample --model "$work/v.model" --data cmu35 --sequence 35_02 --frames 30 --from start --out "$work/s.csv"
+    [ "$(wc -l <"$work/s.csv")" -eq 31 ] || fail "sampled CSV: 1 + 30 lines"
+    head -1 "$work/s.csv" | grep -q "^root.TX," || fail "sampled CSV header"
+    run 2 sample --model "$work/v.model" --data cmu35 --sequence 35_29 --out "$work/x.bvh"; contains "$err" "test trial"
+    run 2 sample --model "$work/v.model" --data cmu35 --sequence 35_99 --out "$work/x.bvh"; contains "$err" "no trial '35_99'"
+    run 2 sample --model "$work/v.model" --data cmu35 --sequence 35_01 --frames 0 --out "$work/x.bvh"
+    run 0 train --model bgplvm --data cmu35 --latent 3 --inducing 15 --iters 2 --out "$work/b.model"
+    run 2 sample --model "$work/b.model" --data cmu35 --sequence 35_01 --out "$work/x.bvh"; contains "$err" "needs the dynamics"
+    [ ! -e "$work/x.bvh" ] || fail "a refused sample left a file"
+    ;;
   bad-options)
     run 2 train --model vgpds --data cmu35 --latent 0 --out "$work/x.model"; contains "$err" "--latent 0"
     run 2 train --model vgpds --data cmu35 --inducing 5000 --out "$work/x.model"; contains "$err" "exceed the 2613 training rows"

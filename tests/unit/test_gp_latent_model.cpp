@@ -148,6 +148,36 @@ TEST(GpLatentModel, VgpdsFindsTheLatentDimensionalityAndBeatsTheStaticModelOnHel
   EXPECT_EQ(vgpds.filled.topRows(20), observed.topRows(20));
 }
 
+TEST(GpLatentModel, SampledSequencesAreReproducibleAndFollowTheTrainedSequence) {
+  const Synthetic s = synthetic(40, 6, 0.05, 3);
+  GpTrainingOptions options;
+  options.latentDim = 3;
+  options.inducing = 10;
+  options.iterations = 40;
+  options.fixedBetaIterations = 10;
+  GpLatentModel model(s.Y, s.sequences, s.times, options);
+  model.fit();
+  const RowRange first = model.sequences()[0];
+  // Re-drawn at the training times, the sequence stays close to the data it was trained on.
+  const Eigen::VectorXd times = model.times().segment(first.start, first.size());
+  const GpLatentModel::SampledSequence a = model.sampleSequence(0, times, 5),
+                                       b = model.sampleSequence(0, times, 5),
+                                       c = model.sampleSequence(0, times, 6);
+  EXPECT_EQ(a.frames, b.frames);
+  EXPECT_GT((a.frames - c.frames).norm(), 0.0);
+  ASSERT_EQ(a.frames.rows(), first.size());
+  ASSERT_EQ(a.frames.cols(), s.Y.cols());
+  const Eigen::MatrixXd data = s.Y.middleRows(first.start, first.size());
+  const Eigen::RowVectorXd mean = s.Y.colwise().mean();
+  EXPECT_LT(rmsError(a.frames, data),
+            0.5 * rmsError(Eigen::MatrixXd(data.rowwise() - mean),
+                           Eigen::MatrixXd::Zero(data.rows(), data.cols())));
+  EXPECT_THROW(model.sampleSequence(7, times, 1), std::invalid_argument);
+  options.kind = LatentModelKind::BayesianGplvm;
+  const GpLatentModel staticModel(s.Y, s.sequences, s.times, options);
+  EXPECT_THROW(staticModel.sampleSequence(0, times, 1), std::invalid_argument);
+}
+
 TEST(GpLatentModel, RejectsImpossibleOptionsAndBadData) {
   const Synthetic s = synthetic(6, 3, 0.1, 5);
   GpTrainingOptions options;
