@@ -53,7 +53,7 @@ int integerOption(const Arguments& arguments, const std::string& name, int fallb
 const char* const kTrainUsage =
     "usage: motionlab-cli train --model gplvm|bgplvm|vgpds --data cmu35 --out MODEL\n"
     "                           [--latent Q] [--inducing M] [--kernel K] [--time-kernel T]\n"
-    "                           [--iters N] [--seed S]\n"
+    "                           [--iters N] [--seed S] [--trace BOUND.csv]\n"
     "\n"
     "Fits a GP latent variable model to the 2613 x 59 CMU-35 training matrix (31 sequences,\n"
     "time stamps 0.05 s apart restarting per sequence); progress on stderr, summary on stdout.\n"
@@ -63,14 +63,16 @@ const char* const kTrainUsage =
     "  --time-kernel T   vgpds: rbf, matern32, matern52, periodic or rbf+periodic; bias and white\n"
     "                    are added (default rbf)\n"
     "  --iters N         optimiser iterations (default 300; the first 50 hold beta fixed)\n"
-    "  --seed S          seed of the inducing-point choice (default 1)\n";
+    "  --seed S          seed of the inducing-point choice (default 1)\n"
+    "  --trace F         the bound after every evaluation as CSV (evaluation, bound)\n";
 
 std::string timeKernelName(const std::string& choice) { return choice + "+bias+white"; }
 
 int train(const std::vector<std::string>& args) {
-  const Arguments arguments(
-      args,
-      {"model", "data", "latent", "inducing", "kernel", "time-kernel", "iters", "seed", "out"}, {});
+  const Arguments arguments(args,
+                            {"model", "data", "latent", "inducing", "kernel", "time-kernel",
+                             "iters", "seed", "out", "trace"},
+                            {});
   arguments.expectPositional(0, "");
   const std::string model = arguments.choice("model", {"gplvm", "bgplvm", "vgpds"});
   if (arguments.required("data") != "cmu35")
@@ -103,6 +105,13 @@ int train(const std::vector<std::string>& args) {
               << (options.kind == LatentModelKind::Vgpds ? " time " + options.timeKernel : "")
               << " iters " << options.iterations << " seed " << options.seed;
   saveGpModelFile(out, *trained, description.str());
+  const std::string trace = arguments.value("trace", "");
+  if (!trace.empty()) {
+    Eigen::MatrixXd rows(static_cast<Eigen::Index>(report.boundTrace.size()), 2);
+    for (size_t i = 0; i < report.boundTrace.size(); ++i)
+      rows.row(static_cast<Eigen::Index>(i)) << static_cast<double>(i + 1), report.boundTrace[i];
+    writeCsvFile(trace, {"evaluation", "bound"}, rows);
+  }
   const Eigen::VectorXd ard = trained->ardWeights();
   std::cout << "model          " << description.str() << "\n"
             << "iterations     " << report.iterations << " (" << report.evaluations

@@ -8,8 +8,12 @@ source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
 case "$case" in
   train-reconstruct)
-    run 0 train --model vgpds --data cmu35 --latent 4 --inducing 20 --iters 6 --out "$work/v.model"
-    contains "$out" "^iterations +[0-9]+"; contains "$out" "^saved +"; [ -s "$work/v.model" ] || fail "no model file"
+    run 0 train --model vgpds --data cmu35 --latent 4 --inducing 20 --iters 6 --out "$work/v.model" --trace "$work/trace.csv"
+    contains "$out" "^iterations +[0-9]+"
+    head -1 "$work/trace.csv" | grep -q "^evaluation,bound$" || fail "trace header"
+    [ "$(wc -l <"$work/trace.csv")" -ge 7 ] || fail "trace: one row per evaluation"
+    # The bound rises: the last traced value is above the first.
+    awk -F, 'NR==2{first=$2} END{exit !($2 > first)}' "$work/trace.csv" || fail "the traced bound did not rise"; contains "$out" "^saved +"; [ -s "$work/v.model" ] || fail "no model file"
     head -1 "$work/v.model" | grep -q "^motionlab-gp-model 1$" || fail "model header"
     run 0 reconstruct --model "$work/v.model" --data cmu35 --missing leg --iters 3 --out "$work/leg.csv"
     contains "$out" "^SC [0-9]+\.[0-9]+$"; contains "$out" "^RA [0-9]+\.[0-9]+$"
