@@ -30,11 +30,15 @@ OptimiserResult minimise(const Objective& f, Eigen::VectorXd& x, const Optimiser
     const double value = f(point, gradient);
     ++result.evaluations;
     // A non-finite value makes the line search back off; never keep such a point.
-    if (std::isfinite(value) && gradient.allFinite() && value < bestValue) {
+    const bool improved = std::isfinite(value) && gradient.allFinite() && value < bestValue;
+    if (improved) {
       bestValue = value;
       best = point;
     }
     if (onEvaluation) onEvaluation(result.evaluations, value);
+    if (observer)
+      observer->optimiserEvaluation(result.evaluations, best.data(),
+                                    static_cast<std::size_t>(best.size()), bestValue, improved);
     if (!std::isfinite(value) || !gradient.allFinite()) {
       gradient.setZero();
       return std::numeric_limits<double>::infinity();

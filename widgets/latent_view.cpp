@@ -6,6 +6,7 @@
 #include <QLabel>
 #include <QMouseEvent>
 #include <QPushButton>
+#include <QTimer>
 #include <QVBoxLayout>
 
 #include <vtkActor.h>
@@ -13,8 +14,8 @@
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkDoubleArray.h>
-#include <vtkGlyph3DMapper.h>
 #include <vtkPointData.h>
+#include <vtkPointGaussianMapper.h>
 #include <vtkPointPicker.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
@@ -28,6 +29,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <numeric>
 
 #include "widgets/training_types.h"
@@ -42,38 +44,65 @@ const std::array<QColor, 10> kPalette = {
     QColor(148, 103, 189), QColor(140, 86, 75),  QColor(227, 119, 194), QColor(127, 127, 127),
     QColor(188, 189, 34),  QColor(23, 190, 207)};
 
+// The sphere look of a splat: discs of the splat's radius, shaded as if lit from the viewer.
+// vtkPointGaussianMapper draws each point as one screen-aligned quad, so thousands of
+// variance-sized points cost a few thousand triangles instead of a glyph mesh each.
+const char* const kSphereSplat =
+    "//VTK::Color::Impl\n"
+    "  float dist = dot(offsetVCVSOutput.xy, offsetVCVSOutput.xy);\n"
+    "  if (dist > 1.0) { discard; }\n"
+    "  float shade = 0.45 + 0.55 * sqrt(1.0 - dist);\n"
+    "  ambientColor *= shade;\n"
+    "  diffuseColor *= shade;\n";
+
 }  // namespace
 
+// One VTK pipeline for the life of the view: later data only refill its arrays in place.
 struct LatentView::Scene {
+  vtkSmartPointer<vtkPoints> positions = vtkSmartPointer<vtkPoints>::New();
+  vtkSmartPointer<vtkDoubleArray> radius = vtkSmartPointer<vtkDoubleArray>::New();
+  vtkSmartPointer<vtkUnsignedCharArray> colour = vtkSmartPointer<vtkUnsignedCharArray>::New();
+  vtkSmartPointer<vtkCellArray> lineCells = vtkSmartPointer<vtkCellArray>::New();
+  vtkSmartPointer<vtkUnsignedCharArray> lineColour = vtkSmartPointer<vtkUnsignedCharArray>::New();
   vtkSmartPointer<vtkPolyData> points = vtkSmartPointer<vtkPolyData>::New();
   vtkSmartPointer<vtkPolyData> lines = vtkSmartPointer<vtkPolyData>::New();
-  vtkSmartPointer<vtkSphereSource> glyph = vtkSmartPointer<vtkSphereSource>::New();
-  vtkSmartPointer<vtkGlyph3DMapper> pointMapper = vtkSmartPointer<vtkGlyph3DMapper>::New();
+  vtkSmartPointer<vtkPointGaussianMapper> pointMapper =
+      vtkSmartPointer<vtkPointGaussianMapper>::New();
   vtkSmartPointer<vtkActor> pointActor = vtkSmartPointer<vtkActor>::New();
   vtkSmartPointer<vtkActor> lineActor = vtkSmartPointer<vtkActor>::New();
   vtkSmartPointer<vtkSphereSource> marker = vtkSmartPointer<vtkSphereSource>::New();
   vtkSmartPointer<vtkActor> markerActor = vtkSmartPointer<vtkActor>::New();
   vtkSmartPointer<vtkTextActor> caption = vtkSmartPointer<vtkTextActor>::New();
   vtkSmartPointer<vtkPointPicker> picker = vtkSmartPointer<vtkPointPicker>::New();
+  std::string captionText;
   double extent = 1.0;
 };
 
 LatentView::LatentView(QWidget* parent) : VtkViewWidget(parent), scene_(std::make_unique<Scene>()) {
   Scene& s = *scene_;
-  s.glyph->SetRadius(1.0);  // scaled per point by the "radius" array
-  s.glyph->SetThetaResolution(8);
-  s.glyph->SetPhiResolution(5);
+  s.radius->SetName("radius");
+  s.colour->SetName("colour");
+  s.colour->SetNumberOfComponents(3);
+  s.lineColour->SetName("colour");
+  s.lineColour->SetNumberOfComponents(3);
+  s.points->SetPoints(s.positions);
+  s.points->GetPointData()->AddArray(s.radius);
+  s.points->GetPointData()->AddArray(s.colour);
+  s.lines->SetPoints(s.positions);
+  s.lines->SetLines(s.lineCells);
+  s.lines->GetCellData()->AddArray(s.lineColour);
+
   s.pointMapper->SetInputData(s.points);
-  s.pointMapper->SetSourceConnection(s.glyph->GetOutputPort());
-  s.pointMapper->SetScaleArray("radius");
-  s.pointMapper->SetScaleModeToScaleByMagnitude();
-  s.pointMapper->ScalingOn();
+  s.pointMapper->SetScaleArray("radius");  // world units: the radius of each point
+  s.pointMapper->SetScaleFactor(1.0);
+  s.pointMapper->SetSplatShaderCode(kSphereSplat);
+  s.pointMapper->SetTriangleScale(1.0);  // the disc fills its quad: no fragments wasted
+  s.pointMapper->EmissiveOff();          // opaque, depth-tested
   s.pointMapper->SetScalarModeToUsePointFieldData();
   s.pointMapper->SelectColorArray("colour");
   s.pointMapper->SetColorModeToDirectScalars();
   s.pointMapper->ScalarVisibilityOn();
   s.pointActor->SetMapper(s.pointMapper);
-  s.pointActor->GetProperty()->SetSpecular(0.2);
   s.pointActor->PickableOff();
 
   auto lineMapper = vtkSmartPointer<vtkPolyDataMapper>::New();
@@ -126,20 +155,41 @@ void LatentView::clear() {
   labels_.clear();
   selectedSequence_ = selectedFrame_ = -1;
   framed_ = false;
-  rebuild();
+  rebuildTopology();
+  rebuildGeometry();
+  updateMarker();
+  requestRender();
 }
 
+namespace {
+
+bool sameRanges(const std::vector<RowRange>& a, const std::vector<RowRange>& b) {
+  return std::equal(
+      a.begin(), a.end(), b.begin(), b.end(),
+      [](const RowRange& x, const RowRange& y) { return x.start == y.start && x.end == y.end; });
+}
+
+}  // namespace
+
 void LatentView::setLatent(const Eigen::MatrixXd& means, const Eigen::MatrixXd& variances,
-                           std::vector<RowRange> ranges, std::vector<std::string> labels) {
+                           std::vector<RowRange> ranges, std::vector<std::string> labels,
+                           const std::array<int, 3>* dimensions) {
   const bool reframe = !framed_ || means.cols() != means_.cols();
+  labels.resize(ranges.size());
+  const bool topology =
+      means.rows() != means_.rows() || !sameRanges(ranges, ranges_) || labels != labels_;
+  const std::array<int, 3> before = dimensions_;
   means_ = means;
   variances_ = variances;
   ranges_ = std::move(ranges);
   labels_ = std::move(labels);
-  labels_.resize(ranges_.size());
+  if (dimensions) dimensions_ = *dimensions;
   for (int& d : dimensions_) d = std::clamp(d, 0, std::max(0, latentDimensions() - 1));
-  rebuild();
-  if (reframe && pointCount() > 0) resetCamera();
+  if (topology) rebuildTopology();
+  rebuildGeometry();
+  updateMarker();
+  requestRender();
+  if ((reframe || dimensions_ != before) && pointCount() > 0) resetCamera();
 }
 
 void LatentView::setDimensions(const std::array<int, 3>& dimensions) {
@@ -147,7 +197,9 @@ void LatentView::setDimensions(const std::array<int, 3>& dimensions) {
   dimensions_ = dimensions;
   for (int& d : dimensions_) d = std::clamp(d, 0, std::max(0, latentDimensions() - 1));
   if (dimensions_ == before) return;
-  rebuild();
+  rebuildGeometry();
+  updateMarker();
+  requestRender();
   if (pointCount() > 0) resetCamera();
 }
 
@@ -165,7 +217,8 @@ std::array<int, 3> LatentView::largestDimensions(const Eigen::VectorXd& weights)
 void LatentView::setColouring(Colouring colouring) {
   if (colouring == colouring_) return;
   colouring_ = colouring;
-  rebuild();
+  rebuildTopology();
+  requestRender();
 }
 
 QColor LatentView::pointColour(int sequence) const {
@@ -190,93 +243,147 @@ int LatentView::rowOf(int sequence, int frame) const {
   return range.start + frame;
 }
 
-void LatentView::rebuild() {
+// What changes only with the sequences and the colouring: the polylines and the colours.
+void LatentView::rebuildTopology() {
   Scene& s = *scene_;
   const int n = pointCount();
-  auto points = vtkSmartPointer<vtkPoints>::New();
-  points->SetNumberOfPoints(n);
-  Eigen::Vector3d lower = Eigen::Vector3d::Constant(1e300), upper = -lower;
-  for (int r = 0; r < n; ++r) {
-    const Eigen::Vector3d p = position(r);
-    points->SetPoint(r, p.data());
-    lower = lower.cwiseMin(p);
-    upper = upper.cwiseMax(p);
-  }
-  s.extent = n > 0 ? std::max((upper - lower).norm(), 1e-6) : 1.0;
-
-  // Sphere radius: the posterior standard deviation (mean over the three shown dimensions),
-  // kept between 0.3% and 1.5% of the cloud's extent so that points stay visible and separate.
-  auto radius = vtkSmartPointer<vtkDoubleArray>::New();
-  radius->SetName("radius");
-  radius->SetNumberOfTuples(n);
-  auto colour = vtkSmartPointer<vtkUnsignedCharArray>::New();
-  colour->SetName("colour");
-  colour->SetNumberOfComponents(3);
-  colour->SetNumberOfTuples(n);
-  const bool hasVariance = variances_.rows() == n && variances_.cols() == means_.cols();
-  const double smallest = 0.003 * s.extent, largest = 0.015 * s.extent;
-  auto lines = vtkSmartPointer<vtkCellArray>::New();
-  auto lineColour = vtkSmartPointer<vtkUnsignedCharArray>::New();
-  lineColour->SetName("colour");
-  lineColour->SetNumberOfComponents(3);
+  s.colour->SetNumberOfTuples(n);
+  const unsigned char grey[3] = {127, 127, 127};
+  for (int r = 0; r < n; ++r) s.colour->SetTypedTuple(r, grey);  // rows of no sequence
+  s.lineCells->Reset();
+  s.lineColour->SetNumberOfTuples(static_cast<vtkIdType>(ranges_.size()));
   for (std::size_t q = 0; q < ranges_.size(); ++q) {
     const RowRange& range = ranges_[q];
     const QColor c = pointColour(static_cast<int>(q));
     const unsigned char rgb[3] = {static_cast<unsigned char>(c.red()),
                                   static_cast<unsigned char>(c.green()),
                                   static_cast<unsigned char>(c.blue())};
-    lines->InsertNextCell(range.size());
-    for (int r = range.start; r < range.end && r < n; ++r) {
-      lines->InsertCellPoint(r);
-      colour->SetTypedTuple(r, rgb);
-      double sd = 0.0;
-      if (hasVariance)
-        sd =
-            std::sqrt(std::max(0.0, (variances_(r, dimensions_[0]) + variances_(r, dimensions_[1]) +
-                                     variances_(r, dimensions_[2])) /
-                                        3.0));
-      radius->SetValue(r, std::clamp(sd, smallest, largest));
+    const int first = std::clamp(range.start, 0, n), last = std::clamp(range.end, first, n);
+    s.lineCells->InsertNextCell(last - first);
+    for (int r = first; r < last; ++r) {
+      s.lineCells->InsertCellPoint(r);
+      s.colour->SetTypedTuple(r, rgb);
     }
-    lineColour->InsertNextTypedTuple(rgb);
+    s.lineColour->SetTypedTuple(static_cast<vtkIdType>(q), rgb);
   }
-  s.points->SetPoints(points);
-  s.points->GetPointData()->Initialize();
-  s.points->GetPointData()->AddArray(radius);
-  s.points->GetPointData()->AddArray(colour);
+  s.colour->Modified();
+  s.lineCells->Modified();
+  s.lineColour->Modified();
+  s.lines->Modified();
   s.points->Modified();
-  s.lines->SetPoints(points);
-  s.lines->SetLines(lines);
-  s.lines->GetCellData()->Initialize();
-  s.lines->GetCellData()->AddArray(lineColour);
+}
+
+// What changes with every snapshot: positions and radii, written into the existing arrays.
+void LatentView::rebuildGeometry() {
+  Scene& s = *scene_;
+  const int n = pointCount();
+  s.positions->SetNumberOfPoints(n);
+  s.radius->SetNumberOfTuples(n);
+  Eigen::Vector3d lower = Eigen::Vector3d::Constant(1e300), upper = -lower;
+  for (int r = 0; r < n; ++r) {
+    const Eigen::Vector3d p = position(r);
+    s.positions->SetPoint(r, p.data());
+    lower = lower.cwiseMin(p);
+    upper = upper.cwiseMax(p);
+  }
+  s.extent = n > 0 ? std::max((upper - lower).norm(), 1e-6) : 1.0;
+  // Radius: the posterior standard deviation (mean over the three shown dimensions), kept
+  // between 0.3% and 1.5% of the cloud's extent so that points stay visible and separate.
+  const bool hasVariance = variances_.rows() == n && variances_.cols() == means_.cols();
+  const double smallest = 0.003 * s.extent, largest = 0.015 * s.extent;
+  for (int r = 0; r < n; ++r) {
+    double sd = 0.0;
+    if (hasVariance)
+      sd = std::sqrt(std::max(0.0, (variances_(r, dimensions_[0]) + variances_(r, dimensions_[1]) +
+                                    variances_(r, dimensions_[2])) /
+                                       3.0));
+    s.radius->SetValue(r, std::clamp(sd, smallest, largest));
+  }
+  s.positions->Modified();
+  s.radius->Modified();
+  s.points->Modified();
   s.lines->Modified();
   s.pointActor->SetVisibility(n > 0);
   s.lineActor->SetVisibility(n > 0);
 
+  const std::string text =
+      n > 0 ? tr("x: latent %1   y: latent %2   z: latent %3   (%4 frames)")
+                  .arg(dimensions_[0] + 1)
+                  .arg(dimensions_[1] + 1)
+                  .arg(dimensions_[2] + 1)
+                  .arg(n)
+                  .toStdString()
+            : tr("No latent space yet: train a GP model or open one").toStdString();
+  if (text != s.captionText) {  // a new caption is a new texture: only when it changes
+    s.captionText = text;
+    s.caption->SetInput(text.c_str());
+  }
+  renderer()->ResetCameraClippingRange();
+}
+
+void LatentView::updateMarker() {
+  Scene& s = *scene_;
   const int row = rowOf(selectedSequence_, selectedFrame_);
-  if (row >= 0 && row < n) {
+  if (row >= 0 && row < pointCount()) {
     s.marker->SetCenter(position(row).data());
     s.marker->SetRadius(0.045 * s.extent);
     s.markerActor->VisibilityOn();
   } else {
     s.markerActor->VisibilityOff();
   }
-  if (n > 0) {
-    s.caption->SetInput(qPrintable(tr("x: latent %1   y: latent %2   z: latent %3   (%4 frames)")
-                                       .arg(dimensions_[0] + 1)
-                                       .arg(dimensions_[1] + 1)
-                                       .arg(dimensions_[2] + 1)
-                                       .arg(n)));
-  } else {
-    s.caption->SetInput(qPrintable(tr("No latent space yet: train a GP model")));
+}
+
+void LatentView::paintGL() {
+  if (!warmedUp_ && context() && isValid()) {
+    warmedUp_ = true;
+    if (pointCount() == 0) {
+      fillWarmUpScene();
+      VtkViewWidget::paintGL();  // drawn, never shown: the real frame below replaces it
+      rebuildTopology();
+      rebuildGeometry();
+      updateMarker();
+      framed_ = false;
+    }
   }
-  renderer()->ResetCameraClippingRange();
-  requestRender();
+  VtkViewWidget::paintGL();
+}
+
+// Two points, their line and the mark, with the properties the real scene has.
+void LatentView::fillWarmUpScene() {
+  Scene& s = *scene_;
+  s.positions->SetNumberOfPoints(2);
+  s.positions->SetPoint(0, 0.0, 0.0, 0.0);
+  s.positions->SetPoint(1, 1.0, 0.0, 0.0);
+  s.radius->SetNumberOfTuples(2);
+  s.radius->SetValue(0, 0.05);
+  s.radius->SetValue(1, 0.05);
+  s.colour->SetNumberOfTuples(2);
+  const unsigned char rgb[3] = {31, 119, 180};
+  s.colour->SetTypedTuple(0, rgb);
+  s.colour->SetTypedTuple(1, rgb);
+  s.lineCells->Reset();
+  s.lineCells->InsertNextCell(2);
+  s.lineCells->InsertCellPoint(0);
+  s.lineCells->InsertCellPoint(1);
+  s.lineColour->SetNumberOfTuples(1);
+  s.lineColour->SetTypedTuple(0, rgb);
+  for (vtkObject* changed : std::initializer_list<vtkObject*>{
+           s.positions, s.radius, s.colour, s.lineCells, s.lineColour, s.points, s.lines})
+    changed->Modified();
+  s.marker->SetCenter(0.0, 0.0, 0.0);
+  s.marker->SetRadius(0.1);
+  s.pointActor->VisibilityOn();
+  s.lineActor->VisibilityOn();
+  s.markerActor->VisibilityOn();
+  renderer()->ResetCamera();  // in view: the renderer culls what the camera cannot see
 }
 
 void LatentView::setSelected(int sequence, int frame) {
+  if (sequence == selectedSequence_ && frame == selectedFrame_) return;
   selectedSequence_ = sequence;
   selectedFrame_ = frame;
-  rebuild();
+  updateMarker();  // only the mark moves
+  requestRender();
 }
 
 void LatentView::resetCamera() {
@@ -362,7 +469,9 @@ LatentPanel::LatentPanel(QWidget* parent) : QWidget(parent) {
   followArd_->setChecked(true);
   followArd_->setToolTip(tr("Show the three dimensions with the largest ARD weights"));
   connect(followArd_, &QCheckBox::toggled, this, [this](bool on) {
-    if (on) updateDimensionBoxes(view_->latentDimensions(), weights_);
+    if (!on) return;
+    updateDimensionBoxes(view_->latentDimensions(), weights_);
+    applyDimensions();
   });
   colouring_ = new QComboBox;
   colouring_->setObjectName("colouringCombo");
@@ -382,6 +491,9 @@ LatentPanel::LatentPanel(QWidget* parent) : QWidget(parent) {
   controls->addStretch(1);
   info_ = new QLabel;
   info_->setObjectName("latentInfo");
+  pendingTimer_ = new QTimer(this);
+  pendingTimer_->setSingleShot(true);
+  connect(pendingTimer_, &QTimer::timeout, this, &LatentPanel::flushPendingSnapshot);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);
   layout->addLayout(controls);
@@ -390,6 +502,11 @@ LatentPanel::LatentPanel(QWidget* parent) : QWidget(parent) {
 }
 
 void LatentPanel::showSnapshot(const GpSnapshot& snapshot) {
+  if (pendingTimer_->isActive() && pending_ && pending_.get() != &snapshot) {
+    pendingTimer_->stop();  // this one is newer than what waited
+    pending_.reset();
+  }
+  sinceShown_.start();
   weights_ = snapshot.ardWeights;
   std::vector<RowRange> ranges;
   std::vector<std::string> labels;
@@ -397,15 +514,36 @@ void LatentPanel::showSnapshot(const GpSnapshot& snapshot) {
     ranges = snapshot.data->ranges;
     labels = snapshot.data->labels;
   }
-  view_->setLatent(snapshot.means, snapshot.variances, std::move(ranges), std::move(labels));
-  updateDimensionBoxes(static_cast<int>(snapshot.means.cols()), weights_);
-  info_->setText(tr("Iteration %1 of %2, noise precision %3")
-                     .arg(snapshot.iteration)
-                     .arg(snapshot.totalIterations)
-                     .arg(snapshot.noisePrecision, 0, 'g', 4));
+  const std::array<int, 3> dims =
+      updateDimensionBoxes(static_cast<int>(snapshot.means.cols()), weights_);
+  view_->setLatent(snapshot.means, snapshot.variances, std::move(ranges), std::move(labels), &dims);
+  info_->setText(snapshot.final || snapshot.iteration >= snapshot.totalIterations
+                     ? tr("%1 iterations, noise precision %2")
+                           .arg(snapshot.iteration)
+                           .arg(snapshot.noisePrecision, 0, 'g', 4)
+                     : tr("Iteration %1 of %2, noise precision %3")
+                           .arg(snapshot.iteration)
+                           .arg(snapshot.totalIterations)
+                           .arg(snapshot.noisePrecision, 0, 'g', 4));
 }
 
-void LatentPanel::updateDimensionBoxes(int latentDimensions, const Eigen::VectorXd& weights) {
+void LatentPanel::queueSnapshot(const GpSnapshot& snapshot) {
+  pending_ = std::make_shared<const GpSnapshot>(snapshot);
+  if (pendingTimer_->isActive()) return;  // the newest replaces what waits
+  const qint64 since = sinceShown_.isValid() ? sinceShown_.elapsed() : kMinimumIntervalMs;
+  pendingTimer_->start(static_cast<int>(std::max<qint64>(kDelayMs, kMinimumIntervalMs - since)));
+}
+
+void LatentPanel::flushPendingSnapshot() {
+  pendingTimer_->stop();
+  if (!pending_) return;
+  const std::shared_ptr<const GpSnapshot> snapshot = std::move(pending_);
+  pending_.reset();
+  showSnapshot(*snapshot);
+}
+
+std::array<int, 3> LatentPanel::updateDimensionBoxes(int latentDimensions,
+                                                     const Eigen::VectorXd& weights) {
   updating_ = true;
   for (QComboBox* box : axes_) {
     const int current = box->currentIndex();
@@ -422,10 +560,12 @@ void LatentPanel::updateDimensionBoxes(int latentDimensions, const Eigen::Vector
   std::array<int, 3> dims = view_->dimensions();
   if (followArd_->isChecked() && weights.size() == latentDimensions && latentDimensions > 0)
     dims = LatentView::largestDimensions(weights);
-  for (std::size_t a = 0; a < 3; ++a)
+  for (std::size_t a = 0; a < 3; ++a) {
+    dims[a] = std::clamp(dims[a], 0, std::max(0, latentDimensions - 1));
     if (dims[a] < latentDimensions) axes_[a]->setCurrentIndex(dims[a]);
+  }
   updating_ = false;
-  applyDimensions();
+  return dims;
 }
 
 void LatentPanel::applyDimensions() {

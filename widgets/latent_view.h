@@ -1,8 +1,10 @@
 #pragma once
-// The latent space of a GP model: the latent means of the training frames as spheres (radius
-// from the posterior variance) joined by one polyline per sequence, in three selectable
-// latent dimensions, coloured by sequence or by label (walk / jog). Clicking a point emits
-// (sequence, frame). LatentPanel adds the dimension and colour controls.
+// The latent space of a GP model: the latent means of the training frames as sphere-shaded
+// splats (vtkPointGaussianMapper; radius from the posterior variance) joined by one polyline
+// per sequence, in three selectable latent dimensions, coloured by sequence or by label
+// (walk / jog). Clicking a point emits (sequence, frame). One VTK pipeline lives as long as
+// the view; new data refill its arrays. LatentPanel adds the dimension and colour controls
+// and coalesces live snapshots (only the newest pending one is drawn).
 #include <Eigen/Core>
 #include <QWidget>
 #include <array>
@@ -13,9 +15,12 @@
 #include "core/cmu35_representation.h"  // RowRange
 #include "widgets/vtk_view_widget.h"
 
+#include <QElapsedTimer>
+
 class QCheckBox;
 class QComboBox;
 class QLabel;
+class QTimer;
 
 namespace motionlab {
 
@@ -32,9 +37,11 @@ class LatentView : public VtkViewWidget {
 
   // means and variances: N x Q (variances may be empty: no variance, smallest spheres);
   // ranges: the rows of each sequence; labels: one per sequence ("walk", "jog" or "").
-  // Keeps the camera unless this is the first data or the dimension count changed.
+  // Keeps the camera unless this is the first data, the dimension count changed or
+  // `dimensions` (when given: the dimensions to show) differ from the shown ones.
   void setLatent(const Eigen::MatrixXd& means, const Eigen::MatrixXd& variances,
-                 std::vector<RowRange> ranges, std::vector<std::string> labels);
+                 std::vector<RowRange> ranges, std::vector<std::string> labels,
+                 const std::array<int, 3>* dimensions = nullptr);
   void clear();
   int latentDimensions() const { return static_cast<int>(means_.cols()); }
   int pointCount() const { return static_cast<int>(means_.rows()); }
@@ -49,7 +56,8 @@ class LatentView : public VtkViewWidget {
   Colouring colouring() const { return colouring_; }
   QColor pointColour(int sequence) const;
 
-  // Marks one frame (a larger dark sphere); sequence < 0 removes the mark.
+  // Marks one frame (a larger dark sphere); sequence < 0 removes the mark. Moves only the
+  // mark: cheap enough for every frame of playback.
   void setSelected(int sequence, int frame);
   // Frames all points, looking down the third axis.
   void resetCamera();
@@ -60,11 +68,17 @@ class LatentView : public VtkViewWidget {
   void pointPicked(int sequence, int frame);
 
  protected:
+  // The first frame also draws a hidden stand-in scene, so that the GL programs of the points,
+  // lines and mark are compiled (llvmpipe: 100-300 ms) before the first model arrives.
+  void paintGL() override;
   void mousePressEvent(QMouseEvent* event) override;
   void mouseReleaseEvent(QMouseEvent* event) override;
 
  private:
-  void rebuild();
+  void rebuildTopology();  // polylines and colours
+  void rebuildGeometry();  // positions, radii, caption
+  void updateMarker();
+  void fillWarmUpScene();
   Eigen::Vector3d position(int row) const;
   int rowOf(int sequence, int frame) const;
   bool pick(const QPointF& widgetPosition);
@@ -78,6 +92,7 @@ class LatentView : public VtkViewWidget {
   Colouring colouring_ = Colouring::BySequence;
   int selectedSequence_ = -1, selectedFrame_ = -1;
   bool framed_ = false;
+  bool warmedUp_ = false;
   QPointF pressPosition_;
   bool pressed_ = false;
 };
@@ -90,11 +105,22 @@ class LatentPanel : public QWidget {
  public:
   explicit LatentPanel(QWidget* parent = nullptr);
   LatentView* view() const { return view_; }
-  // Shows a GP snapshot (latent means, variances, ARD weights, its data's sequences).
+  // Shows a GP snapshot (latent means, variances, ARD weights, its data's sequences) now.
   void showSnapshot(const GpSnapshot& snapshot);
+  // For live updates: keeps only the newest snapshot and shows it kDelayMs later, at most
+  // once per kMinimumIntervalMs, so that a burst of snapshots costs one update of the view
+  // and its draw falls in another frame than the dashboard's plots (each frame is a whole
+  // window composite: apart, neither stalls the event loop for long).
+  void queueSnapshot(const GpSnapshot& snapshot);
+  bool hasPendingSnapshot() const { return pending_ != nullptr; }
+  // Shows the pending snapshot now, if any.
+  void flushPendingSnapshot();
+  static constexpr int kMinimumIntervalMs = 100;
+  static constexpr int kDelayMs = 50;
 
  private:
-  void updateDimensionBoxes(int latentDimensions, const Eigen::VectorXd& weights);
+  // The axes to show: the largest ARD weights when following them, else the boxes' choice.
+  std::array<int, 3> updateDimensionBoxes(int latentDimensions, const Eigen::VectorXd& weights);
   void applyDimensions();
 
   LatentView* view_ = nullptr;
@@ -104,6 +130,9 @@ class LatentPanel : public QWidget {
   QLabel* info_ = nullptr;
   Eigen::VectorXd weights_;
   bool updating_ = false;
+  std::shared_ptr<const GpSnapshot> pending_;
+  QTimer* pendingTimer_ = nullptr;
+  QElapsedTimer sinceShown_;
 };
 
 }  // namespace motionlab

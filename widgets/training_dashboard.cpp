@@ -26,7 +26,11 @@
 #include "core/ais.h"
 #include "core/crbm.h"
 #include "core/dataset.h"
+#include "core/gp_latent_model.h"
 #include "core/progress.h"
+#include "io/crbm_file.h"
+#include "io/gp_model_file.h"
+#include "widgets/background_priority.h"
 #include "widgets/training_worker.h"
 
 namespace motionlab {
@@ -42,6 +46,9 @@ QSpinBox* spinBox(int minimum, int maximum, int value, const QString& name) {
 }
 
 void stylePlot(QCustomPlot* plot, const QString& title) {
+  // replot() then repaints through update(), with the rest of the window's changes; with the
+  // default immediate refresh every plot would recomposite the whole window on its own.
+  plot->setPlottingHint(QCP::phImmediateRefresh, false);
   plot->setMinimumHeight(150);
   plot->plotLayout()->insertRow(0);
   auto* heading = new QCPTextElement(plot, title, QFont(plot->font().family(), 9, QFont::Bold));
@@ -68,6 +75,14 @@ QCPGraph* graphNamed(QCustomPlot* plot, const QString& name) {
 // -inf (an AIS band edge below zero weight) and NaN are gaps in a plot.
 double plottable(double value) {
   return std::isfinite(value) ? value : std::numeric_limits<double>::quiet_NaN();
+}
+
+// QProgressBar::setValue repaints at once (a whole-window GL composite under llvmpipe): let
+// the change wait for the window's next repaint instead.
+void setProgressLater(QProgressBar* bar, int value) {
+  bar->setUpdatesEnabled(false);
+  bar->setValue(value);
+  bar->setUpdatesEnabled(true);  // schedules an update()
 }
 
 double finiteMean(const Eigen::VectorXd& values) {
@@ -123,12 +138,15 @@ void TrainingDashboard::buildForm() {
   latentDim_ = spinBox(1, 30, defaults.latentDim, "latentDimSpin");
   inducing_ = spinBox(1, 2000, defaults.inducing, "inducingSpin");
   iterations_ = spinBox(1, 100000, defaults.iterations, "iterationsSpin");
-  chunk_ = spinBox(1, 1000, defaults.chunkIterations, "chunkSpin");
-  chunk_->setToolTip(tr("Iterations between live updates of the plots and the latent view"));
+  snapshotEvery_ = spinBox(1, 1000, defaults.snapshotEvery, "snapshotEverySpin");
+  snapshotEvery_->setSuffix(tr(" iterations"));
+  snapshotEvery_->setToolTip(
+      tr("Iterations between live updates of the latent view (the bound is plotted for every "
+         "iteration; the model is fitted in one run either way)"));
   gpForm->addRow(tr("Latent dimensions Q"), latentDim_);
   gpForm->addRow(tr("Inducing points M"), inducing_);
   gpForm->addRow(tr("Iterations"), iterations_);
-  gpForm->addRow(tr("Update every"), chunk_);
+  gpForm->addRow(tr("Update every"), snapshotEvery_);
 
   auto* crbmPage = new QWidget;
   auto* crbmForm = new QFormLayout(crbmPage);
@@ -187,6 +205,10 @@ void TrainingDashboard::buildForm() {
   csvButton_->setObjectName("csvButton");
   connect(pngButton_, &QPushButton::clicked, this, &TrainingDashboard::exportPngInteractive);
   connect(csvButton_, &QPushButton::clicked, this, &TrainingDashboard::exportCsvInteractive);
+  saveButton_ = new QPushButton(tr("Save model…"));
+  saveButton_->setObjectName("saveModelButton");
+  saveButton_->setToolTip(tr("Save the model of the latest run (finished or cancelled)"));
+  connect(saveButton_, &QPushButton::clicked, this, &TrainingDashboard::saveModelInteractive);
 
   progress_ = new QProgressBar;
   progress_->setObjectName("trainingProgress");
@@ -206,6 +228,7 @@ void TrainingDashboard::buildForm() {
   buttons->addWidget(resumeButton_);
   buttons->addWidget(cancelButton_);
   auto* exports = new QHBoxLayout;
+  exports->addWidget(saveButton_);
   exports->addWidget(pngButton_);
   exports->addWidget(csvButton_);
 
@@ -251,7 +274,7 @@ void TrainingDashboard::preparePlots(ModelFamily family) {
   };
   if (isGpFamily(family)) {
     setTitle(objectivePlot_, tr("Variational lower bound"));
-    objectivePlot_->xAxis->setLabel(tr("bound evaluation"));
+    objectivePlot_->xAxis->setLabel(tr("iteration"));
     objectivePlot_->yAxis->setLabel(tr("bound"));
     addGraph(objectivePlot_, tr("bound"), QColor(31, 119, 180));
     setTitle(detailPlot_, tr("ARD weights (inverse squared lengthscales)"));
@@ -313,7 +336,7 @@ TrainingSettings TrainingDashboard::settings() const {
   s.inducing = inducing_->value();
   s.iterations = iterations_->value();
   s.fixedBetaIterations = std::min(base_.fixedBetaIterations, s.iterations / 2);
-  s.chunkIterations = chunk_->value();
+  s.snapshotEvery = snapshotEvery_->value();
   s.order = order_->value();
   s.hidden = hidden_->value();
   s.cdSteps = cdSteps_->value();
@@ -331,7 +354,7 @@ void TrainingDashboard::setSettings(const TrainingSettings& s) {
   latentDim_->setValue(s.latentDim);
   inducing_->setValue(s.inducing);
   iterations_->setValue(s.iterations);
-  chunk_->setValue(s.chunkIterations);
+  snapshotEvery_->setValue(s.snapshotEvery);
   order_->setValue(s.order);
   hidden_->setValue(s.hidden);
   cdSteps_->setValue(s.cdSteps);
@@ -349,6 +372,7 @@ void TrainingDashboard::updateButtons() {
   pauseButton_->setEnabled(running && !paused_ && !cancelling_);
   resumeButton_->setEnabled(running && paused_ && !cancelling_);
   cancelButton_->setEnabled(running && !cancelling_);
+  saveButton_->setEnabled(!running && !saving_ && hasSavableModel());
   model_->setEnabled(!running);
   sequences_->setEnabled(!running);
   pages_->setEnabled(!running);
@@ -358,7 +382,12 @@ void TrainingDashboard::start() {
   if (isRunning() || !dataset_) return;
   const TrainingSettings s = settings();
   runningFamily_ = s.family;
-  evaluations_ = 0;
+  lastFamily_ = s.family;
+  lastSettings_ = s;
+  lastGpModel_.reset();
+  lastCrbmModel_.reset();
+  lastDatasetName_ = QString::fromStdString(dataset_->name);
+  stopReason_.clear();
   aisEvery_ = s.aisEveryEpochs;
   paused_ = false;
   cancelling_ = false;
@@ -390,7 +419,7 @@ void TrainingDashboard::pause() {
   if (!worker_ || paused_) return;
   worker_->requestPause();
   paused_ = true;
-  status_->setText(isGpFamily(runningFamily_) ? tr("Pausing after this chunk…")
+  status_->setText(isGpFamily(runningFamily_) ? tr("Pausing at the next evaluation…")
                                               : tr("Pausing after this epoch…"));
   updateButtons();
 }
@@ -412,8 +441,12 @@ void TrainingDashboard::cancel() {
 }
 
 void TrainingDashboard::onGpSnapshot(const GpSnapshot& snapshot) {
-  if (QCPGraph* bound = graphNamed(objectivePlot_, tr("bound"))) {
-    for (double value : snapshot.newBounds) bound->addData(evaluations_++, value);
+  if (snapshot.model) lastGpModel_ = snapshot.model;
+  if (snapshot.final) stopReason_ = snapshot.stopReason;
+  QCPGraph* bound = graphNamed(objectivePlot_, tr("bound"));
+  if (bound && !snapshot.newBounds.empty()) {
+    int iteration = snapshot.firstBoundIteration;
+    for (double value : snapshot.newBounds) bound->addData(iteration++, value);
     objectivePlot_->rescaleAxes();
     objectivePlot_->replot(QCustomPlot::rpQueuedReplot);
   }
@@ -429,13 +462,13 @@ void TrainingDashboard::onGpSnapshot(const GpSnapshot& snapshot) {
     detailPlot_->yAxis->setRangeLower(0.0);
     detailPlot_->replot(QCustomPlot::rpQueuedReplot);
   }
-  if (snapshot.iteration > 0 && snapshot.iterationsPerSecond > 0) {
+  if (!snapshot.final && snapshot.iteration > 0 && snapshot.iterationsPerSecond > 0) {
     ratePlot_->graph(0)->addData(snapshot.iteration, snapshot.iterationsPerSecond);
     ratePlot_->rescaleAxes();
     ratePlot_->yAxis->setRangeLower(0.0);
     ratePlot_->replot(QCustomPlot::rpQueuedReplot);
   }
-  progress_->setValue(snapshot.iteration);
+  setProgressLater(progress_, snapshot.iteration);
   if (!snapshot.newBounds.empty() && !paused_ && !cancelling_)
     status_->setText(tr("Iteration %1 of %2: bound %3, %4 it/s")
                          .arg(snapshot.iteration)
@@ -446,6 +479,7 @@ void TrainingDashboard::onGpSnapshot(const GpSnapshot& snapshot) {
 }
 
 void TrainingDashboard::onCrbmEpoch(const CrbmEpochUpdate& update) {
+  if (update.model) lastCrbmModel_ = update.model;
   objectivePlot_->graph(0)->addData(update.epoch, plottable(update.reconstructionError));
   objectivePlot_->graph(1)->addData(update.epoch, plottable(update.trainFreeEnergy));
   objectivePlot_->graph(2)->addData(update.epoch, plottable(update.heldOutFreeEnergy));
@@ -455,7 +489,7 @@ void TrainingDashboard::onCrbmEpoch(const CrbmEpochUpdate& update) {
   ratePlot_->rescaleAxes();
   ratePlot_->yAxis->setRangeLower(0.0);
   ratePlot_->replot(QCustomPlot::rpQueuedReplot);
-  progress_->setValue(update.epoch);
+  setProgressLater(progress_, update.epoch);
   if (!paused_ && !cancelling_)
     status_->setText(tr("Epoch %1 of %2: reconstruction error %3, %4 epochs/s")
                          .arg(update.epoch)
@@ -498,6 +532,7 @@ void TrainingDashboard::startAis(const CrbmEpochUpdate& update) {
     emit aisUpdated(result);
   });
   watcher->setFuture(QtConcurrent::run([model, data, cancel, options, epoch]() -> AisUpdate {
+    const BackgroundPriority priority;
     const auto begin = std::chrono::steady_clock::now();
     AisUpdate result;
     result.epoch = epoch;
@@ -527,6 +562,12 @@ void TrainingDashboard::onFinished(bool cancelled, const QString& error) {
     status_->setText(tr("Training failed: %1").arg(error));
   else if (cancelled)
     status_->setText(tr("Cancelled after %1.").arg(progress_->value()));
+  else if (isGpFamily(runningFamily_) && !stopReason_.isEmpty() &&
+           stopReason_ != QStringLiteral("iterations"))
+    status_->setText(tr("Finished %1 after %2 iterations: %3.")
+                         .arg(modelFamilyName(runningFamily_))
+                         .arg(progress_->value())
+                         .arg(stopReason_));
   else
     status_->setText(tr("Finished %1.").arg(modelFamilyName(runningFamily_)));
   updateButtons();
@@ -560,6 +601,63 @@ bool TrainingDashboard::exportCsv(const QString& path) const {
   }
   out.flush();
   return file.error() == QFileDevice::NoError;
+}
+
+bool TrainingDashboard::hasSavableModel() const {
+  return isGpFamily(lastFamily_) ? lastGpModel_ != nullptr : lastCrbmModel_ != nullptr;
+}
+
+bool TrainingDashboard::saveModel(const QString& path) {
+  if (isRunning() || saving_ || !hasSavableModel()) return false;
+  saving_ = true;
+  updateButtons();
+  status_->setText(tr("Saving the model to %1…").arg(path));
+  const std::string file = path.toStdString();
+  const std::shared_ptr<const GpLatentModel> gp = isGpFamily(lastFamily_) ? lastGpModel_ : nullptr;
+  const std::shared_ptr<const Crbm> crbm = gp ? nullptr : lastCrbmModel_;
+  QString sequences = lastSettings_.maxSequences > 0
+                          ? tr("the first %1 training sequences").arg(lastSettings_.maxSequences)
+                          : tr("all training sequences");
+  const std::string description =
+      tr("trained in the MotionLab window: %1 on %2 (%3), %4 of %5 "
+         "iterations, seed %6")
+          .arg(modelFamilyName(lastFamily_), lastDatasetName_, sequences)
+          .arg(gp ? gp->trainedIterations() : 0)
+          .arg(lastSettings_.iterations)
+          .arg(lastSettings_.seed)
+          .toStdString();
+  auto* watcher = new QFutureWatcher<QString>(this);
+  connect(watcher, &QFutureWatcher<QString>::finished, this, [this, watcher, path] {
+    const QString error = watcher->result();
+    watcher->deleteLater();
+    saving_ = false;
+    status_->setText(error.isEmpty() ? tr("Saved the model to %1.").arg(path)
+                                     : tr("Could not save the model: %1").arg(error));
+    updateButtons();
+    emit modelSaved(path, error);
+  });
+  watcher->setFuture(QtConcurrent::run([file, gp, crbm, description]() -> QString {
+    try {
+      if (gp)
+        saveGpModelFile(file, *gp, description);
+      else
+        saveCrbmFile(file, *crbm);
+      return {};
+    } catch (const std::exception& error) {
+      return QString::fromUtf8(error.what());
+    }
+  }));
+  return true;
+}
+
+void TrainingDashboard::saveModelInteractive() {
+  const QString name = isGpFamily(lastFamily_)
+                           ? modelFamilyName(lastFamily_).toLower().remove(QLatin1Char(' '))
+                           : QStringLiteral("crbm");
+  const QString path =
+      QFileDialog::getSaveFileName(this, tr("Save model"), name + QStringLiteral(".model"),
+                                   tr("MotionLab model (*.model);;All files (*)"));
+  if (!path.isEmpty()) saveModel(path);
 }
 
 void TrainingDashboard::exportPngInteractive() {

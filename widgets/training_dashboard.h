@@ -49,6 +49,14 @@ class TrainingDashboard : public QWidget {
   bool exportPng(const QString& path);
   bool exportCsv(const QString& path) const;
 
+  // The model of the latest run, once it has finished or was cancelled (GP: the model at the
+  // best point found; CRBM: after its last complete epoch). None while a run is under way.
+  bool hasSavableModel() const;
+  ModelFamily savableFamily() const { return lastFamily_; }
+  // Writes that model on the thread pool (GP: io/gp_model_file.h, CRBM: io/crbm_file.h, both
+  // atomic) and emits modelSaved. False when there is nothing to save or a save is under way.
+  bool saveModel(const QString& path);
+
  public slots:
   void start();
   void pause();
@@ -61,6 +69,8 @@ class TrainingDashboard : public QWidget {
   void crbmEpoch(const motionlab::CrbmEpochUpdate& update);
   void aisUpdated(const motionlab::AisUpdate& update);
   void trainingFinished(bool cancelled, const QString& error);
+  // error is empty when the file was written.
+  void modelSaved(const QString& path, const QString& error);
 
  private:
   void buildForm();
@@ -73,6 +83,7 @@ class TrainingDashboard : public QWidget {
   void onFinished(bool cancelled, const QString& error);
   void exportPngInteractive();
   void exportCsvInteractive();
+  void saveModelInteractive();
 
   std::shared_ptr<const Dataset> dataset_;
   TrainingSettings base_;
@@ -81,7 +92,14 @@ class TrainingDashboard : public QWidget {
   bool paused_ = false;
   bool cancelling_ = false;
   ModelFamily runningFamily_ = ModelFamily::Vgpds;
-  int evaluations_ = 0;
+  // The latest run's model and what it was trained with (for Save model...).
+  ModelFamily lastFamily_ = ModelFamily::Vgpds;
+  TrainingSettings lastSettings_;
+  std::shared_ptr<const GpLatentModel> lastGpModel_;
+  std::shared_ptr<const Crbm> lastCrbmModel_;
+  QString lastDatasetName_;
+  QString stopReason_;  // why the last GP fit ended
+  bool saving_ = false;
   int aisEvery_ = 0;
   std::shared_ptr<CancellableObserver> aisCancel_;
   int aisRunning_ = 0;
@@ -92,7 +110,7 @@ class TrainingDashboard : public QWidget {
   QSpinBox* latentDim_ = nullptr;
   QSpinBox* inducing_ = nullptr;
   QSpinBox* iterations_ = nullptr;
-  QSpinBox* chunk_ = nullptr;
+  QSpinBox* snapshotEvery_ = nullptr;
   QSpinBox* order_ = nullptr;
   QSpinBox* hidden_ = nullptr;
   QSpinBox* cdSteps_ = nullptr;
@@ -106,6 +124,7 @@ class TrainingDashboard : public QWidget {
   QPushButton* cancelButton_ = nullptr;
   QPushButton* pngButton_ = nullptr;
   QPushButton* csvButton_ = nullptr;
+  QPushButton* saveButton_ = nullptr;
   QProgressBar* progress_ = nullptr;
   QLabel* status_ = nullptr;
 

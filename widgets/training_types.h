@@ -32,7 +32,7 @@ struct TrainingSettings {
   int inducing = 100;
   int iterations = 300;
   int fixedBetaIterations = 50;
-  int chunkIterations = 5;  // iterations between live updates (and pause points)
+  int snapshotEvery = 5;  // iterations between live updates of the latent view and plots
   // CRBM
   int order = 3;
   int hidden = 150;
@@ -67,12 +67,19 @@ struct TrainingData {
   std::vector<Sequence> sequences() const;
 };
 
-// A GP model between two chunks of fitting.
+// A GP model while its one fit() runs (taken from the optimiser's observer on the worker
+// thread every TrainingSettings::snapshotEvery iterations), or when it has ended.
 struct GpSnapshot {
   int iteration = 0;  // iterations done so far
   int totalIterations = 0;
-  std::vector<double> newBounds;  // bound after each evaluation of the last chunk
+  // The bound after each iteration since the previous snapshot: newBounds[i] belongs to
+  // iteration firstBoundIteration + i (the initial snapshot holds the bound at iteration 0).
+  std::vector<double> newBounds;
+  int firstBoundIteration = 0;
   double iterationsPerSecond = 0.0;
+  int optimiserRuns = 0;      // L-BFGS starts so far: one per phase of the single fit() call
+  bool final = false;         // the last snapshot of a run (finished, cancelled or stopped)
+  QString stopReason;         // final: why fit() ended ("iterations", "converged", ...)
   Eigen::MatrixXd means;      // N x Q
   Eigen::MatrixXd variances;  // N x Q (zeros for the GP-LVM)
   Eigen::VectorXd ardWeights;

@@ -5,10 +5,12 @@
 #include <exception>
 #include <limits>
 #include <utility>
+#include <vector>
 
 #include "core/crbm.h"
 #include "core/dataset.h"
 #include "core/gp_latent_model.h"
+#include "widgets/background_priority.h"
 #include "widgets/training_data.h"
 
 namespace motionlab {
@@ -41,21 +43,103 @@ double meanFreeEnergy(const Crbm& crbm, const CrbmFrames& frames) {
 
 }  // namespace
 
-// Forwards cancellation and passes the optimiser's per-evaluation messages on, at most ten a
-// second.
+// The observer of the one GpLatentModel::fit() call of a run, on the worker thread. It
+// forwards cancellation, counts
+// iterations (an evaluation that improves on the best point ends a line search: Armijo
+// backtracking accepts the first point with a sufficient decrease), emits a snapshot of the
+// model at the best point every `every` iterations and blocks while the run is paused.
+// The optimiser holds its observer as const: the counters are mutable.
 class TrainingWorker::GpObserver : public ProgressObserver {
  public:
-  explicit GpObserver(TrainingWorker& worker) : worker_(worker) {}
+  GpObserver(TrainingWorker& worker, const GpLatentModel& model,
+             std::shared_ptr<const TrainingData> data, int every, int total)
+      : worker_(worker), model_(model), data_(std::move(data)), every_(every), total_(total) {}
+
   bool cancelRequested() const override { return worker_.cancel_.cancelRequested(); }
-  void progress(double, const std::string& message) override {
-    if (secondsSince(last_) < 0.1) return;
-    last_ = Clock::now();
-    emit worker_.statusMessage(QString::fromStdString(message));
+
+  // The optimiser's per-evaluation messages ("bound ...") are not passed on: every change
+  // of a label repaints and recomposites the whole window (a GL composite under llvmpipe
+  // costs 15-60 ms), and the snapshots already report the bound.
+
+  void optimiserEvaluation(int evaluation, const double* best, std::size_t size, double bestValue,
+                           bool improved) const override {
+    if (evaluation == 1) {
+      ++runs_;  // a new phase starts at the point the last one ended: no iteration
+    } else if (improved) {
+      ++iteration_;
+      bounds_.push_back(-bestValue);  // fit() minimises the negative bound
+      if (iteration_ % every_ == 0 && static_cast<int>(size) == model_.numParameters())
+        emitSnapshot(Eigen::Map<const Eigen::VectorXd>(best, static_cast<Eigen::Index>(size)));
+    }
+    const Clock::time_point before = Clock::now();
+    worker_.waitWhilePaused();
+    pausedSeconds_ += secondsSince(before);  // time held paused does not count in the rate
+  }
+
+  // The snapshot after fit() returned: the model itself, with the iterations it counted.
+  void emitFinal(const GpLatentModel& model, const FitReport& report,
+                 const QString& stopReason) const {
+    GpSnapshot s = fill(model);
+    s.stopReason = stopReason;
+    s.iteration = model.trainedIterations();
+    s.final = true;
+    s.iterationsPerSecond = report.seconds > 0 ? report.iterations / report.seconds : 0.0;
+    s.model = std::make_shared<const GpLatentModel>(model);
+    emit worker_.gpSnapshot(s);
+  }
+
+  // Iteration 0: the model as initialised.
+  void emitInitial(const GpLatentModel& model) const {
+    bounds_.push_back(model.bound());
+    GpSnapshot s = fill(model);
+    s.model = std::make_shared<const GpLatentModel>(model);
+    emit worker_.gpSnapshot(s);
   }
 
  private:
+  // A copy of the model at the optimiser's best point (the model itself receives it only
+  // when its phase ends), made here on the worker thread.
+  void emitSnapshot(const Eigen::Map<const Eigen::VectorXd>& best) const {
+    GpLatentModel copy(model_);
+    copy.setParameters(best);
+    GpSnapshot s = fill(copy);
+    const int done = iteration_ - lastSnapshotIteration_;
+    const double seconds = secondsSince(sinceSnapshot_) - pausedSeconds_;
+    s.iterationsPerSecond = seconds > 0 ? done / seconds : 0.0;
+    sinceSnapshot_ = Clock::now();
+    pausedSeconds_ = 0.0;
+    lastSnapshotIteration_ = iteration_;
+    s.model = std::make_shared<const GpLatentModel>(std::move(copy));
+    emit worker_.gpSnapshot(s);
+  }
+
+  GpSnapshot fill(const GpLatentModel& model) const {
+    GpSnapshot s;
+    s.iteration = iteration_;
+    s.totalIterations = total_;
+    s.newBounds = std::move(bounds_);
+    bounds_.clear();
+    s.firstBoundIteration = iteration_ - static_cast<int>(s.newBounds.size()) + 1;
+    s.optimiserRuns = runs_;
+    s.means = model.latentMeans();
+    s.variances = model.latentVariances();
+    s.ardWeights = model.ardWeights();
+    s.noisePrecision = model.noisePrecision();
+    s.data = data_;
+    return s;
+  }
+
   TrainingWorker& worker_;
-  Clock::time_point last_ = Clock::now();
+  const GpLatentModel& model_;
+  std::shared_ptr<const TrainingData> data_;
+  const int every_;
+  const int total_;
+  mutable int runs_ = 0;
+  mutable int iteration_ = 0;
+  mutable int lastSnapshotIteration_ = 0;
+  mutable std::vector<double> bounds_;
+  mutable Clock::time_point sinceSnapshot_ = Clock::now();
+  mutable double pausedSeconds_ = 0.0;
 };
 
 // Called by trainCrbm after every epoch, when the model is consistent: reports the epoch,
@@ -145,6 +229,7 @@ bool TrainingWorker::waitWhilePaused() {
 }
 
 void TrainingWorker::run() {
+  const BackgroundPriority priority;  // the GUI, GL and X threads come first
   try {
     if (!dataset_) throw std::invalid_argument("no data set is open");
     emit statusMessage(tr("Preparing %1…").arg(QString::fromStdString(dataset_->name)));
@@ -173,41 +258,18 @@ void TrainingWorker::runGp(const std::shared_ptr<const TrainingData>& data) {
   emit statusMessage(tr("Initialising %1 on %2 frames…")
                          .arg(modelFamilyName(settings_.family))
                          .arg(data->rows.rows()));
-  auto model = std::make_unique<GpLatentModel>(data->rows, data->ranges, data->times, options);
-
-  auto snapshot = [&](int done, std::vector<double> bounds, double rate) {
-    GpSnapshot s;
-    s.iteration = done;
-    s.totalIterations = settings_.iterations;
-    s.newBounds = std::move(bounds);
-    s.iterationsPerSecond = rate;
-    s.means = model->latentMeans();
-    s.variances = model->latentVariances();
-    s.ardWeights = model->ardWeights();
-    s.noisePrecision = model->noisePrecision();
-    s.model = std::make_shared<const GpLatentModel>(*model);
-    s.data = data;
-    emit gpSnapshot(s);
-  };
-  snapshot(0, {model->bound()}, 0.0);
-
-  // Repeated fit(observer, n) calls continue where the last stopped (the fixed-noise warm-up
-  // counts iterations over all of them), so chunks only add pause points and live updates.
-  const int total = settings_.iterations;
-  const int chunk = std::max(1, settings_.chunkIterations);
-  GpObserver observer(*this);
-  int done = 0;
-  while (done < total) {
-    if (!waitWhilePaused()) return;
-    const int n = std::min(chunk, total - done);
-    const FitReport report = model->fit(&observer, n);
-    done += n;
-    snapshot(done, report.boundTrace,
-             report.seconds > 0 ? report.iterations / report.seconds : 0.0);
-    for (const std::string& warning : report.warnings)
-      emit statusMessage(QString::fromStdString(warning));
-    if (report.cancelled) return;
-  }
+  GpLatentModel model(data->rows, data->ranges, data->times, options);
+  GpObserver observer(*this, model, data, std::max(1, settings_.snapshotEvery),
+                      settings_.iterations);
+  observer.emitInitial(model);
+  if (!waitWhilePaused()) return;
+  // One fit() for the whole run, so that L-BFGS keeps its history (its two phases, the
+  // fixed-noise warm-up and the rest, are the model's own); live updates and pauses happen
+  // in the observer.
+  const FitReport report = model.fit(&observer);
+  for (const std::string& warning : report.warnings)
+    emit statusMessage(QString::fromStdString(warning));
+  observer.emitFinal(model, report, QString::fromStdString(report.stopReason));
 }
 
 void TrainingWorker::runCrbm(const std::shared_ptr<const TrainingData>& data) {

@@ -220,14 +220,20 @@ int main(int argc, char* argv[]) {
       return;
     }
     dashboard->setSettings(settings);
-    dashboard->start();
-    if (latencySeconds > 0) {
+    if (latencySeconds <= 0) {
+      dashboard->start();
+      return;
+    }
+    // As a user would: the data set is shown (the skeleton, the channel plot and the window's
+    // new layout drawn once), then Start. The probe covers the training from its start.
+    QTimer::singleShot(1000, &app, [&] {
+      dashboard->start();
       probe->start();
       QTimer::singleShot(static_cast<int>(latencySeconds * 1000), &app, [&] {
         probe->report(updates);
         QApplication::exit(0);
       });
-    }
+    });
   });
   window.show();
   window.openDatasetInBackground(QStringLiteral("cmu35"));

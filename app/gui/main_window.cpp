@@ -11,6 +11,7 @@
 #include <QComboBox>
 #include <QDir>
 #include <QDockWidget>
+#include <QFile>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QFutureWatcher>
@@ -18,6 +19,7 @@
 #include <QKeySequence>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QSplitter>
 #include <QStatusBar>
 #include <QStringList>
 #include <QTreeWidget>
@@ -28,6 +30,8 @@
 
 #include <algorithm>
 #include <exception>
+#include <fstream>
+#include <limits>
 #include <type_traits>
 #include <utility>
 #include <variant>
@@ -35,7 +39,11 @@
 #include "core/crbm.h"
 #include "core/dataset.h"
 #include "core/gp_latent_model.h"
+#include "io/crbm_file.h"
 #include "io/datasets.h"
+#include "io/gp_model_file.h"
+#include "widgets/background_priority.h"
+#include "widgets/channel_plot.h"
 #include "widgets/latent_view.h"
 #include "widgets/playback_controls.h"
 #include "widgets/skeleton_view.h"
@@ -58,11 +66,125 @@ struct LoadResult {
 
 // A model's version of the shown sequence, decoded to raw frames on the thread pool.
 struct OverlayResult {
-  int request = 0;
   Eigen::MatrixXd frames;  // raw channels
   int start = 0;           // raw frame of row 0
   QString error;
 };
+
+// What a background model load hands back: a GP snapshot or a CRBM update (with the data of
+// the open data set it was trained on, when one matches), or the reason there is none.
+struct ModelLoadResult {
+  bool gp = false;
+  GpSnapshot snapshot;
+  CrbmEpochUpdate crbm;
+  int datasetIndex = -1;
+  QString description;
+  QString error;
+};
+
+bool sameRanges(const std::vector<RowRange>& a, const std::vector<RowRange>& b) {
+  return std::equal(
+      a.begin(), a.end(), b.begin(), b.end(),
+      [](const RowRange& x, const RowRange& y) { return x.start == y.start && x.end == y.end; });
+}
+
+// The open data set (dashboard's first) whose training rows are exactly the model's: the
+// first N training sequences of it, N the model's sequence count. -1 when none is.
+int matchGpData(const GpLatentModel& model,
+                const std::vector<std::shared_ptr<const Dataset>>& datasets, int preferred,
+                TrainingData& matched) {
+  const Eigen::MatrixXd rows = model.trainingData();
+  std::vector<int> order;
+  if (preferred >= 0) order.push_back(preferred);
+  for (int d = 0; d < static_cast<int>(datasets.size()); ++d)
+    if (d != preferred) order.push_back(d);
+  for (int d : order) {
+    try {
+      TrainingData data = prepareTrainingData(*datasets[static_cast<std::size_t>(d)],
+                                              static_cast<int>(model.sequences().size()));
+      if (data.rows.rows() != rows.rows() || data.rows.cols() != rows.cols() ||
+          !sameRanges(data.ranges, model.sequences()))
+        continue;
+      const double scale = 1.0 + rows.cwiseAbs().maxCoeff();
+      if ((data.rows - rows).cwiseAbs().maxCoeff() > 1e-9 * scale) continue;
+      matched = std::move(data);
+      return d;
+    } catch (const std::exception&) {
+      continue;  // nothing to train on in that data set
+    }
+  }
+  return -1;
+}
+
+// The open data set (dashboard's first) in the CRBM's input representation.
+int matchCrbmData(const Crbm& crbm, const std::vector<std::shared_ptr<const Dataset>>& datasets,
+                  int preferred, TrainingData& matched) {
+  std::vector<int> order;
+  if (preferred >= 0) order.push_back(preferred);
+  for (int d = 0; d < static_cast<int>(datasets.size()); ++d)
+    if (d != preferred) order.push_back(d);
+  for (int d : order) {
+    try {
+      TrainingData data = prepareTrainingData(*datasets[static_cast<std::size_t>(d)]);
+      if (data.rows.cols() != crbm.inputDimension()) continue;
+      matched = std::move(data);
+      return d;
+    } catch (const std::exception&) {
+      continue;
+    }
+  }
+  return -1;
+}
+
+ModelLoadResult loadModel(const std::string& path,
+                          const std::vector<std::shared_ptr<const Dataset>>& datasets,
+                          int preferred) {
+  ModelLoadResult result;
+  std::ifstream in(path);
+  std::string magic;
+  in >> magic;
+  in.close();
+  if (magic == "motionlab-crbm") {
+    auto crbm = std::make_shared<const Crbm>(loadCrbmFile(path));
+    TrainingData data;
+    result.datasetIndex = matchCrbmData(*crbm, datasets, preferred, data);
+    if (result.datasetIndex >= 0) result.crbm.data = std::make_shared<const TrainingData>(data);
+    result.crbm.epoch = result.crbm.totalEpochs = crbm->trainedEpochs;
+    result.crbm.reconstructionError = std::numeric_limits<double>::quiet_NaN();
+    result.crbm.trainFreeEnergy = result.crbm.heldOutFreeEnergy = result.crbm.reconstructionError;
+    result.crbm.model = crbm;
+    return result;
+  }
+  std::string description;
+  auto model = std::make_shared<const GpLatentModel>(loadGpModelFile(path, &description));
+  result.gp = true;
+  result.description = QString::fromStdString(description);
+  TrainingData data;
+  result.datasetIndex = matchGpData(*model, datasets, preferred, data);
+  if (result.datasetIndex < 0) {
+    // Not trained on an open data set: the model's own rows, with no skeleton to show them on.
+    data = TrainingData();
+    data.rows = model->trainingData();
+    data.ranges = model->sequences();
+    data.times = model->times();
+    for (std::size_t q = 0; q < data.ranges.size(); ++q) {
+      data.names.push_back("sequence " + std::to_string(q + 1));
+      data.labels.emplace_back();
+      data.datasetSequence.push_back(-1);
+    }
+  }
+  GpSnapshot& s = result.snapshot;
+  s.iteration = model->trainedIterations();
+  s.totalIterations = model->options().iterations;
+  s.final = true;
+  s.means = model->latentMeans();
+  s.variances = model->latentVariances();
+  s.ardWeights = model->ardWeights();
+  s.noisePrecision = model->noisePrecision();
+  s.model = model;
+  s.data = std::make_shared<const TrainingData>(std::move(data));
+  return result;
+}
 
 // The bones of one raw frame, whatever the skeleton kind (none: no bones).
 BoneSegments segmentsOf(const Dataset& data, const Eigen::VectorXd& frame) {
@@ -106,9 +228,17 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(tree_, &QTreeWidget::currentItemChanged, this,
           [this](QTreeWidgetItem* current, QTreeWidgetItem*) { onCurrentItemChanged(current); });
 
+  // Under the sequences, the selected one's channels with the playback frame marked.
+  channelPlot_ = new ChannelPlot;
+  auto* browser = new QSplitter(Qt::Vertical);
+  browser->setObjectName("browserSplitter");
+  browser->addWidget(tree_);
+  browser->addWidget(channelPlot_);
+  browser->setStretchFactor(0, 3);
+  browser->setStretchFactor(1, 2);
   datasetsDock_ = new QDockWidget(tr("Data sets"), this);
   datasetsDock_->setObjectName("datasetsDock");
-  datasetsDock_->setWidget(tree_);
+  datasetsDock_->setWidget(browser);
   addDockWidget(Qt::LeftDockWidgetArea, datasetsDock_);
 
   dashboard_ = new TrainingDashboard;
@@ -121,9 +251,17 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     statusBar()->showMessage(tr("Training…"));
   });
   connect(dashboard_, &TrainingDashboard::gpSnapshot, this, &MainWindow::onGpSnapshot);
+  connect(dashboard_, &TrainingDashboard::modelSaved, this,
+          [this](const QString& path, const QString& error) {
+            if (error.isEmpty())
+              statusBar()->showMessage(tr("Saved the model to %1").arg(path));
+            else
+              reportError(tr("Could not save the model"), error);
+          });
   connect(dashboard_, &TrainingDashboard::crbmEpoch, this, &MainWindow::onCrbmEpoch);
   connect(dashboard_, &TrainingDashboard::trainingFinished, this,
           [this](bool cancelled, const QString& error) {
+            latentPanel_->flushPendingSnapshot();  // the run's last model, without waiting
             statusBar()->showMessage(!error.isEmpty() ? tr("Training failed: %1").arg(error)
                                      : cancelled      ? tr("Training cancelled")
                                                       : tr("Training finished"));
@@ -166,7 +304,7 @@ void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
 
 void MainWindow::dropEvent(QDropEvent* event) {
   for (const QUrl& url : event->mimeData()->urls())
-    if (url.isLocalFile()) openDatasetInBackground(url.toLocalFile());
+    if (url.isLocalFile()) openFileInBackground(url.toLocalFile());
   event->acceptProposedAction();
 }
 
@@ -193,7 +331,7 @@ void MainWindow::rebuildRecentMenu() {
     const QString skeleton = entry.section(QLatin1Char('\n'), 1, 1);
     recentMenu_
         ->addAction(QFileInfo(path).fileName(), this,
-                    [this, path, skeleton] { openDatasetInBackground(path, skeleton); })
+                    [this, path, skeleton] { openFileInBackground(path, skeleton); })
         ->setToolTip(path);
   }
   recentMenu_->setEnabled(!files.isEmpty());
@@ -254,13 +392,95 @@ void MainWindow::openDatasetInBackground(const QString& nameOrPath, const QStrin
   }));
 }
 
+bool MainWindow::isModelFile(const QString& path) {
+  QFile file(path);
+  if (!file.open(QIODevice::ReadOnly)) return false;
+  const QByteArray head = file.read(32);
+  return head.startsWith("motionlab-gp-model") || head.startsWith("motionlab-crbm");
+}
+
+void MainWindow::openFileInBackground(const QString& path, const QString& skeletonPath) {
+  if (skeletonPath.isEmpty() && isModelFile(path))
+    openModelInBackground(path);
+  else
+    openDatasetInBackground(path, skeletonPath);
+}
+
+void MainWindow::openModelInBackground(const QString& path) {
+  statusBar()->showMessage(tr("Opening the model %1…").arg(path));
+  const std::string file = path.toStdString();
+  const std::vector<std::shared_ptr<const Dataset>> datasets = datasets_;  // immutable data
+  const int preferred = dashboardDataset_;
+  auto* watcher = new QFutureWatcher<ModelLoadResult>(this);
+  connect(watcher, &QFutureWatcher<ModelLoadResult>::finished, this, [this, watcher, path] {
+    const ModelLoadResult result = watcher->result();
+    watcher->deleteLater();
+    if (!result.error.isEmpty()) {
+      statusBar()->showMessage(tr("Could not open %1").arg(path));
+      reportError(tr("Could not open %1").arg(path), result.error);
+      emit modelLoadFinished(false);
+      return;
+    }
+    rememberRecent(path, {});
+    const QString name = QFileInfo(path).fileName();
+    if (result.gp) {
+      gp_ = result.snapshot;
+      gpDataset_ = result.datasetIndex;
+      latentPanel_->showSnapshot(gp_);
+      statusBar()->showMessage(
+          result.datasetIndex >= 0
+              ? tr("Opened %1: %2 latent points, trained on %3")
+                    .arg(name)
+                    .arg(gp_.means.rows())
+                    .arg(QString::fromStdString(
+                        datasets_[static_cast<std::size_t>(result.datasetIndex)]->name))
+              : tr("Opened %1: %2 latent points (its training data are not open: no overlay)")
+                    .arg(name)
+                    .arg(gp_.means.rows()));
+    } else {
+      crbm_ = result.crbm;
+      crbmDataset_ = result.datasetIndex;
+      statusBar()->showMessage(
+          result.datasetIndex >= 0
+              ? tr("Opened %1: CRBM of order %2, %3 hidden units; generation is offered as an "
+                   "overlay")
+                    .arg(name)
+                    .arg(crbm_.model->order)
+                    .arg(crbm_.model->hiddenCount())
+              : tr("Opened %1: open a data set of %2 channels to generate from it")
+                    .arg(name)
+                    .arg(crbm_.model->inputDimension()));
+    }
+    updateOverlayChoices();
+    recomputeOverlay();
+    emit modelLoadFinished(true);
+  });
+  watcher->setFuture(QtConcurrent::run([file, datasets, preferred]() -> ModelLoadResult {
+    try {
+      return loadModel(file, datasets, preferred);
+    } catch (const std::exception& error) {
+      ModelLoadResult failed;
+      failed.error = QString::fromUtf8(error.what());
+      return failed;
+    } catch (...) {
+      ModelLoadResult failed;
+      failed.error = QStringLiteral("unknown error");
+      return failed;
+    }
+  }));
+}
+
 void MainWindow::openFile() {
-  const QString path =
-      QFileDialog::getOpenFileName(this, tr("Open motion data"), lastDirectory_,
-                                   tr("Motion data (*.amc *.asf *.bvh *.csv);;All files (*)"));
+  const QString path = QFileDialog::getOpenFileName(
+      this, tr("Open motion data or a model"), lastDirectory_,
+      tr("Motion data and models (*.amc *.asf *.bvh *.csv *.model *.txt);;All files (*)"));
   if (path.isEmpty()) return;
   const QFileInfo info(path);
   lastDirectory_ = info.absolutePath();
+  if (isModelFile(path)) {
+    openModelInBackground(path);
+    return;
+  }
   QString skeletonPath;
   if (info.suffix().compare("amc", Qt::CaseInsensitive) == 0) {
     // AMC holds only joint angles: the bones come from an ASF file.
@@ -349,6 +569,9 @@ void MainWindow::showSequence(int datasetIndex, int sequenceIndex) {
   currentSequence_ = sequenceIndex;
   reframe_ = true;
   overlayFrames_.resize(0, 0);
+  QStringList channels;
+  for (const std::string& channel : data.channelNames) channels << QString::fromStdString(channel);
+  channelPlot_->setSequence(QString::fromStdString(sequence.name), sequence.frames, channels);
   playback_->setSequence(static_cast<int>(sequence.frames.rows()), data.frameRate);
   recomputeOverlay();
   showFrame(0);
@@ -371,6 +594,7 @@ void MainWindow::showFrame(int frame) {
     return;
   }
   frame = std::clamp(frame, 0, frames - 1);
+  channelPlot_->setCurrentFrame(frame);
   try {
     const BoneSegments segments = segmentsOf(data, sequence.frames.row(frame).transpose());
     BoneSegments overlay;
@@ -387,16 +611,16 @@ void MainWindow::showFrame(int frame) {
   }
   // The same frame in the latent space, when the latest GP model was trained on it.
   const TrainingData* trained = gp_.data.get();
-  const int t = trainingSequenceOf(trained, currentDataset_, currentSequence_);
+  const int t = trainingSequenceOf(trained, gpDataset_, currentDataset_, currentSequence_);
   if (t >= 0)
     latentPanel_->view()->setSelected(t, frame - trained->rawFrameOffset);
   else
     latentPanel_->view()->setSelected(-1, -1);
 }
 
-int MainWindow::trainingSequenceOf(const TrainingData* data, int datasetIndex,
+int MainWindow::trainingSequenceOf(const TrainingData* data, int modelDataset, int datasetIndex,
                                    int sequenceIndex) const {
-  if (!data || datasetIndex != trainedDataset_) return -1;
+  if (!data || modelDataset < 0 || datasetIndex != modelDataset) return -1;
   for (std::size_t t = 0; t < data->datasetSequence.size(); ++t)
     if (data->datasetSequence[t] == sequenceIndex) return static_cast<int>(t);
   return -1;
@@ -413,13 +637,15 @@ void MainWindow::selectFrame(int datasetIndex, int sequenceIndex, int frame) {
 
 void MainWindow::onGpSnapshot(const GpSnapshot& snapshot) {
   gp_ = snapshot;
-  latentPanel_->showSnapshot(snapshot);
+  gpDataset_ = trainedDataset_;
+  latentPanel_->queueSnapshot(snapshot);  // coalesced: a burst costs one draw
   updateOverlayChoices();
   if (playback_->overlayBox()->currentText() == tr("GP reconstruction")) recomputeOverlay();
 }
 
 void MainWindow::onCrbmEpoch(const CrbmEpochUpdate& update) {
   crbm_ = update;
+  crbmDataset_ = trainedDataset_;
   updateOverlayChoices();
   // Generating a sequence costs more than an epoch of a small model: refresh now and then.
   if (playback_->overlayBox()->currentText() == tr("CRBM generation") &&
@@ -433,8 +659,9 @@ void MainWindow::onLatentPicked(int trainingSequence, int row) {
   // The overlay then shows the pose the picked latent point decodes to.
   const int gpChoice = playback_->overlayBox()->findText(tr("GP reconstruction"));
   if (gpChoice > 0) playback_->overlayBox()->setCurrentIndex(gpChoice);
-  selectFrame(trainedDataset_, data->datasetSequence[static_cast<std::size_t>(trainingSequence)],
-              rawFrameOfRow(*data, row));
+  const int sequence = data->datasetSequence[static_cast<std::size_t>(trainingSequence)];
+  if (gpDataset_ < 0 || sequence < 0) return;  // a model whose data are not open
+  selectFrame(gpDataset_, sequence, rawFrameOfRow(*data, row));
 }
 
 void MainWindow::updateOverlayChoices() {
@@ -444,13 +671,20 @@ void MainWindow::updateOverlayChoices() {
   if (playback_->overlayBox()->count() != choices.size() + 1) playback_->setOverlayChoices(choices);
 }
 
+// One decoding at a time on the pool: a request while one runs marks it stale, and the newest
+// state is decoded when it ends (live snapshots would otherwise queue predictions).
 void MainWindow::recomputeOverlay() {
-  const int request = ++overlayRequest_;
+  if (overlayBusy_) {
+    overlayDirty_ = true;
+    return;
+  }
+  overlayDirty_ = false;
   const QString choice = playback_->overlayBox()->currentText();
   const bool gp = choice == tr("GP reconstruction") && gp_.model;
   const bool crbm = choice == tr("CRBM generation") && crbm_.model;
   const std::shared_ptr<const TrainingData> data = gp ? gp_.data : crbm ? crbm_.data : nullptr;
-  const int t = trainingSequenceOf(data.get(), currentDataset_, currentSequence_);
+  const int t = trainingSequenceOf(data.get(), gp ? gpDataset_ : crbmDataset_, currentDataset_,
+                                   currentSequence_);
   if (t < 0) {
     if (overlayFrames_.size() > 0) {
       overlayFrames_.resize(0, 0);
@@ -464,20 +698,25 @@ void MainWindow::recomputeOverlay() {
   const RowRange range = data->ranges[static_cast<std::size_t>(t)];
   const GpSnapshot gpSnapshot = gp ? gp_ : GpSnapshot{};
   const std::shared_ptr<const Crbm> crbmModel = crbm ? crbm_.model : nullptr;
+  overlayBusy_ = true;
   auto* watcher = new QFutureWatcher<OverlayResult>(this);
   connect(watcher, &QFutureWatcher<OverlayResult>::finished, this, [this, watcher] {
     const OverlayResult result = watcher->result();
     watcher->deleteLater();
-    if (result.request != overlayRequest_) return;  // a newer one is on its way
+    overlayBusy_ = false;
+    if (overlayDirty_) {  // the model or the sequence changed meanwhile
+      recomputeOverlay();
+      return;
+    }
     if (!result.error.isEmpty()) statusBar()->showMessage(result.error);
     overlayFrames_ = result.frames;
     overlayStart_ = result.start;
     showFrame(playback_->currentFrame());
   });
   watcher->setFuture(
-      QtConcurrent::run([request, data, raw, range, gpSnapshot, crbmModel]() -> OverlayResult {
+      QtConcurrent::run([data, raw, range, gpSnapshot, crbmModel]() -> OverlayResult {
+        const BackgroundPriority priority;
         OverlayResult result;
-        result.request = request;
         try {
           if (gpSnapshot.model) {
             // predict(mu, S) row by row: each latent point decodes to one pose.
@@ -510,6 +749,7 @@ void MainWindow::recomputeOverlay() {
 }
 
 void MainWindow::reportError(const QString& title, const QString& message) {
+  lastError_ = title + QStringLiteral(": ") + message;
   if (interactive_) {
     QMessageBox::critical(this, title, message);
   } else {

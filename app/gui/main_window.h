@@ -1,5 +1,6 @@
 #pragma once
-// The main window: data-set browser on the left, the pose in the middle, training on the right.
+// The main window: data-set browser (sequences and a channel plot) on the left, the pose in the
+// middle, training on the right, the latent space below.
 #include <Eigen/Core>
 #include <QMainWindow>
 #include <memory>
@@ -15,6 +16,7 @@ class QTreeWidgetItem;
 namespace motionlab {
 
 struct Dataset;
+class ChannelPlot;
 class LatentPanel;
 class PlaybackControls;
 class SkeletonView;
@@ -30,12 +32,24 @@ class MainWindow : public QMainWindow {
   // Opens a data set ("cmu35" or a file) off the GUI thread; it appears in the browser
   // with its first sequence selected. datasetLoadFinished tells when it is done.
   void openDatasetInBackground(const QString& nameOrPath, const QString& skeletonPath = {});
+  // Opens a saved model (a GP model file or a CRBM file, as the dashboard and motionlab-cli
+  // write them) off the GUI thread: a GP model's latent means appear in the latent view and
+  // its reconstruction is offered as an overlay, a CRBM's generation too (linked to the open
+  // data set it was trained on, when there is one). modelLoadFinished tells when it is done.
+  void openModelInBackground(const QString& path);
+  // What File > Open, drag and drop and the recent files do: a model when the file starts
+  // with a model file's header, else a data set.
+  void openFileInBackground(const QString& path, const QString& skeletonPath = {});
+  static bool isModelFile(const QString& path);
   // Off for scripted runs: errors go to stderr instead of modal message boxes.
   void setInteractive(bool interactive) { interactive_ = interactive; }
+  // The latest error shown (or, when not interactive, printed): "title: message".
+  QString lastError() const { return lastError_; }
   SkeletonView* skeletonView() const { return view_; }
   TrainingDashboard* dashboard() const { return dashboard_; }
   LatentPanel* latentPanel() const { return latentPanel_; }
   PlaybackControls* playback() const { return playback_; }
+  ChannelPlot* channelPlot() const { return channelPlot_; }
   // Selects a frame everywhere: the browser's sequence, the playback position, the latent mark.
   void selectFrame(int datasetIndex, int sequenceIndex, int frame);
   int currentDatasetIndex() const { return currentDataset_; }
@@ -53,6 +67,7 @@ class MainWindow : public QMainWindow {
 
  signals:
   void datasetLoadFinished(bool succeeded);
+  void modelLoadFinished(bool succeeded);
 
  private:
   void createMenus();
@@ -72,8 +87,10 @@ class MainWindow : public QMainWindow {
   void onLatentPicked(int trainingSequence, int row);
   void updateOverlayChoices();
   void recomputeOverlay();
-  // The training sequence (of the latest model's data) that shows this data-set sequence.
-  int trainingSequenceOf(const TrainingData* data, int datasetIndex, int sequenceIndex) const;
+  // The training sequence of a model's data (trained on data set modelDataset) that shows
+  // this data-set sequence, or -1.
+  int trainingSequenceOf(const TrainingData* data, int modelDataset, int datasetIndex,
+                         int sequenceIndex) const;
   void reportError(const QString& title, const QString& message);
 
   SkeletonView* view_ = nullptr;
@@ -88,16 +105,21 @@ class MainWindow : public QMainWindow {
   CrbmEpochUpdate crbm_;
   Eigen::MatrixXd overlayFrames_;  // raw frames of the overlay
   int overlayStart_ = 0;           // raw frame of overlayFrames_ row 0
-  int overlayRequest_ = 0;         // newest request; older results are dropped
+  bool overlayBusy_ = false;       // a decoding is under way on the thread pool
+  bool overlayDirty_ = false;      // ... and its result is stale: compute again when it ends
   int dashboardDataset_ = -1;      // what the dashboard trains on next
   int trainedDataset_ = -1;        // what the latest run trained on
+  int gpDataset_ = -1;             // what gp_ was trained on (-1: no open data set)
+  int crbmDataset_ = -1;           // what crbm_ was trained on
   bool reframe_ = true;            // the next pose frames the camera
   QTreeWidget* tree_ = nullptr;
+  ChannelPlot* channelPlot_ = nullptr;
   QDockWidget* datasetsDock_ = nullptr;
   QDockWidget* trainingDock_ = nullptr;
   std::vector<std::shared_ptr<const Dataset>> datasets_;
   QString lastDirectory_;
   bool interactive_ = true;
+  QString lastError_;
 };
 
 }  // namespace motionlab

@@ -14,6 +14,7 @@ endfunction()
 motionlab_gui_test(test_vtk_view test_vtk_view.cpp)
 motionlab_gui_test(test_latent_view test_latent_view.cpp)
 motionlab_gui_test(test_training_dashboard test_training_dashboard.cpp)
+motionlab_gui_test(test_channel_plot test_channel_plot.cpp)
 # The whole window: main_window.cpp is part of the app, not of a library.
 motionlab_gui_test(test_app_smoke test_app_smoke.cpp ${PROJECT_SOURCE_DIR}/app/gui/main_window.cpp
   ${PROJECT_SOURCE_DIR}/app/gui/main_window.h)
@@ -21,10 +22,12 @@ motionlab_gui_test(test_main_window_state test_main_window_state.cpp ${PROJECT_S
   ${PROJECT_SOURCE_DIR}/app/gui/main_window.h)
 target_compile_definitions(test_main_window_state PRIVATE MOTIONLAB_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 
-# No GL in the dashboard: it runs on the offscreen platform, no X server needed.
-add_test(NAME gui.training_dashboard COMMAND test_training_dashboard)
-set_tests_properties(gui.training_dashboard PROPERTIES
-  ENVIRONMENT "QT_QPA_PLATFORM=offscreen" LABELS gui TIMEOUT 120)
+# No GL in the dashboard or the channel plot: the offscreen platform, no X server needed.
+foreach(name training_dashboard channel_plot)
+  add_test(NAME gui.${name} COMMAND test_${name})
+  set_tests_properties(gui.${name} PROPERTIES
+    ENVIRONMENT "QT_QPA_PLATFORM=offscreen" LABELS gui TIMEOUT 120)
+endforeach()
 
 if(XVFB_RUN)
   foreach(name vtk_view latent_view app_smoke main_window_state)

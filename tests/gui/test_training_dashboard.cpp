@@ -1,6 +1,6 @@
 // Tier 2: the training dashboard without GL (QT_QPA_PLATFORM=offscreen): the form, the
-// buttons' states, and short real runs of tiny models on a synthetic data set through the
-// worker thread.
+// buttons' states, short real runs of tiny models on a synthetic data set through the worker
+// thread (one fit() per GP run, paused inside it), and saving the trained models.
 #include <QApplication>
 #include <QCheckBox>
 #include <QComboBox>
@@ -16,7 +16,11 @@
 #include <cmath>
 #include <memory>
 
+#include "core/crbm.h"
 #include "core/dataset.h"
+#include "core/gp_latent_model.h"
+#include "io/crbm_file.h"
+#include "io/gp_model_file.h"
 #include "widgets/training_dashboard.h"
 #include "widgets/training_types.h"
 
@@ -58,7 +62,7 @@ TrainingSettings tinyGp(int iterations) {
   s.latentDim = 2;
   s.inducing = 8;
   s.iterations = iterations;
-  s.chunkIterations = 2;
+  s.snapshotEvery = 2;
   return s;
 }
 
@@ -73,6 +77,7 @@ class TestTrainingDashboard : public QObject {
   void gpRunsAFewIterationsAndExports();
   void pauseHoldsAndResumeContinues();
   void crbmRunsEpochsWithAis();
+  void savesTheTrainedModels();
 };
 
 void TestTrainingDashboard::defaultsPerModel() {
@@ -138,16 +143,45 @@ void TestTrainingDashboard::gpRunsAFewIterationsAndExports() {
   QCOMPARE(finished.first().at(0).toBool(), false);
   QVERIFY2(finished.first().at(1).toString().isEmpty(),
            qPrintable(finished.first().at(1).toString()));
-  // The initial state, then one snapshot per chunk of 2 iterations.
-  QCOMPARE(snapshots.count(), 5);
+  // The initial state, one snapshot every 2 iterations from inside the one fit() call, and
+  // the model when fit() has returned.
+  QCOMPARE(snapshots.count(), 6);
   const auto last = snapshots.last().at(0).value<motionlab::GpSnapshot>();
+  QVERIFY(last.final);
   QCOMPARE(last.iteration, 8);
+  QCOMPARE(last.model->trainedIterations(), 8);
+  // One fit(): L-BFGS started once per phase (fixed-noise warm-up of 4, then the rest).
+  // Fitting in chunks of 2 would have restarted it 4 times.
+  QCOMPARE(last.optimiserRuns, 2);
   QCOMPARE(last.means.rows(), 120);  // three training sequences of 40 frames
   QCOMPARE(last.means.cols(), 2);
   QCOMPARE(last.ardWeights.size(), 2);
   QVERIFY(last.model && last.data);
   QCOMPARE(last.data->sequenceCount(), 3);
-  QVERIFY(last.iterationsPerSecond > 0);
+  // The bound per iteration: iterations 0..8, each once, never decreasing (accepted steps).
+  std::vector<double> bound(9, std::nan(""));
+  for (int i = 0; i < snapshots.count(); ++i) {
+    const auto s = snapshots.at(i).at(0).value<motionlab::GpSnapshot>();
+    for (std::size_t k = 0; k < s.newBounds.size(); ++k) {
+      const int iteration = s.firstBoundIteration + static_cast<int>(k);
+      QVERIFY(iteration >= 0 && iteration <= 8);
+      QVERIFY2(std::isnan(bound[static_cast<std::size_t>(iteration)]), "an iteration twice");
+      bound[static_cast<std::size_t>(iteration)] = s.newBounds[k];
+    }
+    if (i > 0 && i < 5) {
+      QCOMPARE(s.iteration, 2 * i);
+      QVERIFY(s.iterationsPerSecond > 0);
+      QVERIFY(!s.final);
+    }
+  }
+  for (std::size_t k = 0; k < bound.size(); ++k) {
+    QVERIFY2(std::isfinite(bound[k]), qPrintable(QString("no bound at iteration %1").arg(k)));
+    if (k > 0) QVERIFY(bound[k] >= bound[k - 1]);
+  }
+  QVERIFY(bound[8] > bound[0]);
+  // The mid-run snapshot at iteration 8 shows the model the final one is.
+  const auto at8 = snapshots.at(4).at(0).value<motionlab::GpSnapshot>();
+  QVERIFY((at8.means - last.means).cwiseAbs().maxCoeff() < 1e-9);
 
   QTemporaryDir dir;
   QVERIFY(dir.isValid());
@@ -172,29 +206,43 @@ void TestTrainingDashboard::pauseHoldsAndResumeContinues() {
   TrainingDashboard dashboard;
   dashboard.setDataset(syntheticDataset());
   TrainingSettings s = tinyGp(100000);
-  s.chunkIterations = 1;
+  s.snapshotEvery = 1;  // a snapshot per iteration
   dashboard.setSettings(s);
   QSignalSpy snapshots(&dashboard, &TrainingDashboard::gpSnapshot);
   QSignalSpy finished(&dashboard, &TrainingDashboard::trainingFinished);
   dashboard.start();
-  QVERIFY(snapshots.wait(10000));
+  QTRY_VERIFY_WITH_TIMEOUT(snapshots.count() >= 4, 10000);
   QTest::mouseClick(button(dashboard, "pauseButton"), Qt::LeftButton);
   QVERIFY(dashboard.isPaused());
   QVERIFY(button(dashboard, "resumeButton")->isEnabled());
   QVERIFY(!button(dashboard, "pauseButton")->isEnabled());
-  // At most the chunk under way completes; then nothing moves.
-  QTest::qWait(500);
+  QVERIFY(!button(dashboard, "saveModelButton")->isEnabled());  // still running
+  // The worker stops at its next evaluation, inside fit(): then no iteration happens.
+  QTest::qWait(400);
   const int held = snapshots.count();
-  QTest::qWait(700);
+  const int heldIteration = snapshots.last().at(0).value<motionlab::GpSnapshot>().iteration;
+  QTest::qWait(800);
   QCOMPARE(snapshots.count(), held);
   QTest::mouseClick(button(dashboard, "resumeButton"), Qt::LeftButton);
   QVERIFY(!dashboard.isPaused());
-  QTRY_VERIFY_WITH_TIMEOUT(snapshots.count() > held + 1, 10000);
-  // Cancel also ends a paused run.
+  QTRY_VERIFY_WITH_TIMEOUT(snapshots.count() > held + 3, 10000);
+  // The same fit() carried on: the iterations continue where they stopped, one by one, and
+  // the optimiser was not restarted by the pause (one start per phase at most).
+  for (int i = held; i < snapshots.count(); ++i) {
+    const auto snapshot = snapshots.at(i).at(0).value<motionlab::GpSnapshot>();
+    QCOMPARE(snapshot.iteration, heldIteration + (i - held) + 1);
+    QVERIFY(snapshot.optimiserRuns <= 2);
+  }
+  // Cancel also ends a paused run, and the model at the best point is kept.
   dashboard.pause();
   dashboard.cancel();
   QVERIFY(finished.wait(10000));
   QCOMPARE(finished.first().at(0).toBool(), true);
+  const auto last = snapshots.last().at(0).value<motionlab::GpSnapshot>();
+  QVERIFY(last.final);
+  QVERIFY(last.model);
+  QVERIFY(dashboard.hasSavableModel());
+  QVERIFY(button(dashboard, "saveModelButton")->isEnabled());
 }
 
 void TestTrainingDashboard::crbmRunsEpochsWithAis() {
@@ -234,6 +282,71 @@ void TestTrainingDashboard::crbmRunsEpochsWithAis() {
   QVERIFY(std::isfinite(estimate.meanLogLikelihood));
   QVERIFY(estimate.high >= estimate.meanLogLikelihood - 1e-9);
   QTRY_VERIFY_WITH_TIMEOUT(!dashboard.isAisRunning(), 15000);
+}
+
+void TestTrainingDashboard::savesTheTrainedModels() {
+  TrainingDashboard dashboard;
+  QVERIFY(!button(dashboard, "saveModelButton")->isEnabled());  // nothing trained yet
+  QVERIFY(!dashboard.hasSavableModel());
+  QTemporaryDir dir;
+  QVERIFY(dir.isValid());
+  QVERIFY(!dashboard.saveModel(dir.filePath("none.model")));
+  dashboard.setDataset(syntheticDataset());
+  dashboard.setSettings(tinyGp(6));
+  QSignalSpy snapshots(&dashboard, &TrainingDashboard::gpSnapshot);
+  QSignalSpy finished(&dashboard, &TrainingDashboard::trainingFinished);
+  QSignalSpy saved(&dashboard, &TrainingDashboard::modelSaved);
+  dashboard.start();
+  QVERIFY(!button(dashboard, "saveModelButton")->isEnabled());
+  QVERIFY(finished.wait(15000));
+  QVERIFY(button(dashboard, "saveModelButton")->isEnabled());
+  const auto last = snapshots.last().at(0).value<motionlab::GpSnapshot>();
+  const QString gpPath = dir.filePath("vgpds.model");
+  QVERIFY(dashboard.saveModel(gpPath));
+  QVERIFY(saved.wait(10000));
+  QCOMPARE(saved.first().at(0).toString(), gpPath);
+  QVERIFY2(saved.first().at(1).toString().isEmpty(), qPrintable(saved.first().at(1).toString()));
+  std::string description;
+  const motionlab::GpLatentModel loaded =
+      motionlab::loadGpModelFile(gpPath.toStdString(), &description);
+  QCOMPARE(loaded.kind(), motionlab::LatentModelKind::Vgpds);
+  QCOMPARE(loaded.trainedIterations(), 6);
+  QVERIFY((loaded.latentMeans() - last.means).cwiseAbs().maxCoeff() < 1e-8);
+  QVERIFY(QString::fromStdString(description).contains("VGPDS on synthetic"));
+
+  // A CRBM, cancelled after a few epochs: its last complete epoch is saved.
+  TrainingSettings c;
+  c.family = ModelFamily::Crbm;
+  c.order = 2;
+  c.hidden = 8;
+  c.epochs = 100000;
+  c.batchSize = 20;
+  c.aisEveryEpochs = 0;
+  dashboard.setSettings(c);
+  QSignalSpy epochs(&dashboard, &TrainingDashboard::crbmEpoch);
+  finished.clear();
+  dashboard.start();
+  QTRY_VERIFY_WITH_TIMEOUT(epochs.count() >= 2, 10000);
+  dashboard.cancel();
+  QVERIFY(finished.wait(10000));
+  QCOMPARE(finished.first().at(0).toBool(), true);
+  QCOMPARE(dashboard.savableFamily(), ModelFamily::Crbm);
+  const auto lastEpoch = epochs.last().at(0).value<motionlab::CrbmEpochUpdate>();
+  const QString crbmPath = dir.filePath("crbm.model");
+  saved.clear();
+  QVERIFY(dashboard.saveModel(crbmPath));
+  QVERIFY(saved.wait(10000));
+  QVERIFY(saved.first().at(1).toString().isEmpty());
+  const motionlab::Crbm crbm = motionlab::loadCrbmFile(crbmPath.toStdString());
+  QCOMPARE(crbm.trainedEpochs, lastEpoch.model->trainedEpochs);
+  QCOMPARE(crbm.hiddenCount(), 8);
+  QVERIFY((crbm.W - lastEpoch.model->W).cwiseAbs().maxCoeff() < 1e-9);
+
+  // A save that cannot be written says why.
+  saved.clear();
+  QVERIFY(dashboard.saveModel(dir.filePath("no/such/folder/crbm.model")));
+  QVERIFY(saved.wait(10000));
+  QVERIFY(!saved.first().at(1).toString().isEmpty());
 }
 
 int main(int argc, char* argv[]) {
