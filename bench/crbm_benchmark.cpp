@@ -4,14 +4,19 @@
 //       CD-1 training throughput of a CRBM (order 3, 150 hidden, D = 59, batches of 100) on
 //       synthetic smooth sequences, one thread: prints "cd1 frames/s X".
 //   motionlab_bench_crbm ais [--transitions K] [--chains C] [--threads T] [--epochs E]
-//       AIS on every usable frame of the CMU-35 test trial 35_29 for a CRBM trained for E
-//       epochs (default 20) on the 31 training trials; K = 14500 (default) is the full
-//       MODELS.md schedule. Prints the seconds and the mean log-likelihood.
+//                            [--precision single|double] [--model FILE]
+//       AIS on every usable frame of the CMU-35 test trial 35_29 for a CRBM trained on the
+//       31 training trials as `reproduce cmu35` trains it (order 3, 150 hidden, CD-1, E = 400
+//       epochs by default, autoregressive weights at 0.1 x the learning rate); K = 14500
+//       (default) is the full MODELS.md schedule. With --model, the CRBM is loaded from FILE
+//       if it exists, else trained and saved there (so that runs compare on one model).
+//       Prints the seconds and the mean log-likelihood.
 #include <Eigen/Core>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -21,6 +26,7 @@
 #include "core/cmu35_representation.h"
 #include "core/crbm.h"
 #include "io/cmu35.h"
+#include "io/crbm_file.h"
 
 using namespace motionlab;
 
@@ -33,6 +39,13 @@ double seconds(std::chrono::steady_clock::time_point start) {
 int intArgument(int argc, char** argv, const std::string& name, int fallback) {
   for (int i = 2; i + 1 < argc; ++i)
     if (argv[i] == name) return std::atoi(argv[i + 1]);
+  return fallback;
+}
+
+std::string stringArgument(int argc, char** argv, const std::string& name,
+                           const std::string& fallback) {
+  for (int i = 2; i + 1 < argc; ++i)
+    if (argv[i] == name) return argv[i + 1];
   return fallback;
 }
 
@@ -80,11 +93,12 @@ int benchCd1(int argc, char** argv) {
 
 int benchAis(int argc, char** argv) {
   const int transitions = intArgument(argc, argv, "--transitions", 14500);
-  const int epochs = intArgument(argc, argv, "--epochs", 20);
+  const int epochs = intArgument(argc, argv, "--epochs", 400);
   AisOptions options;
   options.chains = intArgument(argc, argv, "--chains", 100);
   options.threads = intArgument(argc, argv, "--threads", 0);
   options.betas = transitions == 14500 ? defaultAisSchedule() : aisSchedule(transitions);
+  options.precision = aisPrecisionFromString(stringArgument(argc, argv, "--precision", "single"));
   const Cmu35Benchmark benchmark = loadCmu35();
   const Cmu35Gplvm59Split rows = cmu35Gplvm59Split(benchmark.train, benchmark.test);
   auto sequences = [](const Cmu35Gplvm59& r) {
@@ -97,8 +111,16 @@ int benchAis(int argc, char** argv) {
   const std::vector<Sequence> training = sequences(rows.train), test = sequences(rows.test);
   CdTrainingOptions train;
   train.epochs = epochs;
-  Crbm crbm = initCrbm(training, 3, 150, train);
-  trainCrbm(crbm, training, train);
+  train.autoregressiveLearningRateScale = 0.1;
+  const std::string modelPath = stringArgument(argc, argv, "--model", "");
+  Crbm crbm;
+  if (!modelPath.empty() && std::ifstream(modelPath).good()) {
+    crbm = loadCrbmFile(modelPath);
+  } else {
+    crbm = initCrbm(training, 3, 150, train);
+    trainCrbm(crbm, training, train);
+    if (!modelPath.empty()) saveCrbmFile(modelPath, crbm);
+  }
   const auto start = std::chrono::steady_clock::now();
   const CrbmLogLikelihood result = crbmLogLikelihood(crbm, test, options);
   const double elapsed = seconds(start);
@@ -112,6 +134,8 @@ int benchAis(int argc, char** argv) {
               elapsed * 14500.0 / transitions);
   std::printf("ais mean log-likelihood %.4f per frame, mean log Z band width %.4f\n",
               result.meanLogLikelihood, width);
+  std::printf("ais precision %s, %d threads\n", toString(options.precision).c_str(),
+              options.threads);
   return 0;
 }
 
@@ -129,6 +153,6 @@ int main(int argc, char** argv) {
   std::fprintf(stderr,
                "usage: motionlab_bench_crbm cd1 [--frames N] [--epochs E]\n"
                "       motionlab_bench_crbm ais [--transitions K] [--chains C] "
-               "[--threads T] [--epochs E]\n");
+               "[--threads T] [--epochs E] [--precision single|double] [--model FILE]\n");
   return 2;
 }

@@ -12,6 +12,11 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <type_traits>
+
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
 
 #include "core/crbm.h"
 #include "core/progress.h"
@@ -152,8 +157,6 @@ AisEstimate cancelledEstimate() {
 // Ticks are reported every this many temperatures (also the cancellation latency).
 constexpr int kTickEvery = 128;
 
-using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-
 // Eight independent xoshiro256++ streams stepped together, so the compiler turns one step
 // into a few SIMD instructions: AIS on a CRBM needs ~10^10 random numbers, and a scalar
 // generator (let alone std::mt19937_64 + std::normal_distribution) would dominate.
@@ -167,71 +170,190 @@ class BulkRng {
   }
   // out[0..8): one value per lane (GCC/Clang vector extensions: one SIMD step for all lanes).
   void next(std::uint64_t* out) {
-    const Lanes result = rotl(s0_ + s3_, 23) + s0_;
-    const Lanes t = s1_ << 17;
-    s2_ ^= s0_;
-    s3_ ^= s1_;
-    s1_ ^= s2_;
-    s0_ ^= s3_;
-    s2_ ^= t;
-    s3_ = rotl(s3_, 45);
+    Lanes result;
+    step(result);
     std::memcpy(out, &result, sizeof result);
   }
-  // n uniform 32-bit integers (both halves of every 64-bit output).
+  // n uniform 32-bit integers (the sixteen 32-bit halves of each step, in memory order).
   void fillUint32(std::uint32_t* out, std::size_t n) {
-    alignas(64) std::uint64_t r[kLanes];
+    constexpr std::size_t kPerStep = 2 * kLanes;
     std::size_t i = 0;
-    for (; i + 2 * kLanes <= n; i += 2 * kLanes) {
-      next(r);
-      for (int l = 0; l < kLanes; ++l) {
-        out[i + l] = static_cast<std::uint32_t>(r[l]);
-        out[i + kLanes + l] = static_cast<std::uint32_t>(r[l] >> 32);
-      }
+    for (; i + kPerStep <= n; i += kPerStep) {
+      Lanes r;
+      step(r);
+      std::memcpy(out + i, &r, sizeof r);
     }
     if (i < n) {
-      next(r);
-      for (int l = 0; i < n; ++l, ++i)
-        out[i] = static_cast<std::uint32_t>(l < kLanes ? r[l] : r[l - kLanes] >> 32);
+      Lanes r;
+      step(r);
+      std::memcpy(out + i, &r, (n - i) * sizeof(std::uint32_t));
     }
   }
+#if defined(__AVX512F__)
+  // The generator's state as values, so that a kernel can keep it in registers (members
+  // reached through `this` are reloaded around every store the compiler cannot rule out as
+  // aliasing them).
+  struct State {
+    __m512i s0, s1, s2, s3;
+  };
+  State state() const {
+    State st;
+    std::memcpy(&st.s0, &s0_, sizeof st.s0);
+    std::memcpy(&st.s1, &s1_, sizeof st.s1);
+    std::memcpy(&st.s2, &s2_, sizeof st.s2);
+    std::memcpy(&st.s3, &s3_, sizeof st.s3);
+    return st;
+  }
+  void setState(const State& st) {
+    std::memcpy(&s0_, &st.s0, sizeof st.s0);
+    std::memcpy(&s1_, &st.s1, sizeof st.s1);
+    std::memcpy(&s2_, &st.s2, sizeof st.s2);
+    std::memcpy(&s3_, &st.s3, sizeof st.s3);
+  }
+  // One step of all eight lanes (the same sequence as step()): sixteen 32-bit integers.
+  static __m512i step512(State& st) {
+    const __m512i result =
+        _mm512_add_epi64(_mm512_rol_epi64(_mm512_add_epi64(st.s0, st.s3), 23), st.s0);
+    const __m512i t = _mm512_slli_epi64(st.s1, 17);
+    st.s2 = _mm512_xor_si512(st.s2, st.s0);
+    st.s3 = _mm512_xor_si512(st.s3, st.s1);
+    st.s1 = _mm512_xor_si512(st.s1, st.s2);
+    st.s0 = _mm512_xor_si512(st.s0, st.s3);
+    st.s2 = _mm512_xor_si512(st.s2, t);
+    st.s3 = _mm512_rol_epi64(st.s3, 45);
+    return result;
+  }
+#endif
   // n exact N(0, 1) values: Marsaglia's polar method on batches of candidate pairs, with the
-  // logarithms and square roots vectorised over the batch.
-  void fillNormal(double* out, Eigen::Index n) {
-    constexpr int kBatch = 256;  // candidate pairs per batch (a multiple of kLanes)
-    alignas(64) std::uint64_t r[kLanes];
-    Eigen::Array<double, kBatch, 1> u, w, s, f;
-    double accepted[2 * kBatch + 2];
+  // logarithms and square roots vectorised over the batch. Accepted values left over from a
+  // batch are handed out first by the next call.
+  template <typename Scalar>
+  void fillNormal(Scalar* out, Eigen::Index n) {
+    Pending<Scalar>& pending = pendingOf(Scalar{});
     Eigen::Index i = 0;
     while (i < n) {
-      for (int b = 0; b < kBatch; b += kLanes) {
-        next(r);
-        for (int l = 0; l < kLanes; ++l) u(b + l) = toSigned(r[l]);
-        next(r);
-        for (int l = 0; l < kLanes; ++l) w(b + l) = toSigned(r[l]);
+      if (pending.next == pending.count) {
+        pending.count = polarBatch(pending.values);
+        pending.next = 0;
       }
-      s = u.square() + w.square();
-      f = (-2.0 * s.log() / s).sqrt();
-      // Branch-free compaction of the accepted pairs (0 < s < 1, about 79%).
-      int m = 0;
-      for (int b = 0; b < kBatch; ++b) {
-        accepted[m] = u(b) * f(b);
-        accepted[m + 1] = w(b) * f(b);
-        m += (s(b) < 1.0 && s(b) > 0.0) ? 2 : 0;
-      }
-      const Eigen::Index take = std::min<Eigen::Index>(m, n - i);
-      std::memcpy(out + i, accepted, static_cast<std::size_t>(take) * sizeof(double));
+      const Eigen::Index take = std::min<Eigen::Index>(pending.count - pending.next, n - i);
+      std::memcpy(out + i, pending.values + pending.next,
+                  static_cast<std::size_t>(take) * sizeof(Scalar));
+      pending.next += static_cast<int>(take);
       i += take;
     }
   }
 
  private:
   using Lanes = std::uint64_t __attribute__((vector_size(8 * kLanes)));
-  static Lanes rotl(Lanes x, int k) { return (x << k) | (x >> (64 - k)); }
-  // Uniform on [-1, 1) with 53 random bits.
+  // One step of all eight lanes (out-parameter: vectors of this width are not passed by value,
+  // whose ABI differs between builds with and without AVX-512).
+  void step(Lanes& result) {
+    const Lanes sum = s0_ + s3_;
+    result = ((sum << 23) | (sum >> 41)) + s0_;
+    const Lanes t = s1_ << 17;
+    s2_ ^= s0_;
+    s3_ ^= s1_;
+    s1_ ^= s2_;
+    s0_ ^= s3_;
+    s2_ ^= t;
+    s3_ = (s3_ << 45) | (s3_ >> 19);
+  }
+  // Uniform on [-1, 1) with 53 (double) or 24 (float) random bits.
   static double toSigned(std::uint64_t x) {
     return static_cast<double>(static_cast<std::int64_t>(x) >> 11) * 0x1.0p-52;
   }
+  static float toSigned(std::uint32_t x) {
+    return static_cast<float>(static_cast<std::int32_t>(x) >> 8) * 0x1.0p-23f;
+  }
+
+  static constexpr int kBatch = 256;  // candidate pairs per polar batch (a multiple of kLanes)
+  template <typename Scalar>
+  struct Pending {
+    Scalar values[2 * kBatch + 16];  // room for a full register past the last accepted value
+    int next = 0, count = 0;
+  };
+  Pending<double>& pendingOf(double) { return pendingDouble_; }
+  Pending<float>& pendingOf(float) { return pendingFloat_; }
+
+  // One batch of candidate pairs; writes the accepted values (0 < s < 1, about 79%) to out
+  // and returns their number. Double: one 64-bit output per uniform; float: one 32-bit half.
+  int polarBatch(double* out) {
+    alignas(64) std::uint64_t r[kLanes];
+    Eigen::Array<double, kBatch, 1> u, w, s, f;
+    for (int b = 0; b < kBatch; b += kLanes) {
+      next(r);
+      for (int l = 0; l < kLanes; ++l) u(b + l) = toSigned(r[l]);
+      next(r);
+      for (int l = 0; l < kLanes; ++l) w(b + l) = toSigned(r[l]);
+    }
+    s = u.square() + w.square();
+    f = (-2.0 * s.log() / s).sqrt();
+    return compact(u, w, s, f, out);
+  }
+  int polarBatch(float* out) {
+#if defined(__AVX512F__)
+    // 16 candidate pairs per iteration: u from one step's sixteen 32-bit halves, w from the
+    // next's; the accepted values are compressed in registers (compress-to-memory is slow on
+    // some cores), u's then w's.
+    const __m512 scale = _mm512_set1_ps(0x1.0p-23f), one = _mm512_set1_ps(1.0f),
+                 zero = _mm512_setzero_ps(), minusTwo = _mm512_set1_ps(-2.0f);
+    const __m512 half = _mm512_set1_ps(0.5f), threeHalves = _mm512_set1_ps(1.5f);
+    State st = state();
+    int m = 0;
+    for (int b = 0; b < kBatch; b += 16) {
+      const __m512i iu = step512(st), iw = step512(st);
+      const __m512 u = _mm512_mul_ps(_mm512_cvtepi32_ps(_mm512_srai_epi32(iu, 8)), scale);
+      const __m512 w = _mm512_mul_ps(_mm512_cvtepi32_ps(_mm512_srai_epi32(iw, 8)), scale);
+      const __m512 s = _mm512_fmadd_ps(u, u, _mm512_mul_ps(w, w));
+      const __mmask16 ok =
+          _mm512_cmp_ps_mask(s, one, _CMP_LT_OQ) & _mm512_cmp_ps_mask(s, zero, _CMP_GT_OQ);
+      // f = sqrt(t / s) with t = -2 log s, as t / sqrt(t s): a 14-bit reciprocal square root
+      // and one Newton step (float accuracy) instead of a division and a square root.
+      const __m512 t =
+          _mm512_mul_ps(minusTwo, Eigen::internal::plog<Eigen::internal::Packet16f>(s));
+      const __m512 ts = _mm512_mul_ps(t, s);
+      __m512 r = _mm512_rsqrt14_ps(ts);
+      r = _mm512_mul_ps(
+          r, _mm512_fnmadd_ps(_mm512_mul_ps(half, ts), _mm512_mul_ps(r, r), threeHalves));
+      const __m512 f = _mm512_mul_ps(t, r);
+      const int n = __builtin_popcount(static_cast<unsigned>(ok));
+      _mm512_storeu_ps(out + m, _mm512_maskz_compress_ps(ok, _mm512_mul_ps(u, f)));
+      _mm512_storeu_ps(out + m + n, _mm512_maskz_compress_ps(ok, _mm512_mul_ps(w, f)));
+      m += 2 * n;
+    }
+    setState(st);
+    return m;
+#else
+    alignas(64) std::uint64_t r[kLanes];
+    Eigen::Array<float, kBatch, 1> u, w, s, f;
+    for (int b = 0; b < kBatch; b += kLanes) {
+      next(r);
+      for (int l = 0; l < kLanes; ++l) {
+        u(b + l) = toSigned(static_cast<std::uint32_t>(r[l]));
+        w(b + l) = toSigned(static_cast<std::uint32_t>(r[l] >> 32));
+      }
+    }
+    s = u.square() + w.square();
+    f = (-2.0f * s.log() / s).sqrt();
+    return compact(u, w, s, f, out);
+#endif
+  }
+  // Branch-free compaction of the accepted pairs.
+  template <typename Array, typename Scalar>
+  static int compact(const Array& u, const Array& w, const Array& s, const Array& f, Scalar* out) {
+    int m = 0;
+    for (int b = 0; b < kBatch; ++b) {
+      out[m] = u(b) * f(b);
+      out[m + 1] = w(b) * f(b);
+      m += (s(b) < Scalar(1) && s(b) > Scalar(0)) ? 2 : 0;
+    }
+    return m;
+  }
+
   Lanes s0_, s1_, s2_, s3_;
+  Pending<double> pendingDouble_;
+  Pending<float> pendingFloat_;
 };
 
 }  // namespace
@@ -403,6 +525,429 @@ AisEstimate aisBinaryRbm(const Rbm& rbm, const Eigen::VectorXd& baseVisibleBias,
   return aisEstimateFromWeights(logZBase, logWeights);
 }
 
+namespace {
+
+template <typename Scalar>
+using RowMatrixOf = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+// u = W h is formed from tables of partial column sums ("four Russians"): the hidden units
+// are cut into groups of kGroupBits, and for each group the table holds W times each of its
+// 2^kGroupBits patterns, so W h is a sum of H / kGroupBits table rows instead of a product.
+// The tables are built once per run (W does not change); h is kept as bits.
+constexpr int kGroupBits = 4;
+constexpr int kGroupPatterns = 1 << kGroupBits;
+// Chain rows whose random numbers are drawn together (they stay in the L1 cache).
+constexpr int kTileRows = 16;
+// Rows of W^T and of the chain matrices are padded to a multiple of this many entries.
+constexpr int kPad = 16;
+
+// Uniform in (0, 1) from 32 random bits: float keeps 24 of them (an odd multiple of 2^-24,
+// exactly representable), double all 32.
+inline float uniformFromBits(std::uint32_t bits, float) {
+  return static_cast<float>(static_cast<std::int32_t>((bits >> 8) | 1U)) * 0x1.0p-24f;
+}
+inline double uniformFromBits(std::uint32_t bits, double) {
+  return (static_cast<double>(bits) + 0.5) * 0x1.0p-32;
+}
+
+// What every block shares (read-only).
+template <typename Scalar>
+struct GaussianAisModel {
+  int D = 0, H = 0, Dp = 0, groups = 0, words = 0;
+  RowMatrixOf<Scalar> W;      // D x H, the sampling product's operand
+  std::vector<Scalar> table;  // groups x kGroupPatterns x Dp, zero-padded
+  Eigen::MatrixXd g;          // frames x H: c* + W^T b*, the hidden marginal's linear term
+  const std::vector<double>* betas = nullptr;
+  int chains = 0, framesPerBlock = 0;
+  std::uint64_t seed = 0;
+
+  GaussianAisModel(const Eigen::MatrixXd& w, Eigen::MatrixXd linear) : g(std::move(linear)) {
+    D = static_cast<int>(w.rows());
+    H = static_cast<int>(w.cols());
+    Dp = (D + kPad - 1) / kPad * kPad;
+    groups = (H + kGroupBits - 1) / kGroupBits;
+    words = (H + 63) / 64;
+    W = w.cast<Scalar>();
+    table.assign(static_cast<std::size_t>(groups) * kGroupPatterns * Dp, Scalar(0));
+    for (int group = 0; group < groups; ++group)
+      for (int c = 1; c < kGroupPatterns; ++c)
+        for (int d = 0; d < D; ++d) {
+          double sum = 0.0;  // summed in double, rounded once
+          for (int i = 0; i < kGroupBits; ++i)
+            if (((c >> i) & 1) != 0 && group * kGroupBits + i < H)
+              sum += w(d, group * kGroupBits + i);
+          table[(static_cast<std::size_t>(group) * kGroupPatterns + c) * Dp + d] =
+              static_cast<Scalar>(sum);
+        }
+  }
+};
+
+// ---- row kernels: portable versions -------------------------------------------------------
+
+// Bits of h_j ~ Bernoulli(sigmoid(beta (x_j + g_j))): h_j = 1 iff u_j (1 + exp(-beta (x_j +
+// g_j))) < 1, u_j uniform. scratch: H entries.
+template <typename Scalar>
+void bernoulliRowPortable(const Scalar* x, const Scalar* g, const std::uint32_t* bits, int H,
+                          Scalar beta, std::uint64_t* words, Scalar* scratch) {
+  using Array = Eigen::Array<Scalar, Eigen::Dynamic, 1>;
+  Eigen::Map<Array> e(scratch, H);
+  e = (-beta * (Eigen::Map<const Array>(x, H) + Eigen::Map<const Array>(g, H))).exp();
+  for (int j0 = 0, w = 0; j0 < H; j0 += 64, ++w) {
+    const int n = std::min(64, H - j0);
+    std::uint64_t word = 0;
+    for (int k = 0; k < n; ++k) {
+      const Scalar u = uniformFromBits(bits[j0 + k], Scalar{});
+      word |= static_cast<std::uint64_t>(u + u * e[j0 + k] < Scalar(1)) << k;
+    }
+    words[w] = word;
+  }
+}
+
+// From the bits of h: s = h.g (gTable: the frame's groups x kGroupPatterns sums of g),
+// q = ||W h||^2 and, when y is non-null, y = beta W h + z. DP: m.Dp when it is one of the
+// compiled widths (the accumulator then lives in registers), 0 for any other width
+// (scratch: Dp entries).
+template <int DP, typename Scalar>
+void lookupRowPortable(const GaussianAisModel<Scalar>& m, const std::uint64_t* words,
+                       const double* gTable, const Scalar* z, Scalar beta, Scalar* y, double& s,
+                       double& q, Scalar* scratch) {
+  static_assert(64 % kGroupBits == 0, "groups must not straddle words");
+  constexpr int kGroupsPerWord = 64 / kGroupBits;
+  const int Dp = DP > 0 ? DP : m.Dp;
+  Scalar fixed[DP > 0 ? DP : 1];
+  Scalar* acc = DP > 0 ? fixed : scratch;
+  for (int d = 0; d < Dp; ++d) acc[d] = Scalar(0);
+  double sum0 = 0.0, sum1 = 0.0;
+  const Scalar* table = m.table.data();
+  const std::size_t groupStride = static_cast<std::size_t>(kGroupPatterns) * Dp;
+  for (int w = 0, group = 0; w < m.words; ++w) {
+    std::uint64_t bits = words[w];
+    const int end = std::min(m.groups, group + kGroupsPerWord);
+    for (; group < end; ++group, bits >>= kGroupBits) {
+      const unsigned c = static_cast<unsigned>(bits & (kGroupPatterns - 1));
+      const Scalar* t = table + group * groupStride + c * static_cast<std::size_t>(Dp);
+      for (int d = 0; d < Dp; ++d) acc[d] += t[d];
+      ((group & 1) != 0 ? sum1 : sum0) += gTable[group * kGroupPatterns + static_cast<int>(c)];
+    }
+  }
+  s = sum0 + sum1;
+  double norm = 0.0;
+  for (int d = 0; d < Dp; ++d) norm += static_cast<double>(acc[d]) * acc[d];  // padding is 0
+  q = norm;
+  if (y != nullptr)
+    for (int d = 0; d < m.D; ++d) y[d] = beta * acc[d] + z[d];
+}
+
+#if defined(__AVX512F__)
+// ---- row kernels: AVX-512 versions of the float path ---------------------------------------
+
+inline __mmask16 tailMask(int remaining) {
+  return remaining >= 16 ? static_cast<__mmask16>(0xFFFF)
+                         : static_cast<__mmask16>((1U << remaining) - 1U);
+}
+
+void bernoulliRowAvx512(const float* x, const float* g, BulkRng::State& st, int H, float beta,
+                        std::uint64_t* words) {
+  const __m512 minusBeta = _mm512_set1_ps(-beta), scale = _mm512_set1_ps(0x1.0p-24f),
+               one = _mm512_set1_ps(1.0f);
+  const __m512i low = _mm512_set1_epi32(1);
+  for (int j0 = 0, w = 0; j0 < H; j0 += 64, ++w) {
+    std::uint64_t word = 0;
+    for (int j = j0; j < std::min(H, j0 + 64); j += 16) {
+      const __mmask16 valid = tailMask(H - j);
+      const __m512 a = _mm512_mul_ps(minusBeta, _mm512_add_ps(_mm512_maskz_loadu_ps(valid, x + j),
+                                                              _mm512_maskz_loadu_ps(valid, g + j)));
+      const __m512 e = Eigen::internal::pexp<Eigen::internal::Packet16f>(a);
+      const __m512i b = _mm512_or_si512(_mm512_srli_epi32(BulkRng::step512(st), 8), low);
+      const __m512 u = _mm512_mul_ps(_mm512_cvtepi32_ps(b), scale);
+      const __mmask16 on =
+          _mm512_mask_cmp_ps_mask(valid, _mm512_fmadd_ps(u, e, u), one, _CMP_LT_OQ);
+      word |= static_cast<std::uint64_t>(on) << (j - j0);
+    }
+    words[w] = word;
+  }
+}
+
+// W h for NV = Dp / 16 registers, two interleaved sets of accumulators (the adds of one set
+// would otherwise wait on each other); s = h.g by masked adds over g (gRow: double, padded
+// with zeros to a multiple of 16).
+template <int NV>
+void lookupRowAvx512(const GaussianAisModel<float>& m, const std::uint64_t* words,
+                     const double* gRow, const float* z, float beta, float* y, double& s,
+                     double& q) {
+  static_assert(64 % kGroupBits == 0, "groups must not straddle words");
+  constexpr int kGroupsPerWord = 64 / kGroupBits;
+  constexpr std::size_t kGroupStride = static_cast<std::size_t>(kGroupPatterns) * NV * 16;
+  __m512 a[NV], b[NV];
+  for (int v = 0; v < NV; ++v) a[v] = b[v] = _mm512_setzero_ps();
+  const float* table = m.table.data();
+  for (int w = 0, group = 0; w < m.words; ++w) {
+    std::uint64_t bits = words[w];
+    const int end = std::min(m.groups, group + kGroupsPerWord);
+    for (; group + 1 < end; group += 2) {
+      const float* t0 = table + group * kGroupStride + (bits & (kGroupPatterns - 1)) * (NV * 16);
+      bits >>= kGroupBits;
+      const float* t1 =
+          table + (group + 1) * kGroupStride + (bits & (kGroupPatterns - 1)) * (NV * 16);
+      bits >>= kGroupBits;
+      for (int v = 0; v < NV; ++v) {
+        a[v] = _mm512_add_ps(a[v], _mm512_loadu_ps(t0 + 16 * v));
+        b[v] = _mm512_add_ps(b[v], _mm512_loadu_ps(t1 + 16 * v));
+      }
+    }
+    if (group < end) {
+      const float* t0 = table + group * kGroupStride + (bits & (kGroupPatterns - 1)) * (NV * 16);
+      for (int v = 0; v < NV; ++v) a[v] = _mm512_add_ps(a[v], _mm512_loadu_ps(t0 + 16 * v));
+      ++group;
+    }
+  }
+  __m512d s0 = _mm512_setzero_pd(), s1 = _mm512_setzero_pd();
+  for (int j = 0; j < m.H; j += 16) {
+    const unsigned mask = static_cast<unsigned>(words[j >> 6] >> (j & 63)) & 0xFFFFU;
+    s0 = _mm512_mask_add_pd(s0, static_cast<__mmask8>(mask), s0, _mm512_loadu_pd(gRow + j));
+    s1 =
+        _mm512_mask_add_pd(s1, static_cast<__mmask8>(mask >> 8), s1, _mm512_loadu_pd(gRow + j + 8));
+  }
+  s = _mm512_reduce_add_pd(_mm512_add_pd(s0, s1));
+  // Padding entries are zero, so the squared norm may run over all NV * 16.
+  __m512d norm0 = _mm512_setzero_pd(), norm1 = _mm512_setzero_pd();
+  for (int v = 0; v < NV; ++v) {
+    a[v] = _mm512_add_ps(a[v], b[v]);
+    const __m512d lo = _mm512_cvtps_pd(_mm512_castps512_ps256(a[v]));
+    const __m512d hi =
+        _mm512_cvtps_pd(_mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(a[v]), 1)));
+    norm0 = _mm512_fmadd_pd(lo, lo, norm0);
+    norm1 = _mm512_fmadd_pd(hi, hi, norm1);
+  }
+  q = _mm512_reduce_add_pd(_mm512_add_pd(norm0, norm1));
+  if (y != nullptr) {
+    const __m512 bv = _mm512_set1_ps(beta);
+    for (int v = 0; v < NV; ++v) {
+      const __mmask16 valid = tailMask(m.D - 16 * v);
+      _mm512_storeu_ps(y + 16 * v,
+                       _mm512_fmadd_ps(bv, a[v], _mm512_maskz_loadu_ps(valid, z + 16 * v)));
+    }
+  }
+}
+#endif
+
+// ---- one block of frames through the schedule ----------------------------------------------
+
+// nf frames x chains rows; arithmetic in Scalar, log weights in double. State per chain: the
+// bits of h, s = h.g, q = ||W h||^2, and y = beta W h + noise for the next product.
+template <typename Scalar>
+class GaussianAisBlock {
+ public:
+  explicit GaussianAisBlock(const GaussianAisModel<Scalar>& m) : m_(m) {}
+
+  void run(int block, Eigen::MatrixXd& logWeights, std::atomic<long long>& ticks,
+           const std::atomic<bool>& cancel) {
+    const std::vector<double>& betas = *m_.betas;
+    const int K = static_cast<int>(betas.size()) - 1;
+    const int D = m_.D, H = m_.H, chains = m_.chains;
+    const int f0 = block * m_.framesPerBlock;
+    const int nf = std::min(m_.framesPerBlock, static_cast<int>(m_.g.rows()) - f0);
+    const int rows = nf * chains;  // row = local frame * chains + chain
+    BulkRng rng(m_.seed, static_cast<std::uint64_t>(f0) + 1);
+    gS_ = m_.g.middleRows(f0, nf).template cast<Scalar>();
+    gTable_.assign(static_cast<std::size_t>(nf) * m_.groups * kGroupPatterns, 0.0);
+    for (int f = 0; f < nf; ++f)
+      for (int group = 0; group < m_.groups; ++group)
+        for (int c = 0; c < kGroupPatterns; ++c) {
+          double sum = 0.0;
+          for (int i = 0; i < kGroupBits; ++i)
+            if (((c >> i) & 1) != 0 && group * kGroupBits + i < H)
+              sum += m_.g(f0 + f, group * kGroupBits + i);
+          gTable_[(static_cast<std::size_t>(f) * m_.groups + group) * kGroupPatterns + c] = sum;
+        }
+    const int Hp = (H + 15) / 16 * 16;
+    gD_ = RowMatrixOf<double>::Zero(nf, Hp);
+    gD_.leftCols(H) = m_.g.middleRows(f0, nf);
+    stride_ = m_.words + 1;
+    hbits_.assign(static_cast<std::size_t>(rows) * stride_, 0);
+    x_.resize(rows, H);
+    y_.resize(rows, m_.Dp);
+    s_.resize(rows);
+    q_.resize(rows);
+    bits_.resize(static_cast<std::size_t>(kTileRows) * std::max(H, 2 * m_.words));
+    normals_.resize(static_cast<std::size_t>(kTileRows) * D + kPad);
+    scratch_.resize(static_cast<std::size_t>(std::max(H, m_.Dp)));
+    Eigen::VectorXd logw = Eigen::VectorXd::Zero(rows);
+
+    // beta = 0: the hidden units are independent fair coins.
+    for (int r = 0; r < rows; ++r) {
+      rng.fillUint32(bits_.data(), static_cast<std::size_t>(2 * m_.words));
+      std::uint64_t* w = hbits_.data() + static_cast<std::size_t>(r) * stride_;
+      for (int i = 0; i < m_.words; ++i)
+        w[i] = static_cast<std::uint64_t>(bits_[2 * i]) |
+               (static_cast<std::uint64_t>(bits_[2 * i + 1]) << 32);
+      if (H % 64 != 0) w[m_.words - 1] &= (std::uint64_t{1} << (H % 64)) - 1;
+    }
+    lookupPass(rng, rows, chains, K > 1 ? static_cast<Scalar>(betas[1]) : Scalar(0), K > 1);
+    for (int k = 1; k <= K; ++k) {
+      const double bk = betas[static_cast<std::size_t>(k)],
+                   bprev = betas[static_cast<std::size_t>(k - 1)];
+      logw += (bk - bprev) * s_ + (0.5 * (bk * bk - bprev * bprev)) * q_;
+      if (k < K) {
+        // Gibbs step of p_beta(v, h) ∝ exp(-0.5||v - b*||^2 + beta (c*.h + v.W h)):
+        // v = b* + beta W h + noise, h ~ sigmoid(beta (c* + W^T v)); v itself is never formed:
+        // c* + W^T v = g + W^T y with y = beta W h + noise (made by the previous lookup pass).
+        const Eigen::Map<const RowMatrixOf<Scalar>, 0, Eigen::OuterStride<>> y(
+            y_.data(), rows, D, Eigen::OuterStride<>(m_.Dp));
+        x_.noalias() = y * m_.W;
+        bernoulliPass(rng, rows, chains, static_cast<Scalar>(bk));
+        const bool more = k + 1 < K;
+        lookupPass(rng, rows, chains,
+                   more ? static_cast<Scalar>(betas[static_cast<std::size_t>(k + 1)]) : Scalar(0),
+                   more);
+      }
+      if (k % kTickEvery == 0) {
+        ticks += static_cast<long long>(kTickEvery) * nf;
+        if (cancel.load()) return;
+      }
+    }
+    for (int f = 0; f < nf; ++f)
+      logWeights.row(f0 + f) = logw.segment(f * chains, chains).transpose();
+  }
+
+ private:
+  void bernoulliPass(BulkRng& rng, int rows, int chains, Scalar beta) {
+    const int H = m_.H;
+#if defined(__AVX512F__)
+    if constexpr (std::is_same_v<Scalar, float>) {
+      BulkRng::State st = rng.state();
+      for (int r = 0; r < rows; ++r)
+        bernoulliRowAvx512(x_.row(r).data(), gS_.row(r / chains).data(), st, H, beta,
+                           hbits_.data() + static_cast<std::size_t>(r) * stride_);
+      rng.setState(st);
+      return;
+    }
+#endif
+    for (int r0 = 0; r0 < rows; r0 += kTileRows) {
+      const int tr = std::min(kTileRows, rows - r0);
+      rng.fillUint32(bits_.data(), static_cast<std::size_t>(tr) * H);
+      for (int r = r0; r < r0 + tr; ++r)
+        bernoulliRowPortable(x_.row(r).data(), gS_.row(r / chains).data(),
+                             bits_.data() + static_cast<std::ptrdiff_t>(r - r0) * H, H, beta,
+                             hbits_.data() + static_cast<std::size_t>(r) * stride_,
+                             scratch_.data());
+    }
+  }
+
+  void lookupPass(BulkRng& rng, int rows, int chains, Scalar beta, bool wantY) {
+    const int D = m_.D;
+    for (int r0 = 0; r0 < rows; r0 += kTileRows) {
+      const int tr = std::min(kTileRows, rows - r0);
+      if (wantY) rng.fillNormal(normals_.data(), static_cast<Eigen::Index>(tr) * D);
+      for (int r = r0; r < r0 + tr; ++r) {
+        const std::uint64_t* words = hbits_.data() + static_cast<std::size_t>(r) * stride_;
+        const double* gTable =
+            gTable_.data() + static_cast<std::size_t>(r / chains) * m_.groups * kGroupPatterns;
+        const Scalar* z = normals_.data() + static_cast<std::ptrdiff_t>(r - r0) * D;
+        Scalar* y = wantY ? y_.row(r).data() : nullptr;
+#if defined(__AVX512F__)
+        if constexpr (std::is_same_v<Scalar, float>) {
+          if (lookupAvx512(words, gD_.row(r / chains).data(), z, beta, y, s_(r), q_(r))) continue;
+        }
+#endif
+        switch (m_.Dp) {
+          case 16:
+            lookupRowPortable<16>(m_, words, gTable, z, beta, y, s_(r), q_(r), scratch_.data());
+            break;
+          case 32:
+            lookupRowPortable<32>(m_, words, gTable, z, beta, y, s_(r), q_(r), scratch_.data());
+            break;
+          case 48:
+            lookupRowPortable<48>(m_, words, gTable, z, beta, y, s_(r), q_(r), scratch_.data());
+            break;
+          case 64:
+            lookupRowPortable<64>(m_, words, gTable, z, beta, y, s_(r), q_(r), scratch_.data());
+            break;
+          default:
+            lookupRowPortable<0>(m_, words, gTable, z, beta, y, s_(r), q_(r), scratch_.data());
+        }
+      }
+    }
+  }
+
+#if defined(__AVX512F__)
+  bool lookupAvx512(const std::uint64_t* words, const double* gRow, const float* z, float beta,
+                    float* y, double& s, double& q) {
+    switch (m_.Dp / 16) {
+      case 1:
+        lookupRowAvx512<1>(m_, words, gRow, z, beta, y, s, q);
+        return true;
+      case 2:
+        lookupRowAvx512<2>(m_, words, gRow, z, beta, y, s, q);
+        return true;
+      case 3:
+        lookupRowAvx512<3>(m_, words, gRow, z, beta, y, s, q);
+        return true;
+      case 4:
+        lookupRowAvx512<4>(m_, words, gRow, z, beta, y, s, q);
+        return true;
+      case 5:
+        lookupRowAvx512<5>(m_, words, gRow, z, beta, y, s, q);
+        return true;
+      case 6:
+        lookupRowAvx512<6>(m_, words, gRow, z, beta, y, s, q);
+        return true;
+      case 7:
+        lookupRowAvx512<7>(m_, words, gRow, z, beta, y, s, q);
+        return true;
+      case 8:
+        lookupRowAvx512<8>(m_, words, gRow, z, beta, y, s, q);
+        return true;
+      default:
+        return false;
+    }
+  }
+#endif
+
+  const GaussianAisModel<Scalar>& m_;
+  RowMatrixOf<Scalar> gS_, x_, y_;
+  RowMatrixOf<double> gD_;
+  std::vector<double> gTable_;
+  std::vector<std::uint64_t> hbits_;
+  int stride_ = 0;
+  Eigen::VectorXd s_, q_;
+  std::vector<std::uint32_t> bits_;
+  std::vector<Scalar> normals_, scratch_;
+};
+
+template <typename Scalar>
+bool runGaussianAis(const Eigen::MatrixXd& W, const Eigen::MatrixXd& g,
+                    const std::vector<double>& betas, const AisOptions& options,
+                    Eigen::MatrixXd& logWeights, ProgressObserver* observer) {
+  GaussianAisModel<Scalar> model(W, g);
+  model.betas = &betas;
+  model.chains = options.chains;
+  // ~512 chain rows per block keeps the matrix products efficient; the block layout depends
+  // only on the chain count, so results do not depend on the thread count.
+  model.framesPerBlock = std::max(1, 512 / options.chains);
+  model.seed = options.seed;
+  const int frames = static_cast<int>(g.rows());
+  const int blocks = (frames + model.framesPerBlock - 1) / model.framesPerBlock;
+  const int K = static_cast<int>(betas.size()) - 1;
+  auto work = [&](int block, std::atomic<long long>& ticks, const std::atomic<bool>& cancel) {
+    GaussianAisBlock<Scalar>(model).run(block, logWeights, ticks, cancel);
+  };
+  return runBlocks(blocks, resolveThreads(options.threads), static_cast<long long>(K) * frames,
+                   observer, "AIS (Gaussian RBM, " + std::to_string(frames) + " frames)", work);
+}
+
+}  // namespace
+
+std::string toString(AisPrecision precision) {
+  return precision == AisPrecision::Single ? "single" : "double";
+}
+
+AisPrecision aisPrecisionFromString(const std::string& text) {
+  if (text == "single") return AisPrecision::Single;
+  if (text == "double") return AisPrecision::Double;
+  throw std::invalid_argument("unknown AIS precision '" + text + "' (single or double)");
+}
+
 AisBatchEstimate aisGaussian(const Eigen::MatrixXd& W, const Eigen::MatrixXd& visibleBias,
                              const Eigen::MatrixXd& hiddenBias, const AisOptions& options,
                              ProgressObserver* observer) {
@@ -419,69 +964,13 @@ AisBatchEstimate aisGaussian(const Eigen::MatrixXd& W, const Eigen::MatrixXd& vi
   if (!W.allFinite() || !visibleBias.allFinite() || !hiddenBias.allFinite())
     throw std::invalid_argument("AIS model parameters contain NaN or infinite values");
   const std::vector<double> betas = options.betas.empty() ? defaultAisSchedule() : options.betas;
-  const int K = static_cast<int>(betas.size()) - 1;
-  const int chains = options.chains;
-  // ~512 chain rows per block keeps the matrix products efficient; the block layout depends
-  // only on the chain count, so results do not depend on the thread count.
-  const int framesPerBlock = std::max(1, 512 / chains);
-  const int blocks = (frames + framesPerBlock - 1) / framesPerBlock;
-  Eigen::MatrixXd logWeights(frames, chains);
-
-  const RowMatrix Wr = W;  // row-major operands for the row-major chain matrices
-
-  auto work = [&](int block, std::atomic<long long>& ticks, const std::atomic<bool>& cancel) {
-    const int f0 = block * framesPerBlock;
-    const int nf = std::min(framesPerBlock, frames - f0);
-    const int rows = nf * chains;  // row = local frame * chains + chain
-    BulkRng rng(options.seed, static_cast<std::uint64_t>(f0) + 1);
-    RowMatrix vb(rows, D), hb(rows, H);
-    for (int f = 0; f < nf; ++f) {
-      vb.middleRows(f * chains, chains).rowwise() = visibleBias.row(f0 + f);
-      hb.middleRows(f * chains, chains).rowwise() = hiddenBias.row(f0 + f);
-    }
-    // g = c* + W^T b*: the hidden marginal's linear term is h.g.
-    RowMatrix g = hb;
-    g.noalias() += vb * Wr;
-    RowMatrix h(rows, H), e(rows, H), wh(rows, D), v(rows, D);
-    std::vector<std::uint32_t> bits(static_cast<std::size_t>(rows) * H);
-    // beta = 0: the hidden units are independent fair coins.
-    rng.fillUint32(bits.data(), bits.size());
-    for (std::size_t i = 0; i < bits.size(); ++i) h.data()[i] = static_cast<double>(bits[i] & 1U);
-    Eigen::VectorXd logw = Eigen::VectorXd::Zero(rows);
-    for (int k = 1; k <= K; ++k) {
-      const double bk = betas[static_cast<std::size_t>(k)],
-                   bprev = betas[static_cast<std::size_t>(k - 1)];
-      wh.noalias() = h * Wr.transpose();
-      logw += (bk - bprev) * h.cwiseProduct(g).rowwise().sum() +
-              (0.5 * (bk * bk - bprev * bprev)) * wh.rowwise().squaredNorm();
-      if (k < K) {
-        // Gibbs step of p_beta(v, h) ∝ exp(-0.5||v - b*||^2 + beta (c*.h + v.W h)):
-        // v ~ N(b* + beta W h, I), then h ~ sigmoid(beta (c* + W^T v)).
-        rng.fillNormal(v.data(), v.size());
-        v += vb + bk * wh;
-        e.noalias() = v * Wr;
-        e = (-bk * (e + hb).array()).exp().matrix();
-        // h_j = 1 iff u_j < sigmoid(x_j) = 1 / (1 + e_j), u_j uniform from 32 random bits.
-        rng.fillUint32(bits.data(), bits.size());
-        const double* ep = e.data();
-        double* hp = h.data();
-        const std::uint32_t* up = bits.data();
-        for (std::size_t i = 0; i < bits.size(); ++i) {
-          const double uniform = (static_cast<double>(up[i]) + 0.5) * 0x1.0p-32;
-          hp[i] = uniform * (1.0 + ep[i]) < 1.0 ? 1.0 : 0.0;
-        }
-      }
-      if (k % kTickEvery == 0) {
-        ticks += static_cast<long long>(kTickEvery) * nf;
-        if (cancel.load()) return;
-      }
-    }
-    for (int f = 0; f < nf; ++f)
-      logWeights.row(f0 + f) = logw.segment(f * chains, chains).transpose();
-  };
+  const Eigen::MatrixXd g = hiddenBias + visibleBias * W;
+  Eigen::MatrixXd logWeights(frames, options.chains);
   AisBatchEstimate result;
-  if (!runBlocks(blocks, resolveThreads(options.threads), static_cast<long long>(K) * frames,
-                 observer, "AIS (Gaussian RBM, " + std::to_string(frames) + " frames)", work)) {
+  const bool done = options.precision == AisPrecision::Single
+                        ? runGaussianAis<float>(W, g, betas, options, logWeights, observer)
+                        : runGaussianAis<double>(W, g, betas, options, logWeights, observer);
+  if (!done) {
     result.cancelled = true;
     result.frames.assign(static_cast<std::size_t>(frames), cancelledEstimate());
     return result;
@@ -491,6 +980,59 @@ AisBatchEstimate aisGaussian(const Eigen::MatrixXd& W, const Eigen::MatrixXd& vi
   for (int f = 0; f < frames; ++f)
     result.frames.push_back(aisEstimateFromWeights(logZBase, logWeights.row(f).transpose()));
   return result;
+}
+
+namespace {
+
+template <typename Scalar>
+Eigen::VectorXd normalVariates(Eigen::Index n, std::uint64_t seed) {
+  BulkRng rng(seed, 1);
+  std::vector<Scalar> values(static_cast<std::size_t>(n));
+  rng.fillNormal(values.data(), n);
+  Eigen::VectorXd out(n);
+  for (Eigen::Index i = 0; i < n; ++i) out(i) = values[static_cast<std::size_t>(i)];
+  return out;
+}
+
+template <typename Scalar>
+Eigen::VectorXd bernoulliVariates(const Eigen::VectorXd& logits, std::uint64_t seed) {
+  const int n = static_cast<int>(logits.size());
+  BulkRng rng(seed, 1);
+  const std::vector<Scalar> x(logits.data(), logits.data() + n), g(static_cast<std::size_t>(n));
+  std::vector<std::uint64_t> words(static_cast<std::size_t>((n + 63) / 64 + 1), 0);
+  bool done = false;
+#if defined(__AVX512F__)
+  if constexpr (std::is_same_v<Scalar, float>) {
+    BulkRng::State st = rng.state();
+    bernoulliRowAvx512(x.data(), g.data(), st, n, 1.0f, words.data());
+    done = true;
+  }
+#endif
+  if (!done) {
+    std::vector<std::uint32_t> bits(static_cast<std::size_t>(n));
+    std::vector<Scalar> scratch(static_cast<std::size_t>(n));
+    rng.fillUint32(bits.data(), bits.size());
+    bernoulliRowPortable(x.data(), g.data(), bits.data(), n, Scalar(1), words.data(),
+                         scratch.data());
+  }
+  Eigen::VectorXd out(n);
+  for (int j = 0; j < n; ++j)
+    out(j) = static_cast<double>((words[static_cast<std::size_t>(j >> 6)] >> (j & 63)) & 1U);
+  return out;
+}
+
+}  // namespace
+
+Eigen::VectorXd aisNormalVariates(Eigen::Index n, AisPrecision precision, std::uint64_t seed) {
+  if (n < 0) throw std::invalid_argument("variate count must be >= 0");
+  return precision == AisPrecision::Single ? normalVariates<float>(n, seed)
+                                           : normalVariates<double>(n, seed);
+}
+
+Eigen::VectorXd aisBernoulliVariates(const Eigen::VectorXd& logits, AisPrecision precision,
+                                     std::uint64_t seed) {
+  return precision == AisPrecision::Single ? bernoulliVariates<float>(logits, seed)
+                                           : bernoulliVariates<double>(logits, seed);
 }
 
 AisEstimate aisGaussianRbm(const Rbm& rbm, const AisOptions& options, ProgressObserver* observer) {

@@ -6,6 +6,7 @@
 // schedule first, then more, and combine the runs.
 #include <Eigen/Core>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "core/dataset.h"
@@ -16,6 +17,16 @@ class ProgressObserver;
 struct Rbm;
 struct Crbm;
 
+// Arithmetic of the Gaussian-visible AIS transitions (the products with W, the sigmoid and
+// the sampling): Single runs them in float, about twice as fast, with a rounding error far
+// below the Monte-Carlo error; Double is the reference. Either way the log importance weights
+// are accumulated in double and the transitions and the estimator are the same. (The binary
+// RBM path always runs in double.)
+enum class AisPrecision { Single, Double };
+std::string toString(AisPrecision precision);
+// Inverse of toString ("single", "double"); throws std::invalid_argument naming the text.
+AisPrecision aisPrecisionFromString(const std::string& text);
+
 struct AisOptions {
   int chains = 100;
   // Inverse temperatures from 0 to 1, non-decreasing; empty means defaultAisSchedule().
@@ -23,6 +34,7 @@ struct AisOptions {
   std::uint64_t seed = 1;
   // Worker threads (std::thread); 0 = hardware concurrency. Results do not depend on it.
   int threads = 0;
+  AisPrecision precision = AisPrecision::Single;
 
   // Throws std::invalid_argument naming the first bad value.
   void validate() const;
@@ -61,6 +73,10 @@ AisEstimate aisBinaryRbm(const Rbm& rbm, const Eigen::VectorXd& baseVisibleBias,
 // hiddenBias (frames x H): the conditioned CRBM of every frame. Base model W = 0,
 // v ~ N(b*, I); the importance weights are evaluated on the hidden marginal
 // exp(beta (c*.h + b*.W h) + 0.5 beta^2 ||W h||^2), which needs no transcendental function.
+// Each transition is the Gibbs step v ~ N(b* + beta W h, I), h ~ sigmoid(beta (c* + W^T v)),
+// run without forming v: c* + W^T v = (c* + W^T b*) + W^T (beta W h + noise), one product with
+// W per transition; W h itself comes from tables of W's partial column sums over groups of
+// hidden units (built once per run), so it costs H/4 table rows per chain, not a product.
 struct AisBatchEstimate {
   std::vector<AisEstimate> frames;
   bool cancelled = false;
@@ -72,6 +88,13 @@ AisEstimate aisGaussianRbm(const Rbm& rbm, const AisOptions& options,
                            ProgressObserver* observer = nullptr);
 // Pools two batch runs frame by frame.
 AisBatchEstimate combineAisRuns(const AisBatchEstimate& a, const AisBatchEstimate& b);
+
+// The random variates of aisGaussian, drawn as it draws them (for the statistical tests of its
+// vectorised samplers): n standard normal values, and one Bernoulli(sigmoid(logit)) bit per
+// logit (as 0 / 1).
+Eigen::VectorXd aisNormalVariates(Eigen::Index n, AisPrecision precision, std::uint64_t seed);
+Eigen::VectorXd aisBernoulliVariates(const Eigen::VectorXd& logits, AisPrecision precision,
+                                     std::uint64_t seed);
 
 // Held-out log-likelihood of a CRBM: log p(v_t | v_<t) = -F_t(v_t) - log Z_t for every usable
 // frame of every sequence (in the model's normalised units; add logJacobian to get original

@@ -1,5 +1,8 @@
 // motionlab-cli verbs for the CRBM family: train (rbm, crbm, cdbn), ais (held-out
-// log-likelihood through annealed importance sampling) and generate (BVH, AMC or CSV).
+// log-likelihood through annealed importance sampling, beside a Gaussian and a linear AR
+// baseline), generate (BVH, AMC or CSV, with the range of every channel against the training
+// range), reconstruct (the CMU-35 missing-data task with a saved CRBM) and predict (N-step-ahead
+// prediction error against repeat-last-frame and a linear AR model).
 #include <unistd.h>
 
 #include <chrono>
@@ -14,13 +17,16 @@
 
 #include "arguments.h"
 #include "core/ais.h"
+#include "core/cmu35_experiment.h"
 #include "core/cmu35_representation.h"
 #include "core/conditional_dbn.h"
 #include "core/crbm.h"
+#include "core/crbm_quality.h"
 #include "core/progress.h"
 #include "core/rbm.h"
 #include "core/skeleton_conversion.h"
 #include "io/asf_amc.h"
+#include "io/atomic_file.h"
 #include "io/bvh.h"
 #include "io/cmu35.h"
 #include "io/crbm_file.h"
@@ -105,7 +111,7 @@ const char* const kTrainUsage =
     "usage: motionlab-cli train --model rbm|crbm|cdbn --data cmu35 --out MODEL\n"
     "                           [--order n] [--hidden H] [--cd k] [--persistent]\n"
     "                           [--fast-weights] [--epochs E] [--batch B] [--learning-rate LR]\n"
-    "                           [--seed S]\n"
+    "                           [--ar-scale F] [--seed S]\n"
     "\n"
     "Trains a model of human motion with contrastive divergence (docs/MODELS.md section 1) on\n"
     "the 31 training trials of CMU subject 35 and saves it to MODEL (versioned text format).\n"
@@ -127,16 +133,18 @@ const char* const kTrainUsage =
     "  --fast-weights fast-weights persistent CD (implies --persistent)\n"
     "  --epochs E     passes over the data (default 100)\n"
     "  --batch B      mini-batch size (default 100)\n"
-    "  --learning-rate LR (default 1e-3; the autoregressive weights use LR too)\n"
+    "  --learning-rate LR (default 1e-3)\n"
+    "  --ar-scale F   the autoregressive (history) weights learn at F x LR (default 1; the\n"
+    "                 CRBM row of `reproduce cmu35` uses 0.1 with 400 epochs)\n"
     "  --seed S       initialisation and sampling seed (default 1)\n"
     "Progress goes to stderr; the summary (epochs, final reconstruction error, free-energy gap\n"
     "between the held-out trial 35_29 and the training frames, seconds) to stdout.\n";
 
 int train(const std::vector<std::string>& args) {
-  const Arguments arguments(
-      args,
-      {"model", "data", "order", "hidden", "cd", "epochs", "batch", "learning-rate", "seed", "out"},
-      {"persistent", "fast-weights"});
+  const Arguments arguments(args,
+                            {"model", "data", "order", "hidden", "cd", "epochs", "batch",
+                             "learning-rate", "ar-scale", "seed", "out"},
+                            {"persistent", "fast-weights"});
   arguments.expectPositional(0, "");
   const std::string model = arguments.choice("model", {"rbm", "crbm", "cdbn"}, "crbm");
   if (!arguments.has("data")) throw UsageError("missing required option --data");
@@ -152,6 +160,12 @@ int train(const std::vector<std::string>& args) {
   options.learningRate = arguments.number("learning-rate", 1e-3);
   if (!(options.learningRate > 0.0) || !std::isfinite(options.learningRate))
     throw UsageError("--learning-rate must be positive");
+  options.autoregressiveLearningRateScale = arguments.number("ar-scale", 1.0);
+  if (!(options.autoregressiveLearningRateScale >= 0.0) ||
+      !std::isfinite(options.autoregressiveLearningRateScale))
+    throw UsageError("--ar-scale must be >= 0");
+  if (model == "rbm" && arguments.has("ar-scale"))
+    throw UsageError("--ar-scale applies to crbm and cdbn models, not rbm");
   if (arguments.has("fast-weights"))
     options.method = CdMethod::FastPersistent;
   else if (arguments.has("persistent"))
@@ -249,7 +263,7 @@ int train(const std::vector<std::string>& args) {
 
 const char* const kAisUsage =
     "usage: motionlab-cli ais --model MODEL --data cmu35 --split test|train [--chains C]\n"
-    "                         [--betas K] [--seed S] [--threads T]\n"
+    "                         [--betas K] [--seed S] [--threads T] [--precision P]\n"
     "\n"
     "Estimates the partition function of a CRBM (or RBM) model for every usable frame of the\n"
     "chosen CMU-35 split (59-dim representation) with annealed importance sampling\n"
@@ -261,13 +275,20 @@ const char* const kAisUsage =
     "                 (default 14500: the full schedule)\n"
     "  --seed S       sampling seed (default 1)\n"
     "  --threads T    worker threads (default: all cores; results do not depend on it)\n"
+    "  --precision P  single (default) or double: the arithmetic of the AIS transitions; the\n"
+    "                 log importance weights are accumulated in double either way\n"
     "Log-likelihoods are reported in the model's z-scored units and in the data's own units\n"
-    "(radians etc.: z-scored minus the sum of the log scales). Conditional DBN files are\n"
-    "refused: their likelihood is not a per-frame partition function.\n";
+    "(radians etc.: z-scored minus the sum of the log scales). Beside the CRBM's estimate the\n"
+    "same frames are scored, in the same units, by two baselines fitted to the 31 training\n"
+    "trials: a Gaussian on single frames (full covariance, and diagonal) and a linear\n"
+    "autoregressive model of the CRBM's order (least squares, Gaussian residuals with a full\n"
+    "covariance); and the bound no CRBM can pass, -D/2 log(2 pi) (its visibles have unit\n"
+    "variance given the hidden units). Conditional DBN files are refused: their likelihood is\n"
+    "not a per-frame partition function.\n";
 
 int ais(const std::vector<std::string>& args) {
-  const Arguments arguments(args, {"model", "data", "split", "chains", "betas", "seed", "threads"},
-                            {});
+  const Arguments arguments(
+      args, {"model", "data", "split", "chains", "betas", "seed", "threads", "precision"}, {});
   arguments.expectPositional(0, "");
   const std::string path = arguments.required("model");
   if (!arguments.has("data")) throw UsageError("missing required option --data");
@@ -279,6 +300,8 @@ int ais(const std::vector<std::string>& args) {
   options.seed = static_cast<std::uint64_t>(intOption(arguments, "seed", 1, 0, 2147483647));
   options.threads = intOption(arguments, "threads", 0, 0, 1024);
   options.betas = transitions == 14500 ? defaultAisSchedule() : aisSchedule(transitions);
+  options.precision =
+      aisPrecisionFromString(arguments.choice("precision", {"single", "double"}, "single"));
 
   if (modelKindOf(path) == ModelKind::Cdbn)
     throw std::runtime_error(path +
@@ -289,7 +312,8 @@ int ais(const std::vector<std::string>& args) {
     throw std::runtime_error(path + ": ais needs a Gaussian-visible model");
   const Cmu35Benchmark benchmark = loadCmu35();
   const Cmu35Gplvm59Split rows = cmu35Gplvm59Split(benchmark.train, benchmark.test);
-  const std::vector<Sequence> sequences = sequencesOf(split == "test" ? rows.test : rows.train);
+  const std::vector<Sequence> training = sequencesOf(rows.train);
+  const std::vector<Sequence> sequences = split == "test" ? sequencesOf(rows.test) : training;
   if (crbm.inputDimension() != kCmu35Gplvm59Columns)
     throw std::runtime_error(path + ": the model has " + std::to_string(crbm.inputDimension()) +
                              " inputs, the cmu35 representation " +
@@ -318,20 +342,55 @@ int ais(const std::vector<std::string>& args) {
   meanLogZ /= n;
   if (n > unbounded) meanWidth /= (n - unbounded);
   const double meanLow = result.low.mean(), meanHigh = result.high.mean();
+  const CrbmBaselineLogLikelihoods baselines =
+      crbmBaselineLogLikelihoods(crbm, training, sequences);
+  const double J = result.logJacobian;
   std::cout << "Model            " << path << " (order " << crbm.order << ", " << crbm.hiddenCount()
             << " hidden)\n"
             << "Frames           " << n << " usable frames of the " << split << " split\n"
             << "AIS              " << options.chains << " chains x " << options.betas.size() - 1
-            << " transitions, " << number(seconds, 2) << " seconds\n"
+            << " transitions, " << toString(options.precision) << " precision, "
+            << number(seconds, 2) << " seconds\n"
             << "log Z            mean " << number(meanLogZ) << ", band width mean "
             << number(meanWidth) << " max " << number(maxWidth);
   if (unbounded > 0) std::cout << " (" << unbounded << " frames with no lower edge)";
   std::cout << "\n"
             << "Log-likelihood   " << number(result.meanLogLikelihood) << " per frame ["
             << number(meanLow) << ", " << number(meanHigh) << "] (z-scored units)\n"
-            << "                 " << number(result.meanLogLikelihood + result.logJacobian)
-            << " per frame [" << number(meanLow + result.logJacobian) << ", "
-            << number(meanHigh + result.logJacobian) << "] (data units)\n";
+            << "                 " << number(result.meanLogLikelihood + J) << " per frame ["
+            << number(meanLow + J) << ", " << number(meanHigh + J) << "] (data units)\n";
+  // The comparison table: every row on the same frames, z-scored and data units.
+  const double bound = -0.5 * crbm.visibleCount() * 1.8378770664093454836;  // log(2 pi)
+  struct Row {
+    std::string name;
+    double value;
+  };
+  const std::vector<Row> rowsOut{
+      {"Gaussian, full covariance", baselines.meanGaussianFull},
+      {"Gaussian, diagonal", baselines.meanGaussianDiagonal},
+      {"linear AR(" + std::to_string(crbm.order) + "), least squares", baselines.meanLinearAr}};
+  auto line = [](const std::string& name, double z, double data, const std::string& note) {
+    std::ostringstream text;
+    text << "  " << std::left << std::setw(30) << name << std::right << std::setw(12) << number(z)
+         << std::setw(12) << number(data) << (note.empty() ? "" : "  " + note) << "\n";
+    return text.str();
+  };
+  std::cout << "Comparison       mean log-likelihood per frame on the same " << n
+            << " frames (z-scored, data units)\n"
+            << line("CRBM, AIS", result.meanLogLikelihood, result.meanLogLikelihood + J,
+                    "band [" + number(meanLow) + ", " + number(meanHigh) + "]");
+  for (const Row& row : rowsOut) std::cout << line(row.name, row.value, row.value + J, "");
+  std::cout << line("bound for any such CRBM", bound, bound + J,
+                    "-D/2 log(2 pi), D = " + std::to_string(crbm.visibleCount()));
+  std::string above, below, within;
+  for (const Row& row : rowsOut) {
+    std::string& list = meanLow > row.value ? above : meanHigh < row.value ? below : within;
+    list += (list.empty() ? "" : "; ") + row.name;
+  }
+  std::cout << "Verdict          CRBM above: " << (above.empty() ? "none" : above)
+            << " | below: " << (below.empty() ? "none" : below);
+  if (!within.empty()) std::cout << " | within its band: " << within;
+  std::cout << "\n";
   return 0;
 }
 
@@ -340,6 +399,7 @@ int ais(const std::vector<std::string>& args) {
 const char* const kGenerateUsage =
     "usage: motionlab-cli generate --model MODEL --seed-from cmu35:TRIAL --frames N\n"
     "                              --out FILE.bvh|FILE.amc|FILE.csv [--seed S] [--gibbs G]\n"
+    "                              [--report FILE]\n"
     "\n"
     "Generates N frames from a crbm, rbm or cdbn model file. The model is seeded with the\n"
     "first frames of a CMU-35 trial (59-dim representation; a CRBM needs `order` frames, a\n"
@@ -350,10 +410,17 @@ const char* const kGenerateUsage =
     "  .csv  the 62 raw channels, one row per frame\n"
     "  --seed-from cmu35:35_01   any trial name of the benchmark (35_01..35_34)\n"
     "  --seed S   sampling seed (default 1)\n"
-    "  --gibbs G  alternating Gibbs steps per frame (default 30)\n";
+    "  --gibbs G  alternating Gibbs steps per frame (default 30)\n"
+    "  --report F write the range table to F instead of stdout\n"
+    "Prints, for each of the 59 channels of the representation (50 joint angles in radians,\n"
+    "the root's ground-plane steps, height and rotation sines/cosines), the training range\n"
+    "(31 training trials) beside the generated range and the generated standard deviation over\n"
+    "the last half, flagging channels that FREEZE (that deviation below 1% of the training one)\n"
+    "or DIVERGE (a value outside 1.5x the training range about its centre), and a summary line.\n";
 
 int generate(const std::vector<std::string>& args) {
-  const Arguments arguments(args, {"model", "seed-from", "frames", "out", "seed", "gibbs"}, {});
+  const Arguments arguments(args,
+                            {"model", "seed-from", "frames", "out", "seed", "gibbs", "report"}, {});
   arguments.expectPositional(0, "");
   const std::string path = arguments.required("model");
   const std::string seedFrom = arguments.required("seed-from");
@@ -366,6 +433,13 @@ int generate(const std::vector<std::string>& args) {
   if (seedFrom.rfind("cmu35:", 0) != 0)
     throw UsageError("--seed-from must look like cmu35:35_01, got '" + seedFrom + "'");
   const std::string trial = seedFrom.substr(6);
+  if (arguments.has("report")) {
+    const fs::path reportParent = fs::path(arguments.required("report")).parent_path();
+    std::error_code error;
+    if (!reportParent.empty() && !fs::is_directory(reportParent, error))
+      throw std::runtime_error(arguments.required("report") + ": the folder '" +
+                               reportParent.string() + "' does not exist");
+  }
   CrbmGenerationOptions options;
   options.seed = static_cast<std::uint64_t>(intOption(arguments, "seed", 1, 0, 2147483647));
   options.gibbsSteps = intOption(arguments, "gibbs", 30, 1, 100000);
@@ -449,6 +523,157 @@ int generate(const std::vector<std::string>& args) {
   }
   std::cerr << "wrote " << count << " generated frames (seeded with " << seedLength << " frames of "
             << trial << ") to " << out << "\n";
+  if (count < 2) {
+    std::cout << "Range report     needs at least 2 generated frames\n";
+    return 0;
+  }
+  const GenerationRangeReport report =
+      generationRangeReport(rows.train.values, generated, rows.train.columnNames);
+  const std::string table = formatGenerationRangeReport(report);
+  std::cout << "Generated        " << count << " frames (" << number(count / 30.0, 1)
+            << " s at 30 fps) from " << path << ", seeded with " << trial << "\n";
+  if (arguments.has("report")) {
+    const std::string reportPath = arguments.required("report");
+    writeFileAtomically(reportPath, [&](std::ostream& file) { file << table; });
+    std::cout << "Range report     " << reportPath << "\n";
+  } else {
+    std::cout << table;
+  }
+  std::cout << "Channels         " << report.frozen << " frozen, " << report.diverged
+            << " diverged of " << report.channels.size() << "\n";
+  return 0;
+}
+
+// ---- reconstruct ------------------------------------------------------------------------
+
+const char* const kReconstructUsage =
+    "usage: motionlab-cli reconstruct --model CRBM_MODEL --data cmu35 --missing leg|body\n"
+    "                                 --out PRED.csv [--iters N] [--gibbs] [--seed S]\n"
+    "\n"
+    "Reconstructs frames 63..124 of test trial 35_29 with the right leg (7 columns) or the upper\n"
+    "body (30 columns) missing, with a CRBM (or rbm) model saved by 'train': frames are filled in\n"
+    "time order, each conditioned on its already completed history, with the observed columns\n"
+    "clamped (the CRBM row of 'reproduce cmu35'). Writes the predicted block in the GP models'\n"
+    "format (a header naming the missing 59-dim columns, one row per frame 63..124, radians)\n"
+    "and prints SC and RA.\n"
+    "  --iters N   inference iterations per frame (default 30)\n"
+    "  --gibbs     sample the hidden units in every iteration but the last (default: mean field)\n"
+    "  --seed S    sampling seed for --gibbs (default 1)\n";
+
+int reconstruct(const std::vector<std::string>& args) {
+  const Arguments arguments(args, {"model", "data", "missing", "out", "iters", "seed"}, {"gibbs"});
+  arguments.expectPositional(0, "");
+  const std::string path = arguments.required("model");
+  if (!arguments.has("data")) throw UsageError("missing required option --data");
+  requireCmu35(arguments);
+  const std::string block = arguments.choice("missing", {"leg", "body"});
+  const std::string out = arguments.required("out");
+  CrbmReconstructionOptions options;
+  options.iterations = intOption(arguments, "iters", 30, 1, 1000000);
+  options.meanField = !arguments.has("gibbs");
+  options.seed = static_cast<std::uint64_t>(intOption(arguments, "seed", 1, 0, 2147483647));
+  const fs::path parent = fs::path(out).parent_path();
+  std::error_code error;
+  if (!parent.empty() && !fs::is_directory(parent, error))
+    throw std::runtime_error(out + ": the folder '" + parent.string() + "' does not exist");
+  ModelKind kind;
+  try {
+    kind = modelKindOf(path);
+  } catch (const ParseError&) {
+    std::error_code missing;
+    if (!fs::is_regular_file(path, missing)) throw;  // "cannot open the file"
+    throw ParseError(path, 1, "not a MotionLab CRBM, conditional-DBN or GP model file");
+  }
+  if (kind == ModelKind::Cdbn)
+    throw std::runtime_error(path +
+                             ": reconstruct needs a crbm or rbm model (conditional DBN files are "
+                             "not supported)");
+  const Crbm crbm = loadCrbmFile(path);
+  if (crbm.visible != VisibleUnits::Gaussian || crbm.inputDimension() != kCmu35Gplvm59Columns)
+    throw std::runtime_error(path + ": the model has " + std::to_string(crbm.inputDimension()) +
+                             " inputs, the cmu35 representation " +
+                             std::to_string(kCmu35Gplvm59Columns));
+  const Cmu35Benchmark benchmark = loadCmu35();
+  const Cmu35Gplvm59Split rows = cmu35Gplvm59Split(benchmark.train, benchmark.test);
+  const Cmu35Problem problem{rows.train, rows.test, benchmark.taylorScale};
+  const std::vector<int> columns = cmu35MissingColumns(block);
+  const Eigen::MatrixXd filled =
+      reconstructMissingCrbm(crbm, cmu35MaskedTest(problem, columns), options);
+  const Cmu35BlockResult score = cmu35Score(problem, columns, filled);
+  std::vector<std::string> names;
+  for (int column : columns) names.push_back(problem.test.columnNames[static_cast<size_t>(column)]);
+  writeCsvFile(out, names, score.predicted);
+  std::cout << std::fixed << "SC " << std::setprecision(4) << score.sc << "\nRA " << score.ra
+            << "\n";
+  return 0;
+}
+
+// ---- predict ----------------------------------------------------------------------------
+
+const char* const kPredictUsage =
+    "usage: motionlab-cli predict --model CRBM_MODEL --data cmu35 [--split test|train]\n"
+    "                             [--steps N] [--gibbs G]\n"
+    "\n"
+    "N-step-ahead prediction error of a CRBM (or rbm) model on the CMU-35 test trial 35_29\n"
+    "(59-dim representation): from every frame with `order` frames of history and N frames\n"
+    "ahead, the model predicts N frames in turn, each from its own earlier predictions (G\n"
+    "mean-field iterations per frame, started from the last frame). Beside it, the two trivial\n"
+    "baselines: repeat the last frame, and a linear autoregressive model of the same order\n"
+    "fitted by least squares on the 31 training trials. Errors are mean squared errors per\n"
+    "dimension in the model's z-scored units, one row per step.\n"
+    "  --split S   test (default) or train (the training trials themselves)\n"
+    "  --steps N   frames ahead (default 10)\n"
+    "  --gibbs G   mean-field iterations per predicted frame (default 30)\n";
+
+int predict(const std::vector<std::string>& args) {
+  const Arguments arguments(args, {"model", "data", "split", "steps", "gibbs"}, {});
+  arguments.expectPositional(0, "");
+  const std::string path = arguments.required("model");
+  if (!arguments.has("data")) throw UsageError("missing required option --data");
+  requireCmu35(arguments);
+  const std::string split = arguments.choice("split", {"test", "train"}, "test");
+  const int steps = intOption(arguments, "steps", 10, 1, 100000);
+  CrbmGenerationOptions options;
+  options.gibbsSteps = intOption(arguments, "gibbs", 30, 1, 100000);
+  if (modelKindOf(path) == ModelKind::Cdbn)
+    throw std::runtime_error(path + ": predict needs a crbm or rbm model");
+  const Crbm crbm = loadCrbmFile(path);
+  if (crbm.visible != VisibleUnits::Gaussian || crbm.inputDimension() != kCmu35Gplvm59Columns)
+    throw std::runtime_error(path + ": the model has " + std::to_string(crbm.inputDimension()) +
+                             " inputs, the cmu35 representation " +
+                             std::to_string(kCmu35Gplvm59Columns));
+  const Cmu35Benchmark benchmark = loadCmu35();
+  const Cmu35Gplvm59Split rows = cmu35Gplvm59Split(benchmark.train, benchmark.test);
+  const std::vector<Sequence> training = sequencesOf(rows.train);
+  const std::vector<Sequence> test = split == "test" ? sequencesOf(rows.test) : training;
+  PredictionErrors errors;
+  try {
+    errors = crbmPredictionErrors(crbm, training, test, steps, options);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--steps ") + std::to_string(steps) + ": " + e.what());
+  }
+  std::cout << "Model            " << path << " (order " << crbm.order << ", " << crbm.hiddenCount()
+            << " hidden)\n"
+            << "Positions        " << errors.positions << " start frames of the " << split
+            << " split, " << steps << " steps ahead, " << options.gibbsSteps
+            << " mean-field iterations per frame\n"
+            << "MSE per dimension (z-scored units)\n"
+            << std::setw(6) << "step" << std::setw(12) << "crbm" << std::setw(14) << "repeat-last"
+            << std::setw(12) << "linear-ar"
+            << "\n";
+  for (int s = 0; s < steps; ++s)
+    std::cout << std::setw(6) << s + 1 << std::setw(12)
+              << number(errors.crbm[static_cast<size_t>(s)]) << std::setw(14)
+              << number(errors.repeatLast[static_cast<size_t>(s)]) << std::setw(12)
+              << number(errors.linearAr[static_cast<size_t>(s)]) << "\n";
+  auto mean = [](const std::vector<double>& v) {
+    double sum = 0.0;
+    for (double x : v) sum += x;
+    return sum / static_cast<double>(v.size());
+  };
+  std::cout << std::setw(6) << "mean" << std::setw(12) << number(mean(errors.crbm)) << std::setw(14)
+            << number(mean(errors.repeatLast)) << std::setw(12) << number(mean(errors.linearAr))
+            << "\n";
   return 0;
 }
 
@@ -460,4 +685,10 @@ const bool kCrbmVerbsRegistered = registerVerbs({
     {"ais", "held-out log-likelihood of a CRBM by annealed importance sampling", kAisUsage, ais},
     {"generate", "generate motion from a CRBM / DBN model to BVH, AMC or CSV", kGenerateUsage,
      generate},
+    // No `accepts`: the fallback for model files that are not GP models (verbs_gp.cpp accepts
+    // those), so a damaged or foreign file gets the CRBM loader's message.
+    {"reconstruct", "CMU-35 missing-data reconstruction with a saved CRBM", kReconstructUsage,
+     reconstruct},
+    {"predict", "N-step-ahead prediction error of a CRBM vs repeat-last and linear AR",
+     kPredictUsage, predict},
 });
