@@ -15,7 +15,8 @@ mkdir -p docs/screenshots
 shoot() {
   QT_QPA_PLATFORM=xcb xvfb-run -a -s "-screen 0 1280x1024x24" "$app" "$@"
 }
-shoot --screenshot docs/screenshots/main_window.png
+# The browser's channel plot marks the shown frame (45 of 35_01) with a vertical line.
+shoot --frame 45 --screenshot docs/screenshots/main_window.png
 echo "screenshots: wrote docs/screenshots/main_window.png"
 # The dashboard mid-run: a CRBM on CMU-35 after 30 epochs (AIS estimates every 10 epochs).
 shoot --train crbm --epochs 200 --screenshot-after 30 \

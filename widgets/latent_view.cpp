@@ -114,7 +114,8 @@ LatentView::LatentView(QWidget* parent) : VtkViewWidget(parent), scene_(std::mak
   s.lineActor->SetMapper(lineMapper);
   s.lineActor->GetProperty()->SetLineWidth(1.5);
   s.lineActor->GetProperty()->LightingOff();
-  s.lineActor->GetProperty()->SetOpacity(0.6);
+  // Everything is opaque (lines pale by colour, not alpha): translucent geometry would add
+  // VTK's translucent pass, full-window framebuffer work that llvmpipe pays on every frame.
 
   s.marker->SetThetaResolution(20);
   s.marker->SetPhiResolution(14);
@@ -122,7 +123,7 @@ LatentView::LatentView(QWidget* parent) : VtkViewWidget(parent), scene_(std::mak
   markerMapper->SetInputConnection(s.marker->GetOutputPort());
   s.markerActor->SetMapper(markerMapper);
   s.markerActor->GetProperty()->SetColor(0.1, 0.1, 0.1);
-  s.markerActor->GetProperty()->SetOpacity(0.85);
+
   s.markerActor->PickableOff();
   s.markerActor->VisibilityOff();
 
@@ -264,7 +265,11 @@ void LatentView::rebuildTopology() {
       s.lineCells->InsertCellPoint(r);
       s.colour->SetTypedTuple(r, rgb);
     }
-    s.lineColour->SetTypedTuple(static_cast<vtkIdType>(q), rgb);
+    // 60% of the colour on white: what an alpha of 0.6 gave on the light background.
+    const unsigned char pale[3] = {static_cast<unsigned char>(0.6 * rgb[0] + 102),
+                                   static_cast<unsigned char>(0.6 * rgb[1] + 102),
+                                   static_cast<unsigned char>(0.6 * rgb[2] + 102)};
+    s.lineColour->SetTypedTuple(static_cast<vtkIdType>(q), pale);
   }
   s.colour->Modified();
   s.lineCells->Modified();
@@ -395,7 +400,17 @@ void LatentView::resetCamera() {
   const double distance = camera->GetDistance();
   camera->SetPosition(focal[0], focal[1], focal[2] + distance);
   camera->SetViewUp(0.0, 1.0, 0.0);
-  view->ResetCamera();
+  // Looking down the third axis only the first two extents show: frame those (VTK fits a
+  // sphere around the box, which the depth extent would make needlessly large).
+  double bounds[6];
+  scene_->points->GetBounds(bounds);
+  if (pointCount() > 0 && bounds[0] <= bounds[1]) {
+    const double middle = 0.5 * (bounds[4] + bounds[5]);
+    bounds[4] = bounds[5] = middle;
+    view->ResetCamera(bounds);
+  } else {
+    view->ResetCamera();
+  }
   view->ResetCameraClippingRange();
   framed_ = true;
   requestRender();

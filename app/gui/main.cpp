@@ -142,12 +142,23 @@ int main(int argc, char* argv[]) {
       QStringLiteral("With --train: measure the event loop's latency for <seconds> while the "
                      "model trains, print the figures and exit."),
       QStringLiteral("seconds"));
+  const QCommandLineOption frameOption(
+      QStringLiteral("frame"),
+      QStringLiteral("Once CMU-35 is open, show frame <n> of its first sequence (screenshots)."),
+      QStringLiteral("n"));
+  const QCommandLineOption delayOption(
+      QStringLiteral("start-delay"),
+      QStringLiteral("With --measure-latency: press Start <ms> after the data set is shown "
+                     "(default 1000; 0: at once, while the window still draws the data set)."),
+      QStringLiteral("ms"));
   parser.addOptions({screenshotOption, trainOption, iterationsOption, epochsOption, sequencesOption,
-                     afterOption, latencyOption});
+                     afterOption, latencyOption, frameOption, delayOption});
   parser.process(app);
   const QString screenshot = parser.value(screenshotOption);
   const double latencySeconds = parser.value(latencyOption).toDouble();
   const int screenshotAfter = parser.value(afterOption).toInt();
+  const int startFrame = parser.isSet(frameOption) ? parser.value(frameOption).toInt() : -1;
+  const int startDelay = parser.isSet(delayOption) ? parser.value(delayOption).toInt() : 1000;
   motionlab::TrainingSettings settings;
   const bool train = parser.isSet(trainOption);
   if (train && !parseFamily(parser.value(trainOption), settings.family)) {
@@ -215,6 +226,7 @@ int main(int argc, char* argv[]) {
       QApplication::exit(1);
       return;
     }
+    if (succeeded && startFrame >= 0) window.selectFrame(0, 0, startFrame);
     if (!train) {
       if (!screenshot.isEmpty()) saveAndExit(succeeded ? 0 : 1);
       return;
@@ -226,7 +238,7 @@ int main(int argc, char* argv[]) {
     }
     // As a user would: the data set is shown (the skeleton, the channel plot and the window's
     // new layout drawn once), then Start. The probe covers the training from its start.
-    QTimer::singleShot(1000, &app, [&] {
+    QTimer::singleShot(std::max(0, startDelay), &app, [&] {
       dashboard->start();
       probe->start();
       QTimer::singleShot(static_cast<int>(latencySeconds * 1000), &app, [&] {
