@@ -44,11 +44,11 @@ double meanFreeEnergy(const Crbm& crbm, const CrbmFrames& frames) {
 }  // namespace
 
 // The observer of the one GpLatentModel::fit() call of a run, on the worker thread. It
-// forwards cancellation, counts
-// iterations (an evaluation that improves on the best point ends a line search: Armijo
-// backtracking accepts the first point with a sufficient decrease), emits a snapshot of the
-// model at the best point every `every` iterations and blocks while the run is paused.
-// The optimiser holds its observer as const: the counters are mutable.
+// forwards cancellation, counts iterations (an evaluation that improves on the best point
+// ends a line search: Armijo backtracking accepts the first point with a sufficient
+// decrease), emits a snapshot of the model at the best point every `every` iterations and
+// blocks while the run is paused. The optimiser holds its observer as const: the counters
+// are mutable.
 class TrainingWorker::GpObserver : public ProgressObserver {
  public:
   GpObserver(TrainingWorker& worker, const GpLatentModel& model,
@@ -76,7 +76,9 @@ class TrainingWorker::GpObserver : public ProgressObserver {
     pausedSeconds_ += secondsSince(before);  // time held paused does not count in the rate
   }
 
-  // The snapshot after fit() returned: the model itself, with the iterations it counted.
+  // The snapshot after fit() returned: the model itself, with the iterations the model
+  // counts (core's minimise() counts none for a phase that a failed line search ended, so
+  // this can be below the iterations counted here and plotted).
   void emitFinal(const GpLatentModel& model, const FitReport& report,
                  const QString& stopReason) const {
     GpSnapshot s = fill(model);
