@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs the CRBM benchmarks in one go: CD-1 throughput in C++ (motionlab_bench_crbm, one
 # thread) and in PyTorch on the CPU (bench/crbm_cd1_torch.py, float64, one thread), their
-# ratio, and the AIS timing on the CMU-35 test trial.
+# ratio, and the AIS timing on the CMU-35 test trial (single precision, then double on a shorter
+# schedule, on one CRBM trained as `reproduce cmu35` trains it).
 # Usage: bench/run_crbm_benchmarks.sh [BUILD_DIR] [AIS_TRANSITIONS]
 #   BUILD_DIR        where motionlab_bench_crbm was built (default build-crbm)
 #   AIS_TRANSITIONS  14500 = the full schedule (default); fewer to extrapolate quickly
@@ -29,5 +30,9 @@ else
   echo "PyTorch is not installed (Debian: apt-get install -y python3-torch); skipping the reference"
 fi
 
-echo "== AIS on every usable frame of 35_29 (100 chains, $transitions transitions)"
-"$bench" ais --transitions "$transitions"
+model="$(mktemp -d)/crbm400.crbm"; trap 'rm -rf "$(dirname "$model")"' EXIT
+echo "== AIS on every usable frame of 35_29 (100 chains, $transitions transitions, single precision)"
+"$bench" ais --transitions "$transitions" --model "$model"  # trains and saves the CRBM first
+short=$(( transitions < 1000 ? transitions : 1000 ))
+echo "== the same in double precision ($short transitions, extrapolated)"
+"$bench" ais --transitions "$short" --model "$model" --precision double

@@ -93,7 +93,7 @@ Eigen::VectorXd LinearArBaseline::logDensity(const Eigen::MatrixXd& history,
 }
 
 LinearArBaseline fitLinearArBaseline(const std::vector<Eigen::MatrixXd>& modelSpaceSequences,
-                                     int order, double ridge) {
+                                     int order, double ridge, bool diagonal) {
   requireRidge(ridge);
   if (order < 1) throw std::invalid_argument("AR order must be >= 1, got " + std::to_string(order));
   const CrbmFrames frames = usableFrames(modelSpaceSequences, order);
@@ -108,6 +108,8 @@ LinearArBaseline fitLinearArBaseline(const std::vector<Eigen::MatrixXd>& modelSp
   b.ar = fitLinearAr(modelSpaceSequences, order, 1e-9);
   const Eigen::MatrixXd residuals = frames.visible - b.ar.predict(frames.history);
   b.residualCovariance = residuals.transpose() * residuals / static_cast<double>(residuals.rows());
+  if (diagonal)
+    b.residualCovariance = Eigen::MatrixXd(b.residualCovariance.diagonal().asDiagonal());
   b.residualCovariance.diagonal().array() += ridge;
   return b;
 }
@@ -130,14 +132,17 @@ CrbmBaselineLogLikelihoods crbmBaselineLogLikelihoods(const Crbm& crbm,
   const GaussianBaseline full = fitGaussianBaseline(all, false);
   const GaussianBaseline diagonal = fitGaussianBaseline(all, true);
   const LinearArBaseline ar = fitLinearArBaseline(train, crbm.order);
+  const LinearArBaseline arDiagonal = fitLinearArBaseline(train, crbm.order, 1e-6, true);
   const CrbmFrames frames = usableFrames(normalised(crbm, test), crbm.order);
   CrbmBaselineLogLikelihoods out;
   out.gaussianFull = full.logDensity(frames.visible);
   out.gaussianDiagonal = diagonal.logDensity(frames.visible);
   out.linearAr = ar.logDensity(frames.history, frames.visible);
+  out.linearArDiagonal = arDiagonal.logDensity(frames.history, frames.visible);
   out.meanGaussianFull = out.gaussianFull.mean();
   out.meanGaussianDiagonal = out.gaussianDiagonal.mean();
   out.meanLinearAr = out.linearAr.mean();
+  out.meanLinearArDiagonal = out.linearArDiagonal.mean();
   out.logJacobian = -crbm.normalisation.keptScale().array().log().sum();
   return out;
 }

@@ -29,8 +29,8 @@ GaussianBaseline fitGaussianBaseline(const Eigen::MatrixXd& rows, bool diagonal,
                                      double ridge = 1e-6);
 
 // v_t = [v_{t-1}, ..., v_{t-order}, 1] coefficients + e_t, e_t ~ N(0, residualCovariance):
-// coefficients by (ridge-regularised) least squares (fitLinearAr), the residual covariance by
-// maximum likelihood on the same frames, plus `ridge` on its diagonal.
+// coefficients by least squares (fitLinearAr), the residual covariance by maximum likelihood
+// on the same frames (diagonal: its off-diagonal entries zero), plus `ridge` on its diagonal.
 struct LinearArBaseline {
   LinearArModel ar;
   Eigen::MatrixXd residualCovariance;
@@ -40,7 +40,7 @@ struct LinearArBaseline {
 // Throws std::invalid_argument when there are fewer usable frames than coefficients per
 // output, or on bad data.
 LinearArBaseline fitLinearArBaseline(const std::vector<Eigen::MatrixXd>& modelSpaceSequences,
-                                     int order, double ridge = 1e-6);
+                                     int order, double ridge = 1e-6, bool diagonal = false);
 
 // The baselines for a CRBM: fitted on `training` in the CRBM's normalised units (the Gaussian
 // on every training frame, the AR model of the CRBM's order on the usable ones), evaluated on
@@ -49,10 +49,12 @@ LinearArBaseline fitLinearArBaseline(const std::vector<Eigen::MatrixXd>& modelSp
 struct CrbmBaselineLogLikelihoods {
   Eigen::VectorXd gaussianFull;      // per usable test frame
   Eigen::VectorXd gaussianDiagonal;  // per usable test frame
-  Eigen::VectorXd linearAr;          // per usable test frame
+  Eigen::VectorXd linearAr;          // per usable test frame, full residual covariance
+  Eigen::VectorXd linearArDiagonal;  // per usable test frame, diagonal residual covariance
   double meanGaussianFull = 0.0;
   double meanGaussianDiagonal = 0.0;
   double meanLinearAr = 0.0;
+  double meanLinearArDiagonal = 0.0;
   double logJacobian = 0.0;
 };
 CrbmBaselineLogLikelihoods crbmBaselineLogLikelihoods(const Crbm& crbm,

@@ -281,10 +281,10 @@ const char* const kAisUsage =
     "(radians etc.: z-scored minus the sum of the log scales). Beside the CRBM's estimate the\n"
     "same frames are scored, in the same units, by two baselines fitted to the 31 training\n"
     "trials: a Gaussian on single frames (full covariance, and diagonal) and a linear\n"
-    "autoregressive model of the CRBM's order (least squares, Gaussian residuals with a full\n"
-    "covariance); and the bound no CRBM can pass, -D/2 log(2 pi) (its visibles have unit\n"
-    "variance given the hidden units). Conditional DBN files are refused: their likelihood is\n"
-    "not a per-frame partition function.\n";
+    "autoregressive model of the CRBM's order (least squares; Gaussian residuals with a full,\n"
+    "and a diagonal, covariance); and the bound no CRBM can pass, -D/2 log(2 pi) (its visibles\n"
+    "have unit variance given the hidden units). Conditional DBN files are refused: their\n"
+    "likelihood is not a per-frame partition function.\n";
 
 int ais(const std::vector<std::string>& args) {
   const Arguments arguments(
@@ -368,10 +368,12 @@ int ais(const std::vector<std::string>& args) {
   const std::vector<Row> rowsOut{
       {"Gaussian, full covariance", baselines.meanGaussianFull},
       {"Gaussian, diagonal", baselines.meanGaussianDiagonal},
-      {"linear AR(" + std::to_string(crbm.order) + "), least squares", baselines.meanLinearAr}};
+      {"linear AR(" + std::to_string(crbm.order) + "), full residual cov.", baselines.meanLinearAr},
+      {"linear AR(" + std::to_string(crbm.order) + "), diagonal residuals",
+       baselines.meanLinearArDiagonal}};
   auto line = [](const std::string& name, double z, double data, const std::string& note) {
     std::ostringstream text;
-    text << "  " << std::left << std::setw(30) << name << std::right << std::setw(12) << number(z)
+    text << "  " << std::left << std::setw(34) << name << std::right << std::setw(12) << number(z)
          << std::setw(12) << number(data) << (note.empty() ? "" : "  " + note) << "\n";
     return text.str();
   };

@@ -43,7 +43,8 @@ case "$case" in
     contains "$out" "^  CRBM, AIS +$num +$num +band \[$num, $num\]$"
     contains "$out" "^  Gaussian, full covariance +$num +$num$"
     contains "$out" "^  Gaussian, diagonal +$num +$num$"
-    contains "$out" "^  linear AR\(2\), least squares +$num +$num$"
+    contains "$out" "^  linear AR\(2\), full residual cov\. +$num +$num$"
+    contains "$out" "^  linear AR\(2\), diagonal residuals +$num +$num$"
     contains "$out" "^  bound for any such CRBM +-54\.2174 +$num +-D/2 log\(2 pi\), D = 59$"
     contains "$out" "^Verdict +CRBM above: .* \| below: "
     # The bound holds: the CRBM's estimate is below it.

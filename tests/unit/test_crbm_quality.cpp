@@ -178,6 +178,16 @@ TEST(CrbmQuality, CrbmBaselinesUseTheModelsUnitsFramesAndJacobian) {
   EXPECT_NEAR(b.meanGaussianFull + b.logJacobian, rawGaussian, 1e-3);
   EXPECT_NEAR(b.meanLinearAr + b.logJacobian, rawAr, 1e-3);
   EXPECT_GT(b.meanLinearAr, b.meanGaussianFull + 1.0);
+  // Diagonal residuals: the product of the per-channel AR densities, below the full one.
+  const LinearArBaseline diagonal = fitLinearArBaseline(rawTrain, 2, 0.0, true);
+  EXPECT_EQ((diagonal.residualCovariance -
+             Eigen::MatrixXd(diagonal.residualCovariance.diagonal().asDiagonal()))
+                .cwiseAbs()
+                .maxCoeff(),
+            0.0);
+  EXPECT_NEAR(b.meanLinearArDiagonal + b.logJacobian,
+              diagonal.logDensity(raw.history, raw.visible).mean(), 1e-3);
+  EXPECT_LT(b.meanLinearArDiagonal, b.meanLinearAr);
   EXPECT_GT(b.meanGaussianFull, b.meanGaussianDiagonal);
 }
 
