@@ -668,39 +668,13 @@ void bernoulliRowAvx512(const float* x, const float* g, BulkRng::State& st, int 
   }
 }
 
-// W h for NV = Dp / 16 registers, two interleaved sets of accumulators (the adds of one set
-// would otherwise wait on each other); s = h.g by masked adds over g (gRow: double, padded
-// with zeros to a multiple of 16).
+// s = h.g by masked adds over g (gRow: double, padded with zeros to a multiple of 16),
+// q = ||W h||^2 in double and, when y is non-null, y = beta W h + z, from the row's W h in NV
+// registers.
 template <int NV>
-void lookupRowAvx512(const GaussianAisModel<float>& m, const std::uint64_t* words,
-                     const double* gRow, const float* z, float beta, float* y, double& s,
-                     double& q) {
-  static_assert(64 % kGroupBits == 0, "groups must not straddle words");
-  constexpr int kGroupsPerWord = 64 / kGroupBits;
-  constexpr std::size_t kGroupStride = static_cast<std::size_t>(kGroupPatterns) * NV * 16;
-  __m512 a[NV], b[NV];
-  for (int v = 0; v < NV; ++v) a[v] = b[v] = _mm512_setzero_ps();
-  const float* table = m.table.data();
-  for (int w = 0, group = 0; w < m.words; ++w) {
-    std::uint64_t bits = words[w];
-    const int end = std::min(m.groups, group + kGroupsPerWord);
-    for (; group + 1 < end; group += 2) {
-      const float* t0 = table + group * kGroupStride + (bits & (kGroupPatterns - 1)) * (NV * 16);
-      bits >>= kGroupBits;
-      const float* t1 =
-          table + (group + 1) * kGroupStride + (bits & (kGroupPatterns - 1)) * (NV * 16);
-      bits >>= kGroupBits;
-      for (int v = 0; v < NV; ++v) {
-        a[v] = _mm512_add_ps(a[v], _mm512_loadu_ps(t0 + 16 * v));
-        b[v] = _mm512_add_ps(b[v], _mm512_loadu_ps(t1 + 16 * v));
-      }
-    }
-    if (group < end) {
-      const float* t0 = table + group * kGroupStride + (bits & (kGroupPatterns - 1)) * (NV * 16);
-      for (int v = 0; v < NV; ++v) a[v] = _mm512_add_ps(a[v], _mm512_loadu_ps(t0 + 16 * v));
-      ++group;
-    }
-  }
+inline void finishRowAvx512(const GaussianAisModel<float>& m, const std::uint64_t* words,
+                            const double* gRow, const __m512* u, const float* z, float beta,
+                            float* y, double& s, double& q) {
   __m512d s0 = _mm512_setzero_pd(), s1 = _mm512_setzero_pd();
   for (int j = 0; j < m.H; j += 16) {
     const unsigned mask = static_cast<unsigned>(words[j >> 6] >> (j & 63)) & 0xFFFFU;
@@ -712,10 +686,9 @@ void lookupRowAvx512(const GaussianAisModel<float>& m, const std::uint64_t* word
   // Padding entries are zero, so the squared norm may run over all NV * 16.
   __m512d norm0 = _mm512_setzero_pd(), norm1 = _mm512_setzero_pd();
   for (int v = 0; v < NV; ++v) {
-    a[v] = _mm512_add_ps(a[v], b[v]);
-    const __m512d lo = _mm512_cvtps_pd(_mm512_castps512_ps256(a[v]));
+    const __m512d lo = _mm512_cvtps_pd(_mm512_castps512_ps256(u[v]));
     const __m512d hi =
-        _mm512_cvtps_pd(_mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(a[v]), 1)));
+        _mm512_cvtps_pd(_mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(u[v]), 1)));
     norm0 = _mm512_fmadd_pd(lo, lo, norm0);
     norm1 = _mm512_fmadd_pd(hi, hi, norm1);
   }
@@ -725,8 +698,67 @@ void lookupRowAvx512(const GaussianAisModel<float>& m, const std::uint64_t* word
     for (int v = 0; v < NV; ++v) {
       const __mmask16 valid = tailMask(m.D - 16 * v);
       _mm512_storeu_ps(y + 16 * v,
-                       _mm512_fmadd_ps(bv, a[v], _mm512_maskz_loadu_ps(valid, z + 16 * v)));
+                       _mm512_fmadd_ps(bv, u[v], _mm512_maskz_loadu_ps(valid, z + 16 * v)));
     }
+  }
+}
+
+// W h of R = 1 or 2 rows at once (NV = Dp / 16 registers per row), then finishRowAvx512 for
+// each: two rows keep twice as many independent table loads and adds in flight.
+template <int NV, int R>
+void lookupRowsAvx512(const GaussianAisModel<float>& m, const std::uint64_t* const* words,
+                      const double* const* gRow, const float* const* z, float beta, float* const* y,
+                      double* s, double* q) {
+  static_assert(64 % kGroupBits == 0, "groups must not straddle words");
+  static_assert(R == 1 || R == 2, "one or two rows");
+  constexpr int kGroupsPerWord = 64 / kGroupBits;
+  constexpr std::size_t kGroupStride = static_cast<std::size_t>(kGroupPatterns) * NV * 16;
+  constexpr std::size_t kPattern = NV * 16;
+  // One row: two sets of accumulators (even and odd groups); two rows: one set each.
+  __m512 a[NV], b[NV];
+  for (int v = 0; v < NV; ++v) a[v] = b[v] = _mm512_setzero_ps();
+  const float* table = m.table.data();
+  for (int w = 0, group = 0; w < m.words; ++w) {
+    const int end = std::min(m.groups, group + kGroupsPerWord);
+    if constexpr (R == 2) {
+      std::uint64_t bits0 = words[0][w], bits1 = words[1][w];
+      for (; group < end; ++group) {
+        const float* t = table + group * kGroupStride;
+        const float* t0 = t + (bits0 & (kGroupPatterns - 1)) * kPattern;
+        const float* t1 = t + (bits1 & (kGroupPatterns - 1)) * kPattern;
+        bits0 >>= kGroupBits;
+        bits1 >>= kGroupBits;
+        for (int v = 0; v < NV; ++v) {
+          a[v] = _mm512_add_ps(a[v], _mm512_loadu_ps(t0 + 16 * v));
+          b[v] = _mm512_add_ps(b[v], _mm512_loadu_ps(t1 + 16 * v));
+        }
+      }
+    } else {
+      std::uint64_t bits = words[0][w];
+      for (; group + 1 < end; group += 2) {
+        const float* t0 = table + group * kGroupStride + (bits & (kGroupPatterns - 1)) * kPattern;
+        bits >>= kGroupBits;
+        const float* t1 =
+            table + (group + 1) * kGroupStride + (bits & (kGroupPatterns - 1)) * kPattern;
+        bits >>= kGroupBits;
+        for (int v = 0; v < NV; ++v) {
+          a[v] = _mm512_add_ps(a[v], _mm512_loadu_ps(t0 + 16 * v));
+          b[v] = _mm512_add_ps(b[v], _mm512_loadu_ps(t1 + 16 * v));
+        }
+      }
+      if (group < end) {
+        const float* t0 = table + group * kGroupStride + (bits & (kGroupPatterns - 1)) * kPattern;
+        for (int v = 0; v < NV; ++v) a[v] = _mm512_add_ps(a[v], _mm512_loadu_ps(t0 + 16 * v));
+        ++group;
+      }
+    }
+  }
+  if constexpr (R == 2) {
+    finishRowAvx512<NV>(m, words[0], gRow[0], a, z[0], beta, y[0], s[0], q[0]);
+    finishRowAvx512<NV>(m, words[1], gRow[1], b, z[1], beta, y[1], s[1], q[1]);
+  } else {
+    for (int v = 0; v < NV; ++v) a[v] = _mm512_add_ps(a[v], b[v]);
+    finishRowAvx512<NV>(m, words[0], gRow[0], a, z[0], beta, y[0], s[0], q[0]);
   }
 }
 #endif
@@ -839,17 +871,17 @@ class GaussianAisBlock {
     for (int r0 = 0; r0 < rows; r0 += kTileRows) {
       const int tr = std::min(kTileRows, rows - r0);
       if (wantY) rng.fillNormal(normals_.data(), static_cast<Eigen::Index>(tr) * D);
+#if defined(__AVX512F__)
+      if constexpr (std::is_same_v<Scalar, float>) {
+        if (lookupTileAvx512(r0, tr, chains, beta, wantY)) continue;
+      }
+#endif
       for (int r = r0; r < r0 + tr; ++r) {
         const std::uint64_t* words = hbits_.data() + static_cast<std::size_t>(r) * stride_;
         const double* gTable =
             gTable_.data() + static_cast<std::size_t>(r / chains) * m_.groups * kGroupPatterns;
         const Scalar* z = normals_.data() + static_cast<std::ptrdiff_t>(r - r0) * D;
         Scalar* y = wantY ? y_.row(r).data() : nullptr;
-#if defined(__AVX512F__)
-        if constexpr (std::is_same_v<Scalar, float>) {
-          if (lookupAvx512(words, gD_.row(r / chains).data(), z, beta, y, s_(r), q_(r))) continue;
-        }
-#endif
         switch (m_.Dp) {
           case 16:
             lookupRowPortable<16>(m_, words, gTable, z, beta, y, s_(r), q_(r), scratch_.data());
@@ -871,36 +903,50 @@ class GaussianAisBlock {
   }
 
 #if defined(__AVX512F__)
-  bool lookupAvx512(const std::uint64_t* words, const double* gRow, const float* z, float beta,
-                    float* y, double& s, double& q) {
+  // Rows r0 .. r0 + tr - 1 (normals_ holds their noise), two at a time; false when Dp is
+  // wider than the compiled register counts.
+  bool lookupTileAvx512(int r0, int tr, int chains, float beta, bool wantY) {
     switch (m_.Dp / 16) {
       case 1:
-        lookupRowAvx512<1>(m_, words, gRow, z, beta, y, s, q);
-        return true;
+        return lookupTile<1>(r0, tr, chains, beta, wantY);
       case 2:
-        lookupRowAvx512<2>(m_, words, gRow, z, beta, y, s, q);
-        return true;
+        return lookupTile<2>(r0, tr, chains, beta, wantY);
       case 3:
-        lookupRowAvx512<3>(m_, words, gRow, z, beta, y, s, q);
-        return true;
+        return lookupTile<3>(r0, tr, chains, beta, wantY);
       case 4:
-        lookupRowAvx512<4>(m_, words, gRow, z, beta, y, s, q);
-        return true;
+        return lookupTile<4>(r0, tr, chains, beta, wantY);
       case 5:
-        lookupRowAvx512<5>(m_, words, gRow, z, beta, y, s, q);
-        return true;
+        return lookupTile<5>(r0, tr, chains, beta, wantY);
       case 6:
-        lookupRowAvx512<6>(m_, words, gRow, z, beta, y, s, q);
-        return true;
+        return lookupTile<6>(r0, tr, chains, beta, wantY);
       case 7:
-        lookupRowAvx512<7>(m_, words, gRow, z, beta, y, s, q);
-        return true;
+        return lookupTile<7>(r0, tr, chains, beta, wantY);
       case 8:
-        lookupRowAvx512<8>(m_, words, gRow, z, beta, y, s, q);
-        return true;
+        return lookupTile<8>(r0, tr, chains, beta, wantY);
       default:
         return false;
     }
+  }
+  template <int NV>
+  bool lookupTile(int r0, int tr, int chains, float beta, bool wantY) {
+    const std::uint64_t* words[2];
+    const double* gRow[2];
+    const float* z[2];
+    float* y[2];
+    for (int r = r0; r < r0 + tr; r += 2) {
+      const int n = std::min(2, r0 + tr - r);
+      for (int i = 0; i < n; ++i) {
+        words[i] = hbits_.data() + static_cast<std::size_t>(r + i) * stride_;
+        gRow[i] = gD_.row((r + i) / chains).data();
+        z[i] = normals_.data() + static_cast<std::ptrdiff_t>(r + i - r0) * m_.D;
+        y[i] = wantY ? y_.row(r + i).data() : nullptr;
+      }
+      if (n == 2)
+        lookupRowsAvx512<NV, 2>(m_, words, gRow, z, beta, y, &s_(r), &q_(r));
+      else
+        lookupRowsAvx512<NV, 1>(m_, words, gRow, z, beta, y, &s_(r), &q_(r));
+    }
+    return true;
   }
 #endif
 
