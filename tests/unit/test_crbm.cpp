@@ -147,6 +147,45 @@ TEST(Crbm, RecoversSyntheticAutoregressiveDynamics) {
   EXPECT_GT(crbmPredictionErrors(untrained, train, test, 1).crbm[0], 3.0 * floor);
 }
 
+// The two trivial baselines of crbmPredictionErrors, step by step, against a direct
+// computation: repeat the last observed frame; iterate the least-squares AR model on its own
+// predictions.
+TEST(Crbm, PredictionBaselinesMatchADirectComputation) {
+  const Crbm& crbm = trainedArModel();
+  const std::vector<Sequence> train = arSequences(20, 250, 1), test = arSequences(2, 40, 98);
+  const int steps = 3, n = crbm.order;
+  const PredictionErrors e = crbmPredictionErrors(crbm, train, test, steps);
+  std::vector<Eigen::MatrixXd> trainZ, testZ;
+  for (const Sequence& s : train) trainZ.push_back(crbm.normalisation.normalise(s.frames));
+  for (const Sequence& s : test) testZ.push_back(crbm.normalisation.normalise(s.frames));
+  const LinearArModel ar = fitLinearAr(trainZ, n);
+  const int D = crbm.visibleCount();
+  std::vector<double> repeat(steps, 0.0), linear(steps, 0.0);
+  int positions = 0;
+  for (const Eigen::MatrixXd& z : testZ)
+    for (Eigen::Index t = n; t + steps <= z.rows(); ++t, ++positions) {
+      Eigen::RowVectorXd history(n * D);
+      for (int k = 0; k < n; ++k) history.segment(k * D, D) = z.row(t - 1 - k);
+      for (int s = 0; s < steps; ++s) {
+        repeat[static_cast<std::size_t>(s)] += (z.row(t + s) - z.row(t - 1)).squaredNorm();
+        const Eigen::RowVectorXd next = ar.predict(history);
+        linear[static_cast<std::size_t>(s)] += (z.row(t + s) - next).squaredNorm();
+        const Eigen::RowVectorXd older = history.head((n - 1) * D);
+        history << next, older;
+      }
+    }
+  ASSERT_EQ(e.positions, positions);
+  for (int s = 0; s < steps; ++s) {
+    EXPECT_NEAR(e.repeatLast[static_cast<std::size_t>(s)],
+                repeat[static_cast<std::size_t>(s)] / (positions * D), 1e-12)
+        << s;
+    EXPECT_NEAR(e.linearAr[static_cast<std::size_t>(s)],
+                linear[static_cast<std::size_t>(s)] / (positions * D), 1e-12)
+        << s;
+  }
+  EXPECT_LT(e.linearAr[0], e.linearAr[2]);  // errors grow with the horizon
+}
+
 TEST(Crbm, PersistentAndFastPersistentTrainingAlsoLearnTheDynamics) {
   const std::vector<Sequence> train = arSequences(10, 200, 5), test = arSequences(2, 200, 6);
   for (CdMethod method : {CdMethod::Persistent, CdMethod::FastPersistent}) {
