@@ -67,8 +67,12 @@ void hiddenFromVisible(const Crbm& crbm, const Eigen::MatrixXd& v, const Eigen::
   sigmoidInPlace(h);
 }
 
-std::vector<Eigen::MatrixXd> normaliseAll(const Crbm& crbm,
-                                          const std::vector<Sequence>& sequences) {
+}  // namespace
+
+// ---- normalisation -------------------------------------------------------------------------
+
+std::vector<Eigen::MatrixXd> normaliseSequences(const Crbm& crbm,
+                                                const std::vector<Sequence>& sequences) {
   std::vector<Eigen::MatrixXd> out;
   out.reserve(sequences.size());
   for (const Sequence& s : sequences) {
@@ -82,10 +86,6 @@ std::vector<Eigen::MatrixXd> normaliseAll(const Crbm& crbm,
   }
   return out;
 }
-
-}  // namespace
-
-// ---- normalisation -------------------------------------------------------------------------
 
 Eigen::VectorXd CrbmNormalisation::keptScale() const {
   Eigen::VectorXd s(static_cast<Eigen::Index>(kept.size()));
@@ -279,7 +279,7 @@ CrbmFrames usableFrames(const std::vector<Eigen::MatrixXd>& sequences, int order
 }
 
 CrbmFrames crbmUsableFrames(const Crbm& crbm, const std::vector<Sequence>& sequences) {
-  return usableFrames(normaliseAll(crbm, sequences), crbm.order);
+  return usableFrames(normaliseSequences(crbm, sequences), crbm.order);
 }
 
 void crbmDynamicBiases(const Crbm& crbm, const Eigen::MatrixXd& history,
@@ -466,9 +466,9 @@ TrainingReport trainCrbm(Crbm& crbm, const std::vector<Sequence>& training,
                          const std::vector<Sequence>* heldOut) {
   crbm.validate();
   if (training.empty()) throw std::invalid_argument("no training sequences");
-  const std::vector<Eigen::MatrixXd> z = normaliseAll(crbm, training);
+  const std::vector<Eigen::MatrixXd> z = normaliseSequences(crbm, training);
   if (heldOut == nullptr) return trainCrbmModelSpace(crbm, z, options, observer, nullptr);
-  const std::vector<Eigen::MatrixXd> zHeld = normaliseAll(crbm, *heldOut);
+  const std::vector<Eigen::MatrixXd> zHeld = normaliseSequences(crbm, *heldOut);
   return trainCrbmModelSpace(crbm, z, options, observer, &zHeld);
 }
 
@@ -628,8 +628,8 @@ PredictionErrors crbmPredictionErrors(const Crbm& crbm, const std::vector<Sequen
   if (steps < 1)
     throw std::invalid_argument("prediction steps must be >= 1, got " + std::to_string(steps));
   const int n = crbm.order, D = crbm.visibleCount();
-  const LinearArModel ar = fitLinearAr(normaliseAll(crbm, training), n);
-  const std::vector<Eigen::MatrixXd> zs = normaliseAll(crbm, test);
+  const LinearArModel ar = fitLinearAr(normaliseSequences(crbm, training), n);
+  const std::vector<Eigen::MatrixXd> zs = normaliseSequences(crbm, test);
   // Start positions t: history t-n..t-1, targets t..t+steps-1.
   std::vector<std::pair<int, int>> starts;
   for (std::size_t s = 0; s < zs.size(); ++s)

@@ -81,6 +81,10 @@ struct CrbmFrames {
   std::vector<int> frame;  // row index within its sequence
 };
 CrbmFrames crbmUsableFrames(const Crbm& crbm, const std::vector<Sequence>& sequences);
+// The sequences in the model's normalised units; std::invalid_argument naming a sequence with
+// the wrong channel count or a NaN / infinite value.
+std::vector<Eigen::MatrixXd> normaliseSequences(const Crbm& crbm,
+                                                const std::vector<Sequence>& sequences);
 CrbmFrames usableFrames(const std::vector<Eigen::MatrixXd>& modelSpaceSequences, int order);
 
 // visibleBias = b + history A, hiddenBias = c + history B (rows of history).

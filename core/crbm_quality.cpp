@@ -39,21 +39,6 @@ Eigen::VectorXd gaussianLogDensity(const Eigen::MatrixXd& residuals,
   return (-0.5 * (D * kLog2Pi + logDet + y.colwise().squaredNorm().array())).matrix().transpose();
 }
 
-std::vector<Eigen::MatrixXd> normalised(const Crbm& crbm, const std::vector<Sequence>& sequences) {
-  std::vector<Eigen::MatrixXd> out;
-  out.reserve(sequences.size());
-  for (const Sequence& s : sequences) {
-    if (s.frames.cols() != crbm.inputDimension())
-      throw std::invalid_argument(
-          "sequence '" + s.name + "' has " + std::to_string(s.frames.cols()) +
-          " channels, the model expects " + std::to_string(crbm.inputDimension()));
-    if (!s.frames.allFinite())
-      throw std::invalid_argument("sequence '" + s.name + "' contains NaN or infinite values");
-    out.push_back(crbm.normalisation.normalise(s.frames));
-  }
-  return out;
-}
-
 }  // namespace
 
 Eigen::VectorXd GaussianBaseline::logDensity(const Eigen::MatrixXd& rows) const {
@@ -120,7 +105,7 @@ CrbmBaselineLogLikelihoods crbmBaselineLogLikelihoods(const Crbm& crbm,
   crbm.validate();
   if (crbm.visible != VisibleUnits::Gaussian)
     throw std::invalid_argument("the likelihood baselines need a Gaussian-visible CRBM");
-  const std::vector<Eigen::MatrixXd> train = normalised(crbm, training);
+  const std::vector<Eigen::MatrixXd> train = normaliseSequences(crbm, training);
   Eigen::Index rows = 0;
   for (const Eigen::MatrixXd& z : train) rows += z.rows();
   Eigen::MatrixXd all(rows, crbm.visibleCount());
@@ -133,7 +118,7 @@ CrbmBaselineLogLikelihoods crbmBaselineLogLikelihoods(const Crbm& crbm,
   const GaussianBaseline diagonal = fitGaussianBaseline(all, true);
   const LinearArBaseline ar = fitLinearArBaseline(train, crbm.order);
   const LinearArBaseline arDiagonal = fitLinearArBaseline(train, crbm.order, 1e-6, true);
-  const CrbmFrames frames = usableFrames(normalised(crbm, test), crbm.order);
+  const CrbmFrames frames = usableFrames(normaliseSequences(crbm, test), crbm.order);
   CrbmBaselineLogLikelihoods out;
   out.gaussianFull = full.logDensity(frames.visible);
   out.gaussianDiagonal = diagonal.logDensity(frames.visible);

@@ -176,6 +176,20 @@ double TemporalPrior::calibrateLambda(double medianS) const {
   return std::exp(0.5 * (low + high));
 }
 
+Eigen::MatrixXd TemporalPrior::crossSolve(size_t block, const Eigen::VectorXd& lambda,
+                                          const Eigen::MatrixXd& kStar) const {
+  // (K + Lambda^-1)^-1 = L^1/2 B^-1 L^1/2 with B = I + L^1/2 K L^1/2.
+  const RowRange& range = blocks_.at(block);
+  const Eigen::ArrayXd root = lambda.segment(range.start, range.size()).array().sqrt();
+  Eigen::MatrixXd B = root.matrix().asDiagonal() * covariances_[block] * root.matrix().asDiagonal();
+  B.diagonal().array() += 1.0;
+  double jitter = 0.0;
+  const Eigen::MatrixXd LB = jitteredCholesky(B, 0.0, jitter, "temporal B");
+  Eigen::MatrixXd W = (kStar * root.matrix().asDiagonal()).transpose();
+  LB.triangularView<Eigen::Lower>().solveInPlace(W);
+  return W;
+}
+
 void TemporalPrior::predict(size_t block, const Eigen::VectorXd& newTimes,
                             const Eigen::MatrixXd& mubar, const Eigen::MatrixXd& lambda,
                             Eigen::MatrixXd& mean, Eigen::MatrixXd& variance) const {
@@ -184,20 +198,12 @@ void TemporalPrior::predict(size_t block, const Eigen::VectorXd& newTimes,
   const Eigen::MatrixXd ts = newTimes;
   const Eigen::MatrixXd kStar = kernel_->K(ts, t);  // cross covariance: no white term
   const Eigen::VectorXd kStarStar = kernel_->Kdiag(ts);
-  const Eigen::MatrixXd& K = covariances_[block];
   const Eigen::Index q = mubar.cols();
   mean.resize(newTimes.size(), q);
   variance.resize(newTimes.size(), q);
   for (Eigen::Index j = 0; j < q; ++j) {
     mean.col(j) = kStar * mubar.col(j).segment(range.start, range.size());
-    // (K + Lambda^-1)^-1 = L^1/2 B^-1 L^1/2.
-    const Eigen::ArrayXd root = lambda.col(j).segment(range.start, range.size()).array().sqrt();
-    Eigen::MatrixXd B = root.matrix().asDiagonal() * K * root.matrix().asDiagonal();
-    B.diagonal().array() += 1.0;
-    double jitter = 0.0;
-    const Eigen::MatrixXd LB = jitteredCholesky(B, 0.0, jitter, "temporal B");
-    Eigen::MatrixXd W = (kStar * root.matrix().asDiagonal()).transpose();
-    LB.triangularView<Eigen::Lower>().solveInPlace(W);
+    const Eigen::MatrixXd W = crossSolve(block, lambda.col(j), kStar);
     variance.col(j) = kStarStar - W.colwise().squaredNorm().transpose();
   }
 }
@@ -213,16 +219,10 @@ Eigen::MatrixXd TemporalPrior::sample(size_t block, const Eigen::VectorXd& newTi
   const Eigen::MatrixXd ts = newTimes;
   const Eigen::MatrixXd kStar = kernel_->K(ts, t);
   const Eigen::MatrixXd kStarStar = kernel_->K(ts);  // with the white term: x(t) includes it
-  const Eigen::MatrixXd& K = covariances_[block];
   Eigen::MatrixXd draw(m, q);
   for (Eigen::Index j = 0; j < q; ++j) {
-    const Eigen::ArrayXd root = lambda.col(j).segment(range.start, range.size()).array().sqrt();
-    Eigen::MatrixXd B = root.matrix().asDiagonal() * K * root.matrix().asDiagonal();
-    B.diagonal().array() += 1.0;
+    const Eigen::MatrixXd W = crossSolve(block, lambda.col(j), kStar);
     double jitter = 0.0;
-    const Eigen::MatrixXd LB = jitteredCholesky(B, 0.0, jitter, "temporal B");
-    Eigen::MatrixXd W = (kStar * root.matrix().asDiagonal()).transpose();
-    LB.triangularView<Eigen::Lower>().solveInPlace(W);
     Eigen::MatrixXd covariance = kStarStar;
     covariance.noalias() -= W.transpose() * W;
     const Eigen::MatrixXd L = jitteredCholesky(covariance, 1e-10, jitter, "latent sample");

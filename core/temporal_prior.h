@@ -72,6 +72,11 @@ class TemporalPrior {
                          const Eigen::MatrixXd& normals) const;
 
  private:
+  // W = LB^-1 L^1/2 K_N* for one dimension (lambda: its N-vector), so that
+  // K_*N (K_t + Lambda^-1)^-1 K_N* = W^T W.
+  Eigen::MatrixXd crossSolve(size_t block, const Eigen::VectorXd& lambda,
+                             const Eigen::MatrixXd& kStar) const;
+
   std::shared_ptr<const Kernel> kernel_;  // immutable, so copies of the prior may share it
   Eigen::VectorXd times_;
   std::vector<RowRange> blocks_;

@@ -29,6 +29,7 @@
 #include "io/atomic_file.h"
 #include "io/bvh.h"
 #include "io/cmu35.h"
+#include "io/cmu35_export.h"
 #include "io/crbm_file.h"
 #include "io/csv.h"
 #include "io/parse_error.h"
@@ -467,62 +468,26 @@ int generate(const std::vector<std::string>& args) {
   const Cmu35Benchmark benchmark = loadCmu35();
   const Cmu35Gplvm59Split rows = cmu35Gplvm59Split(benchmark.train, benchmark.test);
   // The trial's 59-dim rows (train or test split) and its raw frames.
-  const Cmu35Gplvm59* source = nullptr;
-  RowRange range;
-  for (const Cmu35Gplvm59* split : {&rows.train, &rows.test})
-    for (std::size_t s = 0; s < split->sequenceNames.size(); ++s)
-      if (split->sequenceNames[s] == trial) {
-        source = split;
-        range = split->ranges[s];
-      }
-  const Sequence* raw = nullptr;
-  for (const auto* list : {&benchmark.train, &benchmark.test})
-    for (const Sequence& sequence : *list)
-      if (sequence.name == trial) raw = &sequence;
-  if (source == nullptr || raw == nullptr) {
-    std::string names;
-    for (const Cmu35Gplvm59* split : {&rows.train, &rows.test})
-      for (const std::string& name : split->sequenceNames)
-        names += (names.empty() ? "" : " ") + name;
-    throw UsageError("--seed-from: cmu35 has no trial '" + trial +
-                     "' (trials with 59-dim rows: " + names + ")");
+  Cmu35Trial found;
+  try {
+    found = findCmu35Trial(benchmark, rows, trial);
+  } catch (const std::invalid_argument& error) {
+    throw UsageError(std::string("--seed-from: ") + error.what());
   }
+  const RowRange range = found.range;
   if (range.size() < seedLength)
     throw std::runtime_error("trial " + trial + " has " + std::to_string(range.size()) +
                              " frames, the model needs " + std::to_string(seedLength) +
                              " seed frames");
-  const Eigen::MatrixXd seed = source->values.middleRows(range.start, seedLength);
+  const Eigen::MatrixXd seed = found.split->values.middleRows(range.start, seedLength);
 
   ProgressBar bar("generate");
   const Eigen::MatrixXd generated = kind == ModelKind::Crbm
                                         ? generateCrbm(crbm, seed, count, options, &bar)
                                         : generateConditionalDbn(dbn, seed, count, options, &bar);
   bar.finish();
-  // Integrate the root through the seed, then keep only the generated frames.
-  Eigen::MatrixXd all(seedLength + count, kCmu35Gplvm59Columns);
-  all << seed, generated;
-  const std::vector<std::string>& names = cmu35RawChannelNames();
-  auto channel = [&](const std::string& name) {
-    for (std::size_t i = 0; i < names.size(); ++i)
-      if (names[i] == name) return static_cast<Eigen::Index>(i);
-    throw std::logic_error("no raw channel " + name);
-  };
-  Cmu35RootState initial;
-  initial.x = raw->frames(0, channel("root.TX"));
-  initial.z = raw->frames(0, channel("root.TZ"));
-  initial.ryDegrees = raw->frames(0, channel("root.RY"));
-  const Eigen::MatrixXd raw62 =
-      fromGplvm59(all, source->constantChannelValues, initial).bottomRows(count);
-
-  if (type == ".csv") {
-    writeCsvFile(out, names, raw62);
-  } else if (type == ".amc") {
-    writeAmcFile(out, benchmark.skeleton, raw62);
-  } else {
-    BvhConversion converted = asfToBvh(benchmark.skeleton, raw62);
-    writeBvhFile(out,
-                 BvhMotion{std::move(converted.skeleton), std::move(converted.frames), 1.0 / 30.0});
-  }
+  // The root is integrated through the seed; only the generated frames are written.
+  writeCmu35Motion(out, benchmark, found, seed, generated);
   std::cerr << "wrote " << count << " generated frames (seeded with " << seedLength << " frames of "
             << trial << ") to " << out << "\n";
   if (count < 2) {
@@ -547,6 +512,16 @@ int generate(const std::vector<std::string>& args) {
 }
 
 // ---- reconstruct ------------------------------------------------------------------------
+
+// A Gaussian-visible CRBM (or rbm) over the 59 cmu35 columns, or a runtime_error naming the file.
+Crbm loadCmu35Crbm(const std::string& path) {
+  Crbm crbm = loadCrbmFile(path);
+  if (crbm.visible != VisibleUnits::Gaussian || crbm.inputDimension() != kCmu35Gplvm59Columns)
+    throw std::runtime_error(path + ": the model has " + std::to_string(crbm.inputDimension()) +
+                             " inputs, the cmu35 representation " +
+                             std::to_string(kCmu35Gplvm59Columns));
+  return crbm;
+}
 
 const char* const kReconstructUsage =
     "usage: motionlab-cli reconstruct --model CRBM_MODEL --data cmu35 --missing leg|body\n"
@@ -590,11 +565,7 @@ int reconstruct(const std::vector<std::string>& args) {
     throw std::runtime_error(path +
                              ": reconstruct needs a crbm or rbm model (conditional DBN files are "
                              "not supported)");
-  const Crbm crbm = loadCrbmFile(path);
-  if (crbm.visible != VisibleUnits::Gaussian || crbm.inputDimension() != kCmu35Gplvm59Columns)
-    throw std::runtime_error(path + ": the model has " + std::to_string(crbm.inputDimension()) +
-                             " inputs, the cmu35 representation " +
-                             std::to_string(kCmu35Gplvm59Columns));
+  const Crbm crbm = loadCmu35Crbm(path);
   const Cmu35Benchmark benchmark = loadCmu35();
   const Cmu35Gplvm59Split rows = cmu35Gplvm59Split(benchmark.train, benchmark.test);
   const Cmu35Problem problem{rows.train, rows.test, benchmark.taylorScale};
@@ -639,11 +610,7 @@ int predict(const std::vector<std::string>& args) {
   options.gibbsSteps = intOption(arguments, "gibbs", 30, 1, 100000);
   if (modelKindOf(path) == ModelKind::Cdbn)
     throw std::runtime_error(path + ": predict needs a crbm or rbm model");
-  const Crbm crbm = loadCrbmFile(path);
-  if (crbm.visible != VisibleUnits::Gaussian || crbm.inputDimension() != kCmu35Gplvm59Columns)
-    throw std::runtime_error(path + ": the model has " + std::to_string(crbm.inputDimension()) +
-                             " inputs, the cmu35 representation " +
-                             std::to_string(kCmu35Gplvm59Columns));
+  const Crbm crbm = loadCmu35Crbm(path);
   const Cmu35Benchmark benchmark = loadCmu35();
   const Cmu35Gplvm59Split rows = cmu35Gplvm59Split(benchmark.train, benchmark.test);
   const std::vector<Sequence> training = sequencesOf(rows.train);
