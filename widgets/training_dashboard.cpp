@@ -19,6 +19,7 @@
 #include <QVBoxLayout>
 #include <QtConcurrent/QtConcurrentRun>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -184,7 +185,9 @@ void TrainingDashboard::buildForm() {
   connect(model_, &QComboBox::currentIndexChanged, this, [this] {
     const auto family = static_cast<ModelFamily>(model_->currentData().toInt());
     pages_->setCurrentIndex(isGpFamily(family) ? 0 : 1);
-    if (!isRunning()) preparePlots(family);
+    if (isRunning()) return;
+    keepPreviousRun();  // the finished run's curves become the previous run's
+    preparePlots(family);
   });
 
   startButton_ = new QPushButton(tr("Start"));
@@ -193,11 +196,16 @@ void TrainingDashboard::buildForm() {
   pauseButton_->setObjectName("pauseButton");
   resumeButton_ = new QPushButton(tr("Resume"));
   resumeButton_->setObjectName("resumeButton");
+  stepButton_ = new QPushButton(tr("Step"));
+  stepButton_->setObjectName("stepButton");
+  stepButton_->setToolTip(
+      tr("While paused: one more iteration (GP) or epoch (CRBM), then paused again"));
   cancelButton_ = new QPushButton(tr("Cancel"));
   cancelButton_->setObjectName("cancelButton");
   connect(startButton_, &QPushButton::clicked, this, &TrainingDashboard::start);
   connect(pauseButton_, &QPushButton::clicked, this, &TrainingDashboard::pause);
   connect(resumeButton_, &QPushButton::clicked, this, &TrainingDashboard::resume);
+  connect(stepButton_, &QPushButton::clicked, this, &TrainingDashboard::step);
   connect(cancelButton_, &QPushButton::clicked, this, &TrainingDashboard::cancel);
   pngButton_ = new QPushButton(tr("Export PNG…"));
   pngButton_->setObjectName("pngButton");
@@ -226,6 +234,7 @@ void TrainingDashboard::buildForm() {
   buttons->addWidget(startButton_);
   buttons->addWidget(pauseButton_);
   buttons->addWidget(resumeButton_);
+  buttons->addWidget(stepButton_);
   buttons->addWidget(cancelButton_);
   auto* exports = new QHBoxLayout;
   exports->addWidget(saveButton_);
@@ -238,6 +247,14 @@ void TrainingDashboard::buildForm() {
   layout->addLayout(buttons);
   layout->addWidget(progress_);
   layout->addWidget(status_);
+  showPrevious_ = new QCheckBox(tr("Show the previous run (grey, dashed)"));
+  showPrevious_->setObjectName("showPreviousCheck");
+  showPrevious_->setChecked(true);
+  showPrevious_->setToolTip(
+      tr("Keep the curves of the previous run of the same kind of model in the plots, to "
+         "compare settings (e.g. CD-1 with persistent CD)"));
+  connect(showPrevious_, &QCheckBox::toggled, this, &TrainingDashboard::setShowPrevious);
+  layout->addWidget(showPrevious_);
   plotArea_ = new QWidget;
   layout->addWidget(plotArea_, 1);
   layout->addLayout(exports);
@@ -314,8 +331,109 @@ void TrainingDashboard::preparePlots(ModelFamily family) {
     ratePlot_->yAxis->setLabel(tr("epochs/s"));
     addGraph(ratePlot_, tr("epochs per second"), QColor(120, 120, 120));
   }
+  addPreviousGraphs(family);
   for (QCustomPlot* plot : {objectivePlot_, detailPlot_, ratePlot_})
     plot->replot(QCustomPlot::rpQueuedReplot);
+}
+
+QString TrainingDashboard::runLabel(const TrainingSettings& s) {
+  if (isGpFamily(s.family))
+    return tr("%1 Q %2 M %3").arg(modelFamilyName(s.family)).arg(s.latentDim).arg(s.inducing);
+  const TrainingSettings defaults;
+  QString label =
+      (s.persistent ? QStringLiteral("PCD-") : QStringLiteral("CD-")) + QString::number(s.cdSteps);
+  if (s.order != defaults.order) label += tr(", order %1").arg(s.order);
+  if (s.hidden != defaults.hidden) label += tr(", %1 hidden").arg(s.hidden);
+  if (s.learningRate != defaults.learningRate)
+    label += tr(", lr %1").arg(s.learningRate, 0, 'g', 3);
+  return label;
+}
+
+// The curves of the latest run (as plotted now), kept when it has any: a run that ended
+// before its first point leaves the run before it as the previous one.
+void TrainingDashboard::keepPreviousRun() {
+  if (!hasRun_) return;
+  const bool gp = isGpFamily(lastSettings_.family);
+  std::vector<PreviousCurve> curves;
+  auto take = [this, &curves](QCustomPlot* plot, const QString& series) {
+    QCPGraph* graph = graphNamed(plot, series);
+    if (!graph || graph->data()->isEmpty()) return;
+    PreviousCurve curve;
+    curve.plot = plot;
+    curve.rightAxis = graph->valueAxis() == plot->yAxis2;
+    curve.series = series;
+    curve.colour = graph->pen().color();
+    for (auto it = graph->data()->constBegin(); it != graph->data()->constEnd(); ++it) {
+      curve.keys << it->key;
+      curve.values << it->value;
+    }
+    curves.push_back(std::move(curve));
+  };
+  if (gp) {
+    take(objectivePlot_, tr("bound"));
+  } else {
+    take(objectivePlot_, tr("reconstruction error"));
+    take(objectivePlot_, tr("train free energy"));
+    take(objectivePlot_, tr("held-out free energy"));
+    take(detailPlot_, tr("AIS mean"));
+  }
+  if (curves.empty()) return;
+  previous_ = std::move(curves);
+  previousGp_ = gp;
+  previousLabel_ = runLabel(lastSettings_);
+}
+
+// The previous run's curves in the plots just prepared, when they are of the same kind:
+// the series' colour on grey, dashed, one legend entry per plot naming the run.
+void TrainingDashboard::addPreviousGraphs(ModelFamily family) {
+  if (previous_.empty() || previousGp_ != isGpFamily(family)) return;
+  const bool visible = showPrevious_->isChecked();
+  std::vector<QCustomPlot*> withLegend;
+  for (const PreviousCurve& curve : previous_) {
+    QCustomPlot* plot = curve.plot;
+    const QColor c = curve.colour;
+    const QColor grey((c.red() + 2 * 150) / 3, (c.green() + 2 * 150) / 3, (c.blue() + 2 * 150) / 3);
+    QCPGraph* graph = addGraph(plot, tr("previous %1: %2").arg(previousLabel_, curve.series), grey,
+                               curve.rightAxis ? plot->yAxis2 : nullptr);
+    QPen pen(grey, 1.3, Qt::DashLine);
+    graph->setPen(pen);
+    graph->setData(curve.keys, curve.values, true);
+    graph->setProperty("previousRun", true);
+    graph->setVisible(visible);
+    graph->removeFromLegend();
+    if (std::find(withLegend.begin(), withLegend.end(), plot) == withLegend.end()) {
+      withLegend.push_back(plot);
+      graph->setProperty("previousLegend", true);
+      if (visible) graph->addToLegend();
+      plot->legend->setVisible(true);
+    }
+    plot->rescaleAxes(true);
+  }
+}
+
+void TrainingDashboard::setShowPrevious(bool show) {
+  if (showPrevious_->isChecked() != show) {
+    showPrevious_->setChecked(show);  // comes back here through toggled
+    return;
+  }
+  for (QCustomPlot* plot : {objectivePlot_, detailPlot_, ratePlot_}) {
+    bool changed = false;
+    for (int i = 0; i < plot->graphCount(); ++i) {
+      QCPGraph* graph = plot->graph(i);
+      if (!graph->property("previousRun").toBool()) continue;
+      graph->setVisible(show);
+      if (graph->property("previousLegend").toBool()) {
+        if (show)
+          graph->addToLegend();
+        else
+          graph->removeFromLegend();
+      }
+      changed = true;
+    }
+    if (!changed) continue;
+    plot->rescaleAxes(true);
+    plot->replot(QCustomPlot::rpQueuedReplot);
+  }
 }
 
 void TrainingDashboard::setDataset(std::shared_ptr<const Dataset> dataset) {
@@ -371,6 +489,7 @@ void TrainingDashboard::updateButtons() {
   startButton_->setEnabled(!running && dataset_ != nullptr);
   pauseButton_->setEnabled(running && !paused_ && !cancelling_);
   resumeButton_->setEnabled(running && paused_ && !cancelling_);
+  stepButton_->setEnabled(running && paused_ && held_ && !cancelling_);
   cancelButton_->setEnabled(running && !cancelling_);
   saveButton_->setEnabled(!running && !saving_ && hasSavableModel());
   model_->setEnabled(!running);
@@ -381,6 +500,8 @@ void TrainingDashboard::updateButtons() {
 void TrainingDashboard::start() {
   if (isRunning() || !dataset_) return;
   const TrainingSettings s = settings();
+  keepPreviousRun();  // the run before this one, for comparison
+  hasRun_ = true;
   runningFamily_ = s.family;
   lastFamily_ = s.family;
   lastSettings_ = s;
@@ -390,6 +511,7 @@ void TrainingDashboard::start() {
   stopReason_.clear();
   aisEvery_ = s.aisEveryEpochs;
   paused_ = false;
+  held_ = false;
   cancelling_ = false;
   aisCancel_ = std::make_shared<CancellableObserver>();
   preparePlots(s.family);
@@ -406,7 +528,14 @@ void TrainingDashboard::start() {
   connect(worker_, &TrainingWorker::gpSnapshot, this, &TrainingDashboard::onGpSnapshot);
   connect(worker_, &TrainingWorker::crbmEpoch, this, &TrainingDashboard::onCrbmEpoch);
   connect(worker_, &TrainingWorker::statusMessage, status_, &QLabel::setText);
-  connect(worker_, &TrainingWorker::paused, this, [this] { status_->setText(tr("Paused.")); });
+  connect(worker_, &TrainingWorker::paused, this, [this] {
+    if (!paused_ || cancelling_) return;  // resumed or cancelled since
+    held_ = true;
+    status_->setText(tr("Paused at %1 %2.")
+                         .arg(isGpFamily(runningFamily_) ? tr("iteration") : tr("epoch"))
+                         .arg(progress_->value()));
+    updateButtons();
+  });
   connect(worker_, &TrainingWorker::resumed, this, [this] { status_->setText(tr("Resumed.")); });
   connect(worker_, &TrainingWorker::finished, this, &TrainingDashboard::onFinished);
   thread_->start(QThread::LowPriority);
@@ -428,6 +557,16 @@ void TrainingDashboard::resume() {
   if (!worker_ || !paused_) return;
   worker_->requestResume();
   paused_ = false;
+  held_ = false;
+  updateButtons();
+}
+
+void TrainingDashboard::step() {
+  if (!worker_ || !paused_ || !held_ || cancelling_) return;
+  worker_->requestStep();
+  held_ = false;  // until the worker is held again, after the step
+  status_->setText(isGpFamily(runningFamily_) ? tr("Stepping one iteration…")
+                                              : tr("Stepping one epoch…"));
   updateButtons();
 }
 
@@ -447,7 +586,7 @@ void TrainingDashboard::onGpSnapshot(const GpSnapshot& snapshot) {
   if (bound && !snapshot.newBounds.empty()) {
     int iteration = snapshot.firstBoundIteration;
     for (double value : snapshot.newBounds) bound->addData(iteration++, value);
-    objectivePlot_->rescaleAxes();
+    objectivePlot_->rescaleAxes(true);
     objectivePlot_->replot(QCustomPlot::rpQueuedReplot);
   }
   if (ardBars_ && snapshot.ardWeights.size() > 0) {
@@ -483,7 +622,7 @@ void TrainingDashboard::onCrbmEpoch(const CrbmEpochUpdate& update) {
   objectivePlot_->graph(0)->addData(update.epoch, plottable(update.reconstructionError));
   objectivePlot_->graph(1)->addData(update.epoch, plottable(update.trainFreeEnergy));
   objectivePlot_->graph(2)->addData(update.epoch, plottable(update.heldOutFreeEnergy));
-  objectivePlot_->rescaleAxes();
+  objectivePlot_->rescaleAxes(true);
   objectivePlot_->replot(QCustomPlot::rpQueuedReplot);
   ratePlot_->graph(0)->addData(update.epoch, update.epochsPerSecond);
   ratePlot_->rescaleAxes();
@@ -526,7 +665,7 @@ void TrainingDashboard::startAis(const CrbmEpochUpdate& update) {
     detailPlot_->graph(0)->addData(result.epoch, plottable(result.low));
     detailPlot_->graph(1)->addData(result.epoch, plottable(result.high));
     detailPlot_->graph(2)->addData(result.epoch, result.meanLogLikelihood);
-    detailPlot_->rescaleAxes();
+    detailPlot_->rescaleAxes(true);
     detailPlot_->xAxis->setRange(0, std::max(1.0, detailPlot_->xAxis->range().upper + 1));
     detailPlot_->replot(QCustomPlot::rpQueuedReplot);
     emit aisUpdated(result);
@@ -557,6 +696,7 @@ void TrainingDashboard::onFinished(bool cancelled, const QString& error) {
   worker_ = nullptr;
   thread_ = nullptr;
   paused_ = false;
+  held_ = false;
   cancelling_ = false;
   if (!error.isEmpty())
     status_->setText(tr("Training failed: %1").arg(error));
@@ -586,6 +726,7 @@ bool TrainingDashboard::exportCsv(const QString& path) const {
   for (QCustomPlot* plot : {objectivePlot_, detailPlot_, ratePlot_}) {
     for (int i = 0; i < plot->plottableCount(); ++i) {
       QCPAbstractPlottable* plottableItem = plot->plottable(i);
+      if (!plottableItem->visible()) continue;  // a hidden previous run
       const QString name =
           QString(plottableItem->name()).replace(QLatin1Char(','), QLatin1Char(';'));
       if (auto* graph = qobject_cast<QCPGraph*>(plottableItem)) {

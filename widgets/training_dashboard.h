@@ -3,8 +3,11 @@
 // live plots (bound or reconstruction error and free energies, ARD weights, speed, the CRBM's
 // AIS held-out log-likelihood with its band). Training runs on a worker thread
 // (training_worker.h); only value types come back.
+#include <QColor>
+#include <QVector>
 #include <QWidget>
 #include <memory>
+#include <vector>
 
 #include "widgets/training_types.h"
 
@@ -43,9 +46,21 @@ class TrainingDashboard : public QWidget {
 
   bool isRunning() const { return worker_ != nullptr; }
   bool isPaused() const { return paused_; }
+  // Paused and the worker is held (it has reached its pause point): Step is possible.
+  bool isHeld() const { return held_; }
   bool isAisRunning() const;
 
-  // The plots as one PNG; the curves as CSV (series,x,y[,low,high]). False when writing fails.
+  // A short name of a run's settings for the previous-run legend: "PCD-1" / "CD-3" (CRBM,
+  // with the hidden units and learning rate when they are not the defaults), "VGPDS Q 9 M 100".
+  static QString runLabel(const TrainingSettings& settings);
+  // The previous run's curves are kept (grey, dashed) in the plots of the next run of the
+  // same kind (GP or CRBM); hidden while showPrevious is off.
+  QString previousRunLabel() const { return previousLabel_; }
+  void setShowPrevious(bool show);
+
+  // The plots as one PNG; the curves as CSV (series,x,y), the shown previous run's curves
+  // included under their legend names ("previous PCD-1: reconstruction error").
+  // False when writing fails.
   bool exportPng(const QString& path);
   bool exportCsv(const QString& path) const;
 
@@ -61,6 +76,8 @@ class TrainingDashboard : public QWidget {
   void start();
   void pause();
   void resume();
+  // While held paused: one more iteration (GP) or epoch (CRBM), then paused again.
+  void step();
   void cancel();
 
  signals:
@@ -77,6 +94,9 @@ class TrainingDashboard : public QWidget {
   void buildPlots();
   void preparePlots(ModelFamily family);
   void updateButtons();
+  // Copies the curves of the run that is about to be replaced, to show beside the next one.
+  void keepPreviousRun();
+  void addPreviousGraphs(ModelFamily family);
   void onGpSnapshot(const GpSnapshot& snapshot);
   void onCrbmEpoch(const CrbmEpochUpdate& update);
   void startAis(const CrbmEpochUpdate& update);
@@ -90,6 +110,7 @@ class TrainingDashboard : public QWidget {
   TrainingWorker* worker_ = nullptr;
   QThread* thread_ = nullptr;
   bool paused_ = false;
+  bool held_ = false;
   bool cancelling_ = false;
   ModelFamily runningFamily_ = ModelFamily::Vgpds;
   // The latest run's model and what it was trained with (for Save model...).
@@ -121,7 +142,9 @@ class TrainingDashboard : public QWidget {
   QPushButton* startButton_ = nullptr;
   QPushButton* pauseButton_ = nullptr;
   QPushButton* resumeButton_ = nullptr;
+  QPushButton* stepButton_ = nullptr;
   QPushButton* cancelButton_ = nullptr;
+  QCheckBox* showPrevious_ = nullptr;
   QPushButton* pngButton_ = nullptr;
   QPushButton* csvButton_ = nullptr;
   QPushButton* saveButton_ = nullptr;
@@ -133,6 +156,19 @@ class TrainingDashboard : public QWidget {
   QCustomPlot* detailPlot_ = nullptr;     // GP ARD weights; CRBM AIS estimate
   QCustomPlot* ratePlot_ = nullptr;       // iterations or epochs per second
   QCPBars* ardBars_ = nullptr;
+
+  // The previous run's curves: plot, value axis on the right, series name, points.
+  struct PreviousCurve {
+    QCustomPlot* plot = nullptr;
+    bool rightAxis = false;
+    QString series;
+    QColor colour;
+    QVector<double> keys, values;
+  };
+  std::vector<PreviousCurve> previous_;
+  bool previousGp_ = false;
+  QString previousLabel_;
+  bool hasRun_ = false;  // a run has started since construction
 };
 
 }  // namespace motionlab

@@ -68,11 +68,15 @@ class TrainingWorker::GpObserver : public ProgressObserver {
     } else if (improved) {
       ++iteration_;
       bounds_.push_back(-bestValue);  // fit() minimises the negative bound
-      if (iteration_ % every_ == 0 && static_cast<int>(size) == model_.numParameters())
+      // A step ends here: its iteration gets a snapshot whatever `every` says.
+      const bool due = iteration_ % every_ == 0 || worker_.stepInProgress();
+      if (due && static_cast<int>(size) == model_.numParameters())
         emitSnapshot(Eigen::Map<const Eigen::VectorXd>(best, static_cast<Eigen::Index>(size)));
     }
     const Clock::time_point before = Clock::now();
-    worker_.waitWhilePaused();
+    // A step runs through the line search's other evaluations and stops after the next
+    // improving one (the end of one iteration).
+    worker_.waitWhilePaused(evaluation != 1 && improved);
     pausedSeconds_ += secondsSince(before);  // time held paused does not count in the rate
   }
 
@@ -207,6 +211,7 @@ void TrainingWorker::requestResume() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     pauseRequested_ = false;
+    stepsRequested_ = 0;
   }
   wake_.notify_all();
 }
@@ -217,15 +222,42 @@ void TrainingWorker::requestCancel() {
   wake_.notify_all();
 }
 
-bool TrainingWorker::waitWhilePaused() {
+void TrainingWorker::requestStep() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!pauseRequested_) return;  // running anyway
+    ++stepsRequested_;
+  }
+  wake_.notify_all();
+}
+
+bool TrainingWorker::stepInProgress() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return stepping_;
+}
+
+bool TrainingWorker::waitWhilePaused(bool iterationEnded) {
   std::unique_lock<std::mutex> lock(mutex_);
+  if (stepping_) {
+    if (!iterationEnded) return !cancel_.cancelRequested();  // the step's iteration goes on
+    stepping_ = false;                                       // the step is done
+  }
   if (pauseRequested_ && !cancel_.cancelRequested()) {
     lock.unlock();
     emit paused();
     lock.lock();
-    wake_.wait(lock, [this] { return !pauseRequested_ || cancel_.cancelRequested(); });
+    wake_.wait(lock, [this] {
+      return !pauseRequested_ || stepsRequested_ > 0 || cancel_.cancelRequested();
+    });
+    if (cancel_.cancelRequested()) return false;
+    if (pauseRequested_) {  // woken for a step: one iteration, then paused again
+      --stepsRequested_;
+      stepping_ = true;
+      return true;
+    }
+    stepsRequested_ = 0;
     lock.unlock();
-    if (!cancel_.cancelRequested()) emit resumed();
+    emit resumed();
   }
   return !cancel_.cancelRequested();
 }

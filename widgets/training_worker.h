@@ -30,6 +30,11 @@ class TrainingWorker : public QObject {
   void requestPause();
   void requestResume();
   void requestCancel();
+  // While paused: lets the run go on for exactly one more iteration (GP: up to the next
+  // evaluation that improves on the best point, which ends an iteration, with a live
+  // snapshot of it) or one more epoch (CRBM), after which it is held paused again (and
+  // emits paused() again). Steps asked for before the worker is held are used when it is.
+  void requestStep();
 
  public slots:
   void run();
@@ -46,8 +51,11 @@ class TrainingWorker : public QObject {
  private:
   void runGp(const std::shared_ptr<const TrainingData>& data);
   void runCrbm(const std::shared_ptr<const TrainingData>& data);
-  // Blocks while paused; false once cancelled.
-  bool waitWhilePaused();
+  // Blocks while paused; false once cancelled. iterationEnded: this call follows a complete
+  // iteration or epoch (where a step ends); a step under way runs through the other calls.
+  bool waitWhilePaused(bool iterationEnded = true);
+  // A step was taken and has not reached the end of its iteration yet.
+  bool stepInProgress();
 
   class GpObserver;
   class CrbmObserver;
@@ -58,6 +66,8 @@ class TrainingWorker : public QObject {
   std::mutex mutex_;
   std::condition_variable wake_;
   bool pauseRequested_ = false;
+  int stepsRequested_ = 0;  // steps asked for and not begun
+  bool stepping_ = false;   // a step has begun and its iteration has not ended
 };
 
 }  // namespace motionlab

@@ -1,6 +1,7 @@
 // Tier 2: the training dashboard without GL (QT_QPA_PLATFORM=offscreen): the form, the
 // buttons' states, short real runs of tiny models on a synthetic data set through the worker
 // thread (one fit() per GP run, paused inside it), and saving the trained models.
+#include <qcustomplot.h>
 #include <QApplication>
 #include <QCheckBox>
 #include <QComboBox>
@@ -66,6 +67,47 @@ TrainingSettings tinyGp(int iterations) {
   return s;
 }
 
+TrainingSettings tinyCrbm(int epochs, bool persistent) {
+  TrainingSettings s;
+  s.family = ModelFamily::Crbm;
+  s.order = 2;
+  s.hidden = 12;
+  s.epochs = epochs;
+  s.batchSize = 20;
+  s.learningRate = 1e-2;
+  s.persistent = persistent;
+  s.aisEveryEpochs = 0;
+  return s;
+}
+
+QCPGraph* graphNamed(QCustomPlot* plot, const QString& name) {
+  for (int i = 0; i < plot->graphCount(); ++i)
+    if (plot->graph(i)->name() == name) return plot->graph(i);
+  return nullptr;
+}
+
+// The plot's graphs of the previous run.
+QList<QCPGraph*> previousGraphs(QCustomPlot* plot) {
+  QList<QCPGraph*> graphs;
+  for (int i = 0; i < plot->graphCount(); ++i)
+    if (plot->graph(i)->name().startsWith("previous ")) graphs << plot->graph(i);
+  return graphs;
+}
+
+bool inLegend(QCustomPlot* plot, QCPGraph* graph) {
+  for (int i = 0; i < plot->legend->itemCount(); ++i) {
+    auto* item = qobject_cast<QCPPlottableLegendItem*>(plot->legend->item(i));
+    if (item && item->plottable() == graph) return true;
+  }
+  return false;
+}
+
+QString readAll(const QString& path) {
+  QFile file(path);
+  if (!file.open(QIODevice::ReadOnly)) return {};
+  return QString::fromUtf8(file.readAll());
+}
+
 }  // namespace
 
 class TestTrainingDashboard : public QObject {
@@ -77,6 +119,9 @@ class TestTrainingDashboard : public QObject {
   void gpRunsAFewIterationsAndExports();
   void pauseHoldsAndResumeContinues();
   void crbmRunsEpochsWithAis();
+  void stepAdvancesOneEpochThenHolds();
+  void stepAdvancesOneGpIterationThenHolds();
+  void previousRunStaysForComparison();
   void savesTheTrainedModels();
 };
 
@@ -282,6 +327,187 @@ void TestTrainingDashboard::crbmRunsEpochsWithAis() {
   QVERIFY(std::isfinite(estimate.meanLogLikelihood));
   QVERIFY(estimate.high >= estimate.meanLogLikelihood - 1e-9);
   QTRY_VERIFY_WITH_TIMEOUT(!dashboard.isAisRunning(), 15000);
+}
+
+// Pause, then Step: exactly one more epoch arrives (with its usual update) and the run stays
+// held; Resume then runs the rest, every epoch once.
+void TestTrainingDashboard::stepAdvancesOneEpochThenHolds() {
+  TrainingDashboard dashboard;
+  dashboard.setDataset(syntheticDataset());
+  dashboard.setSettings(tinyCrbm(20, true));
+  QPushButton* step = button(dashboard, "stepButton");
+  QVERIFY(step);
+  QVERIFY(!step->isEnabled());  // nothing runs
+  QSignalSpy epochs(&dashboard, &TrainingDashboard::crbmEpoch);
+  QSignalSpy finished(&dashboard, &TrainingDashboard::trainingFinished);
+  dashboard.start();
+  QVERIFY(!step->isEnabled());  // running, not paused
+  // Paused at once: the worker holds before its first epoch (or after an early one).
+  QTest::mouseClick(button(dashboard, "pauseButton"), Qt::LeftButton);
+  QTRY_VERIFY_WITH_TIMEOUT(step->isEnabled(), 10000);  // held
+  QVERIFY(dashboard.isHeld());
+  const int held = epochs.count();
+  QVERIFY(held < 20);
+  QTest::qWait(300);
+  QCOMPARE(epochs.count(), held);
+  for (int k = 1; k <= 2; ++k) {
+    QTest::mouseClick(step, Qt::LeftButton);
+    QVERIFY(!step->isEnabled());  // until the worker holds again
+    QTRY_VERIFY_WITH_TIMEOUT(step->isEnabled(), 10000);
+    QCOMPARE(epochs.count(), held + k);
+    const auto update = epochs.last().at(0).value<motionlab::CrbmEpochUpdate>();
+    QCOMPARE(update.epoch, held + k);
+    QVERIFY(std::isfinite(update.reconstructionError));
+    QVERIFY(update.model);
+    // ... and no more: still paused.
+    QTest::qWait(500);
+    QCOMPARE(epochs.count(), held + k);
+    QVERIFY(dashboard.isPaused());
+    QVERIFY(button(dashboard, "resumeButton")->isEnabled());
+    QCOMPARE(finished.count(), 0);
+  }
+  // The epoch plot got the stepped epochs.
+  auto* plot = dashboard.findChild<QCustomPlot*>("objectivePlot");
+  QCOMPARE(graphNamed(plot, "reconstruction error")->dataCount(), held + 2);
+  QTest::mouseClick(button(dashboard, "resumeButton"), Qt::LeftButton);
+  QVERIFY(!step->isEnabled());
+  QVERIFY(finished.wait(15000));
+  QCOMPARE(finished.first().at(0).toBool(), false);
+  QVERIFY(finished.first().at(1).toString().isEmpty());
+  QCOMPARE(epochs.count(), 20);
+  for (int i = 0; i < epochs.count(); ++i)
+    QCOMPARE(epochs.at(i).at(0).value<motionlab::CrbmEpochUpdate>().epoch, i + 1);
+  QVERIFY(!step->isEnabled());
+}
+
+// The same for a GP fit: one Step is one more iteration inside the one fit() call, with a
+// live snapshot of it even between the scheduled ones (every 5 iterations here).
+void TestTrainingDashboard::stepAdvancesOneGpIterationThenHolds() {
+  TrainingDashboard dashboard;
+  dashboard.setDataset(syntheticDataset());
+  TrainingSettings s = tinyGp(12);
+  s.snapshotEvery = 5;
+  dashboard.setSettings(s);
+  QPushButton* step = button(dashboard, "stepButton");
+  QSignalSpy snapshots(&dashboard, &TrainingDashboard::gpSnapshot);
+  QSignalSpy finished(&dashboard, &TrainingDashboard::trainingFinished);
+  dashboard.start();
+  dashboard.pause();  // held before fit() starts, after the initial snapshot
+  QTRY_VERIFY_WITH_TIMEOUT(step->isEnabled(), 10000);
+  QCOMPARE(snapshots.count(), 1);
+  QCOMPARE(snapshots.last().at(0).value<motionlab::GpSnapshot>().iteration, 0);
+  for (int k = 1; k <= 2; ++k) {
+    QTest::mouseClick(step, Qt::LeftButton);
+    QTRY_VERIFY_WITH_TIMEOUT(step->isEnabled(), 10000);
+    QCOMPARE(snapshots.count(), 1 + k);
+    const auto snapshot = snapshots.last().at(0).value<motionlab::GpSnapshot>();
+    QCOMPARE(snapshot.iteration, k);
+    QCOMPARE(static_cast<int>(snapshot.newBounds.size()), 1);  // the bound of iteration k
+    QCOMPARE(snapshot.firstBoundIteration, k);
+    QVERIFY(!snapshot.final);
+    QVERIFY(snapshot.model);
+    QTest::qWait(500);
+    QCOMPARE(snapshots.count(), 1 + k);
+    QVERIFY(dashboard.isPaused());
+  }
+  QTest::mouseClick(button(dashboard, "resumeButton"), Qt::LeftButton);
+  QVERIFY(finished.wait(15000));
+  QCOMPARE(finished.first().at(0).toBool(), false);
+  const auto last = snapshots.last().at(0).value<motionlab::GpSnapshot>();
+  QVERIFY(last.final);
+  QCOMPARE(last.iteration, 12);
+  QVERIFY(last.optimiserRuns <= 2);  // stepping did not restart the optimiser
+  // Scheduled snapshots after the steps: iterations 5 and 10, then the final one.
+  QCOMPARE(snapshots.at(3).at(0).value<motionlab::GpSnapshot>().iteration, 5);
+  QCOMPARE(snapshots.at(4).at(0).value<motionlab::GpSnapshot>().iteration, 10);
+  QCOMPARE(snapshots.count(), 6);
+}
+
+// A new run keeps the previous run's curves (grey, dashed, named by its settings) beside its
+// own; the checkbox hides them; CSV export carries them while shown.
+void TestTrainingDashboard::previousRunStaysForComparison() {
+  TrainingDashboard dashboard;
+  dashboard.setDataset(syntheticDataset());
+  auto* plot = dashboard.findChild<QCustomPlot*>("objectivePlot");
+  QVERIFY(plot);
+  QSignalSpy finished(&dashboard, &TrainingDashboard::trainingFinished);
+  dashboard.setSettings(tinyCrbm(5, false));  // CD-1
+  dashboard.start();
+  QVERIFY(finished.wait(15000));
+  QVERIFY(previousGraphs(plot).isEmpty());  // a first run has none
+  QCOMPARE(graphNamed(plot, "reconstruction error")->dataCount(), 5);
+
+  dashboard.setSettings(tinyCrbm(3, true));  // PCD-1
+  finished.clear();
+  dashboard.start();
+  const QString label = dashboard.previousRunLabel();
+  QVERIFY2(label.startsWith("CD-1"), qPrintable(label));
+  QCPGraph* previous = graphNamed(plot, "previous " + label + ": reconstruction error");
+  QVERIFY(previous);
+  QCOMPARE(previous->dataCount(), 5);
+  QVERIFY(previous->visible());
+  QVERIFY(previous->pen().style() == Qt::DashLine);
+  QVERIFY(inLegend(plot, previous));
+  QCPGraph* freeEnergy = graphNamed(plot, "previous " + label + ": train free energy");
+  QVERIFY(freeEnergy);
+  QCOMPARE(freeEnergy->dataCount(), 5);
+  QVERIFY(freeEnergy->valueAxis() == plot->yAxis2);
+  QVERIFY(finished.wait(15000));
+  QCOMPARE(graphNamed(plot, "reconstruction error")->dataCount(), 3);
+  QCOMPARE(previous->dataCount(), 5);  // untouched by the new run
+  QCOMPARE(previousGraphs(plot).size(), 3);
+
+  QTemporaryDir dir;
+  QVERIFY(dir.isValid());
+  const QString csv = dir.filePath("curves.csv");
+  QVERIFY(dashboard.exportCsv(csv));
+  QString text = readAll(csv);
+  QString csvName = QString(previous->name()).replace(',', ';');
+  QCOMPARE(text.count("\n" + csvName + ","), 5);
+  QCOMPARE(text.count("\nreconstruction error,"), 3);
+  // Hidden: not drawn, not in the legend, not exported.
+  auto* show = dashboard.findChild<QCheckBox*>("showPreviousCheck");
+  QVERIFY(show && show->isChecked());
+  show->setChecked(false);
+  QVERIFY(!previous->visible());
+  QVERIFY(!inLegend(plot, previous));
+  QVERIFY(dashboard.exportCsv(csv));
+  text = readAll(csv);
+  QVERIFY(!text.contains("previous "));
+  QCOMPARE(text.count("\nreconstruction error,"), 3);
+  show->setChecked(true);
+  QVERIFY(previous->visible());
+  QVERIFY(inLegend(plot, previous));
+
+  // The next run compares with the PCD run; its older CD-1 curves are gone.
+  dashboard.setSettings(tinyCrbm(2, false));
+  finished.clear();
+  dashboard.start();
+  QVERIFY2(dashboard.previousRunLabel().startsWith("PCD-1"),
+           qPrintable(dashboard.previousRunLabel()));
+  QCOMPARE(previousGraphs(plot).size(), 3);
+  QCPGraph* pcd =
+      graphNamed(plot, "previous " + dashboard.previousRunLabel() + ": reconstruction error");
+  QVERIFY(pcd);
+  QCOMPARE(pcd->dataCount(), 3);
+  QVERIFY(finished.wait(15000));
+
+  // A GP run does not show CRBM curves; the next GP run shows the GP run's bound.
+  dashboard.setSettings(tinyGp(4));
+  finished.clear();
+  dashboard.start();
+  QVERIFY(previousGraphs(plot).isEmpty());
+  QVERIFY(finished.wait(15000));
+  TrainingSettings gp = tinyGp(3);
+  gp.latentDim = 3;
+  dashboard.setSettings(gp);
+  finished.clear();
+  dashboard.start();
+  QCOMPARE(dashboard.previousRunLabel(), QStringLiteral("VGPDS Q 2 M 8"));
+  QCPGraph* bound = graphNamed(plot, "previous VGPDS Q 2 M 8: bound");
+  QVERIFY(bound);
+  QCOMPARE(bound->dataCount(), 5);  // iterations 0..4
+  QVERIFY(finished.wait(15000));
 }
 
 void TestTrainingDashboard::savesTheTrainedModels() {
