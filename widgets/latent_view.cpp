@@ -222,7 +222,29 @@ void LatentView::setColouring(Colouring colouring) {
   requestRender();
 }
 
+QColor LatentView::timeColour(double t) {
+  // Five stops of matplotlib's viridis, linearly interpolated.
+  static const std::array<std::array<double, 3>, 5> kStops = {
+      {{68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}}};
+  const double x = std::clamp(std::isfinite(t) ? t : 0.0, 0.0, 1.0) * (kStops.size() - 1);
+  const std::size_t i = std::min(static_cast<std::size_t>(x), kStops.size() - 2);
+  const double u = x - static_cast<double>(i);
+  std::array<int, 3> rgb{};
+  for (std::size_t c = 0; c < 3; ++c)
+    rgb[c] = static_cast<int>(std::lround((1.0 - u) * kStops[i][c] + u * kStops[i + 1][c]));
+  return QColor(rgb[0], rgb[1], rgb[2]);
+}
+
+QColor LatentView::pointColour(int sequence, int frame) const {
+  if (colouring_ != Colouring::ByTime) return pointColour(sequence);
+  const int n = sequence >= 0 && sequence < static_cast<int>(ranges_.size())
+                    ? ranges_[static_cast<std::size_t>(sequence)].size()
+                    : 1;
+  return timeColour(n > 1 ? static_cast<double>(frame) / (n - 1) : 0.0);
+}
+
 QColor LatentView::pointColour(int sequence) const {
+  if (colouring_ == Colouring::ByTime) return QColor(150, 150, 150);
   if (colouring_ == Colouring::ByLabel) {
     const std::string& label =
         sequence >= 0 && sequence < static_cast<int>(labels_.size()) ? labels_[sequence] : "";
@@ -260,10 +282,19 @@ void LatentView::rebuildTopology() {
                                   static_cast<unsigned char>(c.green()),
                                   static_cast<unsigned char>(c.blue())};
     const int first = std::clamp(range.start, 0, n), last = std::clamp(range.end, first, n);
+    const bool byTime = colouring_ == Colouring::ByTime;
     s.lineCells->InsertNextCell(last - first);
     for (int r = first; r < last; ++r) {
       s.lineCells->InsertCellPoint(r);
-      s.colour->SetTypedTuple(r, rgb);
+      if (byTime) {
+        const QColor t = pointColour(static_cast<int>(q), r - range.start);
+        const unsigned char frameRgb[3] = {static_cast<unsigned char>(t.red()),
+                                           static_cast<unsigned char>(t.green()),
+                                           static_cast<unsigned char>(t.blue())};
+        s.colour->SetTypedTuple(r, frameRgb);
+      } else {
+        s.colour->SetTypedTuple(r, rgb);
+      }
     }
     // 60% of the colour on white: what an alpha of 0.6 gave on the light background.
     const unsigned char pale[3] = {static_cast<unsigned char>(0.6 * rgb[0] + 102),
@@ -492,9 +523,14 @@ LatentPanel::LatentPanel(QWidget* parent) : QWidget(parent) {
   colouring_->setObjectName("colouringCombo");
   colouring_->addItem(tr("by sequence"));
   colouring_->addItem(tr("by label"));
+  colouring_->addItem(tr("by time"));
+  colouring_->setToolTip(
+      tr("By time: each frame's place in its sequence, from the first (dark purple) to the "
+         "last (yellow)"));
   connect(colouring_, &QComboBox::currentIndexChanged, this, [this](int index) {
-    view_->setColouring(index == 1 ? LatentView::Colouring::ByLabel
-                                   : LatentView::Colouring::BySequence);
+    view_->setColouring(index == 1   ? LatentView::Colouring::ByLabel
+                        : index == 2 ? LatentView::Colouring::ByTime
+                                     : LatentView::Colouring::BySequence);
   });
   auto* frame = new QPushButton(tr("Frame"));
   connect(frame, &QPushButton::clicked, view_, &LatentView::resetCamera);

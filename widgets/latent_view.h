@@ -1,10 +1,11 @@
 #pragma once
 // The latent space of a GP model: the latent means of the training frames as sphere-shaded
 // splats (vtkPointGaussianMapper; radius from the posterior variance) joined by one polyline
-// per sequence, in three selectable latent dimensions, coloured by sequence or by label
-// (walk / jog). Clicking a point emits (sequence, frame). One VTK pipeline lives as long as
-// the view; new data refill its arrays. LatentPanel adds the dimension and colour controls
-// and coalesces live snapshots (only the newest pending one is drawn).
+// per sequence, in three selectable latent dimensions, coloured by sequence, by label
+// (walk / jog) or by time (the frame's place in its sequence through a viridis-like ramp). Clicking
+// a point emits (sequence, frame). One VTK pipeline lives as long as the view; new data refill its
+// arrays. LatentPanel adds the dimension and colour controls and coalesces live snapshots (only the
+// newest pending one is drawn).
 #include <Eigen/Core>
 #include <QWidget>
 #include <array>
@@ -30,7 +31,9 @@ class LatentView : public VtkViewWidget {
   Q_OBJECT
 
  public:
-  enum class Colouring { BySequence, ByLabel };
+  // ByTime: frame f of a sequence of n frames gets timeColour(f / (n - 1)); its polyline is
+  // neutral grey.
+  enum class Colouring { BySequence, ByLabel, ByTime };
 
   explicit LatentView(QWidget* parent = nullptr);
   ~LatentView() override;
@@ -54,7 +57,12 @@ class LatentView : public VtkViewWidget {
 
   void setColouring(Colouring colouring);
   Colouring colouring() const { return colouring_; }
+  // A sequence's colour (BySequence / ByLabel; ByTime: the colour of its polyline).
   QColor pointColour(int sequence) const;
+  // The colour of one frame's point under the current colouring.
+  QColor pointColour(int sequence, int frame) const;
+  // The time ramp at t in [0, 1] (clamped): dark purple, blue, teal, green, yellow (viridis).
+  static QColor timeColour(double t);
 
   // Marks one frame (a larger dark sphere); sequence < 0 removes the mark. Moves only the
   // mark: cheap enough for every frame of playback.

@@ -59,6 +59,31 @@ QPoint devicePoint(const LatentView& view, const QPointF& p) {
   return QPoint(qRound(p.x() * r), qRound(p.y() * r));
 }
 
+// The mean colour of the 3 x 3 pixels at the centre of a frame's disc.
+QColor discColour(const QImage& image, const LatentView& view, int sequence, int frame) {
+  const QPoint c = devicePoint(view, view.displayPosition(sequence, frame));
+  int r = 0, g = 0, b = 0, n = 0;
+  for (int y = c.y() - 1; y <= c.y() + 1; ++y)
+    for (int x = c.x() - 1; x <= c.x() + 1; ++x)
+      if (image.rect().contains(x, y)) {
+        const QRgb p = image.pixel(x, y);
+        r += qRed(p);
+        g += qGreen(p);
+        b += qBlue(p);
+        ++n;
+      }
+  return n > 0 ? QColor(r / n, g / n, b / n) : QColor();
+}
+
+int colourDistance(const QColor& a, const QColor& b) {
+  return std::abs(a.red() - b.red()) + std::abs(a.green() - b.green()) +
+         std::abs(a.blue() - b.blue());
+}
+
+QString describe(const QColor& c) {
+  return QString("(%1, %2, %3)").arg(c.red()).arg(c.green()).arg(c.blue());
+}
+
 }  // namespace
 
 class TestLatentView : public QObject {
@@ -71,6 +96,7 @@ class TestLatentView : public QObject {
   void clickPicksTheNearestPoint();
   void dragRotatesTheCamera();
   void dimensionsAndColouringChangeThePicture();
+  void colouringByTimeRunsAlongEachSequence();
   void panelFollowsArdWeights();
 };
 
@@ -206,6 +232,52 @@ void TestLatentView::dimensionsAndColouringChangeThePicture() {
   const QPointF a = view.displayPosition(0, 0), b = view.displayPosition(1, 0);
   QVERIFY(std::abs(a.x() - b.x()) < 3);   // same value in dim 2
   QVERIFY(std::abs(a.y() - b.y()) > 50);  // 0 vs 1 in dim 3
+}
+
+// By time the first and last frames of a sequence differ (dark purple vs yellow) and frames at
+// the same time in two sequences agree; by sequence a whole sequence has one colour.
+void TestLatentView::colouringByTimeRunsAlongEachSequence() {
+  LatentView view;
+  view.resize(400, 400);
+  Eigen::MatrixXd means, variances;
+  circles(means, variances);
+  variances.setConstant(0.01);  // the largest discs: several pixels to sample
+  view.setLatent(means, variances, {{0, 30}, {30, 60}}, {"walk", "jog"});
+  view.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&view));
+  const QImage bySequence = grab(view);
+  const QColor first = discColour(bySequence, view, 0, 0),
+               last = discColour(bySequence, view, 0, 29);
+  QVERIFY2(colourDistance(first, last) < 40, qPrintable(describe(first) + " vs " + describe(last)));
+  QVERIFY2(isBlue(first.rgb()), qPrintable(describe(first)));
+
+  view.setColouring(LatentView::Colouring::ByTime);
+  QCOMPARE(view.pointColour(0, 0), LatentView::timeColour(0.0));
+  QCOMPARE(view.pointColour(1, 29), LatentView::timeColour(1.0));
+  const QImage byTime = grab(view);
+  QVERIFY(byTime != bySequence);
+  const QColor start = discColour(byTime, view, 0, 0), end = discColour(byTime, view, 0, 29);
+  const QColor middle = discColour(byTime, view, 0, 15);
+  QVERIFY2(colourDistance(start, end) > 200, qPrintable(describe(start) + " vs " + describe(end)));
+  // Dark purple at the start, yellow at the end, in between (teal) half-way.
+  QVERIFY2(start.blue() > start.green() + 30 && start.value() < 140, qPrintable(describe(start)));
+  QVERIFY2(end.red() > 150 && end.green() > 150 && end.blue() < 110, qPrintable(describe(end)));
+  QVERIFY2(colourDistance(middle, start) > 80 && colourDistance(middle, end) > 80,
+           qPrintable(describe(middle)));
+  // Time, not sequence: the inner circle's first and last frames match the outer one's.
+  QVERIFY2(colourDistance(discColour(byTime, view, 1, 0), start) < 40,
+           qPrintable(describe(discColour(byTime, view, 1, 0))));
+  QVERIFY2(colourDistance(discColour(byTime, view, 1, 29), end) < 40,
+           qPrintable(describe(discColour(byTime, view, 1, 29))));
+  // The panel's colour box offers it.
+  motionlab::LatentPanel panel;
+  auto* box = panel.findChild<QComboBox*>("colouringCombo");
+  QVERIFY(box);
+  QCOMPARE(box->count(), 3);
+  box->setCurrentIndex(2);
+  QCOMPARE(panel.view()->colouring(), LatentView::Colouring::ByTime);
+  box->setCurrentIndex(0);
+  QCOMPARE(panel.view()->colouring(), LatentView::Colouring::BySequence);
 }
 
 void TestLatentView::panelFollowsArdWeights() {
