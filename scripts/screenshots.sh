@@ -18,8 +18,9 @@ shoot() {
 # The browser's channel plot marks the shown frame (45 of 35_01) with a vertical line.
 shoot --frame 45 --screenshot docs/screenshots/main_window.png
 echo "screenshots: wrote docs/screenshots/main_window.png"
-# The dashboard mid-run: a CRBM on CMU-35 after 30 epochs (AIS estimates every 10 epochs).
-shoot --train crbm --epochs 200 --screenshot-after 30 \
+# The dashboard mid-run: a CRBM (PCD-1) on CMU-35 after 30 epochs (AIS estimates every 10
+# epochs), beside the grey, dashed curves of a 30-epoch CD-1 run trained just before it.
+shoot --train crbm --compare-cd 30 --epochs 200 --screenshot-after 30 \
   --screenshot docs/screenshots/training_dashboard.png
 echo "screenshots: wrote docs/screenshots/training_dashboard.png"
 # The latent space after a short VGPDS fit (8 sequences, 40 iterations; seconds).

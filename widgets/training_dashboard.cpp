@@ -55,6 +55,12 @@ void stylePlot(QCustomPlot* plot, const QString& title) {
   auto* heading = new QCPTextElement(plot, title, QFont(plot->font().family(), 9, QFont::Bold));
   plot->plotLayout()->addElement(0, 0, heading);
   plot->legend->setFont(QFont(plot->font().family(), 8));
+  // Compact and translucent: the plots are small and the legend sits on the curves.
+  plot->legend->setIconSize(16, 8);
+  plot->legend->setRowSpacing(-2);
+  plot->legend->setMargins(QMargins(4, 2, 4, 2));
+  plot->legend->setBrush(QColor(255, 255, 255, 170));
+  plot->legend->setBorderPen(QPen(QColor(180, 180, 180)));
   plot->axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignTop | Qt::AlignRight);
   plot->setInteractions(QCP::iRangeDrag | QCP::iRangeZoom);
 }
@@ -324,7 +330,10 @@ void TrainingDashboard::preparePlots(ModelFamily family) {
     QCPGraph* high = addGraph(detailPlot_, tr("AIS high"), QColor(148, 103, 189, 120));
     high->setBrush(QColor(148, 103, 189, 60));
     high->setChannelFillGraph(low);
+    low->removeFromLegend();  // the band's edges: the mean's entry names the band
+    high->removeFromLegend();
     QCPGraph* mean = addGraph(detailPlot_, tr("AIS mean"), QColor(148, 103, 189));
+    detailPlot_->legend->setVisible(true);
     mean->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssDisc, 6));
     setTitle(ratePlot_, tr("Epochs per second"));
     ratePlot_->xAxis->setLabel(tr("epoch"));
@@ -513,6 +522,9 @@ void TrainingDashboard::start() {
   paused_ = false;
   held_ = false;
   cancelling_ = false;
+  // An estimate still running for the previous run is dropped: its result would land in
+  // this run's curves.
+  if (aisCancel_) aisCancel_->requestCancel();
   aisCancel_ = std::make_shared<CancellableObserver>();
   preparePlots(s.family);
   progress_->setRange(0, isGpFamily(s.family) ? s.iterations : s.epochs);
@@ -657,11 +669,12 @@ void TrainingDashboard::startAis(const CrbmEpochUpdate& update) {
   std::shared_ptr<CancellableObserver> cancel = aisCancel_;
   const int epoch = update.epoch;
   auto* watcher = new QFutureWatcher<AisUpdate>(this);
-  connect(watcher, &QFutureWatcher<AisUpdate>::finished, this, [this, watcher] {
+  connect(watcher, &QFutureWatcher<AisUpdate>::finished, this, [this, watcher, cancel] {
     const AisUpdate result = watcher->result();
     watcher->deleteLater();
     --aisRunning_;
     if (!std::isfinite(result.meanLogLikelihood)) return;  // cancelled
+    if (cancel != aisCancel_) return;                      // of an earlier run
     detailPlot_->graph(0)->addData(result.epoch, plottable(result.low));
     detailPlot_->graph(1)->addData(result.epoch, plottable(result.high));
     detailPlot_->graph(2)->addData(result.epoch, result.meanLogLikelihood);

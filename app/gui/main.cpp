@@ -151,8 +151,14 @@ int main(int argc, char* argv[]) {
       QStringLiteral("With --measure-latency: press Start <ms> after the data set is shown "
                      "(default 1000; 0: at once, while the window still draws the data set)."),
       QStringLiteral("ms"));
+  const QCommandLineOption compareOption(
+      QStringLiteral("compare-cd"),
+      QStringLiteral("With --train crbm: first train <n> epochs with CD-1 (no persistent chains), "
+                     "then the run asked for, whose plots then show the CD-1 run as the previous "
+                     "run (screenshots)."),
+      QStringLiteral("n"));
   parser.addOptions({screenshotOption, trainOption, iterationsOption, epochsOption, sequencesOption,
-                     afterOption, latencyOption, frameOption, delayOption});
+                     afterOption, latencyOption, frameOption, delayOption, compareOption});
   parser.process(app);
   const QString screenshot = parser.value(screenshotOption);
   const double latencySeconds = parser.value(latencyOption).toDouble();
@@ -169,6 +175,14 @@ int main(int argc, char* argv[]) {
   if (parser.isSet(iterationsOption)) settings.iterations = parser.value(iterationsOption).toInt();
   if (parser.isSet(epochsOption)) settings.epochs = parser.value(epochsOption).toInt();
   if (parser.isSet(sequencesOption)) settings.maxSequences = parser.value(sequencesOption).toInt();
+  const int compareEpochs = parser.value(compareOption).toInt();
+  bool comparing = compareEpochs > 0;
+  if (comparing &&
+      (!train || settings.family != motionlab::ModelFamily::Crbm || latencySeconds > 0)) {
+    std::fprintf(stderr,
+                 "motionlab: --compare-cd needs --train crbm (without --measure-latency)\n");
+    return 2;
+  }
   if (latencySeconds > 0 && !train) {
     std::fprintf(stderr, "motionlab: --measure-latency needs --train\n");
     return 2;
@@ -204,6 +218,7 @@ int main(int argc, char* argv[]) {
   auto* probe = new LatencyProbe(&app);
   if (train) {
     auto onUpdate = [&] {
+      if (comparing) return;  // the CD-1 run before the one asked for
       ++updates;
       if (!screenshot.isEmpty() && screenshotAfter > 0 && updates == screenshotAfter)
         saveAndExit(0);
@@ -217,6 +232,14 @@ int main(int argc, char* argv[]) {
                        if (!error.isEmpty())
                          std::fprintf(stderr, "motionlab: training failed: %s\n",
                                       qUtf8Printable(error));
+                       if (comparing && error.isEmpty()) {
+                         comparing = false;  // now the run asked for
+                         QTimer::singleShot(0, &app, [&] {
+                           dashboard->setSettings(settings);
+                           dashboard->start();
+                         });
+                         return;
+                       }
                        if (!screenshot.isEmpty() && screenshotAfter <= 0)
                          saveAndExit(error.isEmpty() ? 0 : 1);
                      });
@@ -231,7 +254,15 @@ int main(int argc, char* argv[]) {
       if (!screenshot.isEmpty()) saveAndExit(succeeded ? 0 : 1);
       return;
     }
-    dashboard->setSettings(settings);
+    if (comparing) {
+      motionlab::TrainingSettings first = settings;
+      first.persistent = false;
+      first.cdSteps = 1;
+      first.epochs = compareEpochs;
+      dashboard->setSettings(first);
+    } else {
+      dashboard->setSettings(settings);
+    }
     if (latencySeconds <= 0) {
       dashboard->start();
       return;
