@@ -526,6 +526,7 @@ void TrainingDashboard::start() {
   // this run's curves.
   if (aisCancel_) aisCancel_->requestCancel();
   aisCancel_ = std::make_shared<CancellableObserver>();
+  aisRunning_ = 0;  // counts this run's estimates only: a dropped one does not hold up the next
   preparePlots(s.family);
   progress_->setRange(0, isGpFamily(s.family) ? s.iterations : s.epochs);
   progress_->setValue(0);
@@ -672,9 +673,9 @@ void TrainingDashboard::startAis(const CrbmEpochUpdate& update) {
   connect(watcher, &QFutureWatcher<AisUpdate>::finished, this, [this, watcher, cancel] {
     const AisUpdate result = watcher->result();
     watcher->deleteLater();
+    if (cancel != aisCancel_) return;  // of an earlier run, dropped
     --aisRunning_;
     if (!std::isfinite(result.meanLogLikelihood)) return;  // cancelled
-    if (cancel != aisCancel_) return;                      // of an earlier run
     detailPlot_->graph(0)->addData(result.epoch, plottable(result.low));
     detailPlot_->graph(1)->addData(result.epoch, plottable(result.high));
     detailPlot_->graph(2)->addData(result.epoch, result.meanLogLikelihood);

@@ -48,6 +48,8 @@ class TrainingDashboard : public QWidget {
   bool isPaused() const { return paused_; }
   // Paused and the worker is held (it has reached its pause point): Step is possible.
   bool isHeld() const { return held_; }
+  // An AIS estimate of the latest run is under way (those of earlier runs are cancelled and
+  // dropped when a run starts).
   bool isAisRunning() const;
 
   // A short name of a run's settings for the previous-run legend: "PCD-1" / "CD-3" (CRBM,

@@ -122,6 +122,7 @@ class TestTrainingDashboard : public QObject {
   void stepAdvancesOneEpochThenHolds();
   void stepAdvancesOneGpIterationThenHolds();
   void previousRunStaysForComparison();
+  void aisOfThePreviousRunIsDropped();
   void savesTheTrainedModels();
 };
 
@@ -508,6 +509,42 @@ void TestTrainingDashboard::previousRunStaysForComparison() {
   QVERIFY(bound);
   QCOMPARE(bound->dataCount(), 5);  // iterations 0..4
   QVERIFY(finished.wait(15000));
+}
+
+// A slow AIS estimate still running when the next run starts is cancelled: it neither lands
+// in the new run's curve nor holds up the new run's own estimate.
+void TestTrainingDashboard::aisOfThePreviousRunIsDropped() {
+  TrainingDashboard dashboard;
+  dashboard.setDataset(syntheticDataset());
+  auto* detail = dashboard.findChild<QCustomPlot*>("detailPlot");
+  QSignalSpy finished(&dashboard, &TrainingDashboard::trainingFinished);
+  QSignalSpy ais(&dashboard, &TrainingDashboard::aisUpdated);
+  TrainingSettings slow = tinyCrbm(1, true);
+  slow.aisEveryEpochs = 1;
+  slow.aisChains = 64;
+  slow.aisTransitions = 200000;  // many seconds
+  dashboard.setSettings(slow);
+  dashboard.start();
+  QVERIFY(finished.wait(15000));
+  QVERIFY(dashboard.isAisRunning());  // epoch 1's estimate
+  TrainingSettings quick = tinyCrbm(2, true);
+  quick.aisEveryEpochs = 2;
+  quick.aisChains = 8;
+  quick.aisTransitions = 50;
+  dashboard.setSettings(quick);
+  finished.clear();
+  dashboard.start();
+  QVERIFY(!dashboard.isAisRunning());
+  QVERIFY(finished.wait(15000));
+  QTRY_VERIFY_WITH_TIMEOUT(ais.count() >= 1, 15000);
+  QTest::qWait(1000);
+  QCOMPARE(ais.count(), 1);
+  QCOMPARE(ais.first().at(0).value<motionlab::AisUpdate>().epoch, 2);
+  QCPGraph* mean = graphNamed(detail, "AIS mean");
+  QVERIFY(mean);
+  QCOMPARE(mean->dataCount(), 1);
+  QCOMPARE(mean->data()->constBegin()->key, 2.0);
+  QVERIFY(!dashboard.isAisRunning());
 }
 
 void TestTrainingDashboard::savesTheTrainedModels() {
