@@ -11,8 +11,11 @@
 #include "core/progress.h"
 #include "io/crbm_file.h"
 #include "io/parse_error.h"
+#include "test_support.h"
 
 using namespace motionlab;
+
+using motionlab::test_support::expectInvalid;
 
 namespace {
 
@@ -87,16 +90,6 @@ class Recorder : public ProgressObserver {
  private:
   int cancelAfter_;
 };
-
-template <typename F>
-void expectInvalid(F&& f, const std::string& fragment) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception, expected one mentioning '" << fragment << "'";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
-  }
-}
 
 }  // namespace
 

@@ -7,8 +7,11 @@
 
 #include "core/crbm.h"
 #include "core/crbm_quality.h"
+#include "test_support.h"
 
 using namespace motionlab;
+
+using motionlab::test_support::expectInvalid;
 
 namespace {
 
@@ -52,16 +55,6 @@ struct KnownVar2 {
     return out;
   }
 };
-
-template <typename F>
-void expectInvalid(F&& f, const std::string& fragment) {
-  try {
-    f();
-    ADD_FAILURE() << "no exception, expected one mentioning '" << fragment << "'";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
-  }
-}
 
 }  // namespace
 

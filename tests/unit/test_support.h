@@ -1,10 +1,25 @@
 #pragma once
-// Helpers shared by the unit tests: where the fixtures are, and temporary files that clean up.
+// Helpers shared by the unit tests: where the fixtures are, temporary files that clean up, and
+// a check that a call is refused with a given message.
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <random>
+#include <stdexcept>
 #include <string>
 
 namespace motionlab::test_support {
+
+// f() must throw std::invalid_argument whose message contains `fragment`.
+template <typename F>
+void expectInvalid(F&& f, const std::string& fragment) {
+  try {
+    f();
+    ADD_FAILURE() << "no exception, expected one mentioning '" << fragment << "'";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+  }
+}
 
 inline std::string testData(const std::string& relative) {
   return std::string(MOTIONLAB_TEST_DATA_DIR) + "/" + relative;
