@@ -71,4 +71,11 @@ void writeCmu35Motion(const std::string& path, const Cmu35Benchmark& benchmark,
   }
 }
 
+void writeCmu35BlockPrediction(const std::string& path, const Cmu35Gplvm59& rows,
+                               const std::vector<int>& columns, const Eigen::MatrixXd& predicted) {
+  std::vector<std::string> names;
+  for (int column : columns) names.push_back(rows.columnNames.at(static_cast<size_t>(column)));
+  writeCsvFile(path, names, predicted);
+}
+
 }  // namespace motionlab

@@ -3,6 +3,7 @@
 // reconstructed rows) back out as raw channels, AMC or BVH on the subject-35 skeleton.
 #include <Eigen/Core>
 #include <string>
+#include <vector>
 
 #include "core/cmu35_representation.h"
 #include "core/dataset.h"
@@ -30,5 +31,10 @@ Cmu35Trial findCmu35Trial(const Cmu35Benchmark& benchmark, const Cmu35Gplvm59Spl
 void writeCmu35Motion(const std::string& path, const Cmu35Benchmark& benchmark,
                       const Cmu35Trial& trial, const Eigen::MatrixXd& precedingRows,
                       const Eigen::MatrixXd& newRows);
+
+// Writes a predicted block of the reconstruction task (one row per frame, one column per
+// entry of `columns`, radians) as CSV with a header naming those columns of `rows`. Atomic.
+void writeCmu35BlockPrediction(const std::string& path, const Cmu35Gplvm59& rows,
+                               const std::vector<int>& columns, const Eigen::MatrixXd& predicted);
 
 }  // namespace motionlab

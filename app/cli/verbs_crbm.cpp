@@ -573,9 +573,7 @@ int reconstruct(const std::vector<std::string>& args) {
   const Eigen::MatrixXd filled =
       reconstructMissingCrbm(crbm, cmu35MaskedTest(problem, columns), options);
   const Cmu35BlockResult score = cmu35Score(problem, columns, filled);
-  std::vector<std::string> names;
-  for (int column : columns) names.push_back(problem.test.columnNames[static_cast<size_t>(column)]);
-  writeCsvFile(out, names, score.predicted);
+  writeCmu35BlockPrediction(out, problem.test, columns, score.predicted);
   std::cout << std::fixed << "SC " << std::setprecision(4) << score.sc << "\nRA " << score.ra
             << "\n";
   return 0;

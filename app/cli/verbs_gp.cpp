@@ -147,13 +147,6 @@ const char* const kReconstructUsage =
     "                    posterior (faster: nothing of the training size is recomputed)\n"
     "  --iters N         test-time optimiser iterations (default 150)\n";
 
-void writeBlock(const std::string& path, const Cmu35Problem& problem,
-                const std::vector<int>& columns, const Eigen::MatrixXd& predicted) {
-  std::vector<std::string> names;
-  for (int column : columns) names.push_back(problem.test.columnNames[static_cast<size_t>(column)]);
-  writeCsvFile(path, names, predicted);
-}
-
 int reconstruct(const std::vector<std::string>& args) {
   const Arguments arguments(args, {"model", "data", "missing", "variant", "iters", "out"}, {});
   arguments.expectPositional(0, "");
@@ -176,7 +169,7 @@ int reconstruct(const std::vector<std::string>& args) {
                                              iterations, &bar, variant);
   bar.finish();
   const Cmu35BlockResult score = cmu35Score(problem, columns, r.filled);
-  writeBlock(out, problem, columns, score.predicted);
+  writeCmu35BlockPrediction(out, problem.test, columns, score.predicted);
   std::cout << std::fixed << "SC " << std::setprecision(4) << score.sc << "\nRA " << score.ra
             << "\n";
   return 0;
@@ -371,8 +364,10 @@ int reproduce(const std::vector<std::string>& args) {
       if (!predictions.empty()) {
         const std::string stem =
             predictions + "/" + name + (seeds.size() > 1 ? "_seed" + std::to_string(seed) : "");
-        writeBlock(stem + "_leg.csv", problem, cmu35MissingColumns("leg"), r.leg.predicted);
-        writeBlock(stem + "_body.csv", problem, cmu35MissingColumns("body"), r.body.predicted);
+        writeCmu35BlockPrediction(stem + "_leg.csv", problem.test, cmu35MissingColumns("leg"),
+                                  r.leg.predicted);
+        writeCmu35BlockPrediction(stem + "_body.csv", problem.test, cmu35MissingColumns("body"),
+                                  r.body.predicted);
       }
     }
     const auto published = cmu35PublishedFigures().find(name);
