@@ -449,13 +449,7 @@ TrainingReport trainCrbmModelSpace(Crbm& crbm, const std::vector<Eigen::MatrixXd
       row.freeEnergyGap = row.heldOutFreeEnergy - row.trainFreeEnergy;
     }
     report.epochs.push_back(row);
-    if (observer != nullptr) {
-      std::string message = "epoch " + std::to_string(epoch + 1) + "/" +
-                            std::to_string(options.epochs) + ": reconstruction " +
-                            formatNumber(row.reconstructionError);
-      if (heldOut != nullptr) message += ", free-energy gap " + formatNumber(row.freeEnergyGap);
-      observer->progress(static_cast<double>(epoch + 1) / options.epochs, message);
-    }
+    reportTrainingEpoch(observer, row, options.epochs, heldOut != nullptr);
   }
   crbm.training = options;
   return report;

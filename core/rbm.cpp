@@ -101,6 +101,15 @@ Eigen::VectorXd hiddenMarginalLog(const Rbm& rbm, const Eigen::MatrixXd& h) {
 
 }  // namespace
 
+void reportTrainingEpoch(ProgressObserver* observer, const TrainingEpoch& row, int epochs,
+                         bool heldOut) {
+  if (observer == nullptr) return;
+  std::string message = "epoch " + std::to_string(row.epoch) + "/" + std::to_string(epochs) +
+                        ": reconstruction " + formatNumber(row.reconstructionError);
+  if (heldOut) message += ", free-energy gap " + formatNumber(row.freeEnergyGap);
+  observer->progress(static_cast<double>(row.epoch) / epochs, message);
+}
+
 // ---- names ---------------------------------------------------------------------------------
 
 std::string toString(VisibleUnits units) {
@@ -544,13 +553,7 @@ TrainingReport trainRbm(Rbm& rbm, const Eigen::MatrixXd& data, const CdTrainingO
     if (!rbm.W.allFinite())
       throw std::runtime_error("RBM training diverged at epoch " + std::to_string(epoch + 1) +
                                " (learning rate " + formatNumber(lr) + " too large?)");
-    if (observer != nullptr) {
-      std::string message = "epoch " + std::to_string(epoch + 1) + "/" +
-                            std::to_string(options.epochs) + ": reconstruction " +
-                            formatNumber(row.reconstructionError);
-      if (heldOut != nullptr) message += ", free-energy gap " + formatNumber(row.freeEnergyGap);
-      observer->progress(static_cast<double>(epoch + 1) / options.epochs, message);
-    }
+    reportTrainingEpoch(observer, row, options.epochs, heldOut != nullptr);
   }
   return report;
 }

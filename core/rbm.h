@@ -149,6 +149,10 @@ struct TrainingReport {
   std::vector<TrainingEpoch> epochs;
   bool cancelled = false;
 };
+// The observer's progress call for a finished epoch of `epochs` ("epoch 3/100: reconstruction
+// 0.12", plus ", free-energy gap 0.5" with held-out data); shared by RBM and CRBM training.
+void reportTrainingEpoch(ProgressObserver* observer, const TrainingEpoch& row, int epochs,
+                         bool heldOut);
 
 // Trains on the rows of `data` (binary: entries in [0, 1]). Observer: one progress call per
 // epoch ("epoch 3/100: reconstruction 0.12, free-energy gap 0.5"), cancellation checked between
