@@ -186,6 +186,19 @@ GenerationRangeReport generationRangeReport(const Eigen::MatrixXd& training,
   return report;
 }
 
+namespace {
+
+// A fixed-width cell: 4 decimals, or scientific notation where a diverged value would
+// otherwise print hundreds of digits and break the table.
+std::string rangeCell(double value, int width) {
+  char cell[64];
+  const bool plain = std::isfinite(value) && std::abs(value) < 1e6;
+  std::snprintf(cell, sizeof cell, plain ? "%*.4f" : "%*.3e", width, value);
+  return cell;
+}
+
+}  // namespace
+
 std::string formatGenerationRangeReport(const GenerationRangeReport& report) {
   std::size_t width = 7;
   for (const ChannelRange& c : report.channels) width = std::max(width, c.name.size());
@@ -196,10 +209,10 @@ std::string formatGenerationRangeReport(const GenerationRangeReport& report) {
   out << line;
   for (const ChannelRange& c : report.channels) {
     const char* flag = c.diverged ? "DIVERGES" : c.frozen ? "FROZEN" : "ok";
-    std::snprintf(line, sizeof line, "%-*s %10.4f %10.4f %10.4f %10.4f %11.4f  %s\n",
-                  static_cast<int>(width), c.name.c_str(), c.trainMin, c.trainMax, c.generatedMin,
-                  c.generatedMax, c.lastHalfStd, flag);
-    out << line;
+    std::snprintf(line, sizeof line, "%-*s", static_cast<int>(width), c.name.c_str());
+    out << line << ' ' << rangeCell(c.trainMin, 10) << ' ' << rangeCell(c.trainMax, 10) << ' '
+        << rangeCell(c.generatedMin, 10) << ' ' << rangeCell(c.generatedMax, 10) << ' '
+        << rangeCell(c.lastHalfStd, 11) << "  " << flag << '\n';
   }
   out << report.channels.size() << " channels over " << report.frames
       << " generated frames: " << report.frozen << " frozen, " << report.diverged << " diverged\n";

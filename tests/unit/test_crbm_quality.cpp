@@ -233,6 +233,16 @@ TEST(CrbmQuality, GenerationRangeReportFlagsFrozenAndDivergingChannels) {
 
   EXPECT_NE(text.find("FROZEN"), std::string::npos);
   EXPECT_NE(text.find("DIVERGES"), std::string::npos);
+  // A channel that blew up keeps its row narrow (scientific notation) and aligned.
+  generated(9, 2) = 4.5e300;
+  const std::string wide =
+      formatGenerationRangeReport(generationRangeReport(training, generated, names));
+  std::istringstream rows(wide);
+  std::string header, row;
+  std::getline(rows, header);
+  EXPECT_NE(wide.find(" 4.500e+300 "), std::string::npos) << wide;
+  EXPECT_NE(wide.find("nan"), std::string::npos) << wide;
+  while (std::getline(rows, row)) EXPECT_LE(row.size(), header.size() + 4) << row;
   expectInvalid([&] { generationRangeReport(training, generated.leftCols(4), names); },
                 "5 training channels, 4 generated");
   expectInvalid([&] { generationRangeReport(training, generated.topRows(1), names); },
