@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/kernel.h"
+#include "core/parallel.h"
 #include "core/psi_statistics.h"
 
 using namespace motionlab;
@@ -68,8 +69,8 @@ int main(int argc, char** argv) {
     tGradient.push_back(std::chrono::duration<double>(t2 - t1).count());
     tTotal.push_back(std::chrono::duration<double>(t2 - t0).count());
   }
-  std::printf("psi statistics, kernel %s, N=%d M=%d Q=%d, median of %d runs\n", name.c_str(), N, M,
-              Q, repeats);
+  std::printf("psi statistics, kernel %s, N=%d M=%d Q=%d, %d threads, median of %d runs\n",
+              name.c_str(), N, M, Q, coreThreadCount(), repeats);
   std::printf("  forward (psi0, Psi1, Psi2):          %8.2f ms\n", 1e3 * median(tForward));
   std::printf("  gradients (mu, S, Z, theta):         %8.2f ms\n", 1e3 * median(tGradient));
   std::printf("  forward + gradients:                 %8.2f ms (min %.2f ms)\n",

@@ -1,6 +1,6 @@
 // Times one VGPDS bound + gradient evaluation on the CMU-35 training set (N = 2613, D = 59,
 // Q = 9, M = 100), the figure issue 3 targets (<= 0.1 s), and its parts.
-// Usage: motionlab_bench_vgpds [repetitions]
+// Usage: motionlab_bench_vgpds [repetitions]   (MOTIONLAB_THREADS=T to fix the thread count)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/gp_latent_model.h"
+#include "core/parallel.h"
 #include "io/cmu35.h"
 
 using namespace motionlab;
@@ -39,10 +40,10 @@ int main(int argc, char** argv) {
     std::sort(valueOnly.begin(), valueOnly.end());
     std::printf(
         "%-7s N=%d D=%d Q=9 M=100: bound+gradient median %.4f s (min %.4f), bound only %.4f s, %d "
-        "params\n",
+        "params, %d threads\n",
         latentModelName(kind).c_str(), model.rows(), model.outputDim(),
         withGradient[withGradient.size() / 2], withGradient.front(),
-        valueOnly[valueOnly.size() / 2], static_cast<int>(x.size()));
+        valueOnly[valueOnly.size() / 2], static_cast<int>(x.size()), coreThreadCount());
   }
   return 0;
 }

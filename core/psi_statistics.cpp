@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core/parallel.h"
+
 namespace motionlab {
 
 namespace {
@@ -178,6 +180,8 @@ PairTable pairs(Eigen::Index M) {
 // 32 points x all 5050 pairs ~ 101 ms (repacking the whole pair table for every block).
 constexpr Eigen::Index kBlock = 64;
 constexpr Eigen::Index kPairTile = 256;
+// Point chunks of the Psi2 pass, run in parallel (core/parallel.h).
+constexpr Eigen::Index kPsi2Chunks = 4;
 
 // One pass of the RBF Psi2 over blocks of points. log Psi2_n(p) for the pair p = (m, m'),
 // zbar = (z_m + z_m') / 2, d_nq = 1 + 2 a_q S_nq, c_nq = a_q / d_nq:
@@ -226,73 +230,99 @@ void rbfPsi2Pass(const RbfArdKernel& k, const Eigen::MatrixXd& mu, const Eigen::
     }
   }
 
+  // The points are split into a fixed number of chunks (whatever the thread count, so the
+  // sums are the same bits on every machine); each chunk accumulates its own pair sums.
+  const Eigen::Index blocks = (N + kBlock - 1) / kBlock;
+  const int chunks = static_cast<int>(std::min<Eigen::Index>(kPsi2Chunks, blocks));
+  struct ChunkSums {
+    Eigen::VectorXd acc;     // forward: sum_n Psi2_n(p)
+    Eigen::MatrixXd V;       // gradient: sum_n A [c mu, c, 1]
+    Eigen::VectorXd gAlpha;  // gradient: point terms of d/d alpha
+  };
+  std::vector<ChunkSums> sums(static_cast<std::size_t>(chunks));
+  auto processChunk = [&](int chunk) {
+    ChunkSums& out = sums[static_cast<std::size_t>(chunk)];
+    out.acc = Eigen::VectorXd::Zero(forward ? P : 0);
+    out.V = Eigen::MatrixXd::Zero(gradient ? P : 0, 2 * Q + 1);
+    out.gAlpha = Eigen::VectorXd::Zero(Q);
+    Eigen::VectorXd& acc = out.acc;
+    Eigen::MatrixXd& V = out.V;
+    Eigen::VectorXd& gAlpha = out.gAlpha;
+    const Eigen::Index pTile = std::min(kPairTile, P);
+    Eigen::MatrixXd B(width, kBlock), E(pTile, kBlock), cBlock(kBlock, Q);
+    Eigen::MatrixXd U(kBlock, 2 * Q + 1), C(kBlock, 2 * Q + 1);
+    const Eigen::VectorXd ones = Eigen::VectorXd::Ones(kBlock);
+    const Eigen::Index firstBlock = blocks * chunk / chunks,
+                       endBlock = blocks * (chunk + 1) / chunks;
+    for (Eigen::Index n0 = firstBlock * kBlock; n0 < std::min(N, endBlock * kBlock); n0 += kBlock) {
+      const Eigen::Index nb = std::min(kBlock, N - n0);
+      for (Eigen::Index j = 0; j < nb; ++j) {
+        const Eigen::Index n = n0 + j;
+        double pointConst = 0.0;
+        for (Eigen::Index q = 0; q < Q; ++q) {
+          const double d = 1.0 + 2.0 * a(q) * S(n, q);
+          const double c = a(q) / d;
+          cBlock(j, q) = c;
+          B(q, j) = 2.0 * c * mu(n, q);
+          B(Q + q, j) = -c;
+          pointConst -= 0.5 * std::log(d) + c * mu(n, q) * mu(n, q);
+        }
+        B(2 * Q, j) = pointConst;
+        B(2 * Q + 1, j) = 1.0;
+      }
+      auto Bb = B.leftCols(nb);
+      auto Ub = U.topRows(nb);
+      auto Cb = C.topRows(nb);
+      if (gradient) {
+        Ub.setZero();
+        for (Eigen::Index q = 0; q < Q; ++q) {
+          Cb.col(q) = cBlock.col(q).head(nb).cwiseProduct(mu.col(q).segment(n0, nb));
+          Cb.col(Q + q) = cBlock.col(q).head(nb);
+        }
+        Cb.col(2 * Q).setOnes();
+      }
+      // Tiles of pairs keep the exponent block (pTile x nb) in cache.
+      for (Eigen::Index p0 = 0; p0 < P; p0 += pTile) {
+        const Eigen::Index pb = std::min(pTile, P - p0);
+        auto Eb = E.topLeftCorner(pb, nb);
+        const auto PhiTile = Phi.middleRows(p0, pb);
+        Eb.noalias() = PhiTile * Bb;
+        if (forward) {
+          Eb.array() = Eb.array().exp();
+          acc.segment(p0, pb).noalias() += Eb * ones.head(nb);
+          continue;
+        }
+        // A = w o Psi2_n, column by column (a colwise-replicated product would not vectorise exp).
+        const auto wTile = w.segment(p0, pb).array();
+        for (Eigen::Index j = 0; j < nb; ++j) Eb.col(j).array() = Eb.col(j).array().exp() * wTile;
+        Ub.noalias() += Eb.transpose() * PhiTile.leftCols(2 * Q + 1);  // sum_p A [zbar, zbar^2, 1]
+        V.middleRows(p0, pb).noalias() += Eb * Cb;
+      }
+      if (!gradient) continue;
+
+      for (Eigen::Index j = 0; j < nb; ++j) {
+        const Eigen::Index n = n0 + j;
+        const double cs = Ub(j, 2 * Q);
+        for (Eigen::Index q = 0; q < Q; ++q) {
+          const double c = cBlock(j, q), m1 = mu(n, q);
+          const double u1 = Ub(j, q), u2 = Ub(j, Q + q);
+          const double quad = m1 * m1 * cs - 2.0 * m1 * u1 + u2;  // sum_p A (mu - zbar)^2
+          (*dMu)(n, q) += -2.0 * c * (m1 * cs - u1);
+          (*dS)(n, q) += -c * cs + 2.0 * c * c * quad;
+          const double invd = c / a(q);
+          gAlpha(q) += -S(n, q) * invd * cs - invd * invd * quad;
+        }
+      }
+    }
+  };
+  parallelFor(chunks, processChunk);
   Eigen::VectorXd acc = Eigen::VectorXd::Zero(forward ? P : 0);
-  Eigen::MatrixXd V = Eigen::MatrixXd::Zero(gradient ? P : 0, 2 * Q + 1);  // sum_n A [c mu, c, 1]
-  const Eigen::Index pTile = std::min(kPairTile, P);
-  Eigen::MatrixXd B(width, kBlock), E(pTile, kBlock), cBlock(kBlock, Q);
-  Eigen::MatrixXd U(kBlock, 2 * Q + 1), C(kBlock, 2 * Q + 1);
-  const Eigen::VectorXd ones = Eigen::VectorXd::Ones(kBlock);
+  Eigen::MatrixXd V = Eigen::MatrixXd::Zero(gradient ? P : 0, 2 * Q + 1);
   Eigen::VectorXd gAlpha = Eigen::VectorXd::Zero(Q);
-
-  for (Eigen::Index n0 = 0; n0 < N; n0 += kBlock) {
-    const Eigen::Index nb = std::min(kBlock, N - n0);
-    for (Eigen::Index j = 0; j < nb; ++j) {
-      const Eigen::Index n = n0 + j;
-      double pointConst = 0.0;
-      for (Eigen::Index q = 0; q < Q; ++q) {
-        const double d = 1.0 + 2.0 * a(q) * S(n, q);
-        const double c = a(q) / d;
-        cBlock(j, q) = c;
-        B(q, j) = 2.0 * c * mu(n, q);
-        B(Q + q, j) = -c;
-        pointConst -= 0.5 * std::log(d) + c * mu(n, q) * mu(n, q);
-      }
-      B(2 * Q, j) = pointConst;
-      B(2 * Q + 1, j) = 1.0;
-    }
-    auto Bb = B.leftCols(nb);
-    auto Ub = U.topRows(nb);
-    auto Cb = C.topRows(nb);
-    if (gradient) {
-      Ub.setZero();
-      for (Eigen::Index q = 0; q < Q; ++q) {
-        Cb.col(q) = cBlock.col(q).head(nb).cwiseProduct(mu.col(q).segment(n0, nb));
-        Cb.col(Q + q) = cBlock.col(q).head(nb);
-      }
-      Cb.col(2 * Q).setOnes();
-    }
-    // Tiles of pairs keep the exponent block (pTile x nb) in cache.
-    for (Eigen::Index p0 = 0; p0 < P; p0 += pTile) {
-      const Eigen::Index pb = std::min(pTile, P - p0);
-      auto Eb = E.topLeftCorner(pb, nb);
-      const auto PhiTile = Phi.middleRows(p0, pb);
-      Eb.noalias() = PhiTile * Bb;
-      if (forward) {
-        Eb.array() = Eb.array().exp();
-        acc.segment(p0, pb).noalias() += Eb * ones.head(nb);
-        continue;
-      }
-      // A = w o Psi2_n, column by column (a colwise-replicated product would not vectorise exp).
-      const auto wTile = w.segment(p0, pb).array();
-      for (Eigen::Index j = 0; j < nb; ++j) Eb.col(j).array() = Eb.col(j).array().exp() * wTile;
-      Ub.noalias() += Eb.transpose() * PhiTile.leftCols(2 * Q + 1);  // sum_p A [zbar, zbar^2, 1]
-      V.middleRows(p0, pb).noalias() += Eb * Cb;
-    }
-    if (!gradient) continue;
-
-    for (Eigen::Index j = 0; j < nb; ++j) {
-      const Eigen::Index n = n0 + j;
-      const double cs = Ub(j, 2 * Q);
-      for (Eigen::Index q = 0; q < Q; ++q) {
-        const double c = cBlock(j, q), m1 = mu(n, q);
-        const double u1 = Ub(j, q), u2 = Ub(j, Q + q);
-        const double quad = m1 * m1 * cs - 2.0 * m1 * u1 + u2;  // sum_p A (mu - zbar)^2
-        (*dMu)(n, q) += -2.0 * c * (m1 * cs - u1);
-        (*dS)(n, q) += -c * cs + 2.0 * c * c * quad;
-        const double invd = c / a(q);
-        gAlpha(q) += -S(n, q) * invd * cs - invd * invd * quad;
-      }
-    }
+  for (const ChunkSums& chunk : sums) {
+    if (forward) acc += chunk.acc;
+    if (gradient) V += chunk.V;
+    gAlpha += chunk.gAlpha;
   }
 
   if (forward) {

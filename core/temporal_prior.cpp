@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/linalg.h"
+#include "core/parallel.h"
 
 namespace motionlab {
 
@@ -39,35 +40,40 @@ TemporalPrior::Posterior TemporalPrior::posterior(const Eigen::MatrixXd& mubar,
   result.mu.resize(n, q);
   result.S.resize(n, q);
   result.fullS.assign(blocks_.size(), std::vector<Eigen::MatrixXd>(static_cast<size_t>(q)));
-  for (size_t b = 0; b < blocks_.size(); ++b) {
+  // One task per (sequence, dimension): each writes its own rows and S block; the KL terms
+  // are summed afterwards in the serial order, so threads do not change a bit.
+  const int tasks = static_cast<int>(blocks_.size()) * static_cast<int>(q);
+  std::vector<double> kl(static_cast<size_t>(tasks), 0.0);
+  parallelFor(tasks, [&](int task) {
+    const size_t b = static_cast<size_t>(task) / static_cast<size_t>(q);
+    const Eigen::Index j = task % q;
     const RowRange& block = blocks_[b];
     const Eigen::MatrixXd& K = covariances_[b];
     const Eigen::Index size = block.size();
-    for (Eigen::Index j = 0; j < q; ++j) {
-      const Eigen::VectorXd mb = mubar.col(j).segment(block.start, size);
-      const Eigen::VectorXd lam = lambda.col(j).segment(block.start, size);
-      const Eigen::ArrayXd root = lam.array().sqrt();
-      // B = I + L^1/2 K L^1/2; V = LB^-1 L^1/2 K; S = K - V^T V.
-      Eigen::MatrixXd B = (root.matrix().asDiagonal() * K * root.matrix().asDiagonal());
-      B.diagonal().array() += 1.0;
-      double jitter = 0.0;
-      const Eigen::MatrixXd LB = jitteredCholesky(B, 0.0, jitter, "temporal B");
-      Eigen::MatrixXd V = root.matrix().asDiagonal() * K;
-      LB.triangularView<Eigen::Lower>().solveInPlace(V);
-      Eigen::MatrixXd S = K;
-      S.selfadjointView<Eigen::Lower>().rankUpdate(V.transpose(), -1.0);
-      Eigen::MatrixXd full = S.selfadjointView<Eigen::Lower>();
-      S = std::move(full);
-      const Eigen::VectorXd diagS = S.diagonal();
-      result.mu.col(j).segment(block.start, size) = K * mb;
-      result.S.col(j).segment(block.start, size) = diagS;
-      // tr(B^-1) = N - sum_j lambda_j S_jj (since B^-1 = I - L^1/2 S L^1/2).
-      const double traceBInverse = static_cast<double>(size) - lam.dot(diagS);
-      result.kl += 0.5 * (traceBInverse + mb.dot(K * mb) - static_cast<double>(size) +
-                          logDetFromCholesky(LB));
-      result.fullS[b][static_cast<size_t>(j)] = std::move(S);
-    }
-  }
+    const Eigen::VectorXd mb = mubar.col(j).segment(block.start, size);
+    const Eigen::VectorXd lam = lambda.col(j).segment(block.start, size);
+    const Eigen::ArrayXd root = lam.array().sqrt();
+    // B = I + L^1/2 K L^1/2; V = LB^-1 L^1/2 K; S = K - V^T V.
+    Eigen::MatrixXd B = (root.matrix().asDiagonal() * K * root.matrix().asDiagonal());
+    B.diagonal().array() += 1.0;
+    double jitter = 0.0;
+    const Eigen::MatrixXd LB = jitteredCholesky(B, 0.0, jitter, "temporal B");
+    Eigen::MatrixXd V = root.matrix().asDiagonal() * K;
+    LB.triangularView<Eigen::Lower>().solveInPlace(V);
+    Eigen::MatrixXd S = K;
+    S.selfadjointView<Eigen::Lower>().rankUpdate(V.transpose(), -1.0);
+    Eigen::MatrixXd full = S.selfadjointView<Eigen::Lower>();
+    S = std::move(full);
+    const Eigen::VectorXd diagS = S.diagonal();
+    result.mu.col(j).segment(block.start, size) = K * mb;
+    result.S.col(j).segment(block.start, size) = diagS;
+    // tr(B^-1) = N - sum_j lambda_j S_jj (since B^-1 = I - L^1/2 S L^1/2).
+    const double traceBInverse = static_cast<double>(size) - lam.dot(diagS);
+    kl[static_cast<size_t>(task)] =
+        0.5 * (traceBInverse + mb.dot(K * mb) - static_cast<double>(size) + logDetFromCholesky(LB));
+    result.fullS[b][static_cast<size_t>(j)] = std::move(S);
+  });
+  for (const double term : kl) result.kl += term;
   if (!result.S.allFinite() || (result.S.array() <= 0).any())
     throw NumericalError("temporal prior: variational variances are not positive");
   return result;
@@ -80,7 +86,8 @@ void TemporalPrior::gradients(const Posterior& posterior, const Eigen::MatrixXd&
   const Eigen::Index n = times_.size(), q = mubar.cols();
   dMubar.resize(n, q);
   dLambda.resize(n, q);
-  for (size_t b = 0; b < blocks_.size(); ++b) {
+  parallelFor(static_cast<int>(blocks_.size()), [&](int task) {
+    const size_t b = static_cast<size_t>(task);
     const RowRange& block = blocks_[b];
     const Eigen::MatrixXd& K = covariances_[b];
     for (Eigen::Index j = 0; j < q; ++j) {
@@ -92,7 +99,7 @@ void TemporalPrior::gradients(const Posterior& posterior, const Eigen::MatrixXd&
                                     0.5 * lambda.col(j).segment(block.start, size);
       dLambda.col(j).segment(block.start, size) = -(S.array().square().matrix() * inner);
     }
-  }
+  });
 }
 
 void TemporalPrior::setKernelParams(const Eigen::VectorXd& params) {
@@ -110,9 +117,11 @@ Eigen::VectorXd TemporalPrior::kernelGradient(const Posterior& posterior,
                                               const Eigen::MatrixXd& lambda,
                                               const Eigen::MatrixXd& dFhatdMu,
                                               const Eigen::MatrixXd& dFhatdS) const {
-  Eigen::VectorXd gradient = Eigen::VectorXd::Zero(kernel_->numParams());
   const Eigen::Index q = mubar.cols();
-  for (size_t b = 0; b < blocks_.size(); ++b) {
+  // One task per sequence, its gradient summed afterwards in the serial order.
+  std::vector<Eigen::VectorXd> perBlock(blocks_.size());
+  parallelFor(static_cast<int>(blocks_.size()), [&](int task) {
+    const size_t b = static_cast<size_t>(task);
     const RowRange& block = blocks_[b];
     const Eigen::Index size = block.size();
     const Eigen::MatrixXd& K = covariances_[b];
@@ -137,8 +146,10 @@ Eigen::VectorXd TemporalPrior::kernelGradient(const Posterior& posterior,
       G.noalias() += 0.5 * (R - TS * lam.asDiagonal());
     }
     const Eigen::MatrixXd t = times_.segment(block.start, size);
-    gradient += kernel_->gradParams(G, t);
-  }
+    perBlock[b] = kernel_->gradParams(G, t);
+  });
+  Eigen::VectorXd gradient = Eigen::VectorXd::Zero(kernel_->numParams());
+  for (const Eigen::VectorXd& term : perBlock) gradient += term;
   return gradient;
 }
 
