@@ -49,22 +49,7 @@ bool flatten(const Kernel& kernel, int offset, std::vector<Component>& out, std:
 
 bool components(const Kernel& kernel, std::vector<Component>& out, std::string* reason) {
   out.clear();
-  if (!flatten(kernel, 0, out, reason)) return false;
-  int rbf = 0, linear = 0;
-  for (const auto& c : out) {
-    rbf += c.kind == Kind::Rbf;
-    linear += c.kind == Kind::Linear;
-  }
-  if (rbf > 1 || linear > 1) {
-    if (reason) {
-      *reason =
-          "psi statistics: a sum may hold at most one rbf and one linear component "
-          "(rbf x rbf and linear x linear cross terms are not implemented): '" +
-          kernel.name() + "'";
-    }
-    return false;
-  }
-  return true;
+  return flatten(kernel, 0, out, reason);
 }
 
 std::vector<Component> checkedComponents(const Kernel& kernel, const Eigen::MatrixXd& mu,
@@ -158,16 +143,20 @@ void rbfPsi1Gradient(const RbfArdKernel& k, const Eigen::MatrixXd& mu, const Eig
   }
 }
 
+// The pairs (m, m') a Psi2 pass sums over: for one kernel the unordered pairs m <= m' (its
+// Psi2 is symmetric); for the cross term of two kernels every ordered pair (the first kernel
+// at z_m, the second at z_m').
 struct PairTable {
-  std::vector<Eigen::Index> first, second;  // m <= m'
+  std::vector<Eigen::Index> first, second;
 };
 
-PairTable pairs(Eigen::Index M) {
+PairTable pairs(Eigen::Index M, bool ordered) {
   PairTable t;
-  t.first.reserve(static_cast<size_t>(M * (M + 1) / 2));
-  t.second.reserve(static_cast<size_t>(M * (M + 1) / 2));
+  const auto count = static_cast<size_t>(ordered ? M * M : M * (M + 1) / 2);
+  t.first.reserve(count);
+  t.second.reserve(count);
   for (Eigen::Index m2 = 0; m2 < M; ++m2) {
-    for (Eigen::Index m = 0; m <= m2; ++m) {
+    for (Eigen::Index m = 0; m < (ordered ? M : m2 + 1); ++m) {
       t.first.push_back(m);
       t.second.push_back(m2);
     }
@@ -183,50 +172,65 @@ constexpr Eigen::Index kPairTile = 256;
 // Point chunks of the Psi2 pass, run in parallel (core/parallel.h).
 constexpr Eigen::Index kPsi2Chunks = 4;
 
-// One pass of the RBF Psi2 over blocks of points. log Psi2_n(p) for the pair p = (m, m'),
-// zbar = (z_m + z_m') / 2, d_nq = 1 + 2 a_q S_nq, c_nq = a_q / d_nq:
-//   2 log sf2 - 0.25 sum_q a_q (z_mq - z_m'q)^2                      [pair constant]
-//   - 0.5 sum_q log d_nq - sum_q c_nq mu_nq^2                         [point constant]
-//   + sum_q zbar_pq (2 c_nq mu_nq) + sum_q zbar_pq^2 (-c_nq)          [affine in zbar, zbar^2]
-// = Phi(p, :) . B(:, n) with Phi = [zbar, zbar^2, 1, const_p], B = [2 c mu; -c; const_n; 1].
-// forward: psi2 (M x M) = sum_n exp(Phi B). With G2 given, accumulates the gradient of
-// sum(G2 o Psi2) into dMu, dS, dZ, dValues.
-void rbfPsi2Pass(const RbfArdKernel& k, const Eigen::MatrixXd& mu, const Eigen::MatrixXd& S,
+// The kernels of one Psi2 pass: E[k1(x, z_m) k2(x, z_m')] under q(x_n). For one kernel
+// (k1 == k2) that is its own Psi2; for two, the cross term of their sum, added to Psi2 as
+// C + C^T. offset1 / offset2: where each kernel's values sit in the flat dValues.
+struct RbfPair {
+  const RbfArdKernel& k1;
+  const RbfArdKernel& k2;
+  int offset1, offset2;
+  bool cross() const { return &k1 != &k2; }
+};
+
+// One pass over blocks of points. Per dimension, with a = alpha1, b = alpha2, c = a + b, the
+// tilted centre m_pq = (a z_mq + b z_m'q) / c, e_nq = 1 + c S_nq and g_nq = c / e_nq,
+//   log E_n(p) = log sf1 + log sf2 - 0.5 sum_q (a b / c) (z_mq - z_m'q)^2      [pair constant]
+//                - 0.5 sum_q log e_nq - 0.5 sum_q g_nq mu_nq^2                 [point constant]
+//                + sum_q m_pq (g_nq mu_nq) + sum_q m_pq^2 (-g_nq / 2)          [affine in m, m^2]
+// = Phi(p, :) . B(:, n) with Phi = [m, m^2, 1, const_p], B = [g mu; -g/2; const_n; 1], so the
+// exponents of a block are one matrix product followed by one vectorised exp. (For one
+// kernel m is the midpoint zbar and the pair constant -0.25 a dz^2.)
+// forward: psi2 (M x M) = sum_n E_n (one kernel) or C + C^T (cross). With G2 given,
+// accumulates the gradient of sum(G2 o that) into dMu, dS, dZ, dValues.
+void rbfPsi2Pass(const RbfPair& kernels, const Eigen::MatrixXd& mu, const Eigen::MatrixXd& S,
                  const Eigen::MatrixXd& Z, Eigen::MatrixXd* psi2, const Eigen::MatrixXd* G2,
                  Eigen::MatrixXd* dMu, Eigen::MatrixXd* dS, Eigen::MatrixXd* dZ,
-                 Eigen::VectorXd* dValues, int valueOffset) {
+                 Eigen::VectorXd* dValues) {
   const Eigen::Index N = mu.rows(), M = Z.rows(), Q = mu.cols();
-  const Eigen::VectorXd a = k.alpha();
-  const double sf2 = k.variance();
-  const PairTable pt = pairs(M);
+  const bool cross = kernels.cross();
+  const Eigen::VectorXd a = kernels.k1.alpha(), b = kernels.k2.alpha();
+  const Eigen::VectorXd c = a + b;
+  const double sf1 = kernels.k1.variance(), sf2 = kernels.k2.variance();
+  const PairTable pt = pairs(M, cross);
   const Eigen::Index P = static_cast<Eigen::Index>(pt.first.size());
   const Eigen::Index width = 2 * Q + 2;
 
   Eigen::MatrixXd Phi(P, width);
   for (Eigen::Index p = 0; p < P; ++p) {
     const Eigen::Index m = pt.first[static_cast<size_t>(p)], m2 = pt.second[static_cast<size_t>(p)];
-    double c = 2.0 * std::log(sf2);
+    double constant = std::log(sf1) + std::log(sf2);
     for (Eigen::Index q = 0; q < Q; ++q) {
-      const double zbar = 0.5 * (Z(m, q) + Z(m2, q));
+      const double centre =
+          cross ? (a(q) * Z(m, q) + b(q) * Z(m2, q)) / c(q) : 0.5 * (Z(m, q) + Z(m2, q));
       const double dz = Z(m, q) - Z(m2, q);
-      Phi(p, q) = zbar;
-      Phi(p, Q + q) = zbar * zbar;
-      c -= 0.25 * a(q) * dz * dz;
+      Phi(p, q) = centre;
+      Phi(p, Q + q) = centre * centre;
+      constant -= 0.5 * a(q) * b(q) / c(q) * dz * dz;
     }
     Phi(p, 2 * Q) = 1.0;
-    Phi(p, 2 * Q + 1) = c;
+    Phi(p, 2 * Q + 1) = constant;
   }
 
   const bool gradient = G2 != nullptr;
   const bool forward = !gradient;  // one or the other per pass
   if (forward && psi2 == nullptr) throw std::logic_error("rbfPsi2Pass: nothing to compute");
-  Eigen::VectorXd w;
+  Eigen::VectorXd w;  // dL/dE(p)
   if (gradient) {
     w.resize(P);
     for (Eigen::Index p = 0; p < P; ++p) {
       const Eigen::Index m = pt.first[static_cast<size_t>(p)],
                          m2 = pt.second[static_cast<size_t>(p)];
-      w(p) = m == m2 ? (*G2)(m, m) : (*G2)(m, m2) + (*G2)(m2, m);
+      w(p) = m == m2 && !cross ? (*G2)(m, m) : (*G2)(m, m2) + (*G2)(m2, m);
     }
   }
 
@@ -235,21 +239,21 @@ void rbfPsi2Pass(const RbfArdKernel& k, const Eigen::MatrixXd& mu, const Eigen::
   const Eigen::Index blocks = (N + kBlock - 1) / kBlock;
   const int chunks = static_cast<int>(std::min<Eigen::Index>(kPsi2Chunks, blocks));
   struct ChunkSums {
-    Eigen::VectorXd acc;     // forward: sum_n Psi2_n(p)
-    Eigen::MatrixXd V;       // gradient: sum_n A [c mu, c, 1]
-    Eigen::VectorXd gAlpha;  // gradient: point terms of d/d alpha
+    Eigen::VectorXd acc;     // forward: sum_n E_n(p)
+    Eigen::MatrixXd V;       // gradient: sum_n A [g mu, g, 1], A = w o E_n
+    Eigen::VectorXd gShape;  // gradient: point terms of d/dc (c = a + b)
   };
   std::vector<ChunkSums> sums(static_cast<std::size_t>(chunks));
   auto processChunk = [&](int chunk) {
     ChunkSums& out = sums[static_cast<std::size_t>(chunk)];
     out.acc = Eigen::VectorXd::Zero(forward ? P : 0);
     out.V = Eigen::MatrixXd::Zero(gradient ? P : 0, 2 * Q + 1);
-    out.gAlpha = Eigen::VectorXd::Zero(Q);
+    out.gShape = Eigen::VectorXd::Zero(Q);
     Eigen::VectorXd& acc = out.acc;
     Eigen::MatrixXd& V = out.V;
-    Eigen::VectorXd& gAlpha = out.gAlpha;
+    Eigen::VectorXd& gShape = out.gShape;
     const Eigen::Index pTile = std::min(kPairTile, P);
-    Eigen::MatrixXd B(width, kBlock), E(pTile, kBlock), cBlock(kBlock, Q);
+    Eigen::MatrixXd B(width, kBlock), E(pTile, kBlock), gBlock(kBlock, Q);
     Eigen::MatrixXd U(kBlock, 2 * Q + 1), C(kBlock, 2 * Q + 1);
     const Eigen::VectorXd ones = Eigen::VectorXd::Ones(kBlock);
     const Eigen::Index firstBlock = blocks * chunk / chunks,
@@ -260,12 +264,12 @@ void rbfPsi2Pass(const RbfArdKernel& k, const Eigen::MatrixXd& mu, const Eigen::
         const Eigen::Index n = n0 + j;
         double pointConst = 0.0;
         for (Eigen::Index q = 0; q < Q; ++q) {
-          const double d = 1.0 + 2.0 * a(q) * S(n, q);
-          const double c = a(q) / d;
-          cBlock(j, q) = c;
-          B(q, j) = 2.0 * c * mu(n, q);
-          B(Q + q, j) = -c;
-          pointConst -= 0.5 * std::log(d) + c * mu(n, q) * mu(n, q);
+          const double e = 1.0 + c(q) * S(n, q);
+          const double g = c(q) / e;
+          gBlock(j, q) = g;
+          B(q, j) = g * mu(n, q);
+          B(Q + q, j) = -0.5 * g;
+          pointConst -= 0.5 * (std::log(e) + g * mu(n, q) * mu(n, q));
         }
         B(2 * Q, j) = pointConst;
         B(2 * Q + 1, j) = 1.0;
@@ -276,8 +280,8 @@ void rbfPsi2Pass(const RbfArdKernel& k, const Eigen::MatrixXd& mu, const Eigen::
       if (gradient) {
         Ub.setZero();
         for (Eigen::Index q = 0; q < Q; ++q) {
-          Cb.col(q) = cBlock.col(q).head(nb).cwiseProduct(mu.col(q).segment(n0, nb));
-          Cb.col(Q + q) = cBlock.col(q).head(nb);
+          Cb.col(q) = gBlock.col(q).head(nb).cwiseProduct(mu.col(q).segment(n0, nb));
+          Cb.col(Q + q) = gBlock.col(q).head(nb);
         }
         Cb.col(2 * Q).setOnes();
       }
@@ -292,10 +296,10 @@ void rbfPsi2Pass(const RbfArdKernel& k, const Eigen::MatrixXd& mu, const Eigen::
           acc.segment(p0, pb).noalias() += Eb * ones.head(nb);
           continue;
         }
-        // A = w o Psi2_n, column by column (a colwise-replicated product would not vectorise exp).
+        // A = w o E_n, column by column (a colwise-replicated product would not vectorise exp).
         const auto wTile = w.segment(p0, pb).array();
         for (Eigen::Index j = 0; j < nb; ++j) Eb.col(j).array() = Eb.col(j).array().exp() * wTile;
-        Ub.noalias() += Eb.transpose() * PhiTile.leftCols(2 * Q + 1);  // sum_p A [zbar, zbar^2, 1]
+        Ub.noalias() += Eb.transpose() * PhiTile.leftCols(2 * Q + 1);  // sum_p A [m, m^2, 1]
         V.middleRows(p0, pb).noalias() += Eb * Cb;
       }
       if (!gradient) continue;
@@ -304,13 +308,12 @@ void rbfPsi2Pass(const RbfArdKernel& k, const Eigen::MatrixXd& mu, const Eigen::
         const Eigen::Index n = n0 + j;
         const double cs = Ub(j, 2 * Q);
         for (Eigen::Index q = 0; q < Q; ++q) {
-          const double c = cBlock(j, q), m1 = mu(n, q);
+          const double g = gBlock(j, q), m1 = mu(n, q), inverseE = g / c(q);
           const double u1 = Ub(j, q), u2 = Ub(j, Q + q);
-          const double quad = m1 * m1 * cs - 2.0 * m1 * u1 + u2;  // sum_p A (mu - zbar)^2
-          (*dMu)(n, q) += -2.0 * c * (m1 * cs - u1);
-          (*dS)(n, q) += -c * cs + 2.0 * c * c * quad;
-          const double invd = c / a(q);
-          gAlpha(q) += -S(n, q) * invd * cs - invd * invd * quad;
+          const double quad = m1 * m1 * cs - 2.0 * m1 * u1 + u2;  // sum_p A (mu - m)^2
+          (*dMu)(n, q) += -g * (m1 * cs - u1);
+          (*dS)(n, q) += -0.5 * g * cs + 0.5 * g * g * quad;
+          gShape(q) += -0.5 * S(n, q) * inverseE * cs - 0.5 * inverseE * inverseE * quad;
         }
       }
     }
@@ -318,40 +321,53 @@ void rbfPsi2Pass(const RbfArdKernel& k, const Eigen::MatrixXd& mu, const Eigen::
   parallelFor(chunks, processChunk);
   Eigen::VectorXd acc = Eigen::VectorXd::Zero(forward ? P : 0);
   Eigen::MatrixXd V = Eigen::MatrixXd::Zero(gradient ? P : 0, 2 * Q + 1);
-  Eigen::VectorXd gAlpha = Eigen::VectorXd::Zero(Q);
+  Eigen::VectorXd gShape = Eigen::VectorXd::Zero(Q);
   for (const ChunkSums& chunk : sums) {
     if (forward) acc += chunk.acc;
     if (gradient) V += chunk.V;
-    gAlpha += chunk.gAlpha;
+    gShape += chunk.gShape;
   }
 
   if (forward) {
-    psi2->resize(M, M);
+    psi2->setZero(M, M);
     for (Eigen::Index p = 0; p < P; ++p) {
       const Eigen::Index m = pt.first[static_cast<size_t>(p)],
                          m2 = pt.second[static_cast<size_t>(p)];
-      (*psi2)(m, m2) = acc(p);
-      (*psi2)(m2, m) = acc(p);
+      if (cross) {
+        (*psi2)(m, m2) += acc(p);
+        (*psi2)(m2, m) += acc(p);
+      } else {
+        (*psi2)(m, m2) = acc(p);
+        (*psi2)(m2, m) = acc(p);
+      }
     }
   }
   if (!gradient) return;
 
-  // Pair terms: dE/dzbar_pq = 2 c (mu - zbar) summed with weights A; dE/d(dz_pq) = -0.5 a dz.
+  // Pair terms. dL/dm_pq = sum_n A g (mu - m) = V_q - m V_{Q+q}; m moves with z_m (a / c),
+  // z_m' (b / c), a ((z_m - m) / c) and b ((z_m' - m) / c); the pair constant with z and with
+  // a, b (d(ab/c)/da = (b/c)^2).
+  Eigen::VectorXd gA = gShape, gB = gShape;
   for (Eigen::Index p = 0; p < P; ++p) {
     const Eigen::Index m = pt.first[static_cast<size_t>(p)], m2 = pt.second[static_cast<size_t>(p)];
     const double rowSum = V(p, 2 * Q);
     for (Eigen::Index q = 0; q < Q; ++q) {
-      const double zbar = Phi(p, q);
+      const double centre = Phi(p, q);
       const double dz = Z(m, q) - Z(m2, q);
-      const double R = 2.0 * (V(p, q) - zbar * V(p, Q + q));
-      const double T = -0.5 * a(q) * dz * rowSum;
-      (*dZ)(m, q) += 0.5 * R + T;
-      (*dZ)(m2, q) += 0.5 * R - T;
-      gAlpha(q) += -0.25 * dz * dz * rowSum;
+      const double R = V(p, q) - centre * V(p, Q + q);
+      const double T = -a(q) * b(q) / c(q) * dz * rowSum;
+      (*dZ)(m, q) += R * a(q) / c(q) + T;
+      (*dZ)(m2, q) += R * b(q) / c(q) - T;
+      const double ra = b(q) / c(q), rb = a(q) / c(q);
+      gA(q) += R * (Z(m, q) - centre) / c(q) - 0.5 * ra * ra * dz * dz * rowSum;
+      gB(q) += R * (Z(m2, q) - centre) / c(q) - 0.5 * rb * rb * dz * dz * rowSum;
     }
   }
-  (*dValues)(valueOffset) += 2.0 / sf2 * V.col(2 * Q).sum();
-  dValues->segment(valueOffset + 1, Q) += gAlpha;
+  const double total = V.col(2 * Q).sum();
+  (*dValues)(kernels.offset1) += total / sf1;
+  (*dValues)(kernels.offset2) += total / sf2;
+  dValues->segment(kernels.offset1 + 1, Q) += gA;
+  dValues->segment(kernels.offset2 + 1, Q) += gB;
 }
 
 // ------------------------------------------------------------------ linear
@@ -423,7 +439,8 @@ PsiStatistics computePsiStatistics(const Kernel& kernel, const Eigen::MatrixXd& 
         out.psi1 += p1;
         if (hasLinear) rbfPsi1Parts[i] = std::move(p1);
         Eigen::MatrixXd p2;
-        rbfPsi2Pass(k, cen.mu, S, cen.Z, &p2, nullptr, nullptr, nullptr, nullptr, nullptr, 0);
+        rbfPsi2Pass(RbfPair{k, k, c.offset, c.offset}, cen.mu, S, cen.Z, &p2, nullptr, nullptr,
+                    nullptr, nullptr, nullptr);
         out.psi2 += p2;
         break;
       }
@@ -467,7 +484,26 @@ PsiStatistics computePsiStatistics(const Kernel& kernel, const Eigen::MatrixXd& 
         out.psi2.rowwise() += sb2 * colSums[oj].transpose();
         continue;
       }
-      // RBF x linear (the only other pair that components() lets through).
+      if (parts[i].kind == Kind::Rbf && parts[j].kind == Kind::Rbf) {
+        Eigen::MatrixXd cross;
+        rbfPsi2Pass(RbfPair{static_cast<const RbfArdKernel&>(*parts[i].kernel),
+                            static_cast<const RbfArdKernel&>(*parts[j].kernel), parts[i].offset,
+                            parts[j].offset},
+                    cen.mu, S, cen.Z, &cross, nullptr, nullptr, nullptr, nullptr, nullptr);
+        out.psi2 += cross;
+        continue;
+      }
+      if (parts[i].kind == Kind::Linear && parts[j].kind == Kind::Linear) {
+        // E[(x A_i z_m)(x A_j z_m')] = Zs_i C Zs_j^T, plus its transpose.
+        const Eigen::MatrixXd Zi =
+            Z * static_cast<const LinearArdKernel&>(*parts[i].kernel).variances().asDiagonal();
+        const Eigen::MatrixXd Zj =
+            Z * static_cast<const LinearArdKernel&>(*parts[j].kernel).variances().asDiagonal();
+        const Eigen::MatrixXd cross = Zi * linearSecondMoment(mu, S) * Zj.transpose();
+        out.psi2 += cross + cross.transpose();
+        continue;
+      }
+      // RBF x linear.
       const size_t ir = parts[i].kind == Kind::Rbf ? i : j;
       const size_t il = ir == i ? j : i;
       const auto& rbf = static_cast<const RbfArdKernel&>(*parts[ir].kernel);
@@ -504,7 +540,7 @@ PsiGradients computePsiGradients(const Kernel& kernel, const Eigen::MatrixXd& mu
   std::vector<Eigen::MatrixXd> rbfP1(parts.size());
   std::vector<Eigen::VectorXd> colSums(parts.size());
   std::vector<Eigen::RowVectorXd> rowAdd(parts.size(), Eigen::RowVectorXd::Zero(M));
-  Eigen::MatrixXd rbfExtra;  // rbf x linear contribution to the rbf's dL/dPsi1
+  std::vector<Eigen::MatrixXd> rbfExtra(parts.size());  // rbf x linear terms of dL/dPsi1
   for (size_t i = 0; i < parts.size(); ++i) {
     const Component& c = parts[i];
     switch (c.kind) {
@@ -542,6 +578,32 @@ PsiGradients computePsiGradients(const Kernel& kernel, const Eigen::MatrixXd& mu
         rowAdd[oj] += sb2 * h.transpose();
         continue;
       }
+      if (parts[i].kind == Kind::Rbf && parts[j].kind == Kind::Rbf) {
+        rbfPsi2Pass(RbfPair{static_cast<const RbfArdKernel&>(*parts[i].kernel),
+                            static_cast<const RbfArdKernel&>(*parts[j].kernel), parts[i].offset,
+                            parts[j].offset},
+                    cen.mu, S, cen.Z, nullptr, &dPsi2, &g.dMu, &g.dS, &g.dZ, &g.dValues);
+        continue;
+      }
+      if (parts[i].kind == Kind::Linear && parts[j].kind == Kind::Linear) {
+        // L = sum H o (Zs_i C Zs_j^T), H = G + G^T, C = mu^T mu + diag(sum_n S_n).
+        const Eigen::VectorXd ai =
+            static_cast<const LinearArdKernel&>(*parts[i].kernel).variances();
+        const Eigen::VectorXd aj =
+            static_cast<const LinearArdKernel&>(*parts[j].kernel).variances();
+        const Eigen::MatrixXd Zi = Z * ai.asDiagonal(), Zj = Z * aj.asDiagonal();
+        const Eigen::MatrixXd C = linearSecondMoment(mu, S);
+        const Eigen::MatrixXd dC = Zi.transpose() * H * Zj;
+        g.dMu.noalias() += mu * (dC + dC.transpose());
+        g.dS.rowwise() += dC.diagonal().transpose();
+        const Eigen::MatrixXd dZi = H * Zj * C, dZj = H * Zi * C;
+        g.dZ.noalias() += dZi * ai.asDiagonal() + dZj * aj.asDiagonal();
+        g.dValues.segment(parts[i].offset, Q) +=
+            (Z.array() * dZi.array()).colwise().sum().transpose().matrix();
+        g.dValues.segment(parts[j].offset, Q) +=
+            (Z.array() * dZj.array()).colwise().sum().transpose().matrix();
+        continue;
+      }
       const size_t ir = parts[i].kind == Kind::Rbf ? i : j;
       const size_t il = ir == i ? j : i;
       const auto& rbf = static_cast<const RbfArdKernel&>(*parts[ir].kernel);
@@ -557,7 +619,8 @@ PsiGradients computePsiGradients(const Kernel& kernel, const Eigen::MatrixXd& mu
           (T.array() * HZ.array()).colwise().sum().transpose().matrix();
       g.dZ.noalias() += H.transpose() * T * al.asDiagonal();
       // T_mq = sum_n Psi1_nm t_nmq.
-      rbfExtra = Eigen::MatrixXd::Zero(N, M);
+      Eigen::MatrixXd& extra = rbfExtra[ir];
+      if (extra.size() == 0) extra = Eigen::MatrixXd::Zero(N, M);
       for (Eigen::Index q = 0; q < Q; ++q) {
         const Eigen::ArrayXd Sq = S.col(q).array();
         const Eigen::ArrayXd invD = (1.0 + ar(q) * Sq).inverse();
@@ -565,7 +628,7 @@ PsiGradients computePsiGradients(const Kernel& kernel, const Eigen::MatrixXd& mu
         double gAlpha = 0.0;
         for (Eigen::Index m = 0; m < M; ++m) {
           const Eigen::ArrayXd t = (mu.col(q).array() + ar(q) * Sq * Z(m, q)) * invD;
-          rbfExtra.col(m).array() += dT(m, q) * t;
+          extra.col(m).array() += dT(m, q) * t;
           const Eigen::ArrayXd wt = dT(m, q) * P1.col(m).array();  // dL/dt_nmq
           const Eigen::ArrayXd zmu = (Z(m, q) - mu.col(q).array()) * invD * invD;
           gMu += wt * invD;
@@ -587,10 +650,10 @@ PsiGradients computePsiGradients(const Kernel& kernel, const Eigen::MatrixXd& mu
         const auto& k = static_cast<const RbfArdKernel&>(*c.kernel);
         g.dValues(c.offset) += n * dPsi0;
         rbfPsi1Gradient(k, cen.mu, S, cen.Z, rbfP1[i], dPsi1, rowAdd[i],
-                        rbfExtra.size() ? &rbfExtra : nullptr, g.dMu, g.dS, g.dZ,
+                        rbfExtra[i].size() ? &rbfExtra[i] : nullptr, g.dMu, g.dS, g.dZ,
                         g.dValues.segment(c.offset, 1 + Q));
-        rbfPsi2Pass(k, cen.mu, S, cen.Z, nullptr, &dPsi2, &g.dMu, &g.dS, &g.dZ, &g.dValues,
-                    c.offset);
+        rbfPsi2Pass(RbfPair{k, k, c.offset, c.offset}, cen.mu, S, cen.Z, nullptr, &dPsi2, &g.dMu,
+                    &g.dS, &g.dZ, &g.dValues);
         break;
       }
       case Kind::Linear: {

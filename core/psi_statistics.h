@@ -6,9 +6,11 @@
 // Supported sums and their cross terms in Psi2:
 //   bias x anything:  sb2 (s 1^T + 1 s^T), s = column sums of the other component's Psi1
 //   RBF x linear:     closed form (Gaussian-tilted mean of x)
+//   RBF x RBF:        closed form (the product of two Gaussians in x), C + C^T with
+//                     C_mm' = sum_n <k1(x_n, z_m) k2(x_n, z_m')>, same pass as one RBF
+//   linear x linear:  Z A1 (mu^T mu + diag sum_n S_n) A2 Z^T, plus its transpose
 //   white x anything: zero (the white kernel has zero cross-covariance)
-// Not supported (std::invalid_argument, with the reason): Matern, periodic, and sums holding
-// two RBF or two linear components (their cross terms are not implemented).
+// Not supported (std::invalid_argument, with the reason): Matern, periodic.
 //
 // White kernel convention: white noise adds nothing to Psi1 or Psi2 and, by default, nothing to
 // psi0 either: it only acts on Kuu (as a learned jitter), as in the MATLAB vargplvm toolbox

@@ -89,10 +89,20 @@ struct Objective {
   }
 };
 
-const std::vector<std::string> kPsiKernels = {"rbf",         "linear",     "bias",
-                                              "white",       "rbf+bias",   "rbf+white+bias",
-                                              "linear+bias", "rbf+linear", "linear+rbf+white+bias",
-                                              "bias+bias"};
+const std::vector<std::string> kPsiKernels = {"rbf",
+                                              "linear",
+                                              "bias",
+                                              "white",
+                                              "rbf+bias",
+                                              "rbf+white+bias",
+                                              "linear+bias",
+                                              "rbf+linear",
+                                              "linear+rbf+white+bias",
+                                              "bias+bias",
+                                              "rbf+rbf",
+                                              "linear+linear",
+                                              "rbf+rbf+linear+bias",
+                                              "rbf+linear+rbf+linear+white"};
 
 class PsiTest : public ::testing::TestWithParam<std::string> {
  protected:
@@ -316,6 +326,33 @@ TEST(PsiRbf, GradientsAcrossSeveralBlocks) {
                                            k->params())));
 }
 
+// k + k with both copies' parameters equal is 2k, so its Psi2 (two own terms plus the cross
+// term C + C^T) is exactly 4 times one kernel's: checks the cross pass against the own pass.
+TEST(PsiRbf, CrossTermOfTwoEqualRbfsIsTheOwnTerm) {
+  std::mt19937 rng(21);
+  const int N = 90, Q = 3, M = 7;
+  const Eigen::VectorXd alpha = randomUniform(Q, 1, rng, 0.2, 2.0).col(0);
+  RbfArdKernel one(Q, 1.3, alpha);
+  auto two = makeKernel("rbf+rbf", Q);
+  Eigen::VectorXd values(2 * (Q + 1));
+  values << 1.3, alpha, 1.3, alpha;
+  two->setValues(values);
+  const Eigen::MatrixXd mu = randomNormal(N, Q, rng), S = randomUniform(N, Q, rng, 0.05, 0.9);
+  const Eigen::MatrixXd Z = randomNormal(M, Q, rng);
+  const PsiStatistics a = computePsiStatistics(one, mu, S, Z);
+  const PsiStatistics b = computePsiStatistics(*two, mu, S, Z);
+  EXPECT_LT((b.psi2 - 4.0 * a.psi2).cwiseAbs().maxCoeff(), 1e-12 * a.psi2.cwiseAbs().maxCoeff());
+  EXPECT_LT((b.psi1 - 2.0 * a.psi1).cwiseAbs().maxCoeff(), 1e-12 * a.psi1.cwiseAbs().maxCoeff());
+  // Gradients w.r.t. the inputs: likewise 2x (Psi1) and 4x (Psi2).
+  const Eigen::MatrixXd G1 = randomNormal(N, M, rng), G2 = randomNormal(M, M, rng);
+  const PsiGradients ga1 = computePsiGradients(one, mu, S, Z, 0.0, G1, Eigen::MatrixXd::Zero(M, M));
+  const PsiGradients ga2 = computePsiGradients(one, mu, S, Z, 0.0, Eigen::MatrixXd::Zero(N, M), G2);
+  const PsiGradients gb = computePsiGradients(*two, mu, S, Z, 0.0, G1, G2);
+  const Eigen::MatrixXd dMu = 2.0 * ga1.dMu + 4.0 * ga2.dMu, dZ = 2.0 * ga1.dZ + 4.0 * ga2.dZ;
+  EXPECT_LT((gb.dMu - dMu).cwiseAbs().maxCoeff(), 1e-10 * dMu.cwiseAbs().maxCoeff());
+  EXPECT_LT((gb.dZ - dZ).cwiseAbs().maxCoeff(), 1e-10 * dZ.cwiseAbs().maxCoeff());
+}
+
 TEST(PsiRbf, TranslationInvariantFarFromTheOrigin) {
   std::mt19937 rng(12);
   auto k = randomKernel("rbf+white+bias", 3, rng);
@@ -355,7 +392,7 @@ TEST(PsiSupport, UnsupportedKernelsAndBadShapesThrow) {
   const Eigen::MatrixXd mu = Eigen::MatrixXd::Zero(3, 2), S = Eigen::MatrixXd::Ones(3, 2);
   const Eigen::MatrixXd Z = Eigen::MatrixXd::Zero(2, 2);
   for (const char* name :
-       {"matern32", "matern52", "periodic", "rbf+rbf", "linear+linear", "rbf+matern32+bias"}) {
+       {"matern32", "matern52", "periodic", "rbf+matern32+bias", "linear+periodic"}) {
     auto k = makeKernel(name, 2);
     std::string reason;
     EXPECT_FALSE(psiStatisticsSupported(*k, &reason)) << name;
