@@ -68,10 +68,17 @@ case "$case" in
       [ -s "$work/p/${m}_body.csv" ] || fail "$m body predictions"
     done
     grep -q '"method": "vgpds-rbf"' "$work/r.json" || fail "json"
-    # The sparse GP-LVM row beats nearest neighbour on the leg block even in the quick run.
-    # (The quick VGPDS row does not, and is not asserted: see docs/BENCHMARKS.md.)
-    gplvm_leg=$(awk '$1=="gplvm3"{print $2}' <<<"$out"); nn_leg=$(awk '$1=="nn"{print $2}' <<<"$out")
-    awk -v a="$gplvm_leg" -v b="$nn_leg" 'BEGIN{exit !(a < b)}' || fail "gplvm3 leg SC $gplvm_leg not below NN $nn_leg"
+    # Even in the quick run (100 training iterations) the sparse GP-LVM and VGPDS rows beat
+    # nearest neighbour on the leg block (SC), and VGPDS beats the survey's NN row (nn-scaled)
+    # on the body block (SC). Not asserted: the RA columns and the body block against the
+    # normalised-space NN, which the quick VGPDS does not beat (nor, on leg RA, the full run:
+    # docs/BENCHMARKS.md).
+    col() { awk -v m="$1" -v c="$2" '$1==m{print $c}' <<<"$out"; }
+    below() { awk -v a="$1" -v b="$2" 'BEGIN{exit !(a < b)}' || fail "$3: $1 not below $2"; }
+    below "$(col gplvm3 2)" "$(col nn 2)" "gplvm3 leg SC vs nn"
+    below "$(col vgpds-rbf 2)" "$(col nn 2)" "vgpds-rbf leg SC vs nn"
+    below "$(col vgpds-rbf 2)" "$(col nn-scaled 2)" "vgpds-rbf leg SC vs nn-scaled"
+    below "$(col vgpds-rbf 4)" "$(col nn-scaled 4)" "vgpds-rbf body SC vs nn-scaled"
     ;;
   *) fail "unknown case" ;;
 esac
