@@ -335,7 +335,10 @@ void TestTrainingDashboard::crbmRunsEpochsWithAis() {
 void TestTrainingDashboard::stepAdvancesOneEpochThenHolds() {
   TrainingDashboard dashboard;
   dashboard.setDataset(syntheticDataset());
-  dashboard.setSettings(tinyCrbm(20, true));
+  // Enough epochs that the run cannot end before the pause lands, even when the GUI thread
+  // is descheduled for a while right after start() (a 20-epoch run once did, under load).
+  constexpr int kEpochs = 400;
+  dashboard.setSettings(tinyCrbm(kEpochs, true));
   QPushButton* step = button(dashboard, "stepButton");
   QVERIFY(step);
   QVERIFY(!step->isEnabled());  // nothing runs
@@ -348,7 +351,7 @@ void TestTrainingDashboard::stepAdvancesOneEpochThenHolds() {
   QTRY_VERIFY_WITH_TIMEOUT(step->isEnabled(), 10000);  // held
   QVERIFY(dashboard.isHeld());
   const int held = epochs.count();
-  QVERIFY(held < 20);
+  QVERIFY(held < kEpochs);
   QTest::qWait(300);
   QCOMPARE(epochs.count(), held);
   for (int k = 1; k <= 2; ++k) {
@@ -375,7 +378,7 @@ void TestTrainingDashboard::stepAdvancesOneEpochThenHolds() {
   QVERIFY(finished.wait(15000));
   QCOMPARE(finished.first().at(0).toBool(), false);
   QVERIFY(finished.first().at(1).toString().isEmpty());
-  QCOMPARE(epochs.count(), 20);
+  QCOMPARE(epochs.count(), kEpochs);
   for (int i = 0; i < epochs.count(); ++i)
     QCOMPARE(epochs.at(i).at(0).value<motionlab::CrbmEpochUpdate>().epoch, i + 1);
   QVERIFY(!step->isEnabled());
