@@ -238,23 +238,38 @@ void rbfPsi2Pass(const RbfPair& kernels, const Eigen::MatrixXd& mu, const Eigen:
   // sums are the same bits on every machine); each chunk accumulates its own pair sums.
   const Eigen::Index blocks = (N + kBlock - 1) / kBlock;
   const int chunks = static_cast<int>(std::min<Eigen::Index>(kPsi2Chunks, blocks));
+  // Kept between calls (per calling thread): fresh ~1 MB buffers on every evaluation cost
+  // page faults, which are dear on this project's VMs (~3% of the pass, measured with perf).
   struct ChunkSums {
-    Eigen::VectorXd acc;     // forward: sum_n E_n(p)
-    Eigen::MatrixXd V;       // gradient: sum_n A [g mu, g, 1], A = w o E_n
-    Eigen::VectorXd gShape;  // gradient: point terms of d/dc (c = a + b)
+    Eigen::VectorXd acc;                 // forward: sum_n E_n(p)
+    Eigen::MatrixXd V;                   // gradient: sum_n A [g mu, g, 1], A = w o E_n
+    Eigen::VectorXd gShape;              // gradient: point terms of d/dc (c = a + b)
+    Eigen::MatrixXd B, E, gBlock, U, C;  // work space of one block
   };
-  std::vector<ChunkSums> sums(static_cast<std::size_t>(chunks));
+  thread_local std::vector<ChunkSums> cache;
+  if (cache.size() < static_cast<std::size_t>(chunks))
+    cache.resize(static_cast<std::size_t>(chunks));
+  // A reference, not the name: inside the workers `cache` would be their own thread's copy.
+  std::vector<ChunkSums>& sums = cache;
   auto processChunk = [&](int chunk) {
     ChunkSums& out = sums[static_cast<std::size_t>(chunk)];
-    out.acc = Eigen::VectorXd::Zero(forward ? P : 0);
-    out.V = Eigen::MatrixXd::Zero(gradient ? P : 0, 2 * Q + 1);
-    out.gShape = Eigen::VectorXd::Zero(Q);
+    out.acc.setZero(forward ? P : 0);
+    out.V.setZero(gradient ? P : 0, 2 * Q + 1);
+    out.gShape.setZero(Q);
     Eigen::VectorXd& acc = out.acc;
     Eigen::MatrixXd& V = out.V;
     Eigen::VectorXd& gShape = out.gShape;
     const Eigen::Index pTile = std::min(kPairTile, P);
-    Eigen::MatrixXd B(width, kBlock), E(pTile, kBlock), gBlock(kBlock, Q);
-    Eigen::MatrixXd U(kBlock, 2 * Q + 1), C(kBlock, 2 * Q + 1);
+    Eigen::MatrixXd& B = out.B;
+    Eigen::MatrixXd& E = out.E;
+    Eigen::MatrixXd& gBlock = out.gBlock;
+    Eigen::MatrixXd& U = out.U;
+    Eigen::MatrixXd& C = out.C;
+    B.resize(width, kBlock);
+    E.resize(pTile, kBlock);
+    gBlock.resize(kBlock, Q);
+    U.resize(kBlock, 2 * Q + 1);
+    C.resize(kBlock, 2 * Q + 1);
     const Eigen::VectorXd ones = Eigen::VectorXd::Ones(kBlock);
     const Eigen::Index firstBlock = blocks * chunk / chunks,
                        endBlock = blocks * (chunk + 1) / chunks;
@@ -322,10 +337,11 @@ void rbfPsi2Pass(const RbfPair& kernels, const Eigen::MatrixXd& mu, const Eigen:
   Eigen::VectorXd acc = Eigen::VectorXd::Zero(forward ? P : 0);
   Eigen::MatrixXd V = Eigen::MatrixXd::Zero(gradient ? P : 0, 2 * Q + 1);
   Eigen::VectorXd gShape = Eigen::VectorXd::Zero(Q);
-  for (const ChunkSums& chunk : sums) {
-    if (forward) acc += chunk.acc;
-    if (gradient) V += chunk.V;
-    gShape += chunk.gShape;
+  for (int chunk = 0; chunk < chunks; ++chunk) {
+    const ChunkSums& sum = sums[static_cast<std::size_t>(chunk)];
+    if (forward) acc += sum.acc;
+    if (gradient) V += sum.V;
+    gShape += sum.gShape;
   }
 
   if (forward) {
