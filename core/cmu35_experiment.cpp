@@ -35,13 +35,14 @@ Cmu35MethodResult nearestNeighbour(const Cmu35Problem& problem, NeighbourSpace s
 }
 
 // Training and test iterations of the GP rows: the full run fits the 10-minute budget of
-// `reproduce cmu35` on this project's 2-core machines; quick is for tests (at 30 training
-// iterations VGPDS had not yet passed nearest neighbour on the leg block; at 100 it has).
+// `reproduce cmu35` on this project's 2-core machines; quick is for tests (VGPDS needs ~200
+// training iterations to pass nearest neighbour on both blocks: at 100 its leg row was not
+// there yet).
 struct GpSchedule {
   int train, test;
 };
 GpSchedule gpSchedule(const Cmu35RunOptions& options) {
-  return options.quick ? GpSchedule{100, 50} : GpSchedule{300, 150};
+  return options.quick ? GpSchedule{200, 50} : GpSchedule{300, 150};
 }
 
 Cmu35MethodResult gpMethod(const Cmu35Problem& problem, const Cmu35RunOptions& runOptions,

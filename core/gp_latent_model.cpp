@@ -749,7 +749,8 @@ std::shared_ptr<const GpLatentModel::ReconstructionSetup> GpLatentModel::prepare
   if (variant == ReconstructionVariant::Decoupled)
     setup->trained = varDtcPosterior(setup->train.psi1, setup->train.psi2, setup->K, Y_, beta_);
 
-  // Every test row starts at the latent mean of the training row nearest on its present columns.
+  // Every test row starts at the latent mean of the training row nearest on its present columns
+  // (VGPDS: smoothed in time, below).
   Eigen::MatrixXd initMu(t, q);
   for (Eigen::Index r = 0; r < t; ++r) {
     double best = std::numeric_limits<double>::infinity();
@@ -771,7 +772,12 @@ std::shared_ptr<const GpLatentModel::ReconstructionSetup> GpLatentModel::prepare
   if (prior_) {
     setup->prior = std::make_unique<TemporalPrior>(
         prior_->kernel(), testTimes, std::vector<RowRange>{RowRange{0, static_cast<int>(t)}});
-    const Eigen::MatrixXd mubar = setup->prior->mubarFor(initMu);
+    // The nearest-neighbour latents jump between training frames; start from them smoothed
+    // by the temporal prior, as observations with the trained posterior's median variance.
+    const Eigen::MatrixXd trainedS = u.S;
+    Eigen::VectorXd noise(q);
+    for (Eigen::Index j = 0; j < q; ++j) noise(j) = medianOf(trainedS.col(j));
+    const Eigen::MatrixXd mubar = setup->prior->smoothedMubarFor(initMu, noise);
     setup->start.head(block) = Eigen::Map<const Eigen::VectorXd>(mubar.data(), block);
     // Test precisions start where training ended: the median trained lambda per dimension.
     for (Eigen::Index j = 0; j < q; ++j)

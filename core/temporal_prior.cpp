@@ -166,6 +166,28 @@ Eigen::MatrixXd TemporalPrior::mubarFor(const Eigen::MatrixXd& mu) const {
   return mubar;
 }
 
+Eigen::MatrixXd TemporalPrior::smoothedMubarFor(const Eigen::MatrixXd& mu,
+                                                const Eigen::VectorXd& noise) const {
+  if (mu.rows() != times_.size() || noise.size() != mu.cols())
+    throw std::invalid_argument("temporal prior: mu must be N x Q with one noise per column");
+  if (!(noise.array() >= 0.0).all())
+    throw std::invalid_argument("temporal prior: smoothing noise must be >= 0");
+  Eigen::MatrixXd mubar(mu.rows(), mu.cols());
+  for (size_t b = 0; b < blocks_.size(); ++b) {
+    const RowRange& block = blocks_[b];
+    for (Eigen::Index j = 0; j < mu.cols(); ++j) {
+      Eigen::MatrixXd K = covariances_[b];
+      K.diagonal().array() += noise(j);
+      double jitter = 0.0;
+      const Eigen::MatrixXd L = jitteredCholesky(K, 1e-8, jitter, "K_t + noise");
+      mubar.col(j).segment(block.start, block.size()) =
+          L.transpose().triangularView<Eigen::Upper>().solve(
+              L.triangularView<Eigen::Lower>().solve(mu.col(j).segment(block.start, block.size())));
+    }
+  }
+  return mubar;
+}
+
 double TemporalPrior::calibrateLambda(double medianS) const {
   const Eigen::Index n = times_.size();
   auto median = [&](double lambda) {

@@ -55,6 +55,11 @@ class TemporalPrior {
 
   // mubar such that K_t mubar = mu (block by block, with jitter where K_t is ill-conditioned).
   Eigen::MatrixXd mubarFor(const Eigen::MatrixXd& mu) const;
+  // mubar = (K_t + noise_q I)^-1 mu_q per dimension q: then K_t mubar is the temporal GP's
+  // posterior mean given mu observed with noise variance noise_q, i.e. mu smoothed in time
+  // (noise 0 gives mubarFor). A start for points guessed frame by frame (nearest neighbours),
+  // whose exact interpolation K_t^-1 mu would carry a huge KL for every jump.
+  Eigen::MatrixXd smoothedMubarFor(const Eigen::MatrixXd& mu, const Eigen::VectorXd& noise) const;
   // The constant lambda for which the median of diag(S) over all rows equals `medianS`
   // (what the MATLAB toolbox calls calibrating the variational variances).
   double calibrateLambda(double medianS) const;

@@ -68,17 +68,19 @@ case "$case" in
       [ -s "$work/p/${m}_body.csv" ] || fail "$m body predictions"
     done
     grep -q '"method": "vgpds-rbf"' "$work/r.json" || fail "json"
-    # Even in the quick run (100 training iterations) the sparse GP-LVM and VGPDS rows beat
-    # nearest neighbour on the leg block (SC), and VGPDS beats the survey's NN row (nn-scaled)
-    # on the body block (SC). Not asserted: the RA columns and the body block against the
-    # normalised-space NN, which the quick VGPDS does not beat (nor, on leg RA, the full run:
-    # docs/BENCHMARKS.md).
+    # Even in the quick run (200 training iterations) the sparse GP-LVM beats nearest
+    # neighbour on the leg block, and VGPDS beats both NN rows on every column but one: leg RA
+    # against the survey's NN (nn-scaled), which it passes by under 2% (4.05 vs 4.11), too
+    # thin a margin to assert across CPUs whose rounding takes the optimiser elsewhere.
     col() { awk -v m="$1" -v c="$2" '$1==m{print $c}' <<<"$out"; }
     below() { awk -v a="$1" -v b="$2" 'BEGIN{exit !(a < b)}' || fail "$3: $1 not below $2"; }
     below "$(col gplvm3 2)" "$(col nn 2)" "gplvm3 leg SC vs nn"
-    below "$(col vgpds-rbf 2)" "$(col nn 2)" "vgpds-rbf leg SC vs nn"
-    below "$(col vgpds-rbf 2)" "$(col nn-scaled 2)" "vgpds-rbf leg SC vs nn-scaled"
-    below "$(col vgpds-rbf 4)" "$(col nn-scaled 4)" "vgpds-rbf body SC vs nn-scaled"
+    for nn in nn nn-scaled; do
+      below "$(col vgpds-rbf 2)" "$(col $nn 2)" "vgpds-rbf leg SC vs $nn"
+      below "$(col vgpds-rbf 4)" "$(col $nn 4)" "vgpds-rbf body SC vs $nn"
+      below "$(col vgpds-rbf 5)" "$(col $nn 5)" "vgpds-rbf body RA vs $nn"
+    done
+    below "$(col vgpds-rbf 3)" "$(col nn 3)" "vgpds-rbf leg RA vs nn"
     ;;
   *) fail "unknown case" ;;
 esac

@@ -146,6 +146,36 @@ TEST(TemporalPrior, CalibrationAndInitialisationInvertTheReparameterisation) {
   EXPECT_LT((back.mu - mu).norm(), 1e-6);
 }
 
+TEST(TemporalPrior, SmoothedStartIsTheGpPosteriorMeanOfNoisyPoints) {
+  const PriorSetup s = randomSetup(5);
+  const TemporalPrior prior(*timeKernel(), s.times, s.blocks);
+  Eigen::MatrixXd mu = Eigen::MatrixXd::Random(9, 2);
+  // No noise: the exact interpolation of mubarFor.
+  EXPECT_LT((prior.smoothedMubarFor(mu, Eigen::Vector2d::Zero()) - prior.mubarFor(mu)).norm(),
+            1e-6 * prior.mubarFor(mu).norm());
+  const Eigen::Vector2d noise(0.3, 0.05);
+  const Eigen::MatrixXd mubar = prior.smoothedMubarFor(mu, noise);
+  const Eigen::MatrixXd exact = prior.mubarFor(mu);
+  for (std::size_t b = 0; b < s.blocks.size(); ++b) {
+    const RowRange& r = s.blocks[b];
+    const Eigen::MatrixXd t = s.times.segment(r.start, r.size());
+    const Eigen::MatrixXd K = timeKernel()->K(t);
+    for (Eigen::Index j = 0; j < 2; ++j) {
+      const Eigen::VectorXd m = mu.col(j).segment(r.start, r.size());
+      const Eigen::VectorXd mb = mubar.col(j).segment(r.start, r.size());
+      // K mubar = K (K + noise I)^-1 mu, the posterior mean, directly.
+      Eigen::MatrixXd Kn = K;
+      Kn.diagonal().array() += noise(j);
+      EXPECT_LT((K * mb - K * Kn.ldlt().solve(m)).norm(), 1e-6 * m.norm()) << b << "," << j;
+      // Smoother than the exact interpolation: a smaller prior energy mubar^T K mubar.
+      const Eigen::VectorXd me = exact.col(j).segment(r.start, r.size());
+      EXPECT_LT(mb.dot(K * mb), me.dot(K * me)) << b << "," << j;
+    }
+  }
+  EXPECT_THROW(prior.smoothedMubarFor(mu, Eigen::Vector2d(-1.0, 0.0)), std::invalid_argument);
+  EXPECT_THROW(prior.smoothedMubarFor(mu, Eigen::Vector3d::Zero()), std::invalid_argument);
+}
+
 TEST(TemporalPrior, PredictionAtTrainingTimesReproducesThePosteriorMean) {
   const PriorSetup s = randomSetup(4);
   const TemporalPrior prior(*timeKernel(), s.times, s.blocks);
