@@ -150,7 +150,10 @@ class GpLatentModel {
 
   // Fills the NaN entries of a new sequence `test` (rows x D, original units) by optimising
   // the test block's variational parameters on the joint bound with training held fixed
-  // (for VGPDS the test rows form a new block of K_t with time stamps `testTimes`).
+  // (for VGPDS the test rows form a new block of K_t with time stamps `testTimes`). Start:
+  // each test row at the latent mean of the training row nearest on its present columns;
+  // for VGPDS those points smoothed in time by the test block's prior (noise: the median
+  // trained variance per dimension), so the start does not jump from frame to frame.
   Reconstruction reconstruct(const Eigen::MatrixXd& test, const Eigen::VectorXd& testTimes,
                              int iterations, ProgressObserver* observer = nullptr,
                              ReconstructionVariant variant = ReconstructionVariant::Joint) const;
