@@ -35,6 +35,7 @@ double median(std::vector<double> v) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  keepFreedMemoryForReuse();  // as motionlab-cli and the GUI do
   const int repeats = argc > 1 ? std::max(1, std::atoi(argv[1])) : 15;
   const std::string name = argc > 2 ? argv[2] : "rbf+bias+white";
   const int N = argc > 3 ? std::atoi(argv[3]) : 2613;

@@ -14,6 +14,7 @@
 using namespace motionlab;
 
 int main(int argc, char** argv) {
+  keepFreedMemoryForReuse();  // as motionlab-cli and the GUI do
   const int repetitions = argc > 1 ? std::max(1, std::atoi(argv[1])) : 11;
   const Cmu35Benchmark benchmark = loadCmu35();
   const Cmu35Gplvm59Split split = cmu35Gplvm59Split(benchmark.train, benchmark.test);

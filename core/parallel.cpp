@@ -4,6 +4,9 @@
 #include <atomic>
 #include <cstdlib>
 #include <exception>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 #include <mutex>
 #include <string>
 #include <thread>
@@ -47,6 +50,15 @@ void parallelFor(int count, const std::function<void(int)>& task, int threads) {
   work();
   for (std::thread& thread : pool) thread.join();
   if (failure) std::rethrow_exception(failure);
+}
+
+void keepFreedMemoryForReuse() {
+#if defined(__GLIBC__)
+  // Blocks up to 64 MB come from the heap (not fresh mappings), and up to 256 MB of free heap
+  // top is kept rather than trimmed. Setting these turns off glibc's dynamic thresholds.
+  mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
+  mallopt(M_TRIM_THRESHOLD, 256 * 1024 * 1024);
+#endif
 }
 
 }  // namespace motionlab

@@ -15,4 +15,11 @@ int coreThreadCount();
 // throws is rethrown here (after every started task has finished).
 void parallelFor(int count, const std::function<void(int)>& task, int threads = 0);
 
+// Process-wide allocator setting for programs that run the GP core (call once, first thing in
+// main): keep freed heap memory for reuse instead of returning it to the system and taking
+// it back, page fault by page fault, on the next bound evaluation (the temporal prior alone
+// frees ~16 MB of S blocks per evaluation on CMU-35). Measured: VGPDS bound + gradient
+// 0.096-0.115 s -> 0.070 s on two threads. glibc only; elsewhere it does nothing.
+void keepFreedMemoryForReuse();
+
 }  // namespace motionlab

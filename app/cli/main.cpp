@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "arguments.h"
+#include "core/parallel.h"
 #include "verbs.h"
 
 namespace motionlab::cli {
@@ -82,6 +83,7 @@ void printOverview(std::ostream& out) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  motionlab::keepFreedMemoryForReuse();
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
     printOverview(args.empty() ? std::cerr : std::cout);

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "app/gui/main_window.h"
+#include "core/parallel.h"
 #include "widgets/latent_view.h"
 #include "widgets/training_dashboard.h"
 #include "widgets/vtk_view_widget.h"
@@ -104,6 +105,7 @@ class LatencyProbe : public QObject {
 }  // namespace
 
 int main(int argc, char* argv[]) {
+  motionlab::keepFreedMemoryForReuse();
   // Before QApplication: the GL format VTK needs and a GLX-capable platform.
   motionlab::VtkViewWidget::prepareApplication();
   QApplication app(argc, argv);
