@@ -19,7 +19,7 @@ void parallelFor(int count, const std::function<void(int)>& task, int threads = 
 // main): keep freed heap memory for reuse instead of returning it to the system and taking
 // it back, page fault by page fault, on the next bound evaluation (the temporal prior alone
 // frees ~16 MB of S blocks per evaluation on CMU-35). Measured: VGPDS bound + gradient
-// 0.096-0.115 s -> 0.070 s on two threads. glibc only; elsewhere it does nothing.
+// 0.091-0.115 s -> 0.080 s on two threads. glibc only; elsewhere it does nothing.
 void keepFreedMemoryForReuse();
 
 }  // namespace motionlab
