@@ -145,7 +145,9 @@ const char* const kReconstructUsage =
     "  --variant decoupled\n"
     "                    q(X) q(X*): fit the test block to its observed entries under the trained\n"
     "                    posterior (faster: nothing of the training size is recomputed)\n"
-    "  --iters N         test-time optimiser iterations (default 150)\n";
+    "  --iters N         test-time optimiser iterations (default 150; 0 = the start: each frame\n"
+    "                    at the latent point of its nearest training frame on the present\n"
+    "                    columns, for VGPDS smoothed in time by the temporal prior)\n";
 
 int reconstruct(const std::vector<std::string>& args) {
   const Arguments arguments(args, {"model", "data", "missing", "variant", "iters", "out"}, {});
