@@ -774,9 +774,8 @@ std::shared_ptr<const GpLatentModel::ReconstructionSetup> GpLatentModel::prepare
         prior_->kernel(), testTimes, std::vector<RowRange>{RowRange{0, static_cast<int>(t)}});
     // The nearest-neighbour latents jump between training frames; start from them smoothed
     // by the temporal prior, as observations with the trained posterior's median variance.
-    const Eigen::MatrixXd trainedS = u.S;
     Eigen::VectorXd noise(q);
-    for (Eigen::Index j = 0; j < q; ++j) noise(j) = medianOf(trainedS.col(j));
+    for (Eigen::Index j = 0; j < q; ++j) noise(j) = medianOf(u.S.col(j));
     const Eigen::MatrixXd mubar = setup->prior->smoothedMubarFor(initMu, noise);
     setup->start.head(block) = Eigen::Map<const Eigen::VectorXd>(mubar.data(), block);
     // Test precisions start where training ended: the median trained lambda per dimension.

@@ -153,15 +153,27 @@ Eigen::VectorXd TemporalPrior::kernelGradient(const Posterior& posterior,
   return gradient;
 }
 
+namespace {
+
+// A^-1 rhs through a jittered Cholesky of the symmetric positive definite A. A template, so a
+// single column keeps Eigen's vector solve (a matrix right-hand side rounds differently).
+template <typename Rhs>
+typename Rhs::PlainObject choleskySolve(const Eigen::MatrixXd& A, const Eigen::MatrixBase<Rhs>& rhs,
+                                        const char* what) {
+  double jitter = 0.0;
+  const Eigen::MatrixXd L = jitteredCholesky(A, 1e-8, jitter, what);
+  return L.transpose().triangularView<Eigen::Upper>().solve(
+      L.triangularView<Eigen::Lower>().solve(rhs));
+}
+
+}  // namespace
+
 Eigen::MatrixXd TemporalPrior::mubarFor(const Eigen::MatrixXd& mu) const {
   Eigen::MatrixXd mubar(mu.rows(), mu.cols());
   for (size_t b = 0; b < blocks_.size(); ++b) {
     const RowRange& block = blocks_[b];
-    double jitter = 0.0;
-    const Eigen::MatrixXd L = jitteredCholesky(covariances_[b], 1e-8, jitter, "K_t");
     mubar.middleRows(block.start, block.size()) =
-        L.transpose().triangularView<Eigen::Upper>().solve(
-            L.triangularView<Eigen::Lower>().solve(mu.middleRows(block.start, block.size())));
+        choleskySolve(covariances_[b], mu.middleRows(block.start, block.size()), "K_t");
   }
   return mubar;
 }
@@ -178,11 +190,8 @@ Eigen::MatrixXd TemporalPrior::smoothedMubarFor(const Eigen::MatrixXd& mu,
     for (Eigen::Index j = 0; j < mu.cols(); ++j) {
       Eigen::MatrixXd K = covariances_[b];
       K.diagonal().array() += noise(j);
-      double jitter = 0.0;
-      const Eigen::MatrixXd L = jitteredCholesky(K, 1e-8, jitter, "K_t + noise");
       mubar.col(j).segment(block.start, block.size()) =
-          L.transpose().triangularView<Eigen::Upper>().solve(
-              L.triangularView<Eigen::Lower>().solve(mu.col(j).segment(block.start, block.size())));
+          choleskySolve(K, mu.col(j).segment(block.start, block.size()), "K_t + noise");
     }
   }
   return mubar;
