@@ -88,17 +88,22 @@ bool sameRanges(const std::vector<RowRange>& a, const std::vector<RowRange>& b) 
       [](const RowRange& x, const RowRange& y) { return x.start == y.start && x.end == y.end; });
 }
 
+// Data set indices to try for a loaded model: the preferred one (if any) first, then the rest.
+std::vector<int> searchOrder(int preferred, int count) {
+  std::vector<int> order;
+  if (preferred >= 0) order.push_back(preferred);
+  for (int d = 0; d < count; ++d)
+    if (d != preferred) order.push_back(d);
+  return order;
+}
+
 // The open data set (dashboard's first) whose training rows are exactly the model's: the
 // first N training sequences of it, N the model's sequence count. -1 when none is.
 int matchGpData(const GpLatentModel& model,
                 const std::vector<std::shared_ptr<const Dataset>>& datasets, int preferred,
                 TrainingData& matched) {
   const Eigen::MatrixXd rows = model.trainingData();
-  std::vector<int> order;
-  if (preferred >= 0) order.push_back(preferred);
-  for (int d = 0; d < static_cast<int>(datasets.size()); ++d)
-    if (d != preferred) order.push_back(d);
-  for (int d : order) {
+  for (int d : searchOrder(preferred, static_cast<int>(datasets.size()))) {
     try {
       TrainingData data = prepareTrainingData(*datasets[static_cast<std::size_t>(d)],
                                               static_cast<int>(model.sequences().size()));
@@ -119,11 +124,7 @@ int matchGpData(const GpLatentModel& model,
 // The open data set (dashboard's first) in the CRBM's input representation.
 int matchCrbmData(const Crbm& crbm, const std::vector<std::shared_ptr<const Dataset>>& datasets,
                   int preferred, TrainingData& matched) {
-  std::vector<int> order;
-  if (preferred >= 0) order.push_back(preferred);
-  for (int d = 0; d < static_cast<int>(datasets.size()); ++d)
-    if (d != preferred) order.push_back(d);
-  for (int d : order) {
+  for (int d : searchOrder(preferred, static_cast<int>(datasets.size()))) {
     try {
       TrainingData data = prepareTrainingData(*datasets[static_cast<std::size_t>(d)]);
       if (data.rows.cols() != crbm.inputDimension()) continue;
