@@ -403,7 +403,6 @@ FitReport GpLatentModel::fit(ProgressObserver* observer, int iterations) {
   const int timeParams = prior_ ? prior_->kernel().numParams() : 0;
   const Eigen::Index betaIndex = numParameters() - 1 - timeParams;
   const Eigen::Index kernelOffset = betaIndex - kernel_->numParams();
-  int done = 0;
   auto runPhase = [&](int phaseIterations, bool fixBeta) {
     if (phaseIterations <= 0 || report.cancelled) return;
     fixedMask_.assign(static_cast<size_t>(numParameters()), false);
@@ -440,14 +439,11 @@ FitReport GpLatentModel::fit(ProgressObserver* observer, int iterations) {
           report.boundTrace.push_back(-value);
           if (observer)
             observer->progress(
-                std::min(1.0, static_cast<double>(done +
-                                                  static_cast<int>(report.boundTrace.size()) / 2) /
-                                  std::max(1, total)),
+                optimiserProgress(static_cast<int>(report.boundTrace.size()), total),
                 "bound " + std::to_string(-value));
         },
         observer);
     setParameters(x);
-    done += result.iterations;
     report.iterations += result.iterations;
     report.evaluations += result.evaluations;
     report.cancelled = result.cancelled;
@@ -882,7 +878,7 @@ Reconstruction GpLatentModel::reconstruct(const Eigen::MatrixXd& test,
       [&](int evaluation, double value) {
         result.report.boundTrace.push_back(-value);
         if (observer)
-          observer->progress(std::min(1.0, 0.5 * evaluation / std::max(1, iterations)),
+          observer->progress(optimiserProgress(evaluation, iterations),
                              "bound " + std::to_string(-value));
       },
       observer);

@@ -2,6 +2,7 @@
 
 #include <LBFGS.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -11,6 +12,11 @@ namespace {
 struct Cancelled {};
 
 }  // namespace
+
+double optimiserProgress(int evaluations, int maxIterations) {
+  if (maxIterations <= 0) return 0.99;
+  return std::clamp(static_cast<double>(evaluations) / (maxIterations + 1.0), 0.0, 0.99);
+}
 
 OptimiserResult minimise(const Objective& f, Eigen::VectorXd& x, const OptimiserOptions& options,
                          const std::function<void(int, double)>& onEvaluation,

@@ -24,6 +24,12 @@ struct OptimiserResult {
   bool cancelled = false;
 };
 
+// Fraction of a run of at most maxIterations done after `evaluations` objective evaluations,
+// for progress bars. L-BFGS needs one evaluation per iteration plus a few line-search extras
+// (2693 for 2550 iterations on CMU-35 VGPDS), so the fraction holds at 0.99 near the end
+// instead of stopping short.
+double optimiserProgress(int evaluations, int maxIterations);
+
 // f(x, gradient) returns the objective and fills the gradient. onEvaluation(k, value) is called
 // after every evaluation (for progress reports and traces). x receives the best point found.
 using Objective = std::function<double(const Eigen::VectorXd&, Eigen::VectorXd&)>;

@@ -1,7 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "core/gp_latent_model.h"
 
@@ -99,6 +102,42 @@ TEST(GpLatentModel, TrainingRaisesTheBoundAndKeepsItFinite) {
   EXPECT_TRUE(std::isfinite(report.finalBound));
   EXPECT_FALSE(report.boundTrace.empty());
   EXPECT_EQ(report.finalBound, model.bound());
+}
+
+// Records the progress fractions a fit reports.
+class FractionRecorder : public ProgressObserver {
+ public:
+  void progress(double fraction, const std::string&) override { fractions.push_back(fraction); }
+  std::vector<double> fractions;
+};
+
+TEST(GpLatentModel, FitAndReconstructionProgressRunsToTheEndInOrder) {
+  // The bar used to read evaluations / 2 as iterations and stopped near 50%.
+  const Synthetic s = synthetic(30, 6, 0.05, 2);
+  GpTrainingOptions options;
+  options.kind = LatentModelKind::Vgpds;
+  options.latentDim = 2;
+  options.inducing = 8;
+  options.iterations = 40;
+  options.fixedBetaIterations = 10;
+  GpLatentModel model(s.Y, s.sequences, s.times, options);
+  FractionRecorder fit;
+  const FitReport report = model.fit(&fit);
+  ASSERT_EQ(report.iterations, 40) << report.stopReason;
+  Eigen::MatrixXd test = s.Y.topRows(20);
+  test.block(10, 0, 10, 2).setConstant(std::numeric_limits<double>::quiet_NaN());
+  FractionRecorder reconstruction;
+  model.reconstruct(test, s.times.head(20), 30, &reconstruction);
+  for (const auto* recorder : {&fit, &reconstruction}) {
+    ASSERT_FALSE(recorder->fractions.empty());
+    for (size_t i = 1; i < recorder->fractions.size(); ++i)
+      EXPECT_GE(recorder->fractions[i], recorder->fractions[i - 1]);
+    EXPECT_LE(recorder->fractions.back(), 1.0);
+  }
+  EXPECT_GT(fit.fractions.back(), 0.9);
+  if (reconstruction.fractions.size() >= 30) {
+    EXPECT_GT(reconstruction.fractions.back(), 0.9);
+  }
 }
 
 TEST(GpLatentModel, VgpdsFindsTheLatentDimensionalityAndBeatsTheStaticModelOnHeldOutFrames) {
