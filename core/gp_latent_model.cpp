@@ -438,9 +438,8 @@ FitReport GpLatentModel::fit(ProgressObserver* observer, int iterations) {
         [&](int, double value) {
           report.boundTrace.push_back(-value);
           if (observer)
-            observer->progress(
-                optimiserProgress(static_cast<int>(report.boundTrace.size()), total),
-                "bound " + std::to_string(-value));
+            observer->progress(optimiserProgress(static_cast<int>(report.boundTrace.size()), total),
+                               "bound " + std::to_string(-value));
         },
         observer);
     setParameters(x);
