@@ -34,22 +34,24 @@ Cmu35MethodResult nearestNeighbour(const Cmu35Problem& problem, NeighbourSpace s
   return result;
 }
 
-// Training and test iterations of the GP rows: the full run fits the 10-minute budget of
-// `reproduce cmu35` on this project's 2-core machines; quick is for tests (VGPDS needs ~200
-// training iterations to pass nearest neighbour on both blocks: at 100 its leg row was not
-// there yet).
+// Training and test iterations of the GP rows. The full run trains VGPDS as long as the
+// original CMU-35 demo did (50 iterations with beta fixed, then 200 + 1000 + 1300) and still
+// fits the 10-minute budget of `reproduce cmu35` on this project's 2-core machines; the static
+// rows keep 300. Quick is for tests (VGPDS needs ~200 training iterations to pass
+// nearest neighbour on both blocks: at 100 its leg row was not there yet).
 struct GpSchedule {
   int train, test;
 };
-GpSchedule gpSchedule(const Cmu35RunOptions& options) {
-  return options.quick ? GpSchedule{200, 50} : GpSchedule{300, 150};
+GpSchedule gpSchedule(const Cmu35RunOptions& options, LatentModelKind kind) {
+  if (options.quick) return GpSchedule{200, 50};
+  return kind == LatentModelKind::Vgpds ? GpSchedule{2550, 150} : GpSchedule{300, 150};
 }
 
 Cmu35MethodResult gpMethod(const Cmu35Problem& problem, const Cmu35RunOptions& runOptions,
                            ProgressObserver* observer, const std::string& name,
                            GpTrainingOptions options, bool standardise) {
   const auto start = std::chrono::steady_clock::now();
-  const GpSchedule schedule = gpSchedule(runOptions);
+  const GpSchedule schedule = gpSchedule(runOptions, options.kind);
   options.iterations = schedule.train;
   options.fixedBetaIterations = std::min(50, schedule.train / 2);
   options.seed = runOptions.seed;

@@ -202,7 +202,7 @@ GpLatentModel::GpLatentModel(const Eigen::MatrixXd& Y, std::vector<RowRange> seq
       break;
     case LatentModelKind::Vgpds: {
       auto timeKernel = makeKernel(options.timeKernel, 1);
-      // The original demo's inverse width: 30 / range(t)^2 over the last sequence.
+      // The original demo's RBF inverse width: 30 / range(t)^2 over the last sequence.
       double width = options.timeInverseWidth;
       if (width <= 0) {
         const RowRange& last = sequences_.back();
@@ -210,9 +210,17 @@ GpLatentModel::GpLatentModel(const Eigen::MatrixXd& Y, std::vector<RowRange> seq
                              times_.segment(last.start, last.size()).minCoeff();
         width = 30.0 / std::max(range * range, 1e-12);
       }
-      timeKernel->setValues(initialKernelValues(*timeKernel, Eigen::MatrixXd::Zero(1, 1), 1.0,
-                                                options.timeWhiteVariance, options.timeBiasVariance,
-                                                width));
+      Eigen::VectorXd timeValues =
+          initialKernelValues(*timeKernel, Eigen::MatrixXd::Zero(1, 1), 1.0,
+                              options.timeWhiteVariance, options.timeBiasVariance, width);
+      // The demo's inverse-width line only reaches an RBF time kernel: a Matern one keeps the
+      // toolbox's default length scale of 1 s (inverse width 1).
+      if (options.timeInverseWidth <= 0)
+        forEachComponent(*timeKernel, [&](const Kernel& component, int offset) {
+          if (component.name() == "matern32" || component.name() == "matern52")
+            timeValues(offset + 1) = 1.0;
+        });
+      timeKernel->setValues(timeValues);
       prior_ = std::make_unique<TemporalPrior>(*timeKernel, times_, sequences_);
       variationalA_ = prior_->mubarFor(X);
       if (!(options.medianS > 0))

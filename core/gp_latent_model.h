@@ -39,7 +39,8 @@ struct GpTrainingOptions {
   double whiteVariance = 0.135;  // initial white-noise variance of the mapping kernel
   double timeBiasVariance = 0.135;
   double timeWhiteVariance = 0.135;
-  double timeInverseWidth = 0;  // 0: 30 / range(t of the last sequence)^2, as the original demo
+  // 0: as the original demo: RBF 30 / range(t of the last sequence)^2, Matern length scale 1 s
+  double timeInverseWidth = 0;
 };
 
 struct FitReport {

@@ -62,7 +62,8 @@ const char* const kTrainUsage =
     "  --kernel K        mapping kernel: a sum of rbf, linear, bias, white (default rbf+white)\n"
     "  --time-kernel T   vgpds: rbf, matern32, matern52, periodic or rbf+periodic; bias and white\n"
     "                    are added (default rbf)\n"
-    "  --iters N         optimiser iterations (default 300; the first 50 hold beta fixed)\n"
+    "  --iters N         optimiser iterations (default 300; the first 50 hold beta fixed;\n"
+    "                    reproduce cmu35 trains VGPDS for 2550, as the original demo did)\n"
     "  --seed S          seed of the inducing-point choice (default 1)\n"
     "  --trace F         the bound after every evaluation as CSV (evaluation, bound)\n";
 
@@ -267,9 +268,11 @@ const char* const kReproduceUsage =
     "Runs the survey's Table 1 experiment end to end and prints it beside the published figures:\n"
     "methods x (L SC, L RA, B SC, B RA), the latent dimensions ARD kept and the seconds each "
     "took.\n"
+    "Training: VGPDS 2550 iterations (the original demo's 50 with beta fixed + 2500), the other\n"
+    "GP rows 300; 150 test-time iterations per block. All methods take ~9 minutes on 2 cores.\n"
     "  --methods LIST    comma-separated, from nn, nn-scaled, gplvm3, gplvm4, gplvm5, bgplvm,\n"
     "                    vgpds-rbf, vgpds-matern, crbm (default: all)\n"
-    "  --quick           short training runs (for tests; the figures are then not the real ones)\n"
+    "  --quick           short runs (GP rows 200 + 50 iterations; tests only, not the real figures)\n"
     "  --seeds LIST      comma-separated seeds; with several, each figure is mean +- half-range\n"
     "  --json F          the results as JSON\n"
     "  --predictions D   each method's predictions as D/<method>_<leg|body>.csv (reconstruct "
