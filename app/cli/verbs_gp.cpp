@@ -272,7 +272,7 @@ const char* const kReproduceUsage =
     "GP rows 300; 150 test-time iterations per block. All methods take ~9 minutes on 2 cores.\n"
     "  --methods LIST    comma-separated, from nn, nn-scaled, gplvm3, gplvm4, gplvm5, bgplvm,\n"
     "                    vgpds-rbf, vgpds-matern, crbm (default: all)\n"
-    "  --quick           short runs (GP rows 200 + 50 iterations; tests only, not the real figures)\n"
+    "  --quick           short runs for tests (GP rows 200 + 50 iterations; not the real figures)\n"
     "  --seeds LIST      comma-separated seeds; with several, each figure is mean +- half-range\n"
     "  --json F          the results as JSON\n"
     "  --predictions D   each method's predictions as D/<method>_<leg|body>.csv (reconstruct "
