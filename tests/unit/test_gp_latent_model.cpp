@@ -104,6 +104,26 @@ TEST(GpLatentModel, TrainingRaisesTheBoundAndKeepsItFinite) {
   EXPECT_EQ(report.finalBound, model.bound());
 }
 
+TEST(GpLatentModel, VgpdsTimeKernelStartsAsTheOriginalDemo) {
+  // RBF: inverse width 30 / range(t)^2 of the last sequence; Matern: the toolbox's length
+  // scale 1 (the demo's inverse-width line does not reach it). Variance 1, bias and white 0.135.
+  const Synthetic s = synthetic(21, 3, 0.1, 4);  // last sequence spans 1 s
+  GpTrainingOptions options;
+  options.kind = LatentModelKind::Vgpds;
+  options.latentDim = 2;
+  options.inducing = 5;
+  for (const std::string base : {"rbf", "matern32", "matern52"}) {
+    options.timeKernel = base + "+bias+white";
+    const GpLatentModel model(s.Y, s.sequences, s.times, options);
+    const Eigen::VectorXd values = model.state().timeKernelValues;
+    ASSERT_EQ(values.size(), 4) << base;
+    EXPECT_DOUBLE_EQ(values(0), 1.0) << base;
+    EXPECT_NEAR(values(1), base == "rbf" ? 30.0 : 1.0, 1e-12) << base;
+    EXPECT_DOUBLE_EQ(values(2), 0.135) << base;
+    EXPECT_DOUBLE_EQ(values(3), 0.135) << base;
+  }
+}
+
 // Records the progress fractions a fit reports.
 class FractionRecorder : public ProgressObserver {
  public:
