@@ -127,6 +127,7 @@ Cmu35BlockResult cmu35Score(const Cmu35Problem& problem, const std::vector<int>&
       taylorAngleErrors(truth, result.predicted, columns, problem.taylorScale);
   result.sc = errors.taylorScaled;
   result.ra = errors.rmsAngleDegrees;
+  result.columns = errors.columns;
   return result;
 }
 

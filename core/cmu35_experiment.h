@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/cmu35_representation.h"
+#include "core/motion_metrics.h"
 #include "core/progress.h"
 
 namespace motionlab {
@@ -22,9 +23,10 @@ struct Cmu35Problem {
 };
 
 struct Cmu35BlockResult {
-  double sc = 0.0;            // Taylor scaled-space error
-  double ra = 0.0;            // RMS angle error, degrees
-  Eigen::MatrixXd predicted;  // 62 x |missing| (frames 63..124), radians
+  double sc = 0.0;                   // Taylor scaled-space error
+  double ra = 0.0;                   // RMS angle error, degrees
+  Eigen::MatrixXd predicted;         // 62 x |missing| (frames 63..124), radians
+  std::vector<ColumnError> columns;  // each missing column's share of the errors
 };
 
 struct Cmu35MethodResult {

@@ -54,6 +54,17 @@ TaylorAngleErrors taylorAngleErrors(const Eigen::MatrixXd& truth, const Eigen::M
   result.taylorScaled = (errorDegrees.array().rowwise() * scale.array()).square().sum() /
                         static_cast<double>(truth.cols());
   result.rmsAngleDegrees = std::sqrt(errorDegrees.array().square().mean());
+  const double frames = static_cast<double>(truth.rows());
+  for (Eigen::Index k = 0; k < truth.cols(); ++k) {
+    ColumnError c;
+    c.column = missingColumns[static_cast<size_t>(k)];
+    const double weight = scale(k) * scale(k) / static_cast<double>(truth.cols());
+    c.taylorScaled = errorDegrees.col(k).squaredNorm() * weight;
+    c.meanErrorDegrees = errorDegrees.col(k).mean();
+    c.offsetScaled = frames * c.meanErrorDegrees * c.meanErrorDegrees * weight;
+    c.rmsDegrees = std::sqrt(errorDegrees.col(k).squaredNorm() / frames);
+    result.columns.push_back(c);
+  }
   return result;
 }
 

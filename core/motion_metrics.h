@@ -6,12 +6,23 @@
 
 namespace motionlab {
 
+// One missing column's share of the errors, for finding where a reconstruction goes wrong.
+struct ColumnError {
+  int column = 0;                 // 0-based, of the 59
+  double taylorScaled = 0.0;      // its term of the total: the columns' terms sum to it
+  double offsetScaled = 0.0;      // the part of that term a constant error would give (the
+                                  // column's mean error over the frames); the rest varies
+  double meanErrorDegrees = 0.0;  // mean of E_deg over the frames
+  double rmsDegrees = 0.0;        // sqrt(mean of E_deg^2) over the frames
+};
+
 struct TaylorAngleErrors {
   // Taylor scaled-space error: sum over frames and missing columns of
   // (E_deg * taylorScale[column + 9])^2, divided by the number of missing columns.
   double taylorScaled = 0.0;
   // RMS angle error in degrees: sqrt(mean of E_deg^2) over frames and missing columns.
   double rmsAngleDegrees = 0.0;
+  std::vector<ColumnError> columns;  // in block order
 };
 
 // `truth` and `predicted`: frames x |missingColumns| blocks of the 59-dim cmu35gplvm

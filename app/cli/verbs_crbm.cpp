@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "arguments.h"
+#include "column_errors.h"
 #include "core/ais.h"
 #include "core/cmu35_experiment.h"
 #include "core/cmu35_representation.h"
@@ -535,10 +536,12 @@ const char* const kReconstructUsage =
     "and prints SC and RA.\n"
     "  --iters N   inference iterations per frame (default 30)\n"
     "  --gibbs     sample the hidden units in every iteration but the last (default: mean field)\n"
-    "  --seed S    sampling seed for --gibbs (default 1)\n";
+    "  --seed S    sampling seed for --gibbs (default 1)\n"
+    "  --by-column each missing column's share of SC (constant offset and the rest)\n";
 
 int reconstruct(const std::vector<std::string>& args) {
-  const Arguments arguments(args, {"model", "data", "missing", "out", "iters", "seed"}, {"gibbs"});
+  const Arguments arguments(args, {"model", "data", "missing", "out", "iters", "seed"},
+                            {"gibbs", "by-column"});
   arguments.expectPositional(0, "");
   const std::string path = arguments.required("model");
   if (!arguments.has("data")) throw UsageError("missing required option --data");
@@ -576,6 +579,7 @@ int reconstruct(const std::vector<std::string>& args) {
   writeCmu35BlockPrediction(out, problem.test, columns, score.predicted);
   std::cout << std::fixed << "SC " << std::setprecision(4) << score.sc << "\nRA " << score.ra
             << "\n";
+  if (arguments.has("by-column")) motionlab::cli::printColumnErrors(std::cout, score.columns);
   return 0;
 }
 

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "arguments.h"
+#include "column_errors.h"
 #include "core/cmu35_representation.h"
 #include "core/nearest_neighbour.h"
 #include "core/skeleton_conversion.h"
@@ -251,10 +252,11 @@ const char* const kBaselineUsage =
     "  --method nn         distances on normalised data (the survey prints it as 'NN sc.')\n"
     "  --method nn-scaled  distances on centred original units (the survey's 'NN')\n"
     "  --predictions F     write the predicted block (62 frames x missing columns, radians) as "
-    "CSV\n";
+    "CSV\n"
+    "  --by-column         each missing column's share of SC (constant offset and the rest)\n";
 
 int baseline(const std::vector<std::string>& args) {
-  const Arguments arguments(args, {"missing", "method", "predictions"}, {});
+  const Arguments arguments(args, {"missing", "method", "predictions"}, {"by-column"});
   arguments.expectPositional(1, "benchmark name (cmu35)");
   if (arguments.positional()[0] != "cmu35") throw UsageError("the only benchmark is 'cmu35'");
   const std::string missing = arguments.choice("missing", {"leg", "body"});
@@ -278,6 +280,8 @@ int baseline(const std::vector<std::string>& args) {
     for (int column : columns) names.push_back(rows.test.columnNames[static_cast<size_t>(column)]);
     writeCsvFile(arguments.required("predictions"), names, result.predicted);
   }
+  if (arguments.has("by-column"))
+    motionlab::cli::printColumnErrors(std::cout, result.errors.columns);
   return 0;
 }
 

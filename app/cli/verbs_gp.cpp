@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "arguments.h"
+#include "column_errors.h"
 #include "core/cmu35_experiment.h"
 #include "core/gp_latent_model.h"
 #include "io/atomic_file.h"
@@ -148,10 +149,13 @@ const char* const kReconstructUsage =
     "                    posterior (faster: nothing of the training size is recomputed)\n"
     "  --iters N         test-time optimiser iterations (default 150; 0 = the start: each frame\n"
     "                    at the latent point of its nearest training frame on the present\n"
-    "                    columns, for VGPDS smoothed in time by the temporal prior)\n";
+    "                    columns, for VGPDS smoothed in time by the temporal prior)\n"
+    "  --by-column       also print each missing column's share of SC, split into a constant\n"
+    "                    offset over the frames and the rest\n";
 
 int reconstruct(const std::vector<std::string>& args) {
-  const Arguments arguments(args, {"model", "data", "missing", "variant", "iters", "out"}, {});
+  const Arguments arguments(args, {"model", "data", "missing", "variant", "iters", "out"},
+                            {"by-column"});
   arguments.expectPositional(0, "");
   const std::string path = arguments.required("model");
   if (arguments.required("data") != "cmu35")
@@ -175,6 +179,7 @@ int reconstruct(const std::vector<std::string>& args) {
   writeCmu35BlockPrediction(out, problem.test, columns, score.predicted);
   std::cout << std::fixed << "SC " << std::setprecision(4) << score.sc << "\nRA " << score.ra
             << "\n";
+  if (arguments.has("by-column")) motionlab::cli::printColumnErrors(std::cout, score.columns);
   return 0;
 }
 

@@ -46,6 +46,11 @@ case "$case" in
   baseline)
     run 0 baseline cmu35 --missing leg --method nn;        contains "$out" "^SC 13\.49[7-9]"; contains "$out" "^RA 4\.443[5-7]"
     run 0 baseline cmu35 --missing body --method nn;       contains "$out" "^SC 20\.85[5-7]"; contains "$out" "^RA 2\.622[1-3]"
+    # --by-column: 30 rows whose shares add up to the SC line; NN's offsets are 4.745 of it.
+    run 0 baseline cmu35 --missing body --method nn --by-column
+    contains "$out" "^total SC 20\.855[5-7], of which constant offsets 4\.745"
+    [ "$(grep -c '^[0-9]* *ang:' <<<"$out")" -eq 30 ] || fail "by-column: 30 body columns expected"
+    contains "$out" "^26 *ang:lowerneck.rz *2\.332"
     run 0 baseline cmu35 --missing leg --method nn-scaled; contains "$out" "^SC 14\.0(09|10|11)"; contains "$out" "^RA 4\.112[2-4]"
     run 0 baseline cmu35 --missing body --method nn-scaled --predictions "$work/pred.csv"
     contains "$out" "^SC 30\.88[7-9]"; contains "$out" "^RA 3\.19[78]"

@@ -24,7 +24,9 @@ case "$case" in
     [ "$(wc -l <"$work/legd.csv")" -eq 63 ] || fail "decoupled prediction CSV: 1 + 62 lines"
     cmp -s "$work/leg.csv" "$work/legd.csv" && fail "the two variants gave identical predictions"
     run 0 train --model gplvm --data cmu35 --latent 3 --inducing 15 --iters 4 --out "$work/g.model"
-    run 0 reconstruct --model "$work/g.model" --data cmu35 --missing body --iters 2 --out "$work/body.csv"
+    run 0 reconstruct --model "$work/g.model" --data cmu35 --missing body --iters 2 --out "$work/body.csv" --by-column
+    sc=$(sed -n 's/^SC //p' <<<"$out"); total=$(sed -n 's/^total SC \([0-9.]*\),.*/\1/p' <<<"$out")
+    [ -n "$sc" ] && [ "$sc" = "$total" ] || fail "by-column total '$total' is not the SC '$sc'"
     [ "$(head -1 "$work/body.csv" | tr ',' '\n' | wc -l)" -eq 30 ] || fail "body block has 30 columns"
     ;;
   sample)

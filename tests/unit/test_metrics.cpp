@@ -40,6 +40,25 @@ TEST(Metrics, TaylorScaledAndRmsAngleErrorsOnAHandComputedExample) {
   EXPECT_NEAR(errors.taylorScaled, 22.5, 1e-12);
   // sqrt((1 + 4 + 9 + 16) / 4).
   EXPECT_NEAR(errors.rmsAngleDegrees, std::sqrt(7.5), 1e-12);
+  // Per column: column 0 has errors 1, 3 (scale 2): term (4 + 36) / 2 = 20, mean 2, offset
+  // 2 frames * (2 * 2)^2 / 2 = 16; column 3 has 2, -4 (scale 0.5): term (1 + 4) / 2 = 2.5,
+  // mean -1, offset 2 * 0.5^2 / 2 = 0.25.
+  ASSERT_EQ(errors.columns.size(), 2u);
+  EXPECT_EQ(errors.columns[0].column, 0);
+  EXPECT_NEAR(errors.columns[0].taylorScaled, 20.0, 1e-12);
+  EXPECT_NEAR(errors.columns[0].offsetScaled, 16.0, 1e-12);
+  EXPECT_NEAR(errors.columns[0].meanErrorDegrees, 2.0, 1e-12);
+  EXPECT_NEAR(errors.columns[0].rmsDegrees, std::sqrt(5.0), 1e-12);
+  EXPECT_EQ(errors.columns[1].column, 3);
+  EXPECT_NEAR(errors.columns[1].taylorScaled, 2.5, 1e-12);
+  EXPECT_NEAR(errors.columns[1].offsetScaled, 0.25, 1e-12);
+  EXPECT_NEAR(errors.columns[1].meanErrorDegrees, -1.0, 1e-12);
+  EXPECT_NEAR(errors.columns[1].rmsDegrees, std::sqrt(10.0), 1e-12);
+  // A constant error is all offset.
+  const TaylorAngleErrors constant =
+      taylorAngleErrors(predicted.array() + 0.01, predicted, {0, 3}, scale);
+  for (const ColumnError& c : constant.columns)
+    EXPECT_NEAR(c.offsetScaled, c.taylorScaled, 1e-9 * c.taylorScaled);
 
   // Swapping the column order together with the block's columns changes nothing.
   const TaylorAngleErrors swapped =
