@@ -15,6 +15,7 @@
 #include "io/asf_amc.h"
 #include "io/bvh.h"
 #include "io/cmu35.h"
+#include "io/cmu35_export.h"
 #include "io/csv.h"
 #include "io/datasets.h"
 #include "io/parse_error.h"
@@ -275,11 +276,9 @@ int baseline(const std::vector<std::string>& args) {
             << std::setprecision(4) << "RA " << result.errors.rmsAngleDegrees << "   (published "
             << std::setprecision(2) << (missing == "leg" ? published.legRa : published.bodyRa)
             << ")\n";
-  if (arguments.has("predictions")) {
-    std::vector<std::string> names;
-    for (int column : columns) names.push_back(rows.test.columnNames[static_cast<size_t>(column)]);
-    writeCsvFile(arguments.required("predictions"), names, result.predicted);
-  }
+  if (arguments.has("predictions"))
+    writeCmu35BlockPrediction(arguments.required("predictions"), rows.test, columns,
+                              result.predicted);
   if (arguments.has("by-column"))
     motionlab::cli::printColumnErrors(std::cout, result.errors.columns);
   return 0;
