@@ -71,7 +71,9 @@ Cmu35MethodResult gpMethod(const Cmu35Problem& problem, const Cmu35RunOptions& r
     const std::vector<int> columns = cmu35MissingColumns(block);
     const Eigen::MatrixXd masked =
         cmu35MaskedTest(problem, columns).array().rowwise() * scale.array();
-    const Reconstruction r = model.reconstruct(masked, problem.test.times, schedule.test, observer);
+    const Reconstruction r =
+        model.reconstruct(masked, problem.test.times, schedule.test, observer,
+                          {ReconstructionVariant::Joint, runOptions.sequenceOffset});
     const Eigen::MatrixXd filled = r.filled.array().rowwise() / scale.array();
     (block == "leg" ? result.leg : result.body) = cmu35Score(problem, columns, filled);
   }

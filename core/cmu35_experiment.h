@@ -41,6 +41,9 @@ struct Cmu35MethodResult {
 struct Cmu35RunOptions {
   bool quick = false;  // a short run for tests (fewer iterations / epochs)
   unsigned seed = 1;
+  // GP rows: also fit the test trial's own output offset per column
+  // (ReconstructionOptions::sequenceOffset); not part of the published protocol.
+  bool sequenceOffset = false;
 };
 
 using Cmu35Method = std::function<Cmu35MethodResult(const Cmu35Problem&, const Cmu35RunOptions&,

@@ -13,6 +13,7 @@
 #include "core/linalg.h"
 #include "core/optimizer.h"
 #include "core/psi_statistics.h"
+#include "core/rotation.h"  // kPi
 #include "core/vardtc.h"
 
 namespace motionlab {
@@ -601,6 +602,8 @@ struct GpLatentModel::ReconstructionSetup {
   Eigen::Index rows = 0, latent = 0;
   bool map = false;
   ReconstructionVariant variant = ReconstructionVariant::Joint;
+  bool offset = false;                     // the sequence offset b* is fitted
+  Eigen::RowVectorXd offsetPriorVariance;  // v_d (D)
   std::vector<Group> groups;
   PsiStatistics train;                   // fixed training statistics
   VarDtcPosterior trained;               // decoupled: the training posterior of u
@@ -608,15 +611,20 @@ struct GpLatentModel::ReconstructionSetup {
   std::unique_ptr<TemporalPrior> prior;  // VGPDS: the test sequence as a new block of K_t
   Eigen::VectorXd start;                 // initial free parameters
   Eigen::Index blockSize() const { return rows * latent; }
+  Eigen::Index offsetStart() const { return (map ? 1 : 2) * blockSize(); }
+  Eigen::Index outputs() const { return offsetPriorVariance.size(); }
 
   struct State {
     Eigen::MatrixXd mu, S;
     TemporalPrior::Posterior posterior;
     double kl = 0;
+    Eigen::RowVectorXd b;  // the sequence offset (zeros unless fitted)
   };
   State state(const Eigen::VectorXd& x) const {
     const Eigen::MatrixXd a = Eigen::Map<const Eigen::MatrixXd>(x.data(), rows, latent);
     State s;
+    s.b = offset ? Eigen::RowVectorXd(x.segment(offsetStart(), outputs()).transpose())
+                 : Eigen::RowVectorXd::Zero(outputs());
     if (prior) {
       const Eigen::MatrixXd lambda =
           Eigen::Map<const Eigen::MatrixXd>(x.data() + blockSize(), rows, latent).array().exp();
@@ -659,8 +667,6 @@ Eigen::MatrixXd selectColumns(const Eigen::MatrixXd& m, const std::vector<int>& 
   return out;
 }
 
-constexpr double kPi = 3.14159265358979323846;
-
 // The decoupled objective of one column group: the expected log-likelihood of its observed test
 // entries under the trained posterior of u, E[log N(y | f(x), 1/beta)] summed over rows and
 // columns, with E[(y - f)^2] = y^2 - 2 y psi1 alpha + alpha' Psi2 alpha + psi0 - tr(B Psi2),
@@ -669,6 +675,7 @@ constexpr double kPi = 3.14159265358979323846;
 struct DecoupledTerm {
   double value = 0, dPsi0 = 0;
   Eigen::MatrixXd dPsi1, dPsi2;
+  Eigen::MatrixXd residual;  // y - psi1 alpha: d value / dy = -beta residual
 };
 DecoupledTerm decoupledTerm(const VarDtcPosterior& trained, const PsiStatistics& testPsi,
                             const std::vector<int>& groupColumns,
@@ -685,9 +692,27 @@ DecoupledTerm decoupledTerm(const VarDtcPosterior& trained, const PsiStatistics&
   term.value = -0.5 * static_cast<double>(rows) * columns * std::log(2.0 * kPi / beta) -
                0.5 * beta * squared;
   term.dPsi0 = -0.5 * beta * columns;
+  term.residual = y - testPsi.psi1 * alpha;
   term.dPsi1 = beta * y * alpha.transpose();
   term.dPsi2 = -0.5 * beta * (alphaOuter - columns * B);
   return term;
+}
+
+// The prior variance of a sequence's output offset per column (see the header): how far the
+// training sequences' own means lie from the training mean (the data are centred).
+Eigen::RowVectorXd offsetPriorVariance(const Eigen::MatrixXd& Y,
+                                       const std::vector<RowRange>& sequences, double beta) {
+  if (sequences.size() < 2)
+    throw std::invalid_argument(
+        "fitting a sequence offset needs at least two training sequences to learn its prior "
+        "(the model has " +
+        std::to_string(sequences.size()) + ")");
+  Eigen::RowVectorXd variance = Eigen::RowVectorXd::Zero(Y.cols());
+  for (const RowRange& sequence : sequences)
+    variance +=
+        Y.middleRows(sequence.start, sequence.size()).colwise().mean().array().square().matrix();
+  variance /= static_cast<double>(sequences.size());
+  return variance.cwiseMax(1e-6 / beta);
 }
 
 }  // namespace
@@ -705,7 +730,8 @@ ReconstructionVariant parseReconstructionVariant(const std::string& name) {
 
 std::shared_ptr<const GpLatentModel::ReconstructionSetup> GpLatentModel::prepareReconstruction(
     const Eigen::MatrixXd& test, const Eigen::VectorXd& testTimes,
-    ReconstructionVariant variant) const {
+    ReconstructionOptions options) const {
+  const ReconstructionVariant variant = options.variant;
   const Eigen::Index t = test.rows(), d = Y_.cols(), q = latentDim();
   if (test.cols() != d)
     throw std::invalid_argument("test data have " + std::to_string(test.cols()) +
@@ -722,6 +748,10 @@ std::shared_ptr<const GpLatentModel::ReconstructionSetup> GpLatentModel::prepare
   setup->latent = q;
   setup->map = options_.kind == LatentModelKind::Gplvm;
   setup->variant = variant;
+  setup->offset = options.sequenceOffset;
+  // Unit prior variances stand in when the offset is not fitted (then b = 0 throughout).
+  setup->offsetPriorVariance = options.sequenceOffset ? offsetPriorVariance(Y_, sequences_, beta_)
+                                                      : Eigen::RowVectorXd::Ones(d);
   // Columns grouped by which test rows observe them: each group is one VarDTC term.
   const Eigen::MatrixXd centred = test.rowwise() - bias_;
   std::map<std::vector<bool>, std::vector<int>> patterns;
@@ -771,7 +801,8 @@ std::shared_ptr<const GpLatentModel::ReconstructionSetup> GpLatentModel::prepare
     initMu.row(r) = u.mu.row(bestRow);
   }
   const Eigen::Index block = setup->blockSize();
-  setup->start.resize(setup->map ? block : 2 * block);
+  setup->start.resize(setup->offsetStart() + (setup->offset ? d : 0));
+  if (setup->offset) setup->start.tail(d).setZero();
   if (prior_) {
     setup->prior = std::make_unique<TemporalPrior>(
         prior_->kernel(), testTimes, std::vector<RowRange>{RowRange{0, static_cast<int>(t)}});
@@ -794,23 +825,55 @@ std::shared_ptr<const GpLatentModel::ReconstructionSetup> GpLatentModel::prepare
   return setup;
 }
 
+namespace {
+// A group's data (training rows, then its observed test rows) with the sequence offset taken
+// off the test rows: g.Y itself when there is no offset, else a copy in `storage`.
+template <typename Setup, typename Group>
+const Eigen::MatrixXd& groupData(const Setup& setup, const Group& g, const Eigen::RowVectorXd& b,
+                                 Eigen::MatrixXd& storage) {
+  if (!setup.offset || g.testRows.empty()) return g.Y;
+  storage = g.Y;
+  const Eigen::Index observed = static_cast<Eigen::Index>(g.testRows.size());
+  for (size_t k = 0; k < g.columns.size(); ++k)
+    storage.col(static_cast<Eigen::Index>(k)).tail(observed).array() -= b(g.columns[k]);
+  return storage;
+}
+}  // namespace
+
 double GpLatentModel::reconstructionBound(const ReconstructionSetup& setup,
                                           const Eigen::VectorXd& x,
                                           Eigen::VectorXd* gradient) const {
   const Eigen::Index t = setup.rows, q = setup.latent, block = setup.blockSize();
   const ReconstructionSetup::State s = setup.state(x);
   double value = -s.kl;
+  Eigen::RowVectorXd dB = Eigen::RowVectorXd::Zero(setup.outputs());
+  if (setup.offset) {  // log N(b | 0, diag v)
+    const Eigen::ArrayXXd v = setup.offsetPriorVariance.array();
+    value -= 0.5 * (s.b.array().square() / v + (2.0 * kPi * v).log()).sum();
+    dB = -(s.b.array() / v).matrix();
+  }
   Eigen::MatrixXd dMu = Eigen::MatrixXd::Zero(t, q), dS = Eigen::MatrixXd::Zero(t, q);
   for (const ReconstructionSetup::Group& g : setup.groups) {
     const bool decoupled = setup.variant == ReconstructionVariant::Decoupled;
     if (decoupled && g.testRows.empty()) continue;  // no term: nothing observed
     const Eigen::MatrixXd muG = selectRows(s.mu, g.testRows), sG = selectRows(s.S, g.testRows);
     const PsiStatistics testPsi = computePsiStatistics(*kernel_, muG, sG, Z_);
+    Eigen::MatrixXd shifted;
+    const Eigen::MatrixXd& Y = groupData(setup, g, s.b, shifted);
+    const Eigen::Index observedRows = testPsi.psi1.rows();
+    // dF/db_c = -(sum over the observed test rows of dF/dy_rc) = beta (sum of the residuals).
+    auto addOffsetGradient = [&](const Eigen::MatrixXd& residual) {
+      if (!setup.offset) return;
+      const Eigen::RowVectorXd sums = beta_ * residual.colwise().sum();
+      for (size_t k = 0; k < g.columns.size(); ++k)
+        dB(g.columns[k]) += sums(static_cast<Eigen::Index>(k));
+    };
     if (decoupled) {
-      const DecoupledTerm term = decoupledTerm(setup.trained, testPsi, g.columns,
-                                               g.Y.bottomRows(testPsi.psi1.rows()), beta_);
+      const DecoupledTerm term =
+          decoupledTerm(setup.trained, testPsi, g.columns, Y.bottomRows(observedRows), beta_);
       value += term.value;
       if (!gradient) continue;
+      addOffsetGradient(term.residual);
       const PsiGradients pg =
           computePsiGradients(*kernel_, muG, sG, Z_, term.dPsi0, term.dPsi1, term.dPsi2);
       for (size_t r = 0; r < g.testRows.size(); ++r) {
@@ -820,9 +883,10 @@ double GpLatentModel::reconstructionBound(const ReconstructionSetup& setup,
       continue;
     }
     const PsiStatistics joint = stacked(setup.train, testPsi);
-    const VarDtcGradients vg = varDtcBound(joint.psi0, joint.psi1, joint.psi2, setup.K, g.Y, beta_);
+    const VarDtcGradients vg = varDtcBound(joint.psi0, joint.psi1, joint.psi2, setup.K, Y, beta_);
     value += vg.bound;
     if (!gradient || g.testRows.empty()) continue;
+    addOffsetGradient(Y.bottomRows(observedRows) - testPsi.psi1 * vg.alpha);
     const PsiGradients pg = computePsiGradients(*kernel_, muG, sG, Z_, vg.dPsi0,
                                                 vg.dPsi1.bottomRows(testPsi.psi1.rows()), vg.dPsi2);
     for (size_t r = 0; r < g.testRows.size(); ++r) {
@@ -832,6 +896,7 @@ double GpLatentModel::reconstructionBound(const ReconstructionSetup& setup,
   }
   if (!gradient) return value;
   gradient->resize(x.size());
+  if (setup.offset) gradient->tail(setup.outputs()) = dB.transpose();
   const Eigen::MatrixXd a = Eigen::Map<const Eigen::MatrixXd>(x.data(), t, q);
   if (setup.prior) {
     const Eigen::MatrixXd lambda =
@@ -839,16 +904,16 @@ double GpLatentModel::reconstructionBound(const ReconstructionSetup& setup,
     Eigen::MatrixXd dA, dLambda;
     setup.prior->gradients(s.posterior, a, lambda, dMu, dS, dA, dLambda);
     gradient->head(block) = Eigen::Map<const Eigen::VectorXd>(dA.data(), block);
-    const Eigen::MatrixXd dB = dLambda.cwiseProduct(lambda);
-    gradient->tail(block) = Eigen::Map<const Eigen::VectorXd>(dB.data(), block);
+    const Eigen::MatrixXd dLogLambda = dLambda.cwiseProduct(lambda);
+    gradient->segment(block, block) = Eigen::Map<const Eigen::VectorXd>(dLogLambda.data(), block);
   } else if (setup.map) {
     const Eigen::MatrixXd dA = dMu - a;
-    *gradient = Eigen::Map<const Eigen::VectorXd>(dA.data(), block);
+    gradient->head(block) = Eigen::Map<const Eigen::VectorXd>(dA.data(), block);
   } else {
     const Eigen::MatrixXd dA = dMu - s.mu;
-    const Eigen::MatrixXd dB = logVarianceGradient(dS, s.S);
+    const Eigen::MatrixXd dLogS = logVarianceGradient(dS, s.S);
     gradient->head(block) = Eigen::Map<const Eigen::VectorXd>(dA.data(), block);
-    gradient->tail(block) = Eigen::Map<const Eigen::VectorXd>(dB.data(), block);
+    gradient->segment(block, block) = Eigen::Map<const Eigen::VectorXd>(dLogS.data(), block);
   }
   return value;
 }
@@ -856,21 +921,26 @@ double GpLatentModel::reconstructionBound(const ReconstructionSetup& setup,
 double GpLatentModel::reconstructionBound(const Eigen::MatrixXd& test,
                                           const Eigen::VectorXd& testTimes,
                                           const Eigen::VectorXd& x, Eigen::VectorXd* gradient,
-                                          ReconstructionVariant variant) const {
-  return reconstructionBound(*prepareReconstruction(test, testTimes, variant), x, gradient);
+                                          ReconstructionOptions options) const {
+  return reconstructionBound(*prepareReconstruction(test, testTimes, options), x, gradient);
 }
 
 Eigen::VectorXd GpLatentModel::reconstructionStart(const Eigen::MatrixXd& test,
-                                                   const Eigen::VectorXd& testTimes) const {
-  return prepareReconstruction(test, testTimes)->start;
+                                                   const Eigen::VectorXd& testTimes,
+                                                   ReconstructionOptions options) const {
+  return prepareReconstruction(test, testTimes, options)->start;
+}
+
+Eigen::RowVectorXd GpLatentModel::sequenceOffsetPriorVariance() const {
+  return offsetPriorVariance(Y_, sequences_, beta_);
 }
 
 Reconstruction GpLatentModel::reconstruct(const Eigen::MatrixXd& test,
                                           const Eigen::VectorXd& testTimes, int iterations,
                                           ProgressObserver* observer,
-                                          ReconstructionVariant variant) const {
+                                          ReconstructionOptions options) const {
   const auto startTime = std::chrono::steady_clock::now();
-  const auto setup = prepareReconstruction(test, testTimes, variant);
+  const auto setup = prepareReconstruction(test, testTimes, options);
   Eigen::VectorXd x = setup->start;
   Reconstruction result;
   OptimiserOptions optimiserOptions;
@@ -898,6 +968,7 @@ Reconstruction GpLatentModel::reconstruct(const Eigen::MatrixXd& test,
   const ReconstructionSetup::State s = setup->state(x);
   result.latentMean = s.mu;
   result.latentVariance = s.S;
+  result.sequenceOffset = s.b;
   result.filled = test;
   // Each group's columns are predicted at the rows it does not observe, from the posterior of
   // that group (training rows plus the test rows that observe those columns).
@@ -912,7 +983,9 @@ Reconstruction GpLatentModel::reconstruct(const Eigen::MatrixXd& test,
       const Eigen::MatrixXd muG = selectRows(s.mu, g.testRows), sG = selectRows(s.S, g.testRows);
       const PsiStatistics joint =
           stacked(setup->train, computePsiStatistics(*kernel_, muG, sG, Z_));
-      posterior = varDtcPosterior(joint.psi1, joint.psi2, setup->K, g.Y, beta_);
+      Eigen::MatrixXd shifted;
+      posterior = varDtcPosterior(joint.psi1, joint.psi2, setup->K,
+                                  groupData(*setup, g, s.b, shifted), beta_);
     }
     std::set<int> observed(g.testRows.begin(), g.testRows.end());
     for (Eigen::Index r = 0; r < t; ++r) {
@@ -920,7 +993,7 @@ Reconstruction GpLatentModel::reconstruct(const Eigen::MatrixXd& test,
       const Eigen::RowVectorXd prediction = all.psi1.row(r) * posterior.alpha;
       for (size_t k = 0; k < g.columns.size(); ++k)
         result.filled(r, g.columns[k]) =
-            prediction(static_cast<Eigen::Index>(k)) + bias_(g.columns[k]);
+            prediction(static_cast<Eigen::Index>(k)) + s.b(g.columns[k]) + bias_(g.columns[k]);
     }
   }
   result.report.seconds =

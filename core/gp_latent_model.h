@@ -75,10 +75,26 @@ enum class ReconstructionVariant { Joint, Decoupled };
 std::string reconstructionVariantName(ReconstructionVariant variant);  // "joint", "decoupled"
 ReconstructionVariant parseReconstructionVariant(const std::string& name);
 
+struct ReconstructionOptions {
+  // Implicit on purpose: a variant alone is a complete set of options.
+  ReconstructionOptions(ReconstructionVariant variant = ReconstructionVariant::Joint,
+                        bool sequenceOffset = false)
+      : variant(variant), sequenceOffset(sequenceOffset) {}
+  ReconstructionVariant variant;
+  // Also fit the test sequence's own constant output offset b* (one value per column, added
+  // to every frame): y = f(x) + b* + noise, b*_d ~ N(0, v_d), MAP-estimated with the test
+  // block's latent points. It carries what the trial does differently from the training
+  // average all along (posture, say) from the frames that observe a column to those that do
+  // not; the model's isotropic noise treats it as noise otherwise. v_d is learned from the
+  // training sequences (sequenceOffsetPriorVariance).
+  bool sequenceOffset;
+};
+
 struct Reconstruction {
   Eigen::MatrixXd filled;      // the test data with every missing entry predicted (original units)
   Eigen::MatrixXd latentMean;  // test rows x Q
   Eigen::MatrixXd latentVariance;
+  Eigen::RowVectorXd sequenceOffset;  // the fitted b* per column (zeros unless fitted)
   FitReport report;
 };
 
@@ -157,21 +173,28 @@ class GpLatentModel {
   // trained variance per dimension), so the start does not jump from frame to frame.
   Reconstruction reconstruct(const Eigen::MatrixXd& test, const Eigen::VectorXd& testTimes,
                              int iterations, ProgressObserver* observer = nullptr,
-                             ReconstructionVariant variant = ReconstructionVariant::Joint) const;
-  // The joint bound that reconstruct() maximises, as a function of the test block's free
-  // parameters (exposed for gradient checks), and its starting point.
+                             ReconstructionOptions options = {}) const;
+  // The objective that reconstruct() maximises, as a function of the test block's free
+  // parameters (exposed for gradient checks), and its starting point. The parameters: the
+  // block's latent parameters (mu or mubar, then log S or log lambda; GP-LVM: X only), then,
+  // with options.sequenceOffset, the D offsets b* (starting at 0).
   double reconstructionBound(const Eigen::MatrixXd& test, const Eigen::VectorXd& testTimes,
                              const Eigen::VectorXd& x, Eigen::VectorXd* gradient,
-                             ReconstructionVariant variant = ReconstructionVariant::Joint) const;
-  Eigen::VectorXd reconstructionStart(const Eigen::MatrixXd& test,
-                                      const Eigen::VectorXd& testTimes) const;
+                             ReconstructionOptions options = {}) const;
+  Eigen::VectorXd reconstructionStart(const Eigen::MatrixXd& test, const Eigen::VectorXd& testTimes,
+                                      ReconstructionOptions options = {}) const;
+  // The prior variance v_d of a sequence's offset per column, learned from the training
+  // sequences: the mean over sequences of the squared mean residual of the trained predictive
+  // mean, less the part the noise explains (1 / (beta n_s)); at least 1e-6 / beta. Needs at
+  // least two training sequences (std::invalid_argument otherwise).
+  Eigen::RowVectorXd sequenceOffsetPriorVariance() const;
 
  private:
   struct Unpacked;
   struct ReconstructionSetup;
   std::shared_ptr<const ReconstructionSetup> prepareReconstruction(
       const Eigen::MatrixXd& test, const Eigen::VectorXd& testTimes,
-      ReconstructionVariant variant = ReconstructionVariant::Joint) const;
+      ReconstructionOptions options = {}) const;
   double reconstructionBound(const ReconstructionSetup& setup, const Eigen::VectorXd& x,
                              Eigen::VectorXd* gradient) const;
   Unpacked unpack(const Eigen::VectorXd& parameters) const;

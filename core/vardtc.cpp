@@ -69,6 +69,7 @@ VarDtcGradients varDtcBound(double psi0, const Eigen::MatrixXd& Psi1, const Eige
 
   VarDtcGradients g;
   g.jitter = f.jitter;
+  g.alpha = beta * E;
   g.bound = -0.5 * n * d * kLog2Pi + 0.5 * n * d * std::log(beta) - 0.5 * beta * yy -
             0.5 * d * (beta * psi0 - traceA) - d * f.LB.diagonal().array().log().sum() +
             0.5 * c.squaredNorm();

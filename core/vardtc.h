@@ -20,6 +20,9 @@ struct VarDtcGradients {
   Eigen::MatrixXd dKuu;   // dF/dKuu (M x M, symmetric)
   double dBeta = 0.0;     // dF/dbeta
   double jitter = 0.0;    // jitter that Kuu's Cholesky needed
+  // beta Sigma^-1 Psi1^T Y (M x D), Sigma = Kuu + beta Psi2: the posterior's alpha, and what
+  // dF/dY needs: dF/dY = -beta (Y - Psi1 alpha).
+  Eigen::MatrixXd alpha;
 };
 
 // Y is N x D (the data of the output dimensions this bound covers, already centred), Kuu the

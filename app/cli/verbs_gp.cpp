@@ -14,6 +14,7 @@
 #include "column_errors.h"
 #include "core/cmu35_experiment.h"
 #include "core/gp_latent_model.h"
+#include "core/rotation.h"
 #include "io/atomic_file.h"
 #include "io/cmu35.h"
 #include "io/cmu35_export.h"
@@ -136,7 +137,8 @@ int train(const std::vector<std::string>& args) {
 const char* const kReconstructUsage =
     "usage: motionlab-cli reconstruct --model MODEL --data cmu35 --missing leg|body --out "
     "PRED.csv\n"
-    "                                 [--variant joint|decoupled] [--iters N]\n"
+    "                                 [--variant joint|decoupled] [--iters N] "
+    "[--sequence-offset]\n"
     "\n"
     "Reconstructs frames 63..124 of test trial 35_29 with the right leg (7 columns) or the upper\n"
     "body (30 columns) missing, with a model saved by 'train'. Writes the predicted block (a "
@@ -150,12 +152,16 @@ const char* const kReconstructUsage =
     "  --iters N         test-time optimiser iterations (default 150; 0 = the start: each frame\n"
     "                    at the latent point of its nearest training frame on the present\n"
     "                    columns, for VGPDS smoothed in time by the temporal prior)\n"
+    "  --sequence-offset also fit the test trial's own constant offset per column (its\n"
+    "                    posture, say: y = f(x) + b + noise, b ~ N(0, v) with v learned from\n"
+    "                    the training trials' mean residuals), seen in the frames that observe\n"
+    "                    a column and added where it is missing; not in the published protocol\n"
     "  --by-column       also print each missing column's share of SC, split into a constant\n"
     "                    offset over the frames and the rest\n";
 
 int reconstruct(const std::vector<std::string>& args) {
   const Arguments arguments(args, {"model", "data", "missing", "variant", "iters", "out"},
-                            {"by-column"});
+                            {"by-column", "sequence-offset"});
   arguments.expectPositional(0, "");
   const std::string path = arguments.required("model");
   if (arguments.required("data") != "cmu35")
@@ -172,13 +178,26 @@ int reconstruct(const std::vector<std::string>& args) {
                      " outputs, cmu35 needs 59");
   const std::vector<int> columns = cmu35MissingColumns(block);
   ProgressBar bar("reconstruct " + block);
+  const bool fitOffset = arguments.has("sequence-offset");
   const Reconstruction r = model.reconstruct(cmu35MaskedTest(problem, columns), problem.test.times,
-                                             iterations, &bar, variant);
+                                             iterations, &bar, {variant, fitOffset});
   bar.finish();
   const Cmu35BlockResult score = cmu35Score(problem, columns, r.filled);
   writeCmu35BlockPrediction(out, problem.test, columns, score.predicted);
   std::cout << std::fixed << "SC " << std::setprecision(4) << score.sc << "\nRA " << score.ra
             << "\n";
+  if (fitOffset) {
+    // The largest fitted offsets among the missing columns, in degrees.
+    std::vector<int> order(columns);
+    std::sort(order.begin(), order.end(), [&](int a, int b) {
+      return std::abs(r.sequenceOffset(a)) > std::abs(r.sequenceOffset(b));
+    });
+    std::cout << "sequence offset (missing columns, largest first, degrees):";
+    for (size_t k = 0; k < std::min<size_t>(5, order.size()); ++k)
+      std::cout << " " << problem.test.columnNames[static_cast<size_t>(order[k])] << " "
+                << std::setprecision(2) << radToDeg(r.sequenceOffset(order[k]));
+    std::cout << "\n";
+  }
   if (arguments.has("by-column")) motionlab::cli::printColumnErrors(std::cout, score.columns);
   return 0;
 }
@@ -268,7 +287,7 @@ int sample(const std::vector<std::string>& args) {
 const char* const kReproduceUsage =
     "usage: motionlab-cli reproduce cmu35 [--methods LIST] [--quick] [--seeds LIST] [--json "
     "OUT.json]\n"
-    "                                     [--predictions DIR]\n"
+    "                                     [--predictions DIR] [--sequence-offset]\n"
     "\n"
     "Runs the survey's Table 1 experiment end to end and prints it beside the published figures:\n"
     "methods x (L SC, L RA, B SC, B RA), the latent dimensions ARD kept and the seconds each "
@@ -281,7 +300,9 @@ const char* const kReproduceUsage =
     "  --seeds LIST      comma-separated seeds; with several, each figure is mean +- half-range\n"
     "  --json F          the results as JSON\n"
     "  --predictions D   each method's predictions as D/<method>_<leg|body>.csv (reconstruct "
-    "format)\n";
+    "format)\n"
+    "  --sequence-offset the GP rows also fit the test trial's own offset per column (see\n"
+    "                    'reconstruct --help'); an extension, not the published protocol\n";
 
 std::vector<std::string> splitList(const std::string& text) {
   std::vector<std::string> items;
@@ -310,7 +331,8 @@ std::string cell(const Spread& s, int precision) {
 }
 
 int reproduce(const std::vector<std::string>& args) {
-  const Arguments arguments(args, {"methods", "seeds", "json", "predictions"}, {"quick"});
+  const Arguments arguments(args, {"methods", "seeds", "json", "predictions"},
+                            {"quick", "sequence-offset"});
   arguments.expectPositional(1, "benchmark name (cmu35)");
   if (arguments.positional()[0] != "cmu35") throw UsageError("the only benchmark is 'cmu35'");
   const auto& methods = cmu35Methods();
@@ -345,6 +367,7 @@ int reproduce(const std::vector<std::string>& args) {
   const Cmu35Problem problem = cmu35Problem();
   Cmu35RunOptions options;
   options.quick = arguments.has("quick");
+  options.sequenceOffset = arguments.has("sequence-offset");
 
   std::ostringstream table, json;
   table << std::left << std::setw(14) << "method" << std::right << std::setw(16) << "L SC"
@@ -352,6 +375,7 @@ int reproduce(const std::vector<std::string>& args) {
         << std::setw(8) << "ARD" << std::setw(9) << "seconds"
         << "   published (L SC, L RA, B SC, B RA; ARD)\n";
   json << "{\n  \"benchmark\": \"cmu35\",\n  \"quick\": " << (options.quick ? "true" : "false")
+       << ",\n  \"sequenceOffset\": " << (options.sequenceOffset ? "true" : "false")
        << ",\n  \"methods\": [";
   for (size_t m = 0; m < chosen.size(); ++m) {
     const std::string& name = chosen[m];
@@ -410,6 +434,10 @@ int reproduce(const std::vector<std::string>& args) {
                "scaled-space error, "
                "RA: RMS angle error (degrees)"
             << (options.quick ? " -- QUICK RUN, not the real figures" : "") << "\n"
+            << (options.sequenceOffset
+                    ? "GP rows with the test trial's own offset per column fitted "
+                      "(--sequence-offset; not the published protocol)\n"
+                    : "")
             << table.str();
   if (arguments.has("json")) {
     const std::string text = json.str();

@@ -29,6 +29,24 @@ case "$case" in
     [ -n "$sc" ] && [ "$sc" = "$total" ] || fail "by-column total '$total' is not the SC '$sc'"
     [ "$(head -1 "$work/body.csv" | tr ',' '\n' | wc -l)" -eq 30 ] || fail "body block has 30 columns"
     ;;
+  sequence-offset)
+    # Trial 35_29 holds its head, chest and arms differently from the training average (see
+    # BENCHMARKS): fitting its own offset per column from frames 1..62 must lower both blocks'
+    # errors clearly, even for a short-trained model.
+    run 0 train --model vgpds --data cmu35 --inducing 30 --iters 100 --out "$work/v.model"
+    below() { awk -v a="$1" -v b="$2" 'BEGIN{exit !(a < b)}' || fail "$3: $1 not below $2"; }
+    for block in leg body; do
+      run 0 reconstruct --model "$work/v.model" --data cmu35 --missing $block --iters 50 --out "$work/p.csv"
+      plain=$(sed -n 's/^SC //p' <<<"$out")
+      run 0 reconstruct --model "$work/v.model" --data cmu35 --missing $block --iters 50 --sequence-offset --out "$work/o.csv"
+      fitted=$(sed -n 's/^SC //p' <<<"$out")
+      contains "$out" "^sequence offset \(missing columns, largest first, degrees\): ang:"
+      below "$fitted" "$(awk -v p="$plain" 'BEGIN{print 0.9 * p}')" "$block SC with the offset vs 0.9 x without ($plain)"
+      cmp -s "$work/p.csv" "$work/o.csv" && fail "$block: the offset changed nothing"
+    done
+    run 0 reconstruct --model "$work/v.model" --data cmu35 --missing body --iters 5 --variant decoupled --sequence-offset --out "$work/d.csv"
+    contains "$out" "^SC [0-9]+\.[0-9]+$"
+    ;;
   sample)
     run 0 train --model vgpds --data cmu35 --latent 3 --inducing 15 --iters 4 --out "$work/v.model"
     run 0 sample --model "$work/v.model" --data cmu35 --sequence 35_01 --frames 90 --seed 3 --out "$work/a.bvh"

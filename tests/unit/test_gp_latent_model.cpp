@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -256,42 +257,50 @@ TEST(GpLatentModel, RejectsImpossibleOptionsAndBadData) {
 }
 
 TEST(GpLatentModel, ReconstructionBoundGradientMatchesFiniteDifferences) {
-  for (const ReconstructionVariant variant :
-       {ReconstructionVariant::Joint, ReconstructionVariant::Decoupled})
-    for (LatentModelKind kind :
-         {LatentModelKind::Gplvm, LatentModelKind::BayesianGplvm, LatentModelKind::Vgpds}) {
-      const Synthetic s = synthetic(8, 4, 0.1, 6, 3);
-      GpTrainingOptions options;
-      options.kind = kind;
-      options.latentDim = 2;
-      options.inducing = 5;
-      options.iterations = 5;
-      options.fixedBetaIterations = 2;
-      GpLatentModel model(s.Y.topRows(16), {RowRange{0, 8}, RowRange{8, 16}}, s.times.head(16),
-                          options);
-      model.fit();
-      Eigen::MatrixXd test = s.Y.bottomRows(8);
-      for (int r = 4; r < 8; ++r) test(r, 1) = test(r, 3) = std::nan("");
-      const Eigen::VectorXd times = s.times.tail(8);
-      std::mt19937 generator(8);
-      std::normal_distribution<double> normal(0.0, 0.1);
-      Eigen::VectorXd x = model.reconstructionStart(test, times);
-      for (Eigen::Index i = 0; i < x.size(); ++i) x(i) += normal(generator);
-      Eigen::VectorXd gradient;
-      model.reconstructionBound(test, times, x, &gradient, variant);
-      for (Eigen::Index i = 0; i < x.size(); ++i) {
-        const double h = 1e-5;
-        Eigen::VectorXd plus = x, minus = x;
-        plus(i) += h;
-        minus(i) -= h;
-        const double numeric = (model.reconstructionBound(test, times, plus, nullptr, variant) -
-                                model.reconstructionBound(test, times, minus, nullptr, variant)) /
-                               (2 * h);
-        EXPECT_NEAR(gradient(i), numeric, 2e-5 * std::max(1.0, std::abs(numeric)))
-            << latentModelName(kind) << " " << reconstructionVariantName(variant)
-            << " test parameter " << i;
+  for (const bool offset : {false, true}) {
+    for (const ReconstructionVariant base :
+         {ReconstructionVariant::Joint, ReconstructionVariant::Decoupled})
+      for (LatentModelKind kind :
+           {LatentModelKind::Gplvm, LatentModelKind::BayesianGplvm, LatentModelKind::Vgpds}) {
+        const Synthetic s = synthetic(8, 4, 0.1, 6, 3);
+        GpTrainingOptions options;
+        options.kind = kind;
+        options.latentDim = 2;
+        options.inducing = 5;
+        options.iterations = 5;
+        options.fixedBetaIterations = 2;
+        GpLatentModel model(s.Y.topRows(16), {RowRange{0, 8}, RowRange{8, 16}}, s.times.head(16),
+                            options);
+        model.fit();
+        Eigen::MatrixXd test = s.Y.bottomRows(8);
+        for (int r = 4; r < 8; ++r) test(r, 1) = test(r, 3) = std::nan("");
+        const Eigen::VectorXd times = s.times.tail(8);
+        const ReconstructionOptions variant(base, offset);
+        std::mt19937 generator(8);
+        std::normal_distribution<double> normal(0.0, 0.1);
+        Eigen::VectorXd x = model.reconstructionStart(test, times, variant);
+        // Latent parameters, then (with the offset) one b per column, starting at 0.
+        ASSERT_EQ(x.size(), (kind == LatentModelKind::Gplvm ? 1 : 2) * 8 * 2 + (offset ? 4 : 0));
+        if (offset) {
+          EXPECT_EQ(x.tail(4), Eigen::VectorXd::Zero(4));
+        }
+        for (Eigen::Index i = 0; i < x.size(); ++i) x(i) += normal(generator);
+        Eigen::VectorXd gradient;
+        model.reconstructionBound(test, times, x, &gradient, variant);
+        for (Eigen::Index i = 0; i < x.size(); ++i) {
+          const double h = 1e-5;
+          Eigen::VectorXd plus = x, minus = x;
+          plus(i) += h;
+          minus(i) -= h;
+          const double numeric = (model.reconstructionBound(test, times, plus, nullptr, variant) -
+                                  model.reconstructionBound(test, times, minus, nullptr, variant)) /
+                                 (2 * h);
+          EXPECT_NEAR(gradient(i), numeric, 2e-5 * std::max(1.0, std::abs(numeric)))
+              << latentModelName(kind) << " " << reconstructionVariantName(base)
+              << (offset ? " with offset" : "") << " test parameter " << i;
+        }
       }
-    }
+  }
 }
 
 // With point latents (GP-LVM) the decoupled objective is, entry by entry, the expected Gaussian
@@ -330,4 +339,76 @@ TEST(GpLatentModel, DecoupledObjectiveIsTheExpectedLogLikelihoodUnderTheTrainedP
     }
   EXPECT_NEAR(objective, expected, 1e-8 * std::abs(expected));
   EXPECT_THROW(parseReconstructionVariant("coupled"), std::invalid_argument);
+}
+
+TEST(GpLatentModel, SequenceOffsetPriorIsTheSpreadOfTheTrainingSequencesMeans) {
+  Synthetic s = synthetic(8, 4, 0.1, 7, 3);
+  s.Y.col(2).setConstant(0.7);  // never varies: its offset is held at 0 by a tiny prior
+  GpTrainingOptions options;
+  options.kind = LatentModelKind::BayesianGplvm;
+  options.latentDim = 2;
+  options.inducing = 5;
+  const GpLatentModel model(s.Y, s.sequences, s.times, options);
+  const Eigen::RowVectorXd v = model.sequenceOffsetPriorVariance();
+  const Eigen::RowVectorXd mean = s.Y.colwise().mean();
+  for (int c = 0; c < 4; ++c) {
+    double expected = 0;
+    for (const RowRange& r : s.sequences) {
+      const double m = s.Y.col(c).segment(r.start, r.size()).mean() - mean(c);
+      expected += m * m / 3.0;
+    }
+    if (c == 2) expected = 1e-6 / model.noisePrecision();
+    EXPECT_NEAR(v(c), expected, 1e-12 + 1e-9 * expected) << "column " << c;
+  }
+  // One training sequence says nothing about how sequences differ.
+  const GpLatentModel single(s.Y, {RowRange{0, 24}}, s.times, options);
+  EXPECT_THROW(single.sequenceOffsetPriorVariance(), std::invalid_argument);
+  EXPECT_THROW(single.reconstruct(s.Y.topRows(4), s.times.head(4), 1, nullptr,
+                                  {ReconstructionVariant::Joint, true}),
+               std::invalid_argument);
+}
+
+// For fixed latent points the decoupled objective is quadratic in the offset: its maximum is
+// the prior-shrunk mean residual b_c = beta sum_r (y_rc - m_rc) / (beta n_c + 1 / v_c) over the
+// n_c rows that observe column c, m the trained predictive mean.
+TEST(GpLatentModel, FittedOffsetIsTheShrunkMeanResidualOfTheObservedRows) {
+  const Synthetic s = synthetic(10, 4, 0.1, 6, 3);
+  GpTrainingOptions options;
+  options.kind = LatentModelKind::Gplvm;
+  options.latentDim = 2;
+  options.inducing = 6;
+  options.iterations = 10;
+  options.fixedBetaIterations = 3;
+  GpLatentModel model(s.Y.topRows(20), {RowRange{0, 10}, RowRange{10, 20}}, s.times.head(20),
+                      options);
+  model.fit();
+  Eigen::MatrixXd test = s.Y.bottomRows(10);
+  test.col(3).array() += 0.8;  // the new trial's own shift of one column
+  for (int r = 5; r < 10; ++r) test(r, 0) = test(r, 2) = std::nan("");
+  const Eigen::VectorXd times = s.times.tail(10);
+  const ReconstructionOptions withOffset(ReconstructionVariant::Decoupled, true);
+  Eigen::VectorXd x = model.reconstructionStart(test, times, withOffset);
+  const Eigen::MatrixXd latent = Eigen::Map<const Eigen::MatrixXd>(x.data(), 10, 2);
+  Eigen::MatrixXd mean;
+  model.predict(latent, Eigen::MatrixXd::Zero(10, 2), mean);
+  const double beta = model.noisePrecision();
+  const Eigen::RowVectorXd v = model.sequenceOffsetPriorVariance();
+  for (int c = 0; c < 4; ++c) {
+    double residual = 0;
+    int rows = 0;
+    for (int r = 0; r < 10; ++r)
+      if (!std::isnan(test(r, c))) {
+        residual += test(r, c) - mean(r, c);
+        ++rows;
+      }
+    x(20 + c) = beta * residual / (beta * rows + 1.0 / v(c));
+  }
+  EXPECT_GT(x(23), 0.4);  // the shifted column's offset
+  Eigen::VectorXd gradient;
+  model.reconstructionBound(test, times, x, &gradient, withOffset);
+  Eigen::VectorXd atZero = x;
+  atZero.tail(4).setZero();
+  Eigen::VectorXd gradientAtZero;
+  model.reconstructionBound(test, times, atZero, &gradientAtZero, withOffset);
+  EXPECT_LT(gradient.tail(4).norm(), 1e-8 * gradientAtZero.tail(4).norm());
 }

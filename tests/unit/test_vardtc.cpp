@@ -155,6 +155,22 @@ TEST(VarDtc, GradientsMatchFiniteDifferences) {
   EXPECT_LT((g.dKuu - g.dKuu.transpose()).norm(), 1e-10);
 }
 
+TEST(VarDtc, DataGradientIsBetaTimesTheResidualOfThePosteriorMean) {
+  // dF/dY = -beta (Y - Psi1 alpha): what fitting an offset of the data needs.
+  const Problem p = randomProblem(7, 4, 3, 6);
+  const VarDtcGradients g = varDtcBound(p.psi0, p.Psi1, p.Psi2, p.Kuu, p.Y, p.beta);
+  const Eigen::MatrixXd analytic = -p.beta * (p.Y - p.Psi1 * g.alpha);
+  const VarDtcPosterior posterior = varDtcPosterior(p.Psi1, p.Psi2, p.Kuu, p.Y, p.beta);
+  EXPECT_LT((g.alpha - posterior.alpha).norm(), 1e-10 * posterior.alpha.norm());
+  for (int i = 0; i < p.Y.rows(); ++i)
+    for (int j = 0; j < p.Y.cols(); ++j) {
+      const double numeric = centralDifference(
+          p, [&](Problem& q, double e) { q.Y(i, j) += e; }, 1e-6);
+      EXPECT_NEAR(analytic(i, j), numeric, 1e-5 * std::max(1.0, std::abs(numeric)))
+          << "Y(" << i << "," << j << ")";
+    }
+}
+
 TEST(VarDtc, PosteriorMeanAtTrainingInputsMatchesExactGpWhenInducingAtData) {
   std::mt19937 generator(5);
   std::normal_distribution<double> normal;
