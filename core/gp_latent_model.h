@@ -183,10 +183,12 @@ class GpLatentModel {
                              ReconstructionOptions options = {}) const;
   Eigen::VectorXd reconstructionStart(const Eigen::MatrixXd& test, const Eigen::VectorXd& testTimes,
                                       ReconstructionOptions options = {}) const;
-  // The prior variance v_d of a sequence's offset per column, learned from the training
-  // sequences: the mean over sequences of the squared mean residual of the trained predictive
-  // mean, less the part the noise explains (1 / (beta n_s)); at least 1e-6 / beta. Needs at
-  // least two training sequences (std::invalid_argument otherwise).
+  // The prior variance v_d of a sequence's offset per column, from the training sequences:
+  // the mean over them of (sequence mean - training mean)^2, at least 1e-6 / beta (so a column
+  // that never varies keeps b = 0). A statement about the data, not about the fitted mapping:
+  // the trained posterior already fits each training sequence's own posture, so its in-sample
+  // residuals would understate how sequences differ. Needs at least two training sequences
+  // (std::invalid_argument otherwise).
   Eigen::RowVectorXd sequenceOffsetPriorVariance() const;
 
  private:

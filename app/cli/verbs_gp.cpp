@@ -153,9 +153,9 @@ const char* const kReconstructUsage =
     "                    at the latent point of its nearest training frame on the present\n"
     "                    columns, for VGPDS smoothed in time by the temporal prior)\n"
     "  --sequence-offset also fit the test trial's own constant offset per column (its\n"
-    "                    posture, say: y = f(x) + b + noise, b ~ N(0, v) with v learned from\n"
-    "                    the training trials' mean residuals), seen in the frames that observe\n"
-    "                    a column and added where it is missing; not in the published protocol\n"
+    "                    posture, say: y = f(x) + b + noise, b ~ N(0, v), v the spread of the\n"
+    "                    training trials' means), seen in the frames that observe a column and\n"
+    "                    added where it is missing; not in the published protocol\n"
     "  --by-column       also print each missing column's share of SC, split into a constant\n"
     "                    offset over the frames and the rest\n";
 
