@@ -101,6 +101,15 @@ case "$case" in
       below "$(col vgpds-rbf 5)" "$(col $nn 5)" "vgpds-rbf body RA vs $nn"
     done
     below "$(col vgpds-rbf 3)" "$(col nn 3)" "vgpds-rbf leg RA vs nn"
+    # The same GP-LVM row with the test trial's offset: the header says so, the JSON records
+    # it, and the body error falls clearly (quick run: 16.88 -> 12.77).
+    plainBody="$(col gplvm3 4)"
+    grep -q '"sequenceOffset": false' "$work/r.json" || fail "json: sequenceOffset false"
+    run 0 reproduce cmu35 --methods gplvm3,nn --quick --sequence-offset --json "$work/o.json"
+    contains "$out" "^GP rows with the test trial's own offset per column fitted"
+    contains "$out" "^nn +13\.498 +4\.444 +20\.856 +2\.622"
+    grep -q '"sequenceOffset": true' "$work/o.json" || fail "json: sequenceOffset true"
+    below "$(col gplvm3 4)" "$(awk -v p="$plainBody" 'BEGIN{print 0.9 * p}')" "gplvm3 body SC with the offset vs 0.9 x without ($plainBody)"
     ;;
   *) fail "unknown case" ;;
 esac
