@@ -171,6 +171,8 @@ class GpLatentModel {
   // each test row at the latent mean of the training row nearest on its present columns;
   // for VGPDS those points smoothed in time by the test block's prior (noise: the median
   // trained variance per dimension), so the start does not jump from frame to frame.
+  // options: the variant (joint or decoupled objective) and whether the sequence's own output
+  // offset is fitted too (then added to every predicted entry).
   Reconstruction reconstruct(const Eigen::MatrixXd& test, const Eigen::VectorXd& testTimes,
                              int iterations, ProgressObserver* observer = nullptr,
                              ReconstructionOptions options = {}) const;
