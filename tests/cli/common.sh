@@ -8,3 +8,5 @@ run() {
   [ "$code" -eq "$expected" ] || fail "'$*' exited $code, expected $expected; stderr: $err"
 }
 contains() { grep -qE -- "$2" <<<"$1" || fail "expected /$2/ in: $1"; }
+# below A B WHAT: fails unless the number A is below B
+below() { awk -v a="$1" -v b="$2" 'BEGIN{exit !(a < b)}' || fail "$3: $1 not below $2"; }

@@ -34,7 +34,6 @@ case "$case" in
     # BENCHMARKS): fitting its own offset per column from frames 1..62 must lower both blocks'
     # errors clearly, even for a short-trained model.
     run 0 train --model vgpds --data cmu35 --inducing 30 --iters 100 --out "$work/v.model"
-    below() { awk -v a="$1" -v b="$2" 'BEGIN{exit !(a < b)}' || fail "$3: $1 not below $2"; }
     for block in leg body; do
       run 0 reconstruct --model "$work/v.model" --data cmu35 --missing $block --iters 50 --out "$work/p.csv"
       plain=$(sed -n 's/^SC //p' <<<"$out")
@@ -93,7 +92,6 @@ case "$case" in
     # against the survey's NN (nn-scaled), which it passes by under 2% (4.05 vs 4.11), too
     # thin a margin to assert across CPUs whose rounding takes the optimiser elsewhere.
     col() { awk -v m="$1" -v c="$2" '$1==m{print $c}' <<<"$out"; }
-    below() { awk -v a="$1" -v b="$2" 'BEGIN{exit !(a < b)}' || fail "$3: $1 not below $2"; }
     below "$(col gplvm3 2)" "$(col nn 2)" "gplvm3 leg SC vs nn"
     for nn in nn nn-scaled; do
       below "$(col vgpds-rbf 2)" "$(col $nn 2)" "vgpds-rbf leg SC vs $nn"

@@ -5,6 +5,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/gp_latent_model.h"
@@ -70,6 +71,29 @@ void checkGradient(LatentModelKind kind) {
     EXPECT_NEAR(gradient(i), numeric, 2e-5 * std::max(1.0, std::abs(numeric)))
         << latentModelName(kind) << " parameter " << i << " of " << x.size();
   }
+}
+
+// A GP-LVM trained briefly on the first two of three short synthetic sequences; the third is
+// the test sequence, with columns 0 and 2 hidden in its second half.
+struct SmallGplvmTask {
+  GpLatentModel model;
+  Eigen::MatrixXd test;
+  Eigen::VectorXd times;
+};
+SmallGplvmTask smallGplvmTask() {
+  const Synthetic s = synthetic(10, 4, 0.1, 6, 3);
+  GpTrainingOptions options;
+  options.kind = LatentModelKind::Gplvm;
+  options.latentDim = 2;
+  options.inducing = 6;
+  options.iterations = 10;
+  options.fixedBetaIterations = 3;
+  GpLatentModel model(s.Y.topRows(20), {RowRange{0, 10}, RowRange{10, 20}}, s.times.head(20),
+                      options);
+  model.fit();
+  Eigen::MatrixXd test = s.Y.bottomRows(10);
+  for (int r = 5; r < 10; ++r) test(r, 0) = test(r, 2) = std::nan("");
+  return SmallGplvmTask{std::move(model), std::move(test), s.times.tail(10)};
 }
 
 double rmsError(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
@@ -308,19 +332,10 @@ TEST(GpLatentModel, ReconstructionBoundGradientMatchesFiniteDifferences) {
 // v_f the predictive variance of f (the predictive variance of y less the noise), minus the
 // prior term 0.5 ||x||^2.
 TEST(GpLatentModel, DecoupledObjectiveIsTheExpectedLogLikelihoodUnderTheTrainedPredictive) {
-  const Synthetic s = synthetic(10, 4, 0.1, 6, 3);
-  GpTrainingOptions options;
-  options.kind = LatentModelKind::Gplvm;
-  options.latentDim = 2;
-  options.inducing = 6;
-  options.iterations = 10;
-  options.fixedBetaIterations = 3;
-  GpLatentModel model(s.Y.topRows(20), {RowRange{0, 10}, RowRange{10, 20}}, s.times.head(20),
-                      options);
-  model.fit();
-  Eigen::MatrixXd test = s.Y.bottomRows(10);
-  for (int r = 5; r < 10; ++r) test(r, 0) = test(r, 2) = std::nan("");
-  const Eigen::VectorXd times = s.times.tail(10);
+  const SmallGplvmTask task = smallGplvmTask();
+  const GpLatentModel& model = task.model;
+  const Eigen::MatrixXd& test = task.test;
+  const Eigen::VectorXd& times = task.times;
   Eigen::VectorXd x = model.reconstructionStart(test, times);
   x.array() += 0.05;
   const double objective =
@@ -372,20 +387,11 @@ TEST(GpLatentModel, SequenceOffsetPriorIsTheSpreadOfTheTrainingSequencesMeans) {
 // the prior-shrunk mean residual b_c = beta sum_r (y_rc - m_rc) / (beta n_c + 1 / v_c) over the
 // n_c rows that observe column c, m the trained predictive mean.
 TEST(GpLatentModel, FittedOffsetIsTheShrunkMeanResidualOfTheObservedRows) {
-  const Synthetic s = synthetic(10, 4, 0.1, 6, 3);
-  GpTrainingOptions options;
-  options.kind = LatentModelKind::Gplvm;
-  options.latentDim = 2;
-  options.inducing = 6;
-  options.iterations = 10;
-  options.fixedBetaIterations = 3;
-  GpLatentModel model(s.Y.topRows(20), {RowRange{0, 10}, RowRange{10, 20}}, s.times.head(20),
-                      options);
-  model.fit();
-  Eigen::MatrixXd test = s.Y.bottomRows(10);
-  test.col(3).array() += 0.8;  // the new trial's own shift of one column
-  for (int r = 5; r < 10; ++r) test(r, 0) = test(r, 2) = std::nan("");
-  const Eigen::VectorXd times = s.times.tail(10);
+  SmallGplvmTask task = smallGplvmTask();
+  const GpLatentModel& model = task.model;
+  task.test.col(3).array() += 0.8;  // the new trial's own shift of one column
+  const Eigen::MatrixXd& test = task.test;
+  const Eigen::VectorXd& times = task.times;
   const ReconstructionOptions withOffset(ReconstructionVariant::Decoupled, true);
   Eigen::VectorXd x = model.reconstructionStart(test, times, withOffset);
   const Eigen::MatrixXd latent = Eigen::Map<const Eigen::MatrixXd>(x.data(), 10, 2);
