@@ -110,6 +110,33 @@ double columnVarianceMean(const Eigen::MatrixXd& centred) {
          std::max<Eigen::Index>(1, centred.rows() - 1);
 }
 
+// The prior variance of a sequence's output offset per column (see the header): how far the
+// training sequences' own means lie from the training mean (the data are centred).
+Eigen::RowVectorXd offsetPriorVariance(const Eigen::MatrixXd& Y,
+                                       const std::vector<RowRange>& sequences, double beta) {
+  if (sequences.size() < 2)
+    throw std::invalid_argument(
+        "fitting a sequence offset needs at least two training sequences to learn its prior "
+        "(the model has " +
+        std::to_string(sequences.size()) + ")");
+  Eigen::RowVectorXd variance = Eigen::RowVectorXd::Zero(Y.cols());
+  for (const RowRange& sequence : sequences)
+    variance +=
+        Y.middleRows(sequence.start, sequence.size()).colwise().mean().array().square().matrix();
+  variance /= static_cast<double>(sequences.size());
+  return variance.cwiseMax(1e-6 / beta);
+}
+
+// Each row of the centred data less its sequence's row of `offsets` (S x D).
+Eigen::MatrixXd subtractOffsets(const Eigen::MatrixXd& Y, const std::vector<RowRange>& sequences,
+                                const Eigen::MatrixXd& offsets) {
+  Eigen::MatrixXd out = Y;
+  for (size_t s = 0; s < sequences.size(); ++s)
+    out.middleRows(sequences[s].start, sequences[s].size()).rowwise() -=
+        offsets.row(static_cast<Eigen::Index>(s));
+  return out;
+}
+
 }  // namespace
 
 std::string latentModelName(LatentModelKind kind) {
@@ -133,6 +160,7 @@ LatentModelKind parseLatentModelKind(const std::string& name) {
 
 struct GpLatentModel::Unpacked {
   Eigen::MatrixXd a, b, Z;  // variational blocks and inducing inputs
+  Eigen::MatrixXd offsets;  // the training sequences' offsets (empty without them)
   Eigen::MatrixXd mu, S;    // latent means and variances
   Eigen::VectorXd kernelParams;
   double beta = 1.0;
@@ -171,8 +199,28 @@ GpLatentModel::GpLatentModel(const Eigen::MatrixXd& Y, std::vector<RowRange> seq
   bias_ = Y.colwise().mean();
   Y_ = Y.rowwise() - bias_;
   const int q = options.latentDim;
-  const Eigen::MatrixXd X = pcaLatents(Y_, q);
   const double dataVariance = std::max(columnVarianceMean(Y_), 1e-12);
+  beta_ = options.signalToNoise / dataVariance;
+  if (options.sequenceOffsets) {
+    for (const RowRange& sequence : sequences_)
+      if (sequence.start < 0 || sequence.end > n || sequence.size() < 1)
+        throw std::invalid_argument("sequence rows " + std::to_string(sequence.start) + ".." +
+                                    std::to_string(sequence.end) + " do not fit the " +
+                                    std::to_string(n) + " training rows");
+    offsetVariance_ = offsetPriorVariance(Y_, sequences_, beta_);
+    // The posterior mean of b_s given the sequence's rows alone, at the initial noise level.
+    offsets_.resize(static_cast<Eigen::Index>(sequences_.size()), Y_.cols());
+    for (size_t s = 0; s < sequences_.size(); ++s) {
+      const RowRange& sequence = sequences_[s];
+      const Eigen::ArrayXXd shrink =
+          offsetVariance_.array() / (offsetVariance_.array() + 1.0 / (beta_ * sequence.size()));
+      offsets_.row(static_cast<Eigen::Index>(s)) =
+          (Y_.middleRows(sequence.start, sequence.size()).colwise().mean().array() * shrink)
+              .matrix();
+    }
+  }
+  const Eigen::MatrixXd X =
+      pcaLatents(options.sequenceOffsets ? subtractOffsets(Y_, sequences_, offsets_) : Y_, q);
 
   kernel_ = makeKernel(options.kernel, q);
   std::string reason;
@@ -181,7 +229,6 @@ GpLatentModel::GpLatentModel(const Eigen::MatrixXd& Y, std::vector<RowRange> seq
                                 "' cannot be used as a mapping kernel: " + reason);
   kernel_->setValues(
       initialKernelValues(*kernel_, X, dataVariance, options.whiteVariance, dataVariance, 0.0));
-  beta_ = options.signalToNoise / dataVariance;
 
   // Inducing inputs: a random subset of the initial latent means.
   std::mt19937 generator(options.seed);
@@ -245,6 +292,8 @@ GpLatentModel::GpLatentModel(const GpLatentModel& other)
       variationalA_(other.variationalA_),
       variationalB_(other.variationalB_),
       Z_(other.Z_),
+      offsets_(other.offsets_),
+      offsetVariance_(other.offsetVariance_),
       beta_(other.beta_),
       fixedMask_(other.fixedMask_),
       trainedIterations_(other.trainedIterations_) {}
@@ -256,10 +305,31 @@ GpLatentModel& GpLatentModel::operator=(const GpLatentModel& other) {
 
 GpLatentModel::~GpLatentModel() = default;
 
+// The flat parameters: the variational blocks, Z, the mapping kernel, log beta, the time
+// kernel (VGPDS), the training sequences' offsets (sequenceOffsets).
 int GpLatentModel::numParameters() const {
+  return static_cast<int>(betaIndex()) + 1 + (prior_ ? prior_->kernel().numParams() : 0) +
+         offsetParameters();
+}
+
+Eigen::Index GpLatentModel::betaIndex() const {
   const int blocks = options_.kind == LatentModelKind::Gplvm ? 1 : 2;
-  return static_cast<int>(blocks * variationalA_.size() + Z_.size()) + kernel_->numParams() + 1 +
-         (prior_ ? prior_->kernel().numParams() : 0);
+  return blocks * variationalA_.size() + Z_.size() + kernel_->numParams();
+}
+
+int GpLatentModel::offsetParameters() const { return static_cast<int>(offsets_.size()); }
+
+const Eigen::MatrixXd& GpLatentModel::dataLessOffsets(const Eigen::MatrixXd& offsets,
+                                                      Eigen::MatrixXd& storage) const {
+  if (offsets.size() == 0) return Y_;
+  storage = subtractOffsets(Y_, sequences_, offsets);
+  return storage;
+}
+
+Eigen::MatrixXd GpLatentModel::trainingSequenceOffsets() const {
+  return offsets_.size()
+             ? offsets_
+             : Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(sequences_.size()), Y_.cols());
 }
 
 Eigen::VectorXd GpLatentModel::parameters() const {
@@ -274,8 +344,12 @@ Eigen::VectorXd GpLatentModel::parameters() const {
   put(Z_);
   x.segment(offset, kernel_->numParams()) = kernel_->params();
   offset += kernel_->numParams();
-  x(offset) = std::log(beta_);
-  if (prior_) x.tail(prior_->kernel().numParams()) = prior_->kernel().params();
+  x(offset++) = std::log(beta_);
+  if (prior_) {
+    x.segment(offset, prior_->kernel().numParams()) = prior_->kernel().params();
+    offset += prior_->kernel().numParams();
+  }
+  put(offsets_);
   return x;
 }
 
@@ -296,12 +370,14 @@ GpLatentModel::Unpacked GpLatentModel::unpack(const Eigen::VectorXd& x) const {
   u.Z = take(Z_.rows(), Z_.cols());
   u.kernelParams = x.segment(offset, kernel_->numParams());
   offset += kernel_->numParams();
-  u.beta = std::exp(x(offset));
+  u.beta = std::exp(x(offset++));
   if (prior_) {
     u.prior = std::make_shared<TemporalPrior>(*prior_);
-    const Eigen::VectorXd timeParams = x.tail(prior_->kernel().numParams());
+    const Eigen::VectorXd timeParams = x.segment(offset, prior_->kernel().numParams());
+    offset += prior_->kernel().numParams();
     if (timeParams != prior_->kernel().params()) u.prior->setKernelParams(timeParams);
   }
+  u.offsets = take(offsets_.rows(), offsets_.cols());
   switch (options_.kind) {
     case LatentModelKind::Gplvm:
       u.mu = u.a;
@@ -327,6 +403,7 @@ void GpLatentModel::setParameters(const Eigen::VectorXd& x) {
   Z_ = u.Z;
   kernel_->setParams(u.kernelParams);
   beta_ = u.beta;
+  offsets_ = u.offsets;
   if (prior_) prior_ = std::make_unique<TemporalPrior>(*u.prior);
 }
 
@@ -344,7 +421,9 @@ double GpLatentModel::bound(const Eigen::VectorXd& x, Eigen::VectorXd* gradient)
   Eigen::MatrixXd K = kernel->K(u.Z);
   const double jitter = kKuuJitter * std::max(K.diagonal().mean(), 1e-300);
   K.diagonal().array() += jitter;
-  const VarDtcGradients g = varDtcBound(psi.psi0, psi.psi1, psi.psi2, K, Y_, u.beta);
+  Eigen::MatrixXd lessOffsets;
+  const Eigen::MatrixXd& Y = dataLessOffsets(u.offsets, lessOffsets);
+  const VarDtcGradients g = varDtcBound(psi.psi0, psi.psi1, psi.psi2, K, Y, u.beta);
 
   double kl = 0.0;
   switch (options_.kind) {
@@ -358,7 +437,11 @@ double GpLatentModel::bound(const Eigen::VectorXd& x, Eigen::VectorXd* gradient)
       kl = u.posterior.kl;
       break;
   }
-  const double value = g.bound - kl;
+  double value = g.bound - kl;
+  if (u.offsets.size()) {  // log prod_s N(b_s | 0, diag v)
+    const Eigen::ArrayXXd v = offsetVariance_.replicate(u.offsets.rows(), 1).array();
+    value -= 0.5 * (u.offsets.array().square() / v + (2.0 * kPi * v).log()).sum();
+  }
   if (!gradient) return value;
 
   const PsiGradients pg = computePsiGradients(*kernel, u.mu, u.S, u.Z, g.dPsi0, g.dPsi1, g.dPsi2);
@@ -392,11 +475,26 @@ double GpLatentModel::bound(const Eigen::VectorXd& x, Eigen::VectorXd* gradient)
   put(pg.dZ + kernel->gradX(dK, u.Z));
   gradient->segment(offset, kernel->numParams()) = pg.dTheta + kernel->gradParams(dK, u.Z);
   offset += kernel->numParams();
-  (*gradient)(offset) = g.dBeta * u.beta;
+  (*gradient)(offset++) = g.dBeta * u.beta;
   if (u.prior) {
     const Eigen::MatrixXd lambda = u.b.array().exp();
-    gradient->tail(u.prior->kernel().numParams()) =
+    gradient->segment(offset, u.prior->kernel().numParams()) =
         u.prior->kernelGradient(u.posterior, u.a, lambda, pg.dMu, pg.dS);
+    offset += u.prior->kernel().numParams();
+  }
+  if (u.offsets.size()) {
+    // dF/db_s = -(sum over the sequence's rows of dF/dy) = beta (sum of its residuals), and
+    // the prior's -b_s / v.
+    const Eigen::MatrixXd residual = Y - psi.psi1 * g.alpha;
+    Eigen::MatrixXd dOffsets(u.offsets.rows(), u.offsets.cols());
+    for (size_t s = 0; s < sequences_.size(); ++s) {
+      const RowRange& sequence = sequences_[s];
+      const auto row = static_cast<Eigen::Index>(s);
+      dOffsets.row(row) =
+          u.beta * residual.middleRows(sequence.start, sequence.size()).colwise().sum() -
+          (u.offsets.row(row).array() / offsetVariance_.array()).matrix();
+    }
+    put(dOffsets);
   }
   for (size_t i = 0; i < fixedMask_.size(); ++i)
     if (fixedMask_[i]) (*gradient)(static_cast<Eigen::Index>(i)) = 0.0;
@@ -410,7 +508,7 @@ FitReport GpLatentModel::fit(ProgressObserver* observer, int iterations) {
   // The warm-up counts across calls, so fitting in chunks (as the GUI does) matches one call.
   const int warmUp = std::clamp(options_.fixedBetaIterations - trainedIterations_, 0, total);
   const int timeParams = prior_ ? prior_->kernel().numParams() : 0;
-  const Eigen::Index betaIndex = numParameters() - 1 - timeParams;
+  const Eigen::Index betaIndex = this->betaIndex();
   const Eigen::Index kernelOffset = betaIndex - kernel_->numParams();
   auto runPhase = [&](int phaseIterations, bool fixBeta) {
     if (phaseIterations <= 0 || report.cancelled) return;
@@ -479,6 +577,7 @@ GpLatentModelState GpLatentModel::state() const {
   state.beta = beta_;
   state.trainedIterations = trainedIterations_;
   if (prior_) state.timeKernelValues = prior_->kernel().values();
+  state.sequenceOffsets = offsets_;
   return state;
 }
 
@@ -493,8 +592,15 @@ void GpLatentModel::setState(const GpLatentModelState& state) {
     throw std::invalid_argument("model state does not fit the model (wrong sizes)");
   if (!(state.beta > 0) || !std::isfinite(state.beta))
     throw std::invalid_argument("model state: beta must be positive");
+  if (state.sequenceOffsets.rows() != offsets_.rows() ||
+      state.sequenceOffsets.cols() != offsets_.cols())
+    throw std::invalid_argument("model state: the sequence offsets do not fit the model (" +
+                                std::to_string(state.sequenceOffsets.rows()) + " x " +
+                                std::to_string(state.sequenceOffsets.cols()) + ", expected " +
+                                std::to_string(offsets_.rows()) + " x " +
+                                std::to_string(offsets_.cols()) + ")");
   if (!state.variationalA.allFinite() || !state.variationalB.allFinite() ||
-      !state.inducing.allFinite())
+      !state.inducing.allFinite() || !state.sequenceOffsets.allFinite())
     throw std::invalid_argument("model state holds NaN or infinite values");
   if (prior_) {
     if (state.timeKernelValues.size() != prior_->kernel().numParams())
@@ -507,6 +613,7 @@ void GpLatentModel::setState(const GpLatentModelState& state) {
   variationalA_ = state.variationalA;
   variationalB_ = needsB ? state.variationalB : Eigen::MatrixXd();
   Z_ = state.inducing;
+  offsets_ = state.sequenceOffsets;
   beta_ = state.beta;
   trainedIterations_ = state.trainedIterations;
 }
@@ -541,7 +648,9 @@ void GpLatentModel::predict(const Eigen::MatrixXd& mu, const Eigen::MatrixXd& S,
                             Eigen::MatrixXd& mean, Eigen::MatrixXd* variance) const {
   const Unpacked u = unpack(parameters());
   const PsiStatistics train = computePsiStatistics(*kernel_, u.mu, u.S, Z_);
-  const VarDtcPosterior posterior = varDtcPosterior(train.psi1, train.psi2, kuu(), Y_, beta_);
+  Eigen::MatrixXd lessOffsets;
+  const VarDtcPosterior posterior =
+      varDtcPosterior(train.psi1, train.psi2, kuu(), dataLessOffsets(offsets_, lessOffsets), beta_);
   const Eigen::Index rows = mu.rows();
   mean.resize(rows, Y_.cols());
   if (variance) variance->resize(rows, Y_.cols());
@@ -572,6 +681,7 @@ void GpLatentModel::predictFromTimes(size_t sequence, const Eigen::VectorXd& tim
   prior_->predict(sequence, times, variationalA_, variationalB_.array().exp().matrix(), latentMean,
                   latentVariance);
   predict(latentMean, latentVariance, mean, variance);
+  if (offsets_.size()) mean.rowwise() += offsets_.row(static_cast<Eigen::Index>(sequence));
 }
 
 GpLatentModel::SampledSequence GpLatentModel::sampleSequence(size_t sequence,
@@ -590,6 +700,7 @@ GpLatentModel::SampledSequence GpLatentModel::sampleSequence(size_t sequence,
   result.latent =
       prior_->sample(sequence, times, variationalA_, variationalB_.array().exp().matrix(), normals);
   predict(result.latent, Eigen::MatrixXd::Zero(times.size(), latentDim()), result.frames);
+  if (offsets_.size()) result.frames.rowwise() += offsets_.row(static_cast<Eigen::Index>(sequence));
   return result;
 }
 
@@ -698,23 +809,6 @@ DecoupledTerm decoupledTerm(const VarDtcPosterior& trained, const PsiStatistics&
   return term;
 }
 
-// The prior variance of a sequence's output offset per column (see the header): how far the
-// training sequences' own means lie from the training mean (the data are centred).
-Eigen::RowVectorXd offsetPriorVariance(const Eigen::MatrixXd& Y,
-                                       const std::vector<RowRange>& sequences, double beta) {
-  if (sequences.size() < 2)
-    throw std::invalid_argument(
-        "fitting a sequence offset needs at least two training sequences to learn its prior "
-        "(the model has " +
-        std::to_string(sequences.size()) + ")");
-  Eigen::RowVectorXd variance = Eigen::RowVectorXd::Zero(Y.cols());
-  for (const RowRange& sequence : sequences)
-    variance +=
-        Y.middleRows(sequence.start, sequence.size()).colwise().mean().array().square().matrix();
-  variance /= static_cast<double>(sequences.size());
-  return variance.cwiseMax(1e-6 / beta);
-}
-
 }  // namespace
 
 std::string reconstructionVariantName(ReconstructionVariant variant) {
@@ -750,8 +844,11 @@ std::shared_ptr<const GpLatentModel::ReconstructionSetup> GpLatentModel::prepare
   setup->variant = variant;
   setup->offset = options.sequenceOffset;
   // Unit prior variances stand in when the offset is not fitted (then b = 0 throughout).
-  setup->offsetPriorVariance = options.sequenceOffset ? offsetPriorVariance(Y_, sequences_, beta_)
-                                                      : Eigen::RowVectorXd::Ones(d);
+  setup->offsetPriorVariance =
+      options.sequenceOffset ? sequenceOffsetPriorVariance() : Eigen::RowVectorXd::Ones(d);
+  // The mapping was fitted to the training data less their sequences' offsets.
+  Eigen::MatrixXd lessOffsets;
+  const Eigen::MatrixXd& trainingY = dataLessOffsets(offsets_, lessOffsets);
   // Columns grouped by which test rows observe them: each group is one VarDTC term.
   const Eigen::MatrixXd centred = test.rowwise() - bias_;
   std::map<std::vector<bool>, std::vector<int>> patterns;
@@ -768,7 +865,7 @@ std::shared_ptr<const GpLatentModel::ReconstructionSetup> GpLatentModel::prepare
     g.Y.resize(Y_.rows() + static_cast<Eigen::Index>(g.testRows.size()),
                static_cast<Eigen::Index>(columns.size()));
     for (size_t k = 0; k < columns.size(); ++k) {
-      g.Y.col(static_cast<Eigen::Index>(k)).head(Y_.rows()) = Y_.col(columns[k]);
+      g.Y.col(static_cast<Eigen::Index>(k)).head(Y_.rows()) = trainingY.col(columns[k]);
       for (size_t r = 0; r < g.testRows.size(); ++r)
         g.Y(Y_.rows() + static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(k)) =
             centred(g.testRows[r], columns[k]);
@@ -780,7 +877,8 @@ std::shared_ptr<const GpLatentModel::ReconstructionSetup> GpLatentModel::prepare
   setup->train = computePsiStatistics(*kernel_, u.mu, u.S, Z_);
   setup->K = kuu();
   if (variant == ReconstructionVariant::Decoupled)
-    setup->trained = varDtcPosterior(setup->train.psi1, setup->train.psi2, setup->K, Y_, beta_);
+    setup->trained =
+        varDtcPosterior(setup->train.psi1, setup->train.psi2, setup->K, trainingY, beta_);
 
   // Every test row starts at the latent mean of the training row nearest on its present columns
   // (VGPDS: smoothed in time, below).
@@ -932,7 +1030,9 @@ Eigen::VectorXd GpLatentModel::reconstructionStart(const Eigen::MatrixXd& test,
 }
 
 Eigen::RowVectorXd GpLatentModel::sequenceOffsetPriorVariance() const {
-  return offsetPriorVariance(Y_, sequences_, beta_);
+  // A model with training offsets keeps the prior they were fitted under (floored at the
+  // initial beta).
+  return offsetVariance_.size() ? offsetVariance_ : offsetPriorVariance(Y_, sequences_, beta_);
 }
 
 Reconstruction GpLatentModel::reconstruct(const Eigen::MatrixXd& test,

@@ -41,6 +41,13 @@ struct GpTrainingOptions {
   double timeWhiteVariance = 0.135;
   // 0: as the original demo: RBF 30 / range(t of the last sequence)^2, Matern length scale 1 s
   double timeInverseWidth = 0;
+  // Random effects: every training sequence s gets its own constant output offset b_s (one
+  // value per column, added to all its frames): y = f(x) + b_s + noise, b_s ~ N(0, diag v),
+  // v the spread of the sequences' means (sequenceOffsetPriorVariance), MAP-fitted with the
+  // rest. The mapping then models what the sequences share, not each one's posture. Starts at
+  // each sequence's mean shrunk by the prior (the latent PCA start uses the data less them).
+  // Needs at least two sequences. Not part of the published models.
+  bool sequenceOffsets = false;
 };
 
 struct FitReport {
@@ -61,6 +68,7 @@ struct GpLatentModelState {
   Eigen::MatrixXd inducing;          // Z
   Eigen::VectorXd kernelValues;      // positive hyperparameter values
   Eigen::VectorXd timeKernelValues;  // VGPDS only
+  Eigen::MatrixXd sequenceOffsets;   // S x D with options.sequenceOffsets, else empty
   double beta = 1.0;
   int trainedIterations = 0;
 };
@@ -147,17 +155,23 @@ class GpLatentModel {
   // Latent dimensions whose ARD weight is at least `fraction` of the largest.
   std::vector<int> activeDimensions(double fraction = 0.05) const;
 
-  // Predictive mean (and per-output variance) of Y at uncertain latent inputs.
+  // The training sequences' fitted offsets b_s (S x D, original units), zeros unless
+  // options().sequenceOffsets.
+  Eigen::MatrixXd trainingSequenceOffsets() const;
+
+  // Predictive mean (and per-output variance) of Y at uncertain latent inputs; for a new
+  // sequence, so without any training sequence's offset (the offsets' prior mean is 0).
   void predict(const Eigen::MatrixXd& mu, const Eigen::MatrixXd& S, Eigen::MatrixXd& mean,
                Eigen::MatrixXd* variance = nullptr) const;
-  // VGPDS: latent posterior and Y at new time stamps of training sequence `sequence`.
+  // VGPDS: latent posterior and Y at new time stamps of training sequence `sequence` (its
+  // offset added, when fitted).
   void predictFromTimes(size_t sequence, const Eigen::VectorXd& times, Eigen::MatrixXd& mean,
                         Eigen::MatrixXd* variance = nullptr) const;
 
   // VGPDS: a new sequence at `times` from training sequence `sequence`'s temporal posterior
   // (continued beyond its last frame, or re-drawn within it): one joint draw of the latent
-  // trajectories (full covariance over time), mapped through the predictive mean of Y.
-  // Reproducible for a given seed.
+  // trajectories (full covariance over time), mapped through the predictive mean of Y (plus
+  // the sequence's offset, when fitted). Reproducible for a given seed.
   struct SampledSequence {
     Eigen::MatrixXd latent;  // times x Q
     Eigen::MatrixXd frames;  // times x D, original units
@@ -203,6 +217,11 @@ class GpLatentModel {
                              Eigen::VectorXd* gradient) const;
   Unpacked unpack(const Eigen::VectorXd& parameters) const;
   Eigen::MatrixXd kuu() const;
+  Eigen::Index betaIndex() const;  // of log beta in the flat parameters
+  int offsetParameters() const;    // S * D with sequence offsets, else 0
+  // The centred training data less each row's sequence offset: Y_ itself without offsets.
+  const Eigen::MatrixXd& dataLessOffsets(const Eigen::MatrixXd& offsets,
+                                         Eigen::MatrixXd& storage) const;
 
   GpTrainingOptions options_;
   Eigen::MatrixXd original_;  // the training data as given (saved with the model)
@@ -215,6 +234,8 @@ class GpLatentModel {
   Eigen::MatrixXd variationalA_;  // mu (BGPLVM), mubar (VGPDS) or X (GPLVM)
   Eigen::MatrixXd variationalB_;  // log S (BGPLVM), log lambda (VGPDS); unused for GPLVM
   Eigen::MatrixXd Z_;
+  Eigen::MatrixXd offsets_;            // S x D training sequence offsets (sequenceOffsets)
+  Eigen::RowVectorXd offsetVariance_;  // their prior variance v (sequenceOffsets)
   double beta_ = 1.0;
   std::vector<bool> fixedMask_;  // parameters held fixed in the current phase
   int trainedIterations_ = 0;    // optimiser iterations run so far (all calls to fit)

@@ -105,7 +105,8 @@ void saveGpModelFile(const std::string& path, const GpLatentModel& model,
         << "\nwhite-variance " << formatShortest(o.whiteVariance) << "\ntime-bias-variance "
         << formatShortest(o.timeBiasVariance) << "\ntime-white-variance "
         << formatShortest(o.timeWhiteVariance) << "\ntime-inverse-width "
-        << formatShortest(o.timeInverseWidth) << "\n";
+        << formatShortest(o.timeInverseWidth) << "\nsequence-offsets "
+        << (o.sequenceOffsets ? 1 : 0) << "\n";
     writeMatrix(out, "data", model.trainingData());
     Eigen::MatrixXd ranges(static_cast<Eigen::Index>(model.sequences().size()), 2);
     for (size_t s = 0; s < model.sequences().size(); ++s)
@@ -118,6 +119,7 @@ void saveGpModelFile(const std::string& path, const GpLatentModel& model,
     writeMatrix(out, "inducing", state.inducing);
     writeMatrix(out, "kernel-values", state.kernelValues);
     writeMatrix(out, "time-kernel-values", state.timeKernelValues);
+    writeMatrix(out, "sequence-offsets", state.sequenceOffsets);
     out << "beta " << formatShortest(state.beta) << "\ntrained-iterations "
         << state.trainedIterations << "\nend\n";
   });
@@ -156,6 +158,8 @@ GpLatentModel loadGpModelFile(const std::string& path, std::string* description)
   o.timeBiasVariance = in.number("time-bias-variance");
   o.timeWhiteVariance = in.number("time-white-variance");
   o.timeInverseWidth = in.number("time-inverse-width");
+  // Version 2 added the training sequences' offsets; version 1 models have none.
+  if (version >= 2) o.sequenceOffsets = in.integer("sequence-offsets", 0, 1) == 1;
   const Eigen::MatrixXd data = in.matrix("data");
   const Eigen::MatrixXd ranges = in.matrix("sequences");
   const Eigen::MatrixXd times = in.matrix("times");
@@ -165,6 +169,7 @@ GpLatentModel loadGpModelFile(const std::string& path, std::string* description)
   state.inducing = in.matrix("inducing");
   state.kernelValues = in.matrix("kernel-values");
   state.timeKernelValues = in.matrix("time-kernel-values");
+  if (version >= 2) state.sequenceOffsets = in.matrix("sequence-offsets");
   state.beta = in.number("beta");
   state.trainedIterations = static_cast<int>(in.integer("trained-iterations", 0, 1000000000));
   in.keyed("end", 0);

@@ -8,7 +8,9 @@
 
 namespace motionlab {
 
-constexpr int kGpModelFileVersion = 1;
+// Version 2 added the training sequences' offsets (GpTrainingOptions::sequenceOffsets); version 1
+// files still load, as models without them.
+constexpr int kGpModelFileVersion = 2;
 
 // Atomic: a failed save leaves no partial file. `description` is free text (data set, command).
 void saveGpModelFile(const std::string& path, const GpLatentModel& model,

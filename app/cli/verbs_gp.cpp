@@ -55,7 +55,7 @@ int integerOption(const Arguments& arguments, const std::string& name, int fallb
 const char* const kTrainUsage =
     "usage: motionlab-cli train --model gplvm|bgplvm|vgpds --data cmu35 --out MODEL\n"
     "                           [--latent Q] [--inducing M] [--kernel K] [--time-kernel T]\n"
-    "                           [--iters N] [--seed S] [--trace BOUND.csv]\n"
+    "                           [--iters N] [--seed S] [--trace BOUND.csv] [--sequence-offsets]\n"
     "\n"
     "Fits a GP latent variable model to the 2613 x 59 CMU-35 training matrix (31 sequences,\n"
     "time stamps 0.05 s apart restarting per sequence); progress on stderr, summary on stdout.\n"
@@ -67,15 +67,32 @@ const char* const kTrainUsage =
     "  --iters N         optimiser iterations (default 300; the first 50 hold beta fixed;\n"
     "                    reproduce cmu35 trains VGPDS for 2550, as the original demo did)\n"
     "  --seed S          seed of the inducing-point choice (default 1)\n"
-    "  --trace F         the bound after every evaluation as CSV (evaluation, bound)\n";
+    "  --trace F         the bound after every evaluation as CSV (evaluation, bound)\n"
+    "  --sequence-offsets  also fit each training trial's own constant offset per column\n"
+    "                    (random effects: y = f(x) + b_s + noise, b_s ~ N(0, v), v the spread\n"
+    "                    of the trials' means), so the mapping models what the trials share;\n"
+    "                    an extension, not the published models\n";
 
 std::string timeKernelName(const std::string& choice) { return choice + "+bias+white"; }
+
+// The fitted training offsets against their prior: root mean square over trials and columns,
+// in degrees (the CMU-35 columns are angles in radians).
+std::string offsetSummary(const GpLatentModel& model) {
+  const Eigen::MatrixXd offsets = model.trainingSequenceOffsets();
+  const double fitted = std::sqrt(offsets.squaredNorm() / static_cast<double>(offsets.size()));
+  const double prior = std::sqrt(model.sequenceOffsetPriorVariance().mean());
+  std::ostringstream out;
+  out << "trial offsets  " << offsets.rows() << " x " << offsets.cols() << ", rms "
+      << std::setprecision(3) << radToDeg(fitted) << " deg (prior rms " << radToDeg(prior)
+      << " deg)\n";
+  return out.str();
+}
 
 int train(const std::vector<std::string>& args) {
   const Arguments arguments(args,
                             {"model", "data", "latent", "inducing", "kernel", "time-kernel",
                              "iters", "seed", "out", "trace"},
-                            {});
+                            {"sequence-offsets"});
   arguments.expectPositional(0, "");
   const std::string model = arguments.choice("model", {"gplvm", "bgplvm", "vgpds"});
   if (arguments.required("data") != "cmu35")
@@ -91,6 +108,7 @@ int train(const std::vector<std::string>& args) {
   options.iterations = integerOption(arguments, "iters", 300, 0, 1000000);
   options.fixedBetaIterations = std::min(50, options.iterations / 2);
   options.seed = static_cast<unsigned>(integerOption(arguments, "seed", 1, 0, 2147483647));
+  options.sequenceOffsets = arguments.has("sequence-offsets");
   const Cmu35Problem problem = cmu35Problem();
   std::unique_ptr<GpLatentModel> trained;
   try {
@@ -106,7 +124,8 @@ int train(const std::vector<std::string>& args) {
   description << "cmu35 " << model << " Q=" << options.latentDim << " M=" << options.inducing
               << " kernel " << options.kernel
               << (options.kind == LatentModelKind::Vgpds ? " time " + options.timeKernel : "")
-              << " iters " << options.iterations << " seed " << options.seed;
+              << " iters " << options.iterations << " seed " << options.seed
+              << (options.sequenceOffsets ? " sequence-offsets" : "");
   saveGpModelFile(out, *trained, description.str());
   const std::string trace = arguments.value("trace", "");
   if (!trace.empty()) {
@@ -126,7 +145,8 @@ int train(const std::vector<std::string>& args) {
   for (Eigen::Index q = 0; q < ard.size(); ++q) std::cout << " " << std::setprecision(4) << ard(q);
   std::cout << "\nactive dims    " << trained->activeDimensions().size() << " of "
             << options.latentDim << "\n"
-            << "seconds        " << std::fixed << std::setprecision(1) << report.seconds << "\n"
+            << (options.sequenceOffsets ? offsetSummary(*trained) : "") << "seconds        "
+            << std::fixed << std::setprecision(1) << report.seconds << "\n"
             << "saved          " << out << "\n";
   for (const std::string& warning : report.warnings) std::cerr << "warning: " << warning << "\n";
   return 0;

@@ -14,7 +14,7 @@ case "$case" in
     [ "$(wc -l <"$work/trace.csv")" -ge 7 ] || fail "trace: one row per evaluation"
     # The bound rises: the last traced value is above the first.
     awk -F, 'NR==2{first=$2} END{exit !($2 > first)}' "$work/trace.csv" || fail "the traced bound did not rise"; contains "$out" "^saved +"; [ -s "$work/v.model" ] || fail "no model file"
-    head -1 "$work/v.model" | grep -q "^motionlab-gp-model 1$" || fail "model header"
+    head -1 "$work/v.model" | grep -q "^motionlab-gp-model 2$" || fail "model header"
     run 0 reconstruct --model "$work/v.model" --data cmu35 --missing leg --iters 3 --out "$work/leg.csv"
     contains "$out" "^SC [0-9]+\.[0-9]+$"; contains "$out" "^RA [0-9]+\.[0-9]+$"
     [ "$(wc -l <"$work/leg.csv")" -eq 63 ] || fail "prediction CSV: 1 + 62 lines"

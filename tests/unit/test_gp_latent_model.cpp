@@ -48,14 +48,24 @@ Synthetic synthetic(int perSequence, int d, double noise, unsigned seed, int seq
   return s;
 }
 
-void checkGradient(LatentModelKind kind) {
+void checkGradient(LatentModelKind kind, bool sequenceOffsets = false) {
   const Synthetic s = synthetic(6, 3, 0.1, 1);
   GpTrainingOptions options;
   options.kind = kind;
   options.latentDim = 2;
   options.inducing = 4;
   options.kernel = "rbf+white+bias";
+  options.sequenceOffsets = sequenceOffsets;
   const GpLatentModel model(s.Y, s.sequences, s.times, options);
+  // The training sequences' offsets are the last S x D parameters.
+  const int plain = GpLatentModel(s.Y, s.sequences, s.times,
+                                  [&] {
+                                    GpTrainingOptions o = options;
+                                    o.sequenceOffsets = false;
+                                    return o;
+                                  }())
+                        .numParameters();
+  EXPECT_EQ(model.numParameters(), plain + (sequenceOffsets ? 2 * 3 : 0));
   std::mt19937 generator(3);
   std::normal_distribution<double> normal(0.0, 0.1);
   Eigen::VectorXd x = model.parameters();
@@ -69,7 +79,8 @@ void checkGradient(LatentModelKind kind) {
     minus(i) -= h;
     const double numeric = (model.bound(plus, nullptr) - model.bound(minus, nullptr)) / (2 * h);
     EXPECT_NEAR(gradient(i), numeric, 2e-5 * std::max(1.0, std::abs(numeric)))
-        << latentModelName(kind) << " parameter " << i << " of " << x.size();
+        << latentModelName(kind) << (sequenceOffsets ? " with sequence offsets" : "")
+        << " parameter " << i << " of " << x.size();
   }
 }
 
@@ -110,6 +121,11 @@ TEST(GpLatentModel, BayesianGplvmBoundGradientMatchesFiniteDifferences) {
 }
 TEST(GpLatentModel, VgpdsBoundGradientMatchesFiniteDifferences) {
   checkGradient(LatentModelKind::Vgpds);
+}
+TEST(GpLatentModel, BoundGradientWithTrainingSequenceOffsetsMatchesFiniteDifferences) {
+  for (LatentModelKind kind :
+       {LatentModelKind::Gplvm, LatentModelKind::BayesianGplvm, LatentModelKind::Vgpds})
+    checkGradient(kind, true);
 }
 
 TEST(GpLatentModel, TrainingRaisesTheBoundAndKeepsItFinite) {
@@ -183,6 +199,44 @@ TEST(GpLatentModel, FitAndReconstructionProgressRunsToTheEndInOrder) {
   if (reconstruction.fractions.size() >= 30) {
     EXPECT_GT(reconstruction.fractions.back(), 0.9);
   }
+}
+
+// Four sequences of the same latent dynamics, each shifted by its own constant "posture" per
+// output. With training offsets the model puts those shifts into b_s (up to a common shift,
+// which the data mean takes): the fitted offsets match the true ones far better than the
+// sequences' raw means do (those also carry each sequence's part of the motion). VGPDS: its
+// smooth latent trajectories leave the constant shifts to b_s (a static Bayesian GP-LVM
+// confounds them more: measured 1.06 at 400 iterations).
+TEST(GpLatentModel, TrainingSequenceOffsetsRecoverEachSequencesPosture) {
+  Synthetic s = synthetic(40, 6, 0.05, 9, 4);
+  std::mt19937 generator(21);
+  std::normal_distribution<double> normal(0.0, 0.8);
+  Eigen::MatrixXd truth(4, 6);
+  for (Eigen::Index i = 0; i < truth.size(); ++i) truth.data()[i] = normal(generator);
+  Eigen::MatrixXd rawMeans(4, 6);
+  for (int q = 0; q < 4; ++q) {
+    s.Y.middleRows(s.sequences[q].start, 40).rowwise() += truth.row(q);
+    rawMeans.row(q) = s.Y.middleRows(s.sequences[q].start, 40).colwise().mean();
+  }
+  GpTrainingOptions options;
+  options.kind = LatentModelKind::Vgpds;
+  options.latentDim = 3;
+  options.inducing = 12;
+  options.iterations = 400;
+  options.fixedBetaIterations = 30;
+  options.sequenceOffsets = true;
+  GpLatentModel model(s.Y, s.sequences, s.times, options);
+  model.fit();
+  auto centred = [](const Eigen::MatrixXd& m) -> Eigen::MatrixXd {
+    return m.rowwise() - m.colwise().mean();
+  };
+  const Eigen::MatrixXd fitted = model.trainingSequenceOffsets();
+  const double scale = centred(truth).norm();
+  const double fittedError = (centred(fitted) - centred(truth)).norm();
+  const double rawError = (centred(rawMeans) - centred(truth)).norm();
+  // Measured: 0.26 against a spread of 3.02 and the raw means' 1.44 (at 800 iterations 0.26).
+  EXPECT_LT(fittedError, 0.2 * scale) << "raw means " << rawError;
+  EXPECT_LT(fittedError, 0.5 * rawError) << "spread " << scale;
 }
 
 TEST(GpLatentModel, VgpdsFindsTheLatentDimensionalityAndBeatsTheStaticModelOnHeldOutFrames) {

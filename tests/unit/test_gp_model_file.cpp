@@ -13,7 +13,7 @@ using namespace motionlab;
 
 namespace {
 
-GpLatentModel trainedModel(LatentModelKind kind) {
+GpLatentModel trainedModel(LatentModelKind kind, bool sequenceOffsets = false) {
   std::mt19937 generator(11);
   std::normal_distribution<double> normal;
   const int n = 24, d = 4;
@@ -29,6 +29,7 @@ GpLatentModel trainedModel(LatentModelKind kind) {
   options.inducing = 6;
   options.iterations = 15;
   options.fixedBetaIterations = 5;
+  options.sequenceOffsets = sequenceOffsets;
   GpLatentModel model(Y, {RowRange{0, 12}, RowRange{12, 24}}, times, options);
   model.fit();
   return model;
@@ -62,6 +63,52 @@ TEST(GpModelFile, RoundTripGivesIdenticalBoundsAndPredictions) {
   }
 }
 
+TEST(GpModelFile, RoundTripKeepsTheTrainingSequenceOffsets) {
+  const GpLatentModel model = trainedModel(LatentModelKind::Vgpds, true);
+  ASSERT_TRUE(model.options().sequenceOffsets);
+  ASSERT_GT(model.trainingSequenceOffsets().cwiseAbs().maxCoeff(), 0.0);
+  const std::string path = temp("offsets.model");
+  saveGpModelFile(path, model);
+  const GpLatentModel loaded = loadGpModelFile(path);
+  EXPECT_TRUE(loaded.options().sequenceOffsets);
+  EXPECT_EQ(loaded.trainingSequenceOffsets(), model.trainingSequenceOffsets());
+  EXPECT_EQ(loaded.bound(), model.bound());
+  Eigen::MatrixXd a, b;
+  const Eigen::VectorXd times = Eigen::VectorXd::LinSpaced(5, 0.0, 0.8);
+  model.predictFromTimes(1, times, a);
+  loaded.predictFromTimes(1, times, b);
+  EXPECT_EQ(a, b);
+  std::filesystem::remove(path);
+}
+
+// Version 1 (before the offsets) had neither the option line nor the offsets matrix.
+TEST(GpModelFile, VersionOneFilesLoadAsModelsWithoutOffsets) {
+  const GpLatentModel model = trainedModel(LatentModelKind::BayesianGplvm);
+  const std::string path = temp("v2.model");
+  saveGpModelFile(path, model);
+  std::ifstream in(path);
+  std::string line, v1;
+  std::getline(in, line);
+  ASSERT_EQ(line, "motionlab-gp-model 2");
+  v1 = "motionlab-gp-model 1\n";
+  int removed = 0;
+  while (std::getline(in, line)) {
+    if (line == "sequence-offsets 0" || line == "matrix sequence-offsets 0 0") {
+      ++removed;
+      continue;
+    }
+    v1 += line + "\n";
+  }
+  ASSERT_EQ(removed, 2);
+  const std::string oldPath = temp("v1.model");
+  std::ofstream(oldPath) << v1;
+  const GpLatentModel loaded = loadGpModelFile(oldPath);
+  EXPECT_FALSE(loaded.options().sequenceOffsets);
+  EXPECT_EQ(loaded.bound(), model.bound());
+  std::filesystem::remove(path);
+  std::filesystem::remove(oldPath);
+}
+
 TEST(GpModelFile, DamagedForeignAndNewerFilesGiveClearErrors) {
   const GpLatentModel model = trainedModel(LatentModelKind::Vgpds);
   const std::string path = temp("good.model");
@@ -84,12 +131,16 @@ TEST(GpModelFile, DamagedForeignAndNewerFilesGiveClearErrors) {
     std::filesystem::remove(bad);
   };
   expectError(text.substr(0, text.size() / 2), "");  // truncated
-  expectError("motionlab-gp-model 2\n" + text.substr(text.find('\n') + 1), "newer");
+  expectError("motionlab-gp-model 3\n" + text.substr(text.find('\n') + 1), "newer");
   expectError("hello\n", "not a MotionLab GP model file");
   std::string nan = text;
   const size_t beta = nan.find("\nbeta ") + 6;
   nan.replace(beta, nan.find('\n', beta) - beta, "nan");
   expectError(nan, "not a finite number");
+  // Offsets switched on, but the file holds none for the two sequences.
+  std::string offsets = text;
+  offsets.replace(offsets.find("sequence-offsets 0"), 18, "sequence-offsets 1");
+  expectError(offsets, "sequence offsets do not fit");
   EXPECT_THROW(loadGpModelFile(temp("does-not-exist.model")), ParseError);
   std::filesystem::remove(path);
 }
