@@ -55,6 +55,7 @@ Cmu35MethodResult gpMethod(const Cmu35Problem& problem, const Cmu35RunOptions& r
   options.iterations = schedule.train;
   options.fixedBetaIterations = std::min(50, schedule.train / 2);
   options.seed = runOptions.seed;
+  options.sequenceOffsets = runOptions.trainingOffsets;
   // The fgplvm demo trains on standardised data; the variational models on centred data.
   const ColumnNormalisation normalisation = columnNormalisation(problem.train.values);
   Eigen::RowVectorXd scale = Eigen::RowVectorXd::Ones(problem.train.values.cols());

@@ -44,6 +44,9 @@ struct Cmu35RunOptions {
   // GP rows: also fit the test trial's own output offset per column
   // (ReconstructionOptions::sequenceOffset); not part of the published protocol.
   bool sequenceOffset = false;
+  // GP rows: train with each training trial's own offset (GpTrainingOptions::sequenceOffsets);
+  // not part of the published models.
+  bool trainingOffsets = false;
 };
 
 using Cmu35Method = std::function<Cmu35MethodResult(const Cmu35Problem&, const Cmu35RunOptions&,

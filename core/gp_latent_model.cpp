@@ -218,6 +218,13 @@ GpLatentModel::GpLatentModel(const Eigen::MatrixXd& Y, std::vector<RowRange> seq
           (Y_.middleRows(sequence.start, sequence.size()).colwise().mean().array() * shrink)
               .matrix();
     }
+    // The optimiser sees b_s / sd_s, sd_s that posterior's standard deviation: the bound's
+    // curvature in b_s is about beta * rows, thousands of times the latent parameters', and
+    // L-BFGS with one scale for all of them then crawls.
+    offsetScale_.resize(offsets_.rows(), offsets_.cols());
+    for (size_t s = 0; s < sequences_.size(); ++s)
+      offsetScale_.row(static_cast<Eigen::Index>(s)) =
+          (beta_ * sequences_[s].size() + 1.0 / offsetVariance_.array()).rsqrt().matrix();
   }
   const Eigen::MatrixXd X =
       pcaLatents(options.sequenceOffsets ? subtractOffsets(Y_, sequences_, offsets_) : Y_, q);
@@ -294,6 +301,7 @@ GpLatentModel::GpLatentModel(const GpLatentModel& other)
       Z_(other.Z_),
       offsets_(other.offsets_),
       offsetVariance_(other.offsetVariance_),
+      offsetScale_(other.offsetScale_),
       beta_(other.beta_),
       fixedMask_(other.fixedMask_),
       trainedIterations_(other.trainedIterations_) {}
@@ -306,7 +314,8 @@ GpLatentModel& GpLatentModel::operator=(const GpLatentModel& other) {
 GpLatentModel::~GpLatentModel() = default;
 
 // The flat parameters: the variational blocks, Z, the mapping kernel, log beta, the time
-// kernel (VGPDS), the training sequences' offsets (sequenceOffsets).
+// kernel (VGPDS), the training sequences' offsets (sequenceOffsets; each divided by its
+// offsetScale_).
 int GpLatentModel::numParameters() const {
   return static_cast<int>(betaIndex()) + 1 + (prior_ ? prior_->kernel().numParams() : 0) +
          offsetParameters();
@@ -349,7 +358,7 @@ Eigen::VectorXd GpLatentModel::parameters() const {
     x.segment(offset, prior_->kernel().numParams()) = prior_->kernel().params();
     offset += prior_->kernel().numParams();
   }
-  put(offsets_);
+  put(offsets_.cwiseQuotient(offsetScale_));
   return x;
 }
 
@@ -377,7 +386,7 @@ GpLatentModel::Unpacked GpLatentModel::unpack(const Eigen::VectorXd& x) const {
     offset += prior_->kernel().numParams();
     if (timeParams != prior_->kernel().params()) u.prior->setKernelParams(timeParams);
   }
-  u.offsets = take(offsets_.rows(), offsets_.cols());
+  u.offsets = take(offsets_.rows(), offsets_.cols()).cwiseProduct(offsetScale_);
   switch (options_.kind) {
     case LatentModelKind::Gplvm:
       u.mu = u.a;
@@ -494,7 +503,7 @@ double GpLatentModel::bound(const Eigen::VectorXd& x, Eigen::VectorXd* gradient)
           u.beta * residual.middleRows(sequence.start, sequence.size()).colwise().sum() -
           (u.offsets.row(row).array() / offsetVariance_.array()).matrix();
     }
-    put(dOffsets);
+    put(dOffsets.cwiseProduct(offsetScale_));
   }
   for (size_t i = 0; i < fixedMask_.size(); ++i)
     if (fixedMask_[i]) (*gradient)(static_cast<Eigen::Index>(i)) = 0.0;

@@ -236,6 +236,7 @@ class GpLatentModel {
   Eigen::MatrixXd Z_;
   Eigen::MatrixXd offsets_;            // S x D training sequence offsets (sequenceOffsets)
   Eigen::RowVectorXd offsetVariance_;  // their prior variance v (sequenceOffsets)
+  Eigen::MatrixXd offsetScale_;        // S x D: the flat parameters hold offsets_ / this
   double beta_ = 1.0;
   std::vector<bool> fixedMask_;  // parameters held fixed in the current phase
   int trainedIterations_ = 0;    // optimiser iterations run so far (all calls to fit)

@@ -308,6 +308,7 @@ const char* const kReproduceUsage =
     "usage: motionlab-cli reproduce cmu35 [--methods LIST] [--quick] [--seeds LIST] [--json "
     "OUT.json]\n"
     "                                     [--predictions DIR] [--sequence-offset]\n"
+    "                                     [--training-offsets]\n"
     "\n"
     "Runs the survey's Table 1 experiment end to end and prints it beside the published figures:\n"
     "methods x (L SC, L RA, B SC, B RA), the latent dimensions ARD kept and the seconds each "
@@ -322,7 +323,10 @@ const char* const kReproduceUsage =
     "  --predictions D   each method's predictions as D/<method>_<leg|body>.csv (reconstruct "
     "format)\n"
     "  --sequence-offset the GP rows also fit the test trial's own offset per column (see\n"
-    "                    'reconstruct --help'); an extension, not the published protocol\n";
+    "                    'reconstruct --help'); an extension, not the published protocol\n"
+    "  --training-offsets the GP rows train with each training trial's own offset (see\n"
+    "                    'train --help', --sequence-offsets); an extension, not the published\n"
+    "                    models\n";
 
 std::vector<std::string> splitList(const std::string& text) {
   std::vector<std::string> items;
@@ -352,7 +356,7 @@ std::string cell(const Spread& s, int precision) {
 
 int reproduce(const std::vector<std::string>& args) {
   const Arguments arguments(args, {"methods", "seeds", "json", "predictions"},
-                            {"quick", "sequence-offset"});
+                            {"quick", "sequence-offset", "training-offsets"});
   arguments.expectPositional(1, "benchmark name (cmu35)");
   if (arguments.positional()[0] != "cmu35") throw UsageError("the only benchmark is 'cmu35'");
   const auto& methods = cmu35Methods();
@@ -388,6 +392,7 @@ int reproduce(const std::vector<std::string>& args) {
   Cmu35RunOptions options;
   options.quick = arguments.has("quick");
   options.sequenceOffset = arguments.has("sequence-offset");
+  options.trainingOffsets = arguments.has("training-offsets");
 
   std::ostringstream table, json;
   table << std::left << std::setw(14) << "method" << std::right << std::setw(16) << "L SC"
@@ -396,6 +401,7 @@ int reproduce(const std::vector<std::string>& args) {
         << "   published (L SC, L RA, B SC, B RA; ARD)\n";
   json << "{\n  \"benchmark\": \"cmu35\",\n  \"quick\": " << (options.quick ? "true" : "false")
        << ",\n  \"sequenceOffset\": " << (options.sequenceOffset ? "true" : "false")
+       << ",\n  \"trainingOffsets\": " << (options.trainingOffsets ? "true" : "false")
        << ",\n  \"methods\": [";
   for (size_t m = 0; m < chosen.size(); ++m) {
     const std::string& name = chosen[m];
@@ -457,6 +463,10 @@ int reproduce(const std::vector<std::string>& args) {
             << (options.sequenceOffset
                     ? "GP rows with the test trial's own offset per column fitted "
                       "(--sequence-offset; not the published protocol)\n"
+                    : "")
+            << (options.trainingOffsets
+                    ? "GP rows trained with each training trial's own offset per column "
+                      "(--training-offsets; not the published models)\n"
                     : "")
             << table.str();
   if (arguments.has("json")) {

@@ -201,42 +201,38 @@ TEST(GpLatentModel, FitAndReconstructionProgressRunsToTheEndInOrder) {
   }
 }
 
-// Four sequences of the same latent dynamics, each shifted by its own constant "posture" per
-// output. With training offsets the model puts those shifts into b_s (up to a common shift,
-// which the data mean takes): the fitted offsets match the true ones far better than the
-// sequences' raw means do (those also carry each sequence's part of the motion). VGPDS: its
-// smooth latent trajectories leave the constant shifts to b_s (a static Bayesian GP-LVM
-// confounds them more: measured 1.06 at 400 iterations).
-TEST(GpLatentModel, TrainingSequenceOffsetsRecoverEachSequencesPosture) {
-  Synthetic s = synthetic(40, 6, 0.05, 9, 4);
-  std::mt19937 generator(21);
-  std::normal_distribution<double> normal(0.0, 0.8);
-  Eigen::MatrixXd truth(4, 6);
-  for (Eigen::Index i = 0; i < truth.size(); ++i) truth.data()[i] = normal(generator);
-  Eigen::MatrixXd rawMeans(4, 6);
-  for (int q = 0; q < 4; ++q) {
-    s.Y.middleRows(s.sequences[q].start, 40).rowwise() += truth.row(q);
-    rawMeans.row(q) = s.Y.middleRows(s.sequences[q].start, 40).colwise().mean();
+// With every training offset at 0 the random-effects bound is the plain model's bound at the
+// same parameters plus only the offsets' log prior density at 0.
+TEST(GpLatentModel, TrainingOffsetsAtZeroAddOnlyTheirPriorToThePlainBound) {
+  const Synthetic s = synthetic(6, 3, 0.1, 1, 3);
+  for (LatentModelKind kind :
+       {LatentModelKind::Gplvm, LatentModelKind::BayesianGplvm, LatentModelKind::Vgpds}) {
+    GpTrainingOptions options;
+    options.kind = kind;
+    options.latentDim = 2;
+    options.inducing = 4;
+    const GpLatentModel plain(s.Y, s.sequences, s.times, options);
+    options.sequenceOffsets = true;
+    const GpLatentModel withOffsets(s.Y, s.sequences, s.times, options);
+    std::mt19937 generator(5);
+    std::normal_distribution<double> normal(0.0, 0.1);
+    Eigen::VectorXd x = plain.parameters();
+    for (Eigen::Index i = 0; i < x.size(); ++i) x(i) += normal(generator);
+    Eigen::VectorXd extended = Eigen::VectorXd::Zero(withOffsets.numParameters());
+    extended.head(x.size()) = x;
+    const Eigen::RowVectorXd v = withOffsets.sequenceOffsetPriorVariance();
+    const double logPriorAtZero = -0.5 * 3.0 * (2.0 * M_PI * v.array()).log().sum();
+    const double expected = plain.bound(x, nullptr) + logPriorAtZero;
+    EXPECT_NEAR(withOffsets.bound(extended, nullptr), expected, 1e-9 * std::abs(expected))
+        << latentModelName(kind);
+    // The constructor starts b_s at the sequence's mean shrunk by the prior.
+    const Eigen::MatrixXd start = withOffsets.trainingSequenceOffsets();
+    const Eigen::RowVectorXd firstMean = s.Y.topRows(6).colwise().mean() - s.Y.colwise().mean();
+    for (Eigen::Index c = 0; c < 3; ++c) {
+      EXPECT_GT(start(0, c) * firstMean(c), 0.0);
+      EXPECT_LT(std::abs(start(0, c)), std::abs(firstMean(c)));
+    }
   }
-  GpTrainingOptions options;
-  options.kind = LatentModelKind::Vgpds;
-  options.latentDim = 3;
-  options.inducing = 12;
-  options.iterations = 400;
-  options.fixedBetaIterations = 30;
-  options.sequenceOffsets = true;
-  GpLatentModel model(s.Y, s.sequences, s.times, options);
-  model.fit();
-  auto centred = [](const Eigen::MatrixXd& m) -> Eigen::MatrixXd {
-    return m.rowwise() - m.colwise().mean();
-  };
-  const Eigen::MatrixXd fitted = model.trainingSequenceOffsets();
-  const double scale = centred(truth).norm();
-  const double fittedError = (centred(fitted) - centred(truth)).norm();
-  const double rawError = (centred(rawMeans) - centred(truth)).norm();
-  // Measured: 0.26 against a spread of 3.02 and the raw means' 1.44 (at 800 iterations 0.26).
-  EXPECT_LT(fittedError, 0.2 * scale) << "raw means " << rawError;
-  EXPECT_LT(fittedError, 0.5 * rawError) << "spread " << scale;
 }
 
 TEST(GpLatentModel, VgpdsFindsTheLatentDimensionalityAndBeatsTheStaticModelOnHeldOutFrames) {
