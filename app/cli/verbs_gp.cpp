@@ -205,7 +205,8 @@ int reconstruct(const std::vector<std::string>& args) {
   const Cmu35BlockResult score = cmu35Score(problem, columns, r.filled);
   writeCmu35BlockPrediction(out, problem.test, columns, score.predicted);
   std::cout << std::fixed << "SC " << std::setprecision(4) << score.sc << "\nRA " << score.ra
-            << "\n";
+            << "\nobjective " << std::setprecision(3) << r.report.finalBound << " after "
+            << r.report.iterations << " iterations (stop: " << r.report.stopReason << ")\n";
   if (fitOffset) {
     // The largest fitted offsets among the missing columns, in degrees.
     std::vector<int> order(columns);

@@ -16,7 +16,7 @@ foreach(case crbm-train crbm-ais crbm-generate crbm-bad-options crbm-bad-model)
 endforeach()
 
 # The GP verbs (train, reconstruct, sample, reproduce --quick) end to end.
-foreach(case train-reconstruct sequence-offset sample bad-options reproduce-quick)
+foreach(case train-reconstruct sequence-offset training-offsets sample bad-options reproduce-quick)
   add_test(NAME cli.gp-${case}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gp_cases.sh $<TARGET_FILE:motionlab-cli> ${case})
   set_tests_properties(cli.gp-${case} PROPERTIES LABELS cli TIMEOUT 300

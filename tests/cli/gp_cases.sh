@@ -46,6 +46,29 @@ case "$case" in
     run 0 reconstruct --model "$work/v.model" --data cmu35 --missing body --iters 5 --variant decoupled --sequence-offset --out "$work/d.csv"
     contains "$out" "^SC [0-9]+\.[0-9]+$"
     ;;
+  training-offsets)
+    # Each training trial's own offset (random effects): the same short VGPDS with and without.
+    # With them the bound is higher (measured 204.1k vs 184.8k; b = 0 alone would add only the
+    # prior's ~4.7k), ARD keeps the walking cycle's few dimensions, and with the test trial's
+    # offset too the body error falls further (8.63 vs 10.85).
+    run 0 train --model vgpds --data cmu35 --inducing 30 --iters 100 --out "$work/p.model"
+    plainBound=$(sed -n 's/^bound *//p' <<<"$out")
+    run 0 train --model vgpds --data cmu35 --inducing 30 --iters 100 --sequence-offsets --out "$work/o.model"
+    offsetBound=$(sed -n 's/^bound *//p' <<<"$out")
+    contains "$out" "^trial offsets +31 x 59, rms [0-9.]+ deg \(prior rms [0-9.]+ deg\)"
+    contains "$out" "^model .* sequence-offsets$"
+    grep -q "^sequence-offsets 1$" "$work/o.model" || fail "the model file does not record the offsets"
+    grep -q "^matrix sequence-offsets 31 59$" "$work/o.model" || fail "the model file lacks the 31 x 59 offsets"
+    below "$plainBound" "$(awk -v b="$offsetBound" 'BEGIN{print b - 10000}')" "plain bound vs the offsets model's less 10000 ($offsetBound)"
+    run 0 reconstruct --model "$work/p.model" --data cmu35 --missing body --iters 50 --sequence-offset --out "$work/pb.csv"
+    plainBody=$(sed -n 's/^SC //p' <<<"$out")
+    run 0 reconstruct --model "$work/o.model" --data cmu35 --missing body --iters 50 --sequence-offset --out "$work/ob.csv"
+    contains "$out" "^objective [0-9.]+ after [0-9]+ iterations"
+    below "$(sed -n 's/^SC //p' <<<"$out")" "$(awk -v p="$plainBody" 'BEGIN{print 0.9 * p}')" "body SC with training offsets vs 0.9 x without ($plainBody)"
+    run 0 reproduce cmu35 --methods nn,gplvm3 --quick --training-offsets --json "$work/r.json"
+    contains "$out" "^GP rows trained with each training trial's own offset per column"
+    grep -q '"trainingOffsets": true' "$work/r.json" || fail "json: trainingOffsets true"
+    ;;
   sample)
     run 0 train --model vgpds --data cmu35 --latent 3 --inducing 15 --iters 4 --out "$work/v.model"
     run 0 sample --model "$work/v.model" --data cmu35 --sequence 35_01 --frames 90 --seed 3 --out "$work/a.bvh"
