@@ -328,6 +328,13 @@ TEST(GpLatentModel, RejectsImpossibleOptionsAndBadData) {
   bad(3, 1) = std::nan("");
   EXPECT_THROW(GpLatentModel(bad, s.sequences, s.times, options), std::invalid_argument);
   EXPECT_THROW(parseLatentModelKind("gpxyz"), std::invalid_argument);
+  // Training offsets need two sequences (their prior comes from the spread of the sequences'
+  // means) and sequences that fit the rows.
+  options.sequenceOffsets = true;
+  EXPECT_THROW(GpLatentModel(s.Y, {RowRange{0, 12}}, s.times, options), std::invalid_argument);
+  EXPECT_THROW(GpLatentModel(s.Y, {RowRange{0, 6}, RowRange{6, 14}}, s.times, options),
+               std::invalid_argument);
+  EXPECT_NO_THROW(GpLatentModel(s.Y, s.sequences, s.times, options));
 }
 
 TEST(GpLatentModel, ReconstructionBoundGradientMatchesFiniteDifferences) {
