@@ -154,6 +154,13 @@ void TrainingDashboard::buildForm() {
   gpForm->addRow(tr("Inducing points M"), inducing_);
   gpForm->addRow(tr("Iterations"), iterations_);
   gpForm->addRow(tr("Update every"), snapshotEvery_);
+  sequenceOffsets_ = new QCheckBox(tr("per-sequence offsets"));
+  sequenceOffsets_->setObjectName("sequenceOffsetsCheck");
+  sequenceOffsets_->setChecked(defaults.sequenceOffsets);
+  sequenceOffsets_->setToolTip(
+      tr("Fit each training sequence's own constant offset per channel (its posture), so that "
+         "the latent space keeps what the sequences share; needs two or more sequences"));
+  gpForm->addRow(QString(), sequenceOffsets_);
 
   auto* crbmPage = new QWidget;
   auto* crbmForm = new QFormLayout(crbmPage);
@@ -464,6 +471,7 @@ TrainingSettings TrainingDashboard::settings() const {
   s.iterations = iterations_->value();
   s.fixedBetaIterations = std::min(base_.fixedBetaIterations, s.iterations / 2);
   s.snapshotEvery = snapshotEvery_->value();
+  s.sequenceOffsets = sequenceOffsets_->isChecked();
   s.order = order_->value();
   s.hidden = hidden_->value();
   s.cdSteps = cdSteps_->value();
@@ -482,6 +490,7 @@ void TrainingDashboard::setSettings(const TrainingSettings& s) {
   inducing_->setValue(s.inducing);
   iterations_->setValue(s.iterations);
   snapshotEvery_->setValue(s.snapshotEvery);
+  sequenceOffsets_->setChecked(s.sequenceOffsets);
   order_->setValue(s.order);
   hidden_->setValue(s.hidden);
   cdSteps_->setValue(s.cdSteps);

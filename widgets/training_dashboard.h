@@ -138,6 +138,7 @@ class TrainingDashboard : public QWidget {
   QSpinBox* hidden_ = nullptr;
   QSpinBox* cdSteps_ = nullptr;
   QCheckBox* persistent_ = nullptr;
+  QCheckBox* sequenceOffsets_ = nullptr;
   QSpinBox* epochs_ = nullptr;
   QDoubleSpinBox* learningRate_ = nullptr;
   QSpinBox* aisEveryBox_ = nullptr;

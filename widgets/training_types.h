@@ -33,6 +33,9 @@ struct TrainingSettings {
   int iterations = 300;
   int fixedBetaIterations = 50;
   int snapshotEvery = 5;  // iterations between live updates of the latent view and plots
+  // Each training sequence's own constant offset per channel (GpTrainingOptions::
+  // sequenceOffsets): the latent space keeps what the sequences share, not their postures.
+  bool sequenceOffsets = false;
   // CRBM
   int order = 3;
   int hidden = 150;

@@ -124,6 +124,7 @@ class TestTrainingDashboard : public QObject {
   void previousRunStaysForComparison();
   void aisOfThePreviousRunIsDropped();
   void savesTheTrainedModels();
+  void gpTrainsWithPerSequenceOffsetsFromTheForm();
 };
 
 void TestTrainingDashboard::defaultsPerModel() {
@@ -141,6 +142,7 @@ void TestTrainingDashboard::defaultsPerModel() {
   QCOMPARE(s.hidden, 150);
   QCOMPARE(s.cdSteps, 1);
   QVERIFY(s.persistent);
+  QVERIFY(!s.sequenceOffsets);  // the published models by default
   // Without a data set there is nothing to start.
   QVERIFY(!button(dashboard, "startButton")->isEnabled());
   QVERIFY(!button(dashboard, "cancelButton")->isEnabled());
@@ -619,6 +621,33 @@ int main(int argc, char* argv[]) {
   QApplication app(argc, argv);
   TestTrainingDashboard test;
   return QTest::qExec(&test, argc, argv);
+}
+
+void TestTrainingDashboard::gpTrainsWithPerSequenceOffsetsFromTheForm() {
+  TrainingDashboard dashboard;
+  dashboard.setDataset(syntheticDataset());
+  dashboard.setSettings(tinyGp(8));
+  auto* offsets = dashboard.findChild<QCheckBox*>("sequenceOffsetsCheck");
+  QVERIFY(offsets);
+  QVERIFY(!offsets->isChecked());
+  offsets->setChecked(true);
+  QVERIFY(dashboard.settings().sequenceOffsets);
+  QSignalSpy snapshots(&dashboard, &TrainingDashboard::gpSnapshot);
+  QSignalSpy finished(&dashboard, &TrainingDashboard::trainingFinished);
+  dashboard.start();
+  QVERIFY(!offsets->isEnabled());  // the form is locked while the model trains
+  QVERIFY(finished.wait(15000));
+  QVERIFY2(finished.first().at(1).toString().isEmpty(),
+           qPrintable(finished.first().at(1).toString()));
+  const auto last = snapshots.last().at(0).value<motionlab::GpSnapshot>();
+  QVERIFY(last.final && last.model);
+  QVERIFY(last.model->options().sequenceOffsets);
+  // One offset per training sequence (three) and channel (five), fitted away from zero.
+  const Eigen::MatrixXd b = last.model->trainingSequenceOffsets();
+  QCOMPARE(b.rows(), 3);
+  QCOMPARE(b.cols(), 5);
+  QVERIFY(b.cwiseAbs().maxCoeff() > 1e-3);
+  QVERIFY(offsets->isEnabled());
 }
 
 #include "test_training_dashboard.moc"
