@@ -135,6 +135,10 @@ int main(int argc, char* argv[]) {
   const QCommandLineOption sequencesOption(
       QStringLiteral("sequences"),
       QStringLiteral("Train on the first <n> sequences (default all)."), QStringLiteral("n"));
+  const QCommandLineOption offsetsOption(
+      QStringLiteral("sequence-offsets"),
+      QStringLiteral("With --train and a GP model: also fit each training sequence's own "
+                     "offset per channel (the form's 'per-sequence offsets')."));
   const QCommandLineOption afterOption(
       QStringLiteral("screenshot-after"),
       QStringLiteral("With --train: take the screenshot after <n> live updates, mid-run."),
@@ -160,7 +164,8 @@ int main(int argc, char* argv[]) {
                      "run (screenshots)."),
       QStringLiteral("n"));
   parser.addOptions({screenshotOption, trainOption, iterationsOption, epochsOption, sequencesOption,
-                     afterOption, latencyOption, frameOption, delayOption, compareOption});
+                     offsetsOption, afterOption, latencyOption, frameOption, delayOption,
+                     compareOption});
   parser.process(app);
   const QString screenshot = parser.value(screenshotOption);
   const double latencySeconds = parser.value(latencyOption).toDouble();
@@ -177,6 +182,11 @@ int main(int argc, char* argv[]) {
   if (parser.isSet(iterationsOption)) settings.iterations = parser.value(iterationsOption).toInt();
   if (parser.isSet(epochsOption)) settings.epochs = parser.value(epochsOption).toInt();
   if (parser.isSet(sequencesOption)) settings.maxSequences = parser.value(sequencesOption).toInt();
+  settings.sequenceOffsets = parser.isSet(offsetsOption);
+  if (settings.sequenceOffsets && (!train || !motionlab::isGpFamily(settings.family))) {
+    std::fprintf(stderr, "motionlab: --sequence-offsets needs --train vgpds, bgplvm or gplvm\n");
+    return 2;
+  }
   const int compareEpochs = parser.value(compareOption).toInt();
   bool comparing = compareEpochs > 0;
   if (comparing &&
