@@ -1,10 +1,12 @@
 // Times one VGPDS bound + gradient evaluation on the CMU-35 training set (N = 2613, D = 59,
-// Q = 9, M = 100), the figure issue 3 targets (<= 0.1 s), and its parts.
+// Q = 9, M = 100), the figure issue 3 targets (<= 0.1 s), and its parts; also with the
+// training sequences' offsets (GpTrainingOptions::sequenceOffsets).
 // Usage: motionlab_bench_vgpds [repetitions]   (MOTIONLAB_THREADS=T to fix the thread count)
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 #include <vector>
 
 #include "core/gp_latent_model.h"
@@ -18,9 +20,15 @@ int main(int argc, char** argv) {
   const int repetitions = argc > 1 ? std::max(1, std::atoi(argv[1])) : 11;
   const Cmu35Benchmark benchmark = loadCmu35();
   const Cmu35Gplvm59Split split = cmu35Gplvm59Split(benchmark.train, benchmark.test);
-  for (const LatentModelKind kind : {LatentModelKind::BayesianGplvm, LatentModelKind::Vgpds}) {
+  struct Case {
+    LatentModelKind kind;
+    bool sequenceOffsets;
+  };
+  for (const Case c : {Case{LatentModelKind::BayesianGplvm, false},
+                       Case{LatentModelKind::Vgpds, false}, Case{LatentModelKind::Vgpds, true}}) {
     GpTrainingOptions options;
-    options.kind = kind;
+    options.kind = c.kind;
+    options.sequenceOffsets = c.sequenceOffsets;
     options.latentDim = 9;
     options.inducing = 100;
     const GpLatentModel model(split.train.values, split.train.ranges, split.train.times, options);
@@ -40,10 +48,10 @@ int main(int argc, char** argv) {
     std::sort(withGradient.begin(), withGradient.end());
     std::sort(valueOnly.begin(), valueOnly.end());
     std::printf(
-        "%-7s N=%d D=%d Q=9 M=100: bound+gradient median %.4f s (min %.4f), bound only %.4f s, %d "
-        "params, %d threads\n",
-        latentModelName(kind).c_str(), model.rows(), model.outputDim(),
-        withGradient[withGradient.size() / 2], withGradient.front(),
+        "%-15s N=%d D=%d Q=9 M=100: bound+gradient median %.4f s (min %.4f), bound only %.4f s, "
+        "%d params, %d threads\n",
+        (latentModelName(c.kind) + (c.sequenceOffsets ? "+offsets" : "")).c_str(), model.rows(),
+        model.outputDim(), withGradient[withGradient.size() / 2], withGradient.front(),
         valueOnly[valueOnly.size() / 2], static_cast<int>(x.size()), coreThreadCount());
   }
   return 0;

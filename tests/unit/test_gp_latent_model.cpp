@@ -235,6 +235,40 @@ TEST(GpLatentModel, TrainingOffsetsAtZeroAddOnlyTheirPriorToThePlainBound) {
   }
 }
 
+// A VGPDS trained with offsets on sequences shifted by their own constant "posture": its
+// predictions at a training sequence's own time stamps (and its samples from that sequence)
+// include that sequence's offset, and fit the data far better with it than without it.
+TEST(GpLatentModel, PredictionsAndSamplesOfATrainingSequenceCarryItsOffset) {
+  Synthetic s = synthetic(30, 4, 0.05, 12, 3);
+  Eigen::MatrixXd shift(3, 4);
+  shift << 0.9, -0.6, 0.0, 0.4, -0.7, 0.5, 0.8, -0.3, 0.1, 0.2, -0.9, 0.6;
+  for (int q = 0; q < 3; ++q) s.Y.middleRows(s.sequences[q].start, 30).rowwise() += shift.row(q);
+  GpTrainingOptions options;
+  options.kind = LatentModelKind::Vgpds;
+  options.latentDim = 3;
+  options.inducing = 10;
+  options.iterations = 150;
+  options.fixedBetaIterations = 20;
+  options.sequenceOffsets = true;
+  GpLatentModel model(s.Y, s.sequences, s.times, options);
+  model.fit();
+  const Eigen::MatrixXd offsets = model.trainingSequenceOffsets();
+  for (int q = 0; q < 3; ++q) {
+    const Eigen::MatrixXd data = s.Y.middleRows(s.sequences[q].start, 30);
+    Eigen::MatrixXd mean;
+    model.predictFromTimes(static_cast<size_t>(q), s.times.segment(s.sequences[q].start, 30), mean);
+    const Eigen::MatrixXd without = mean.rowwise() - offsets.row(q);
+    EXPECT_LT(rmsError(mean, data), 0.5 * rmsError(without, data)) << "sequence " << q;
+    // A sample re-drawn over the sequence's own time span sits at its level too.
+    const GpLatentModel::SampledSequence drawn =
+        model.sampleSequence(static_cast<size_t>(q), s.times.segment(s.sequences[q].start, 30), 4);
+    const Eigen::RowVectorXd level = data.colwise().mean();
+    const Eigen::RowVectorXd sampled = drawn.frames.colwise().mean();
+    EXPECT_LT((sampled - level).norm(), (sampled - offsets.row(q) - level).norm())
+        << "sequence " << q;
+  }
+}
+
 TEST(GpLatentModel, VgpdsFindsTheLatentDimensionalityAndBeatsTheStaticModelOnHeldOutFrames) {
   const Synthetic train = synthetic(60, 8, 0.05, 4);
   GpTrainingOptions options;
