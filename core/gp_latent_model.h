@@ -132,7 +132,8 @@ class GpLatentModel {
   // The training data in original units (the model stores them centred).
   Eigen::MatrixXd trainingData() const;
 
-  // The bound F and its gradient w.r.t. the flat parameter vector (unconstrained).
+  // The bound F and its gradient w.r.t. the flat parameter vector (unconstrained; training
+  // sequence offsets enter divided by their initial posterior sd, for the optimiser's sake).
   double bound(const Eigen::VectorXd& parameters, Eigen::VectorXd* gradient) const;
   double bound() const { return bound(parameters(), nullptr); }
   Eigen::VectorXd parameters() const;
