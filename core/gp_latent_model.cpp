@@ -191,6 +191,19 @@ GpLatentModel::GpLatentModel(const Eigen::MatrixXd& Y, std::vector<RowRange> seq
   if (!(options.signalToNoise > 0))
     throw std::invalid_argument("the signal-to-noise ratio must be positive");
   if (sequences_.empty()) sequences_.push_back(RowRange{0, static_cast<int>(n)});
+  // Every model reads its sequences (the offsets, the temporal prior): they tile the rows.
+  int next = 0;
+  for (const RowRange& sequence : sequences_) {
+    if (sequence.start != next || sequence.end <= sequence.start || sequence.end > n)
+      throw std::invalid_argument("sequence rows " + std::to_string(sequence.start) + ".." +
+                                  std::to_string(sequence.end) +
+                                  " do not continue the sequences before them within the " +
+                                  std::to_string(n) + " training rows");
+    next = sequence.end;
+  }
+  if (next != n)
+    throw std::invalid_argument("the sequences cover " + std::to_string(next) + " of the " +
+                                std::to_string(n) + " training rows");
   if (times_.size() == 0)
     times_ = Eigen::VectorXd::LinSpaced(n, 0.0, 0.05 * static_cast<double>(n - 1));
   if (times_.size() != n) throw std::invalid_argument("one time stamp per training row is needed");
@@ -202,29 +215,24 @@ GpLatentModel::GpLatentModel(const Eigen::MatrixXd& Y, std::vector<RowRange> seq
   const double dataVariance = std::max(columnVarianceMean(Y_), 1e-12);
   beta_ = options.signalToNoise / dataVariance;
   if (options.sequenceOffsets) {
-    for (const RowRange& sequence : sequences_)
-      if (sequence.start < 0 || sequence.end > n || sequence.size() < 1)
-        throw std::invalid_argument("sequence rows " + std::to_string(sequence.start) + ".." +
-                                    std::to_string(sequence.end) + " do not fit the " +
-                                    std::to_string(n) + " training rows");
     offsetVariance_ = offsetPriorVariance(Y_, sequences_, beta_);
-    // The posterior mean of b_s given the sequence's rows alone, at the initial noise level.
+    // Each b_s starts at its posterior mean given the sequence's rows alone, at the initial
+    // noise level. The optimiser sees b_s / sd_s, sd_s that posterior's standard deviation:
+    // the bound's curvature in b_s is about beta * rows, thousands of times the latent
+    // parameters', and L-BFGS with one scale for all of them then crawls.
     offsets_.resize(static_cast<Eigen::Index>(sequences_.size()), Y_.cols());
+    offsetScale_.resize(offsets_.rows(), offsets_.cols());
     for (size_t s = 0; s < sequences_.size(); ++s) {
       const RowRange& sequence = sequences_[s];
-      const Eigen::ArrayXXd shrink =
-          offsetVariance_.array() / (offsetVariance_.array() + 1.0 / (beta_ * sequence.size()));
-      offsets_.row(static_cast<Eigen::Index>(s)) =
+      const auto row = static_cast<Eigen::Index>(s);
+      const Eigen::ArrayXXd v = offsetVariance_.array();
+      const double dataPrecision = beta_ * sequence.size();
+      const Eigen::ArrayXXd shrink = v / (v + 1.0 / dataPrecision);
+      offsets_.row(row) =
           (Y_.middleRows(sequence.start, sequence.size()).colwise().mean().array() * shrink)
               .matrix();
+      offsetScale_.row(row) = (dataPrecision + 1.0 / v).rsqrt().matrix();
     }
-    // The optimiser sees b_s / sd_s, sd_s that posterior's standard deviation: the bound's
-    // curvature in b_s is about beta * rows, thousands of times the latent parameters', and
-    // L-BFGS with one scale for all of them then crawls.
-    offsetScale_.resize(offsets_.rows(), offsets_.cols());
-    for (size_t s = 0; s < sequences_.size(); ++s)
-      offsetScale_.row(static_cast<Eigen::Index>(s)) =
-          (beta_ * sequences_[s].size() + 1.0 / offsetVariance_.array()).rsqrt().matrix();
   }
   const Eigen::MatrixXd X =
       pcaLatents(options.sequenceOffsets ? subtractOffsets(Y_, sequences_, offsets_) : Y_, q);

@@ -110,7 +110,8 @@ class GpLatentModel {
  public:
   // Y: N x D training data (rows are frames; centred internally). sequences/times describe
   // the rows (needed by VGPDS; the static models ignore them). Throws std::invalid_argument on
-  // impossible options (Q < 1, M < 1 or M > N, unknown kernel, NaN in Y, size mismatches).
+  // impossible options (Q < 1, M < 1 or M > N, unknown kernel, NaN in Y, size mismatches,
+  // sequences that do not tile the rows in order).
   GpLatentModel(const Eigen::MatrixXd& Y, std::vector<RowRange> sequences,
                 const Eigen::VectorXd& times, const GpTrainingOptions& options);
   GpLatentModel(const GpLatentModel& other);

@@ -369,6 +369,14 @@ TEST(GpLatentModel, RejectsImpossibleOptionsAndBadData) {
   EXPECT_THROW(GpLatentModel(s.Y, {RowRange{0, 6}, RowRange{6, 14}}, s.times, options),
                std::invalid_argument);
   EXPECT_NO_THROW(GpLatentModel(s.Y, s.sequences, s.times, options));
+  // Every model reads its sequences: they must tile the rows (a gap, or rows left over, is
+  // refused with or without offsets).
+  options.sequenceOffsets = false;
+  options.kind = LatentModelKind::BayesianGplvm;
+  EXPECT_THROW(GpLatentModel(s.Y, {RowRange{0, 5}, RowRange{6, 12}}, s.times, options),
+               std::invalid_argument);
+  EXPECT_THROW(GpLatentModel(s.Y, {RowRange{0, 6}, RowRange{6, 10}}, s.times, options),
+               std::invalid_argument);
 }
 
 TEST(GpLatentModel, ReconstructionBoundGradientMatchesFiniteDifferences) {
