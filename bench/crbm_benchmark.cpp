@@ -22,9 +22,9 @@
 #include <string>
 #include <vector>
 
-#include "core/ais.h"
-#include "core/cmu35_representation.h"
-#include "core/crbm.h"
+#include "core/rbm/ais.h"
+#include "core/motion/cmu35_representation.h"
+#include "core/rbm/crbm.h"
 #include "io/cmu35.h"
 #include "io/crbm_file.h"
 

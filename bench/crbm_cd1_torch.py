@@ -2,7 +2,7 @@
 """CD-1 training throughput of a CRBM in PyTorch on the CPU: the reference for
 bench/crbm_benchmark.cpp (`motionlab_bench_crbm cd1`).
 
-The same model and update as core/crbm.cpp's trainCrbmModelSpace with CD-1: order 3,
+The same model and update as core/rbm/crbm.cpp's trainCrbmModelSpace with CD-1: order 3,
 150 hidden units, D = 59, mini-batches of 100 shuffled usable frames; dynamic biases
 b* = b + p A, c* = c + p B; positive phase with hidden probabilities, one Bernoulli sample,
 mean-field visible reconstruction, negative hidden probabilities; gradients for W, A, B, b, c;

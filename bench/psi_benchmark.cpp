@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "core/kernel.h"
-#include "core/parallel.h"
-#include "core/psi_statistics.h"
+#include "core/gp/kernel.h"
+#include "core/numerics/parallel.h"
+#include "core/gp/psi_statistics.h"
 
 using namespace motionlab;
 

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "core/gp_latent_model.h"
-#include "core/parallel.h"
+#include "core/gp/gp_latent_model.h"
+#include "core/numerics/parallel.h"
 #include "io/cmu35.h"
 
 using namespace motionlab;

@@ -4,7 +4,7 @@
 #include <ostream>
 #include <string>
 
-#include "core/skeleton.h"
+#include "core/motion/skeleton.h"
 
 namespace motionlab {
 

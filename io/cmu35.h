@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "core/dataset.h"
-#include "core/skeleton.h"
+#include "core/motion/dataset.h"
+#include "core/motion/skeleton.h"
 
 namespace motionlab {
 

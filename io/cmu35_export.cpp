@@ -3,7 +3,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "core/skeleton_conversion.h"
+#include "core/motion/skeleton_conversion.h"
 #include "io/asf_amc.h"
 #include "io/bvh.h"
 #include "io/csv.h"

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "core/cmu35_representation.h"
-#include "core/dataset.h"
+#include "core/motion/cmu35_representation.h"
+#include "core/motion/dataset.h"
 #include "io/cmu35.h"
 
 namespace motionlab {

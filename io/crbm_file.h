@@ -3,8 +3,8 @@
 // with every failure reported as a ParseError naming the file.
 #include <string>
 
-#include "core/conditional_dbn.h"
-#include "core/crbm.h"
+#include "core/rbm/conditional_dbn.h"
+#include "core/rbm/crbm.h"
 
 namespace motionlab {
 

@@ -2,7 +2,7 @@
 // Finding the bundled data and opening any supported data source as a Dataset.
 #include <string>
 
-#include "core/dataset.h"
+#include "core/motion/dataset.h"
 
 namespace motionlab {
 

@@ -4,7 +4,7 @@
 // learned, so that a loaded model predicts exactly as the saved one did.
 #include <string>
 
-#include "core/gp_latent_model.h"
+#include "core/gp/gp_latent_model.h"
 
 namespace motionlab {
 

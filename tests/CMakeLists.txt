@@ -1,9 +1,12 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Tier 1 (core, io): one GoogleTest executable over every tests/unit/*.cpp.
-file(GLOB MOTIONLAB_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+# Tier 1 (core, io): one GoogleTest executable over every tests/unit/<folder>/*.cpp; the
+# folders mirror core/ (numerics, motion, gp, rbm, experiments, ...) plus io/.
+file(GLOB_RECURSE MOTIONLAB_UNIT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 add_executable(motionlab_unit_tests ${MOTIONLAB_UNIT_TEST_SOURCES})
+# The shared fixtures (test_support.h, rbm_test_support.h) sit at the top of tests/unit.
+target_include_directories(motionlab_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit)
 target_link_libraries(motionlab_unit_tests PRIVATE motionlab_io GTest::gtest GTest::gtest_main motionlab_warnings)
 target_compile_definitions(motionlab_unit_tests PRIVATE
   MOTIONLAB_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"

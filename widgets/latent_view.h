@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "core/cmu35_representation.h"  // RowRange
+#include "core/motion/cmu35_representation.h"  // RowRange
 #include "widgets/vtk_view_widget.h"
 
 #include <QElapsedTimer>

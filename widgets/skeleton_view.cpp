@@ -18,7 +18,7 @@
 #include <cmath>
 #include <map>
 
-#include "core/skeleton.h"
+#include "core/motion/skeleton.h"
 
 namespace motionlab {
 

@@ -25,11 +25,11 @@
 #include <limits>
 #include <stdexcept>
 
-#include "core/ais.h"
-#include "core/crbm.h"
-#include "core/dataset.h"
-#include "core/gp_latent_model.h"
-#include "core/progress.h"
+#include "core/rbm/ais.h"
+#include "core/rbm/crbm.h"
+#include "core/motion/dataset.h"
+#include "core/gp/gp_latent_model.h"
+#include "core/numerics/progress.h"
 #include "io/crbm_file.h"
 #include "io/gp_model_file.h"
 #include "widgets/background_priority.h"

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "core/dataset.h"
+#include "core/motion/dataset.h"
 
 namespace motionlab {
 

@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "core/cmu35_representation.h"
-#include "core/dataset.h"
-#include "core/optimizer.h"
+#include "core/motion/cmu35_representation.h"
+#include "core/motion/dataset.h"
+#include "core/numerics/optimizer.h"
 
 namespace motionlab {
 

@@ -7,9 +7,9 @@
 #include <utility>
 #include <vector>
 
-#include "core/crbm.h"
-#include "core/dataset.h"
-#include "core/gp_latent_model.h"
+#include "core/rbm/crbm.h"
+#include "core/motion/dataset.h"
+#include "core/gp/gp_latent_model.h"
 #include "widgets/background_priority.h"
 #include "widgets/training_data.h"
 

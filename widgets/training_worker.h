@@ -8,7 +8,7 @@
 #include <memory>
 #include <mutex>
 
-#include "core/progress.h"
+#include "core/numerics/progress.h"
 #include "widgets/training_types.h"
 
 namespace motionlab {

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <iomanip>
 
-#include "core/cmu35_representation.h"
+#include "core/motion/cmu35_representation.h"
 
 namespace motionlab::cli {
 

@@ -4,7 +4,7 @@
 #include <ostream>
 #include <vector>
 
-#include "core/motion_metrics.h"
+#include "core/experiments/taylor_errors.h"
 
 namespace motionlab::cli {
 

@@ -5,7 +5,7 @@
 #include <iostream>
 
 #include "arguments.h"
-#include "core/parallel.h"
+#include "core/numerics/parallel.h"
 #include "verbs.h"
 
 namespace motionlab::cli {

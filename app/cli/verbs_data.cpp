@@ -9,9 +9,9 @@
 
 #include "arguments.h"
 #include "column_errors.h"
-#include "core/cmu35_representation.h"
-#include "core/nearest_neighbour.h"
-#include "core/skeleton_conversion.h"
+#include "core/experiments/nearest_neighbour.h"
+#include "core/motion/cmu35_representation.h"
+#include "core/motion/skeleton_conversion.h"
 #include "io/asf_amc.h"
 #include "io/bvh.h"
 #include "io/cmu35.h"

@@ -12,9 +12,9 @@
 
 #include "arguments.h"
 #include "column_errors.h"
-#include "core/cmu35_experiment.h"
-#include "core/gp_latent_model.h"
-#include "core/rotation.h"
+#include "core/experiments/cmu35_experiment.h"
+#include "core/gp/gp_latent_model.h"
+#include "core/motion/rotation.h"
 #include "io/atomic_file.h"
 #include "io/cmu35.h"
 #include "io/cmu35_export.h"

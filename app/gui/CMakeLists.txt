@@ -2,9 +2,17 @@
 find_package(Qt6 6.2 REQUIRED COMPONENTS Widgets Concurrent)
 find_package(VTK 9.1 REQUIRED COMPONENTS ${MOTIONLAB_VTK_COMPONENTS})
 
-add_executable(motionlab main.cpp main_window.cpp main_window.h)
-set_target_properties(motionlab PROPERTIES AUTOMOC ON)
-target_link_libraries(motionlab PRIVATE motionlab_widgets Qt6::Concurrent motionlab_warnings)
+# The window and its menu handlers (reactions/: one object per action), in a library so the
+# app and the GUI tests compile them once.
+file(GLOB MOTIONLAB_REACTION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/reactions/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/reactions/*.h)
+add_library(motionlab_window STATIC main_window.cpp main_window.h ${MOTIONLAB_REACTION_SOURCES})
+set_target_properties(motionlab_window PROPERTIES AUTOMOC ON)
+target_link_libraries(motionlab_window PUBLIC motionlab_widgets Qt6::Concurrent PRIVATE motionlab_warnings)
+vtk_module_autoinit(TARGETS motionlab_window MODULES ${MOTIONLAB_VTK_LIBRARIES})
+
+add_executable(motionlab main.cpp)
+target_link_libraries(motionlab PRIVATE motionlab_window motionlab_warnings)
 target_compile_definitions(motionlab PRIVATE MOTIONLAB_VERSION="${PROJECT_VERSION}")
 vtk_module_autoinit(TARGETS motionlab MODULES ${MOTIONLAB_VTK_LIBRARIES})
 install(TARGETS motionlab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

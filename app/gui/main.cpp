@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "app/gui/main_window.h"
-#include "core/gp_latent_model.h"
-#include "core/parallel.h"
+#include "core/gp/gp_latent_model.h"
+#include "core/numerics/parallel.h"
 #include "widgets/latent_view.h"
 #include "widgets/training_dashboard.h"
 #include "widgets/vtk_view_widget.h"

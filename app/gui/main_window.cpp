@@ -1,4 +1,8 @@
+// The main window (main_window.h): builds the docks, wires their signals, opens files and
+// models off the GUI thread and keeps the views on one frame. Menu actions are reactions
+// (app/gui/reactions/).
 #include "app/gui/main_window.h"
+
 #include <QCloseEvent>
 #include <QDragEnterEvent>
 #include <QDropEvent>
@@ -12,7 +16,6 @@
 #include <QDir>
 #include <QDockWidget>
 #include <QFile>
-#include <QFileDialog>
 #include <QFileInfo>
 #include <QFutureWatcher>
 #include <QHeaderView>
@@ -26,8 +29,6 @@
 #include <QVBoxLayout>
 #include <QtConcurrent/QtConcurrentRun>
 
-#include <vtkVersion.h>
-
 #include <algorithm>
 #include <exception>
 #include <fstream>
@@ -36,9 +37,11 @@
 #include <utility>
 #include <variant>
 
-#include "core/crbm.h"
-#include "core/dataset.h"
-#include "core/gp_latent_model.h"
+#include "app/gui/reactions/file_reactions.h"
+#include "app/gui/reactions/help_reactions.h"
+#include "core/gp/gp_latent_model.h"
+#include "core/motion/dataset.h"
+#include "core/rbm/crbm.h"
 #include "io/crbm_file.h"
 #include "io/datasets.h"
 #include "io/gp_model_file.h"
@@ -309,47 +312,22 @@ void MainWindow::dropEvent(QDropEvent* event) {
   event->acceptProposedAction();
 }
 
-QStringList MainWindow::recentFiles() const {
-  return QSettings().value(QStringLiteral("recentFiles")).toStringList();
-}
-
-// An entry is the path, or "path\nskeleton" for an AMC opened with a chosen ASF.
-void MainWindow::rememberRecent(const QString& path, const QString& skeletonPath) {
-  const QString entry = skeletonPath.isEmpty() ? path : path + QLatin1Char('\n') + skeletonPath;
-  QStringList files = recentFiles();
-  files.removeAll(entry);
-  files.prepend(entry);
-  while (files.size() > kMaxRecentFiles) files.removeLast();
-  QSettings().setValue(QStringLiteral("recentFiles"), files);
-  rebuildRecentMenu();
-}
-
-void MainWindow::rebuildRecentMenu() {
-  recentMenu_->clear();
-  const QStringList files = recentFiles();
-  for (const QString& entry : files) {
-    const QString path = entry.section(QLatin1Char('\n'), 0, 0);
-    const QString skeleton = entry.section(QLatin1Char('\n'), 1, 1);
-    recentMenu_
-        ->addAction(QFileInfo(path).fileName(), this,
-                    [this, path, skeleton] { openFileInBackground(path, skeleton); })
-        ->setToolTip(path);
-  }
-  recentMenu_->setEnabled(!files.isEmpty());
-}
+QStringList MainWindow::recentFiles() const { return RecentFilesReaction::entries(); }
+static_assert(MainWindow::kMaxRecentFiles == RecentFilesReaction::kMaxEntries);
 
 MainWindow::~MainWindow() = default;
 
 void MainWindow::createMenus() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
-  QAction* open = file->addAction(tr("&Open…"), this, &MainWindow::openFile);
+  QAction* open = file->addAction(tr("&Open…"));
   open->setShortcut(QKeySequence::Open);
-  file->addAction(tr("Open CMU-35 &benchmark"), this, &MainWindow::openBenchmark);
-  recentMenu_ = file->addMenu(tr("Open &recent"));
-  rebuildRecentMenu();
+  new OpenFileReaction(open, *this);  // owned by its action, as every reaction
+  new OpenBenchmarkReaction(file->addAction(tr("Open CMU-35 &benchmark")), *this);
+  recent_ = new RecentFilesReaction(file->addMenu(tr("Open &recent")), *this);
   file->addSeparator();
-  QAction* quit = file->addAction(tr("&Quit"), this, &QWidget::close);
+  QAction* quit = file->addAction(tr("&Quit"));
   quit->setShortcut(QKeySequence::Quit);
+  new QuitReaction(quit, *this);
 
   QMenu* viewMenu = menuBar()->addMenu(tr("&View"));
   viewMenu->addAction(datasetsDock_->toggleViewAction());
@@ -357,7 +335,7 @@ void MainWindow::createMenus() {
   viewMenu->addAction(latentDock_->toggleViewAction());
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));
-  help->addAction(tr("&About MotionLab"), this, &MainWindow::showAbout);
+  new AboutReaction(help->addAction(tr("&About MotionLab")), *this);
 }
 
 void MainWindow::openDatasetInBackground(const QString& nameOrPath, const QString& skeletonPath) {
@@ -373,7 +351,7 @@ void MainWindow::openDatasetInBackground(const QString& nameOrPath, const QStrin
             watcher->deleteLater();
             if (result.dataset) {
               if (nameOrPath != QStringLiteral("cmu35"))
-                rememberRecent(nameOrPath, skeletonForRecent);
+                recent_->remember(nameOrPath, skeletonForRecent);
               addDataset(result.dataset);
               emit datasetLoadFinished(true);
             } else {
@@ -422,7 +400,7 @@ void MainWindow::openModelInBackground(const QString& path) {
       emit modelLoadFinished(false);
       return;
     }
-    rememberRecent(path, {});
+    recent_->remember(path, {});
     const QString name = QFileInfo(path).fileName();
     if (result.gp) {
       gp_ = result.snapshot;
@@ -469,42 +447,6 @@ void MainWindow::openModelInBackground(const QString& path) {
       return failed;
     }
   }));
-}
-
-void MainWindow::openFile() {
-  const QString path = QFileDialog::getOpenFileName(
-      this, tr("Open motion data or a model"), lastDirectory_,
-      tr("Motion data and models (*.amc *.asf *.bvh *.csv *.model *.txt);;All files (*)"));
-  if (path.isEmpty()) return;
-  const QFileInfo info(path);
-  lastDirectory_ = info.absolutePath();
-  if (isModelFile(path)) {
-    openModelInBackground(path);
-    return;
-  }
-  QString skeletonPath;
-  if (info.suffix().compare("amc", Qt::CaseInsensitive) == 0) {
-    // AMC holds only joint angles: the bones come from an ASF file.
-    // CMU names them 35_01.amc and 35.asf: offer the subject's skeleton when it is there.
-    const QString subject = info.completeBaseName().section(QLatin1Char('_'), 0, 0);
-    const QString guess = info.dir().filePath(subject + QStringLiteral(".asf"));
-    skeletonPath = QFileDialog::getOpenFileName(this, tr("Skeleton for %1").arg(info.fileName()),
-                                                QFileInfo::exists(guess) ? guess : lastDirectory_,
-                                                tr("Acclaim skeleton (*.asf)"));
-    if (skeletonPath.isEmpty()) return;
-  }
-  openDatasetInBackground(path, skeletonPath);
-}
-
-void MainWindow::openBenchmark() { openDatasetInBackground(QStringLiteral("cmu35")); }
-
-void MainWindow::showAbout() {
-  QMessageBox::about(this, tr("About MotionLab"),
-                     tr("<h3>MotionLab %1</h3>"
-                        "<p>Models of human motion learnt from motion capture data.</p>"
-                        "<p>Qt %2, VTK %3</p>")
-                         .arg(QApplication::applicationVersion(), QString::fromLatin1(qVersion()),
-                              QString::fromLatin1(vtkVersion::GetVTKVersion())));
 }
 
 void MainWindow::addDataset(std::shared_ptr<const Dataset> dataset) {

@@ -9,7 +9,6 @@
 #include "widgets/training_types.h"
 
 class QDockWidget;
-class QMenu;
 class QTreeWidget;
 class QTreeWidgetItem;
 
@@ -19,6 +18,7 @@ struct Dataset;
 class ChannelPlot;
 class LatentPanel;
 class PlaybackControls;
+class RecentFilesReaction;
 class SkeletonView;
 class TrainingDashboard;
 
@@ -70,13 +70,9 @@ class MainWindow : public QMainWindow {
   void modelLoadFinished(bool succeeded);
 
  private:
+  // The menus: each action's work is done by its reaction (app/gui/reactions/).
   void createMenus();
-  void rememberRecent(const QString& path, const QString& skeletonPath);
-  void rebuildRecentMenu();
-  QMenu* recentMenu_ = nullptr;
-  void openFile();
-  void openBenchmark();
-  void showAbout();
+  RecentFilesReaction* recent_ = nullptr;
   void onCurrentItemChanged(QTreeWidgetItem* current);
   void addDataset(std::shared_ptr<const Dataset> dataset);
   void showSequence(int datasetIndex, int sequenceIndex);
@@ -117,7 +113,6 @@ class MainWindow : public QMainWindow {
   QDockWidget* datasetsDock_ = nullptr;
   QDockWidget* trainingDock_ = nullptr;
   std::vector<std::shared_ptr<const Dataset>> datasets_;
-  QString lastDirectory_;
   bool interactive_ = true;
   QString lastError_;
 };

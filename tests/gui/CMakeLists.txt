@@ -15,11 +15,11 @@ motionlab_gui_test(test_vtk_view test_vtk_view.cpp)
 motionlab_gui_test(test_latent_view test_latent_view.cpp)
 motionlab_gui_test(test_training_dashboard test_training_dashboard.cpp)
 motionlab_gui_test(test_channel_plot test_channel_plot.cpp)
-# The whole window: main_window.cpp is part of the app, not of a library.
-motionlab_gui_test(test_app_smoke test_app_smoke.cpp ${PROJECT_SOURCE_DIR}/app/gui/main_window.cpp
-  ${PROJECT_SOURCE_DIR}/app/gui/main_window.h)
-motionlab_gui_test(test_main_window_state test_main_window_state.cpp ${PROJECT_SOURCE_DIR}/app/gui/main_window.cpp
-  ${PROJECT_SOURCE_DIR}/app/gui/main_window.h)
+# The whole window (app/gui's motionlab_window library: the window and its reactions).
+motionlab_gui_test(test_app_smoke test_app_smoke.cpp)
+target_link_libraries(test_app_smoke PRIVATE motionlab_window)
+motionlab_gui_test(test_main_window_state test_main_window_state.cpp)
+target_link_libraries(test_main_window_state PRIVATE motionlab_window)
 target_compile_definitions(test_main_window_state PRIVATE MOTIONLAB_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 
 # No GL in the dashboard or the channel plot: the offscreen platform, no X server needed.

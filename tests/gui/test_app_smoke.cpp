@@ -16,8 +16,8 @@
 #include <memory>
 
 #include "app/gui/main_window.h"
-#include "core/dataset.h"
-#include "core/gp_latent_model.h"
+#include "core/gp/gp_latent_model.h"
+#include "core/motion/dataset.h"
 #include "widgets/channel_plot.h"
 #include "widgets/latent_view.h"
 #include "widgets/playback_controls.h"

@@ -19,9 +19,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/crbm.h"
-#include "core/dataset.h"
-#include "core/gp_latent_model.h"
+#include "core/gp/gp_latent_model.h"
+#include "core/motion/dataset.h"
+#include "core/rbm/crbm.h"
 #include "io/crbm_file.h"
 #include "io/gp_model_file.h"
 #include "widgets/training_dashboard.h"

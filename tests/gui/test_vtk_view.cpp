@@ -17,7 +17,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "core/skeleton.h"
+#include "core/motion/skeleton.h"
 #include "widgets/skeleton_view.h"
 #include "widgets/vtk_view_widget.h"
 

@@ -2,7 +2,7 @@
 // Random RBMs with random biases, shared by the RBM and AIS tests.
 #include <random>
 
-#include "core/rbm.h"
+#include "core/rbm/rbm.h"
 
 namespace motionlab::test_support {
 

@@ -1,0 +1,149 @@
+#include "core/rbm/conditional_dbn.h"
+
+#include <Eigen/Dense>
+#include <stdexcept>
+#include <string>
+
+#include "core/numerics/progress.h"
+
+namespace motionlab {
+
+namespace {
+
+// Maps a layer's fractions into [offset, offset + span] of the caller's observer.
+class ScaledObserver : public ProgressObserver {
+ public:
+  ScaledObserver(ProgressObserver* inner, double offset, double span, std::string prefix)
+      : inner_(inner), offset_(offset), span_(span), prefix_(std::move(prefix)) {}
+  void progress(double fraction, const std::string& message) override {
+    if (inner_ != nullptr)
+      inner_->progress(fraction < 0 ? fraction : offset_ + span_ * fraction, prefix_ + message);
+  }
+  bool cancelRequested() const override { return inner_ != nullptr && inner_->cancelRequested(); }
+
+ private:
+  ProgressObserver* inner_;
+  double offset_, span_;
+  std::string prefix_;
+};
+
+}  // namespace
+
+void ConditionalDbn::validate() const {
+  layer1.validate();
+  layer2.validate();
+  if (layer1.visible != VisibleUnits::Gaussian)
+    throw std::invalid_argument("conditional DBN layer 1 must be Gaussian");
+  if (layer2.visible != VisibleUnits::Binary)
+    throw std::invalid_argument("conditional DBN layer 2 must be binary");
+  if (layer2.visibleCount() != layer1.hiddenCount())
+    throw std::invalid_argument(
+        "conditional DBN layer 2 has " + std::to_string(layer2.visibleCount()) +
+        " visible units, layer 1 has " + std::to_string(layer1.hiddenCount()) + " hidden units");
+}
+
+Eigen::MatrixXd crbmHiddenSequence(const Crbm& crbm, const Eigen::MatrixXd& modelFrames) {
+  const CrbmFrames f = usableFrames({modelFrames}, crbm.order);
+  Eigen::MatrixXd vb, hb;
+  crbmDynamicBiases(crbm, f.history, vb, hb);
+  Eigen::MatrixXd h = f.visible * crbm.W + hb;
+  h.array() = (1.0 + (-h.array()).exp()).inverse();
+  return h;
+}
+
+ConditionalDbnTrainingReport trainConditionalDbn(ConditionalDbn& dbn,
+                                                 const std::vector<Sequence>& training, int order1,
+                                                 int hidden1, int order2, int hidden2,
+                                                 const CdTrainingOptions& options1,
+                                                 const CdTrainingOptions& options2,
+                                                 ProgressObserver* observer) {
+  options1.validate();
+  options2.validate();
+  ConditionalDbnTrainingReport report;
+  dbn.layer1 = initCrbm(training, order1, hidden1, options1);
+  // Layer 2's model must exist before the (long) layer-1 training so that bad layer-2
+  // settings fail early.
+  dbn.layer2 = initCrbmModelSpace(VisibleUnits::Binary, hidden1, order2, hidden2, options2);
+  bool longEnough = false;
+  for (const Sequence& s : training) longEnough = longEnough || s.frames.rows() > order1 + order2;
+  if (!longEnough)
+    throw std::invalid_argument("no training sequence is longer than order1 + order2 = " +
+                                std::to_string(order1 + order2) + " frames");
+  ScaledObserver first(observer, 0.0, 0.5, "layer 1: "), second(observer, 0.5, 0.5, "layer 2: ");
+  report.layer1 = trainCrbm(dbn.layer1, training, options1, observer ? &first : nullptr);
+  if (report.layer1.cancelled) {
+    report.cancelled = true;
+    return report;
+  }
+  std::vector<Eigen::MatrixXd> hidden;
+  for (const Sequence& s : training) {
+    if (s.frames.rows() <= order1) continue;
+    hidden.push_back(crbmHiddenSequence(dbn.layer1, dbn.layer1.normalisation.normalise(s.frames)));
+  }
+  report.layer2 = trainCrbmModelSpace(dbn.layer2, hidden, options2, observer ? &second : nullptr);
+  report.cancelled = report.layer2.cancelled;
+  return report;
+}
+
+Eigen::MatrixXd generateConditionalDbn(const ConditionalDbn& dbn, const Eigen::MatrixXd& seedFrames,
+                                       int count, const CrbmGenerationOptions& options,
+                                       ProgressObserver* observer) {
+  dbn.validate();
+  options.validate();
+  const Crbm& l1 = dbn.layer1;
+  const int n1 = l1.order, D = l1.visibleCount();
+  if (seedFrames.rows() < dbn.seedLength() || seedFrames.cols() != l1.inputDimension())
+    throw std::invalid_argument(
+        "conditional DBN seed must have at least " + std::to_string(dbn.seedLength()) +
+        " frames of " + std::to_string(l1.inputDimension()) + " channels, got " +
+        std::to_string(seedFrames.rows()) + " x " + std::to_string(seedFrames.cols()));
+  const Eigen::MatrixXd seed = l1.normalisation.normalise(seedFrames.bottomRows(dbn.seedLength()));
+  // Layer 2 runs on the hidden sequence of the seed, then each new hidden vector drives one
+  // mean-field down pass through layer 1 conditioned on the generated visible history.
+  const Eigen::MatrixXd hiddenSeed = crbmHiddenSequence(l1, seed);  // layer2.order rows
+  const Eigen::MatrixXd hidden =
+      generateCrbmModelSpace(dbn.layer2, hiddenSeed, count, options, observer);
+  Eigen::MatrixXd z(n1 + hidden.rows(), D);
+  z.topRows(n1) = seed.bottomRows(n1);
+  Eigen::MatrixXd p(1, l1.historyLength()), vb, hb;
+  for (Eigen::Index t = 0; t < hidden.rows(); ++t) {
+    for (int k = 0; k < n1; ++k) p.block(0, k * D, 1, D) = z.row(n1 + t - 1 - k);
+    crbmDynamicBiases(l1, p, vb, hb);
+    z.row(n1 + t) = hidden.row(t) * l1.W.transpose() + vb;
+  }
+  return l1.normalisation.denormalise(z.bottomRows(hidden.rows()));
+}
+
+void saveConditionalDbn(const ConditionalDbn& dbn, std::ostream& out) {
+  dbn.validate();
+  out << "motionlab-cdbn " << kConditionalDbnFormatVersion << '\n';
+  saveCrbm(dbn.layer1, out);
+  saveCrbm(dbn.layer2, out);
+}
+
+ConditionalDbn loadConditionalDbn(std::istream& in) {
+  std::string magic;
+  int version = 0;
+  if (!(in >> magic) || magic != "motionlab-cdbn")
+    throw std::runtime_error(
+        "conditional DBN file: not a MotionLab conditional DBN file (header '" + magic + "')");
+  if (!(in >> version)) throw std::runtime_error("conditional DBN file: missing format version");
+  if (version > kConditionalDbnFormatVersion)
+    throw std::runtime_error("conditional DBN file: format version " + std::to_string(version) +
+                             " is newer than this program supports (" +
+                             std::to_string(kConditionalDbnFormatVersion) + ")");
+  if (version < 1)
+    throw std::runtime_error("conditional DBN file: invalid format version " +
+                             std::to_string(version));
+  ConditionalDbn dbn;
+  dbn.layer1 = loadCrbm(in);
+  dbn.layer2 = loadCrbm(in);
+  try {
+    dbn.validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(std::string("conditional DBN file: inconsistent layers: ") + e.what());
+  }
+  return dbn;
+}
+
+}  // namespace motionlab

@@ -1,0 +1,57 @@
+#pragma once
+// Two-layer conditional deep belief net (Taylor et al.; docs/MODELS.md §1): layer 1 is a
+// Gaussian-visible CRBM on the motion, layer 2 a binary-visible CRBM trained on layer 1's
+// hidden probabilities (each training sequence becomes a sequence of hidden-probability
+// vectors, shorter by layer 1's order). Generation runs layer 2, then one mean-field down pass
+// through layer 1.
+#include <Eigen/Core>
+#include <istream>
+#include <ostream>
+#include <vector>
+
+#include "core/rbm/crbm.h"
+
+namespace motionlab {
+
+class ProgressObserver;
+
+struct ConditionalDbn {
+  Crbm layer1;  // Gaussian visibles, input units <-> z-scores
+  Crbm layer2;  // binary visibles = layer 1's hidden units
+  // Seed frames needed to start generation: layer1.order + layer2.order.
+  int seedLength() const { return layer1.order + layer2.order; }
+  void validate() const;
+};
+
+// Layer 1's hidden probabilities p(h | v_t, v_<t) for the usable frames of one model-space
+// sequence (rows: frames order..T-1).
+Eigen::MatrixXd crbmHiddenSequence(const Crbm& crbm, const Eigen::MatrixXd& modelFrames);
+
+struct ConditionalDbnTrainingReport {
+  TrainingReport layer1;
+  TrainingReport layer2;
+  bool cancelled = false;
+};
+// Trains layer 1 (initCrbm + trainCrbm) and then layer 2 on its hidden probabilities. The
+// observer sees layer 1's epochs as fractions 0..0.5 and layer 2's as 0.5..1. Throws
+// std::invalid_argument on bad options or data, including no sequence longer than
+// order1 + order2.
+ConditionalDbnTrainingReport trainConditionalDbn(ConditionalDbn& dbn,
+                                                 const std::vector<Sequence>& training, int order1,
+                                                 int hidden1, int order2, int hidden2,
+                                                 const CdTrainingOptions& options1,
+                                                 const CdTrainingOptions& options2,
+                                                 ProgressObserver* observer = nullptr);
+
+// Seeds with the last seedLength() rows of seedFrames (input units) and returns `count` new
+// frames (input units); reproducible for a given seed.
+Eigen::MatrixXd generateConditionalDbn(const ConditionalDbn& dbn, const Eigen::MatrixXd& seedFrames,
+                                       int count, const CrbmGenerationOptions& options,
+                                       ProgressObserver* observer = nullptr);
+
+// "motionlab-cdbn 1" followed by the two CRBM sections.
+constexpr int kConditionalDbnFormatVersion = 1;
+void saveConditionalDbn(const ConditionalDbn& dbn, std::ostream& out);
+ConditionalDbn loadConditionalDbn(std::istream& in);  // throws std::runtime_error
+
+}  // namespace motionlab
