@@ -38,9 +38,6 @@ constexpr double kLog2 = 0.69314718055994530942;
 constexpr double kLog2Pi = 1.8378770664093454836;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// The generators and row kernels (ais_random.h, ais_row_kernels*.h).
-using namespace ais_detail;
-
 template <typename Derived>
 void sigmoidInPlace(Eigen::MatrixBase<Derived>& x) {
   x.array() = (1.0 + (-x.array()).exp()).inverse();

@@ -13,9 +13,11 @@
 #endif
 
 namespace motionlab {
-namespace ais_detail {
+// Internal linkage, as when these lived in ais.cpp (the one file that includes them): the
+// compiler then inlines the row kernels into the block loop exactly as it did there.
+namespace {  // NOLINT(google-build-namespaces)
 
-inline std::uint64_t splitMix64(std::uint64_t& x) {
+std::uint64_t splitMix64(std::uint64_t& x) {
   std::uint64_t z = (x += 0x9e3779b97f4a7c15ULL);
   z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
   z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
@@ -268,5 +270,5 @@ class BulkRng {
   Pending<float> pendingFloat_;
 };
 
-}  // namespace ais_detail
+}  // namespace
 }  // namespace motionlab

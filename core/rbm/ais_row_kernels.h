@@ -10,7 +10,9 @@
 #include <vector>
 
 namespace motionlab {
-namespace ais_detail {
+// Internal linkage, as when these lived in ais.cpp (the one file that includes them): the
+// compiler then inlines the row kernels into the block loop exactly as it did there.
+namespace {  // NOLINT(google-build-namespaces)
 
 template <typename Scalar>
 using RowMatrixOf = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
@@ -123,5 +125,5 @@ void lookupRowPortable(const GaussianAisModel<Scalar>& m, const std::uint64_t* w
     for (int d = 0; d < m.D; ++d) y[d] = beta * acc[d] + z[d];
 }
 
-}  // namespace ais_detail
+}  // namespace
 }  // namespace motionlab

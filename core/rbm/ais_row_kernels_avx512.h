@@ -12,7 +12,9 @@
 #include "core/rbm/ais_row_kernels.h"
 
 namespace motionlab {
-namespace ais_detail {
+// Internal linkage, as when these lived in ais.cpp (the one file that includes them): the
+// compiler then inlines the row kernels into the block loop exactly as it did there.
+namespace {  // NOLINT(google-build-namespaces)
 
 // ---- row kernels: AVX-512 versions of the float path ---------------------------------------
 
@@ -21,8 +23,8 @@ inline __mmask16 tailMask(int remaining) {
                          : static_cast<__mmask16>((1U << remaining) - 1U);
 }
 
-inline void bernoulliRowAvx512(const float* x, const float* g, BulkRng::State& st, int H,
-                               float beta, std::uint64_t* words) {
+void bernoulliRowAvx512(const float* x, const float* g, BulkRng::State& st, int H, float beta,
+                        std::uint64_t* words) {
   const __m512 minusBeta = _mm512_set1_ps(-beta), scale = _mm512_set1_ps(0x1.0p-24f),
                one = _mm512_set1_ps(1.0f);
   const __m512i low = _mm512_set1_epi32(1);
@@ -137,7 +139,7 @@ void lookupRowsAvx512(const GaussianAisModel<float>& m, const std::uint64_t* con
   }
 }
 
-}  // namespace ais_detail
+}  // namespace
 }  // namespace motionlab
 
 #endif  // __AVX512F__
