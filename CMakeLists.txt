@@ -15,6 +15,16 @@ option(MOTIONLAB_NATIVE "Optimise for this machine's CPU (-march=native); off fo
 option(MOTIONLAB_BUILD_GUI "Build the Qt 6 / VTK desktop application and its tests" ON)
 option(MOTIONLAB_BUILD_TESTS "Build the test suites" ON)
 
+option(MOTIONLAB_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer (for the unit and CLI tests)" OFF)
+option(MOTIONLAB_FUZZ "Build the libFuzzer targets in tests/fuzz (needs clang++; instruments core and io)" OFF)
+if(MOTIONLAB_SANITIZE OR MOTIONLAB_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(MOTIONLAB_FUZZ AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g -DNDEBUG")
 

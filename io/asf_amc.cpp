@@ -31,6 +31,38 @@ bool parseDof(std::string_view token, Dof& dof) {
   return true;
 }
 
+// The rotation axes of a dof list in the order listed, which (the specification, CMU's and
+// Vicon's notes) is the order they apply: "dof rz rx ry" turns about z first.
+std::vector<int> rotationSequence(const std::vector<Dof>& dofs) {
+  std::vector<int> axes;
+  for (Dof dof : dofs)
+    if (isRotation(dof)) axes.push_back(dofAxis(dof));
+  return axes;
+}
+
+// Whether composing in `order` applies the listed axes in the listed order (axes that are
+// not listed have no dof, so where they fall does not matter).
+bool agrees(const std::vector<int>& sequence, const RotationOrder& order) {
+  size_t next = 0;
+  for (int axis : order)
+    if (next < sequence.size() && sequence[next] == axis) ++next;
+  return next == sequence.size();
+}
+
+// The listed axes first, the others after them.
+RotationOrder orderOf(const std::vector<int>& sequence) {
+  std::vector<int> axes = sequence;
+  for (int axis = 0; axis < 3; ++axis)
+    if (std::find(axes.begin(), axes.end(), axis) == axes.end()) axes.push_back(axis);
+  return {axes[0], axes[1], axes[2]};
+}
+
+std::string sequenceText(const std::vector<int>& sequence) {
+  std::string text;
+  for (int axis : sequence) text += std::string(text.empty() ? "" : " ") + "r" + "xyz"[axis];
+  return text;
+}
+
 // The sections of an ASF file; keywords inside a section are only valid there.
 enum class Section { None, Units, Documentation, Root, BoneData, Hierarchy, Ignored };
 
@@ -107,6 +139,11 @@ class AsfParser {
     if (inHierarchyBlock_)
       failAt(static_cast<int>(lines.size()), ":hierarchy has no closing 'end' (truncated?)");
     finishHierarchy();
+    // The root's rotation sequence is its `order` line (Softimage writes RZ RY RX with axis
+    // XYZ); `axis` orders only the orientation, and MotionLab uses one order for both.
+    const std::vector<int> rootSequence = rotationSequence(skeleton_.rootOrder);
+    if (!agrees(rootSequence, skeleton_.rootAxisOrder))
+      skeleton_.rootAxisOrder = orderOf(rootSequence);
     return std::move(skeleton_);
   }
 
@@ -169,14 +206,24 @@ class AsfParser {
     skeleton_.documentation += raw.substr(start == std::string::npos ? raw.size() : start);
   }
 
-  double angleToDegrees(double value) const {
-    return skeleton_.anglesInDegrees ? value : radToDeg(value);
+  // Radians to degrees multiplies by 57.3: a huge but finite value in radians overflows.
+  double angleToDegrees(double value, const std::string& what) const {
+    const double degrees = skeleton_.anglesInDegrees ? value : radToDeg(value);
+    if (!std::isfinite(degrees))
+      fail(what + " " + formatShortest(value) + " rad is too large to express in degrees");
+    return degrees;
+  }
+  Eigen::Vector3d anglesToDegrees(const Eigen::Vector3d& values, const std::string& what) const {
+    return Eigen::Vector3d(angleToDegrees(values.x(), what), angleToDegrees(values.y(), what),
+                           angleToDegrees(values.z(), what));
   }
 
   void parseRoot(const std::vector<std::string_view>& tokens) {
     const std::string key = lower(tokens[0]);
     if (key == "order") {
-      if (tokens.size() < 2 || tokens.size() > 7) fail("root 'order' needs 1 to 6 channels");
+      // A bare 'order' is a root without channels (a fixed root, as a BVH whose ROOT has
+      // CHANNELS 0 converts to).
+      if (tokens.size() > 7) fail("root 'order' lists more than 6 channels");
       skeleton_.rootOrder.clear();
       std::set<Dof> seen;
       for (size_t t = 1; t < tokens.size(); ++t) {
@@ -195,8 +242,8 @@ class AsfParser {
       skeleton_.rootPosition = vector3(tokens, 1, "root position");
     } else if (key == "orientation") {
       expectCount(tokens, 4, "numbers");
-      skeleton_.rootOrientationDegrees = vector3(tokens, 1, "root orientation");
-      if (!skeleton_.anglesInDegrees) skeleton_.rootOrientationDegrees *= 180.0 / kPi;
+      skeleton_.rootOrientationDegrees =
+          anglesToDegrees(vector3(tokens, 1, "root orientation"), "root orientation");
     } else {
       fail("unknown root keyword '" + std::string(tokens[0]) + "'");
     }
@@ -243,8 +290,7 @@ class AsfParser {
       sawLength_ = true;
     } else if (key == "axis") {
       expectCount(tokens, 5, "values (three angles and a rotation order)");
-      bone_.axisDegrees = vector3(tokens, 1, "axis angle");
-      if (!skeleton_.anglesInDegrees) bone_.axisDegrees *= 180.0 / kPi;
+      bone_.axisDegrees = anglesToDegrees(vector3(tokens, 1, "axis angle"), "axis angle");
       bone_.axisOrder = order(tokens[4]);
     } else if (key == "dof") {
       if (tokens.size() < 2 || tokens.size() > 7) fail("'dof' needs 1 to 6 degrees of freedom");
@@ -290,8 +336,11 @@ class AsfParser {
         fail("limit minimum " + std::string(values[v]) + " exceeds maximum " +
              std::string(values[v + 1]));
       const bool rotation = isRotation(bone_.dofs[bone_.limits.size()]);
-      const double toDegrees = rotation && !skeleton_.anglesInDegrees ? 180.0 / kPi : 1.0;
-      bone_.limits.emplace_back(low * toDegrees, high * toDegrees);
+      // Infinite limits stay infinite; finite ones must stay finite in degrees.
+      auto toDegrees = [&](double value) {
+        return rotation && std::isfinite(value) ? angleToDegrees(value, "limit") : value;
+      };
+      bone_.limits.emplace_back(toDegrees(low), toDegrees(high));
       --pendingLimits_;
     }
   }
@@ -307,13 +356,28 @@ class AsfParser {
     if (!sawName_) fail("bone starting at line " + std::to_string(boneStartLine_) + " has no name");
     if (!sawDirection_) fail("bone '" + bone_.name + "' has no direction");
     if (!sawLength_) fail("bone '" + bone_.name + "' has no length");
-    const double norm = bone_.direction.norm();
-    if (norm > 0) {
-      bone_.direction /= norm;
+    // Scaled by its largest entry first: the plain norm of (1e308, 1e308, 1e308) overflows to
+    // inf, which would turn the direction into zero and the bone into a point.
+    const double largest = bone_.direction.cwiseAbs().maxCoeff();
+    if (largest > 0) {
+      bone_.direction /= largest;
+      bone_.direction.normalize();
     } else if (bone_.length > 0) {
       fail("bone '" + bone_.name + "' has a zero direction vector");
     }
     if (bone_.name == "root") fail("a bone may not be called 'root'");
+    // The dofs give the rotation sequence; `axis` orients the bone's local frame. With zero
+    // axis angles the frame is the global one whatever the axis order, so the dofs' sequence
+    // can take its place; otherwise both must agree (MotionLab composes both in one order).
+    const std::vector<int> sequence = rotationSequence(bone_.dofs);
+    if (!agrees(sequence, bone_.axisOrder)) {
+      if (!bone_.axisDegrees.isZero())
+        fail("bone '" + bone_.name + "' rotates in dof order " + sequenceText(sequence) +
+             " but orients its axis in order " + rotationOrderName(bone_.axisOrder) +
+             " with non-zero angles; MotionLab cannot pose such a bone as the specification "
+             "does");
+      bone_.axisOrder = orderOf(sequence);
+    }
     if (boneIndex_.count(bone_.name)) fail("bone name '" + bone_.name + "' used twice");
     if (!bone_.limits.empty() && bone_.limits.size() != bone_.dofs.size())
       fail("bone '" + bone_.name + "' has " + std::to_string(bone_.dofs.size()) + " dofs but " +
@@ -403,6 +467,18 @@ std::string limitText(double value) {
 AsfSkeleton readAsf(const std::string& path) { return AsfParser(path).parse(); }
 
 void writeAsf(std::ostream& out, const AsfSkeleton& skeleton) {
+  // A file a specification reader would pose differently is not written at all.
+  if (!agrees(rotationSequence(skeleton.rootOrder), skeleton.rootAxisOrder))
+    throw std::invalid_argument(
+        "ASF writer: the root's order line lists its rotations in a "
+        "different sequence than it composes them (" +
+        rotationOrderName(skeleton.rootAxisOrder) + ")");
+  for (const AsfBone& bone : skeleton.bones)
+    if (!agrees(rotationSequence(bone.dofs), bone.axisOrder))
+      throw std::invalid_argument("ASF writer: bone '" + bone.name + "' lists its dofs as " +
+                                  sequenceText(rotationSequence(bone.dofs)) +
+                                  " but composes them in order " +
+                                  rotationOrderName(bone.axisOrder));
   out << "# ASF written by MotionLab\n";
   out << ":version " << (skeleton.version.empty() ? "1.10" : skeleton.version) << "\n";
   out << ":name " << (skeleton.name.empty() ? "MotionLab" : skeleton.name) << "\n";
@@ -553,9 +629,14 @@ AmcMotion readAmc(const std::string& path, const AsfSkeleton& skeleton) {
                                   std::to_string(expectedFrameNumber - 1));
     Eigen::VectorXd& frame = frames.back();
     for (size_t d = 0; d < dofs->size(); ++d) {
-      double value = reader.toDouble(tokens[d + 1], lineNumber,
-                                     "value of " + name + "." + dofName((*dofs)[d]));
-      if (isRotation((*dofs)[d]) && !fileInDegrees) value = radToDeg(value);
+      const std::string what = "value of " + name + "." + dofName((*dofs)[d]);
+      double value = reader.toDouble(tokens[d + 1], lineNumber, what);
+      if (isRotation((*dofs)[d]) && !fileInDegrees) {
+        value = radToDeg(value);  // 57.3 x: a huge finite value in radians overflows
+        if (!std::isfinite(value))
+          reader.fail(lineNumber, what + " '" + std::string(tokens[d + 1]) +
+                                      "' rad is too large to express in degrees");
+      }
       frame[channel + static_cast<int>(d)] = value;
     }
   }
@@ -587,11 +668,37 @@ void writeAmc(std::ostream& out, const AsfSkeleton& skeleton, const Eigen::Matri
   }
 }
 
-void writeAmcFile(const std::string& path, const AsfSkeleton& skeleton,
-                  const Eigen::MatrixXd& frames) {
+namespace {
+
+// What readAmc would refuse, refused before anything is written.
+void checkAmcWritable(const AsfSkeleton& skeleton, const Eigen::MatrixXd& frames) {
+  if (frames.rows() == 0)
+    throw std::invalid_argument("AMC writer: no frames (an AMC file needs at least one)");
+  if (skeleton.channelCount() == 0)
+    throw std::invalid_argument(
+        "AMC writer: the skeleton has no channels, so there is no motion "
+        "to write");
+  if (frames.cols() != skeleton.channelCount())
+    throw std::invalid_argument("AMC writer: frames have " + std::to_string(frames.cols()) +
+                                " channels, the skeleton has " +
+                                std::to_string(skeleton.channelCount()));
   if (!frames.allFinite())
     throw std::invalid_argument("AMC writer: frames contain NaN or infinite values");
+}
+
+}  // namespace
+
+void writeAmcFile(const std::string& path, const AsfSkeleton& skeleton,
+                  const Eigen::MatrixXd& frames) {
+  checkAmcWritable(skeleton, frames);
   writeFileAtomically(path, [&](std::ostream& out) { writeAmc(out, skeleton, frames); });
+}
+
+void writeAsfAmcFiles(const std::string& asfPath, const std::string& amcPath,
+                      const AsfSkeleton& skeleton, const Eigen::MatrixXd& frames) {
+  checkAmcWritable(skeleton, frames);
+  writeFilesAtomically({{asfPath, [&](std::ostream& out) { writeAsf(out, skeleton); }},
+                        {amcPath, [&](std::ostream& out) { writeAmc(out, skeleton, frames); }}});
 }
 
 }  // namespace motionlab

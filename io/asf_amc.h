@@ -27,7 +27,12 @@ struct AmcMotion {
 };
 AmcMotion readAmc(const std::string& path, const AsfSkeleton& skeleton);
 void writeAmc(std::ostream& out, const AsfSkeleton& skeleton, const Eigen::MatrixXd& frames);
+// Atomic; refuses (std::invalid_argument, before any file is touched) what readAmc would
+// refuse: no frames, no channels, non-finite values.
 void writeAmcFile(const std::string& path, const AsfSkeleton& skeleton,
                   const Eigen::MatrixXd& frames);
+// A skeleton and its motion together: both files are replaced, or neither (atomic_file.h).
+void writeAsfAmcFiles(const std::string& asfPath, const std::string& amcPath,
+                      const AsfSkeleton& skeleton, const Eigen::MatrixXd& frames);
 
 }  // namespace motionlab

@@ -16,6 +16,9 @@ constexpr long long kMaxChannelsPerJoint = 6;
 // Deeper nesting than this is not a skeleton; the limit keeps the recursive parser off the
 // end of the stack on hostile input.
 constexpr int kMaxDepth = 256;
+// Human skeletons have tens of joints, hands and faces a few hundred: ten thousand (the ASF
+// reader's limit too) is far beyond any real file and keeps a hostile one small.
+constexpr size_t kMaxJoints = 10000;
 
 std::string upper(std::string_view text) {
   std::string result(text);
@@ -119,6 +122,9 @@ class BvhParser {
   void parseJoint(const Token& keyword, int parent, int depth) {
     if (depth > kMaxDepth)
       reader_.fail(keyword.line, "joints nested more than " + std::to_string(kMaxDepth) + " deep");
+    if (motion_.skeleton.joints.size() >= kMaxJoints)
+      reader_.fail(keyword.line, "more than " + std::to_string(kMaxJoints) +
+                                     " joints and end sites (not a skeleton)");
     BvhJoint joint;
     joint.parent = parent;
     const std::string kind = upper(keyword.text);
@@ -306,6 +312,9 @@ class BvhParser {
       if (!frameLines.empty())
         reader_.fail(static_cast<int>(frameLines[0]) + 1,
                      "values in the MOTION section, but the hierarchy has no channels");
+      if (frameCount > 0)
+        reader_.fail(framesLine, "'Frames: " + std::to_string(frameCount) +
+                                     "' but the hierarchy has no channels to animate");
       motion_.frames.resize(frameCount, 0);
       return;
     }

@@ -1,16 +1,20 @@
 #include "io/cmu35.h"
 
+#include <cmath>
 #include <memory>
 #include <utility>
 
 #include "io/asf_amc.h"
 #include "io/csv.h"
 #include "io/datasets.h"
+#include "io/number_format.h"
 #include "io/parse_error.h"
 
 namespace motionlab {
 
 namespace {
+
+constexpr double kMaxPlausibleChannelValue = 1e6;
 
 struct ExpectedTrial {
   const char* name;
@@ -71,6 +75,18 @@ std::vector<Sequence> readRawCsv(const std::string& path,
                        "channel column " + std::to_string(c + 1) + " is '" + numeric[c] +
                            "', but channel " + std::to_string(c + 1) + " of 35.asf is '" +
                            channelNames[c] + "'");
+
+  // The channels are angles in degrees and positions in the skeleton's length units: a value
+  // beyond a million is damage (1e308 would overflow every model's statistics), named here
+  // rather than failing inside a model or being dropped as a "constant" channel.
+  for (Eigen::Index r = 0; r < table.values.rows(); ++r)
+    for (Eigen::Index c = 0; c < table.values.cols(); ++c)
+      if (std::abs(table.values(r, c)) > kMaxPlausibleChannelValue)
+        throw ParseError(path, static_cast<int>(r) + 2,
+                         "column '" + numeric[static_cast<size_t>(c)] + "' holds " +
+                             formatShortest(table.values(r, c)) +
+                             ", not a plausible motion channel value (|value| > 1e6; corrupted "
+                             "data file?)");
 
   // Split into runs of equal trial names, keeping the order of first appearance.
   std::vector<std::pair<std::string, int>> runs;   // name, first row

@@ -108,10 +108,13 @@ double parseNumber(const TextReader& reader, const std::string& cell, int lineNu
   return reader.toDouble(cell, lineNumber, what + " value");
 }
 
+// Quoted whenever the reader would otherwise change the text: commas and quotes, spaces and
+// tabs at either end (trimmed), form feeds and vertical tabs (a line of them reads as blank),
+// and a leading UTF-8 byte order mark (skipped at the start of the header).
 std::string quoteIfNeeded(const std::string& name) {
-  const bool needsQuotes = name.empty() || name.find_first_of(",\"") != std::string::npos ||
+  const bool needsQuotes = name.empty() || name.find_first_of(",\"\f\v") != std::string::npos ||
                            name.front() == ' ' || name.front() == '\t' || name.back() == ' ' ||
-                           name.back() == '\t';
+                           name.back() == '\t' || name.rfind("\xEF\xBB\xBF", 0) == 0;
   if (!needsQuotes) return name;
   std::string quoted = "\"";
   for (const char c : name) {

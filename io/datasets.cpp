@@ -76,6 +76,9 @@ Dataset fromCsv(const std::string& path) {
   if (textColumns > 1)
     throw ParseError(path, 2, "only the first column may hold text (a sequence name)");
   const CsvTable table = readCsv(path, textColumns);
+  if (table.values.cols() == 0)
+    throw ParseError(path, 1,
+                     "no numeric column (a data set needs at least one column of numbers)");
   Dataset dataset;
   dataset.name = fs::path(path).stem().string();
   dataset.channelNames = table.numericColumns();
@@ -129,6 +132,8 @@ Dataset openDataset(const std::string& nameOrPath, const std::string& skeletonPa
   if (!fs::exists(path, error))
     throw ParseError(nameOrPath, 0,
                      "no such file (and not a built-in data set; the built-in one is 'cmu35')");
+  if (fs::is_directory(path, error))
+    throw ParseError(nameOrPath, 0, "is a directory, not a data file");
   const std::string extension = lowerExtension(path);
   Dataset dataset;
   dataset.name = path.stem().string();

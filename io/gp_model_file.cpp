@@ -1,9 +1,12 @@
 #include "io/gp_model_file.h"
 
+#include <cmath>
 #include <map>
 #include <ostream>
+#include <sstream>
 
 #include "io/atomic_file.h"
+#include "io/checksum.h"
 #include "io/number_format.h"
 #include "io/parse_error.h"
 #include "io/text_reader.h"
@@ -24,7 +27,14 @@ void writeMatrix(std::ostream& out, const std::string& name, const Eigen::Matrix
 // Reads the line-based format back; every error names the file and line.
 class Reader {
  public:
-  explicit Reader(const std::string& path) : text_(path) {}
+  explicit Reader(const std::string& path) : text_(path) {
+    // bytesAfter_[i]: how many bytes lines i.. hold (with terminators), so that a matrix
+    // header can be checked against the data that follows before anything is allocated.
+    const auto& lines = text_.lines();
+    bytesAfter_.assign(lines.size() + 1, 0);
+    for (size_t i = lines.size(); i-- > 0;)
+      bytesAfter_[i] = bytesAfter_[i + 1] + lines[i].size() + 1;
+  }
   const TextReader& text() const { return text_; }
   int line() const { return static_cast<int>(next_); }
   bool atEnd() const { return next_ >= text_.lines().size(); }
@@ -64,6 +74,14 @@ class Reader {
                     cols = text_.toInteger(t[3], line(), "column count");
     if (rows < 0 || cols < 0 || rows > 10000000 || cols > 10000000 || rows * cols > 200000000)
       text_.fail(line(), "matrix " + name + " has an impossible size");
+    // Each row is a line and each value at least one digit and a separator: a header that
+    // claims more than the file holds is refused before the matrix is allocated.
+    const size_t linesLeft = text_.lines().size() - next_;
+    if (static_cast<unsigned long long>(rows) > linesLeft ||
+        static_cast<unsigned long long>(rows * cols) > bytesAfter_[next_] / 2)
+      text_.fail(line(), "matrix " + name + " claims " + std::to_string(rows) + " x " +
+                             std::to_string(cols) + " values, more than the rest of the file " +
+                             "holds (truncated or damaged file)");
     Eigen::MatrixXd m(rows, cols);
     for (long long r = 0; r < rows; ++r) {
       auto values = tokens();
@@ -77,10 +95,53 @@ class Reader {
     return m;
   }
 
+  // A vector is written as a one-column matrix (an empty one as 0 x 0 or 0 x 1).
+  Eigen::VectorXd column(const std::string& name) {
+    const int headerLine = line() + 1;
+    const Eigen::MatrixXd m = matrix(name);
+    if (m.size() == 0) return Eigen::VectorXd();
+    if (m.cols() != 1)
+      text_.fail(headerLine,
+                 "matrix " + name + " must have one column, it has " + std::to_string(m.cols()));
+    return m.col(0);
+  }
+
  private:
   TextReader text_;
   size_t next_ = 0;
+  std::vector<size_t> bytesAfter_;
 };
+
+// Version 4 files end in a checksum line over everything before it.
+void verifyChecksum(const TextReader& text) {
+  const auto& lines = text.lines();
+  size_t last = lines.size();
+  while (last > 0 && TextReader::tokens(lines[last - 1]).empty()) --last;
+  std::uint32_t stored = 0;
+  bool valid = false;
+  if (last == 0 || !parseChecksumLine(lines[last - 1], &stored, &valid))
+    text.fail(static_cast<int>(last), "no checksum line at the end (truncated file?)");
+  if (!valid) text.fail(static_cast<int>(last), "malformed checksum line");
+  if (linesChecksum(lines, last - 1) != stored)
+    text.fail(0, "damaged file: its content does not match its checksum (edited or corrupted)");
+}
+
+// The row ranges of the training sequences, stored as doubles: whole numbers in [0, rows].
+std::vector<RowRange> sequenceRanges(const TextReader& text, const Eigen::MatrixXd& ranges,
+                                     Eigen::Index rows) {
+  std::vector<RowRange> sequences;
+  for (Eigen::Index s = 0; s < ranges.rows(); ++s) {
+    for (Eigen::Index k = 0; k < 2; ++k) {
+      const double value = ranges(s, k);
+      if (!(value >= 0 && value <= static_cast<double>(rows)) || value != std::floor(value))
+        text.fail(0, "sequence " + std::to_string(s + 1) + (k ? " end " : " start ") +
+                         formatShortest(value) + " is not a row number in [0, " +
+                         std::to_string(rows) + "]");
+    }
+    sequences.push_back(RowRange{static_cast<int>(ranges(s, 0)), static_cast<int>(ranges(s, 1))});
+  }
+  return sequences;
+}
 
 }  // namespace
 
@@ -88,7 +149,8 @@ void saveGpModelFile(const std::string& path, const GpLatentModel& model,
                      const std::string& description) {
   const GpTrainingOptions& o = model.options();
   const GpLatentModelState state = model.state();
-  writeFileAtomically(path, [&](std::ostream& out) {
+  std::ostringstream out;
+  {
     out << kMagic << " " << kGpModelFileVersion << "\n";
     std::string oneLine = description;
     for (char& c : oneLine)
@@ -123,7 +185,10 @@ void saveGpModelFile(const std::string& path, const GpLatentModel& model,
     writeMatrix(out, "sequence-offsets", state.sequenceOffsets);
     out << "beta " << formatShortest(state.beta) << "\ntrained-iterations "
         << state.trainedIterations << "\nend\n";
-  });
+  }
+  const std::string content = out.str();
+  writeFileAtomically(
+      path, [&](std::ostream& file) { file << content << checksumLine(content) << "\n"; });
 }
 
 GpLatentModel loadGpModelFile(const std::string& path, std::string* description) {
@@ -136,6 +201,7 @@ GpLatentModel loadGpModelFile(const std::string& path, std::string* description)
                           " is newer than this MotionLab reads (" +
                           std::to_string(kGpModelFileVersion) + "); update MotionLab");
   if (version < 1) in.text().fail(1, "unknown format version " + std::to_string(version));
+  if (version >= 4) verifyChecksum(in.text());
   const std::string text = in.string("description");
   if (description) *description = text;
   GpTrainingOptions o;
@@ -176,19 +242,23 @@ GpLatentModel loadGpModelFile(const std::string& path, std::string* description)
   state.variationalA = in.matrix("variational-a");
   state.variationalB = in.matrix("variational-b");
   state.inducing = in.matrix("inducing");
-  state.kernelValues = in.matrix("kernel-values");
-  state.timeKernelValues = in.matrix("time-kernel-values");
+  state.kernelValues = in.column("kernel-values");
+  state.timeKernelValues = in.column("time-kernel-values");
   if (version >= 2) state.sequenceOffsets = in.matrix("sequence-offsets");
   state.beta = in.number("beta");
   state.trainedIterations = static_cast<int>(in.integer("trained-iterations", 0, 1000000000));
   in.keyed("end", 0);
   if (ranges.cols() != 2 || times.cols() != 1) in.text().fail(0, "damaged sequence or time tables");
-  std::vector<RowRange> sequences;
-  for (Eigen::Index s = 0; s < ranges.rows(); ++s)
-    sequences.push_back(RowRange{static_cast<int>(ranges(s, 0)), static_cast<int>(ranges(s, 1))});
+  const std::vector<RowRange> sequences = sequenceRanges(in.text(), ranges, data.rows());
   try {
     GpLatentModel model(data, sequences, times.col(0), o);
     model.setState(state);
+    // Finite numbers can still be absurd (a log variance of 1e300): the model must give a
+    // finite bound and finite latent posteriors now, not fail later inside a prediction.
+    if (!std::isfinite(model.bound()))
+      throw std::invalid_argument("its variational bound is not finite");
+    if (!model.latentMeans().allFinite() || !model.latentVariances().allFinite())
+      throw std::invalid_argument("its latent posterior holds NaN or infinite values");
     return model;
   } catch (const std::exception& error) {
     throw ParseError(path, 0, std::string("inconsistent model: ") + error.what());

@@ -9,9 +9,10 @@
 namespace motionlab {
 
 // Version 2 added the training sequences' offsets (GpTrainingOptions::sequenceOffsets), version 3
-// the training optimiser (GpTrainingOptions::optimiser); older files still load, as models
-// without offsets trained with L-BFGS (the only optimiser then).
-constexpr int kGpModelFileVersion = 3;
+// the training optimiser (GpTrainingOptions::optimiser), version 4 a closing checksum line over
+// the content (io/checksum.h); older files still load, as models without offsets trained with
+// L-BFGS (the only optimiser then), and without a checksum to verify.
+constexpr int kGpModelFileVersion = 4;
 
 // Atomic: a failed save leaves no partial file. `description` is free text (data set, command).
 void saveGpModelFile(const std::string& path, const GpLatentModel& model,

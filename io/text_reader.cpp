@@ -4,12 +4,22 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
 namespace motionlab {
 
 TextReader::TextReader(const std::string& path, bool allowEmpty, size_t maxBytes) : path_(path) {
+  // Only regular files: opening a FIFO blocks until a writer comes (forever, for a user who
+  // gave the wrong path), and a directory "opens" and reports an absurd size.
+  namespace fs = std::filesystem;
+  std::error_code error;
+  const fs::file_status status = fs::status(path, error);
+  if (path.empty()) throw ParseError("\"\"", 0, "empty file name");
+  if (!error && fs::is_directory(status)) throw ParseError(path, 0, "is a directory, not a file");
+  if (!error && fs::exists(status) && !fs::is_regular_file(status))
+    throw ParseError(path, 0, "is not a regular file (a FIFO, socket or device?)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ParseError(path, 0, "cannot open file");
   in.seekg(0, std::ios::end);

@@ -11,9 +11,10 @@ if [ ! -x "$app" ]; then
   exit 1
 fi
 mkdir -p docs/screenshots
-# A virtual X server: GLX through Mesa llvmpipe, no desktop needed.
+# A virtual X server of a common laptop's size (the window takes 1280 x 768 of it): GLX
+# through Mesa llvmpipe, no desktop needed.
 shoot() {
-  QT_QPA_PLATFORM=xcb xvfb-run -a -s "-screen 0 1280x1024x24" "$app" "$@"
+  QT_QPA_PLATFORM=xcb xvfb-run -a -s "-screen 0 1366x768x24" "$app" "$@"
 }
 # The browser's channel plot marks the shown frame (45 of 35_01) with a vertical line.
 shoot --frame 45 --screenshot docs/screenshots/main_window.png

@@ -1,40 +1,53 @@
+// ChannelPlot (channel_plot.h).
 #include "widgets/channel_plot.h"
 
 #include <qcustomplot.h>
 #include <QComboBox>
 #include <QHBoxLayout>
+#include <QHelpEvent>
 #include <QLabel>
 #include <QSignalBlocker>
+#include <QToolTip>
 #include <QVBoxLayout>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "widgets/elided_label.h"
 
 namespace motionlab {
 
 namespace {
 
-// Tableau's 10 categorical colours, as the latent view uses.
-const QColor kPalette[10] = {QColor(31, 119, 180),  QColor(255, 127, 14),  QColor(44, 160, 44),
-                             QColor(214, 39, 40),   QColor(148, 103, 189), QColor(140, 86, 75),
-                             QColor(227, 119, 194), QColor(127, 127, 127), QColor(188, 189, 34),
-                             QColor(23, 190, 207)};
+// The Okabe-Ito palette (colour-vision safe), as the latent view and the dashboard use; with
+// 62 channels the colours repeat: hovering a line names it.
+const QColor kPalette[8] = {QColor(0, 114, 178),  QColor(230, 159, 0),   QColor(0, 158, 115),
+                            QColor(213, 94, 0),   QColor(204, 121, 167), QColor(86, 180, 233),
+                            QColor(240, 228, 66), QColor(0, 0, 0)};
 
 }  // namespace
 
 ChannelPlot::ChannelPlot(QWidget* parent) : QWidget(parent) {
-  title_ = new QLabel;
+  title_ = new ElidedLabel;
   title_->setObjectName("channelPlotTitle");
   channels_ = new QComboBox;
   channels_->setObjectName("channelCombo");
+  // A fixed width: the longest channel name would widen the dock and the window.
+  channels_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+  channels_->setMinimumContentsLength(11);
   channels_->setToolTip(tr("Show every channel of the sequence, or one"));
   connect(channels_, &QComboBox::activated, this,
           [this](int index) { setShownChannel(index - 1); });
   plot_ = new QCustomPlot;
   plot_->setObjectName("channelPlot");
   plot_->setPlottingHint(QCP::phImmediateRefresh, false);  // repaint with the window
-  plot_->setMinimumHeight(140);
+  plot_->setMinimumHeight(110);
   plot_->xAxis->setLabel(tr("frame"));
   plot_->yAxis->setLabel(tr("value"));
+  plot_->xAxis2->setLabel(tr("time (s)"));
+  connect(plot_->xAxis, qOverload<const QCPRange&>(&QCPAxis::rangeChanged), this,
+          [this] { updateSecondsAxis(); });
   plot_->setInteractions(QCP::iRangeDrag | QCP::iRangeZoom);
   plot_->axisRect()->setRangeZoom(Qt::Horizontal);
   plot_->axisRect()->setRangeDrag(Qt::Horizontal);
@@ -68,12 +81,13 @@ void ChannelPlot::clear() {
     channels_->addItem(tr("all channels"));
   }
   channels_->setEnabled(false);
-  title_->setText(tr("No sequence selected"));
+  title_->setFullText(tr("No sequence selected"));
   rebuildGraphs();
 }
 
 void ChannelPlot::setSequence(const QString& name, const Eigen::MatrixXd& frames,
-                              const QStringList& channelNames) {
+                              const QStringList& channelNames, double framesPerSecond) {
+  framesPerSecond_ = framesPerSecond > 0 && std::isfinite(framesPerSecond) ? framesPerSecond : 0.0;
   QStringList names = channelNames;
   for (int c = static_cast<int>(names.size()); c < frames.cols(); ++c)
     names << tr("channel %1").arg(c + 1);
@@ -90,7 +104,14 @@ void ChannelPlot::setSequence(const QString& name, const Eigen::MatrixXd& frames
   shownChannel_ = std::min(shownChannel_, channelCount() - 1);
   channels_->setCurrentIndex(shownChannel_ + 1);
   channels_->setEnabled(channelCount() > 0);
-  title_->setText(tr("%1: %2 channels, %3 frames").arg(name).arg(channelCount()).arg(frameCount()));
+  title_->setFullText(
+      framesPerSecond_ > 0
+          ? tr("%1: %2 channels, %3 frames at %4 fps")
+                .arg(name)
+                .arg(channelCount())
+                .arg(frameCount())
+                .arg(framesPerSecond_, 0, 'g', 4)
+          : tr("%1: %2 channels, %3 frames").arg(name).arg(channelCount()).arg(frameCount()));
   currentFrame_ = std::clamp(currentFrame_, 0, std::max(0, frameCount() - 1));
   rebuildGraphs();
 }
@@ -115,12 +136,18 @@ void ChannelPlot::rebuildGraphs() {
     for (int f = 0; f < frames; ++f) values[f] = frames_(f, c);
     QCPGraph* graph = plot_->addGraph();
     graph->setName(names_.value(c));
-    QColor colour = kPalette[c % 10];
+    QColor colour = kPalette[c % 8];
     if (shownChannel_ < 0) colour.setAlpha(150);
     graph->setPen(QPen(colour, shownChannel_ >= 0 ? 1.6 : 0.8));
     graph->setData(keys, values, true);
   }
-  plot_->yAxis->setLabel(shownChannel_ >= 0 ? names_.value(shownChannel_) : tr("value"));
+  if (shownChannel_ >= 0) {
+    const QString unit = channelUnit(names_.value(shownChannel_));
+    plot_->yAxis->setLabel(unit.isEmpty() ? names_.value(shownChannel_)
+                                          : tr("%1 (%2)").arg(names_.value(shownChannel_), unit));
+  } else {
+    plot_->yAxis->setLabel(tr("value (°, length)"));
+  }
   if (frames > 0) {
     plot_->rescaleAxes();
     plot_->xAxis->setRange(0, std::max(1, frames - 1));
@@ -146,5 +173,50 @@ void ChannelPlot::setCurrentFrame(int frame) {
 }
 
 double ChannelPlot::frameLinePosition() const { return frameLine_->point1->coords().x(); }
+
+QString ChannelPlot::title() const { return title_->fullText(); }
+
+QString ChannelPlot::channelUnit(const QString& channelName) {
+  const QString name = channelName.toLower();
+  if (name.contains(QStringLiteral("rotation")) || name.endsWith(QStringLiteral(".rx")) ||
+      name.endsWith(QStringLiteral(".ry")) || name.endsWith(QStringLiteral(".rz")))
+    return tr("degrees");
+  if (name.contains(QStringLiteral("position")) || name.endsWith(QStringLiteral(".tx")) ||
+      name.endsWith(QStringLiteral(".ty")) || name.endsWith(QStringLiteral(".tz")))
+    return tr("length");
+  return {};
+}
+
+// The top axis shows the bottom one's frames as seconds.
+void ChannelPlot::updateSecondsAxis() {
+  plot_->xAxis2->setVisible(framesPerSecond_ > 0);
+  if (framesPerSecond_ <= 0) return;
+  const QCPRange frames = plot_->xAxis->range();
+  plot_->xAxis2->setRange(frames.lower / framesPerSecond_, frames.upper / framesPerSecond_);
+}
+
+bool ChannelPlot::event(QEvent* event) {
+  if (event->type() != QEvent::ToolTip) return QWidget::event(event);
+  auto* help = static_cast<QHelpEvent*>(event);
+  const QPoint at = plot_->mapFrom(this, help->pos());
+  double nearest = std::numeric_limits<double>::max();
+  QString name;
+  for (int i = 0; i < plot_->graphCount(); ++i) {
+    const double distance = plot_->graph(i)->selectTest(at, false);
+    if (distance >= 0 && distance < nearest) {
+      nearest = distance;
+      name = plot_->graph(i)->name();
+    }
+  }
+  if (!name.isEmpty() && nearest < 8) {
+    const QString unit = channelUnit(name);
+    QToolTip::showText(help->globalPos(), unit.isEmpty() ? name : tr("%1 (%2)").arg(name, unit),
+                       this);
+  } else {
+    QToolTip::hideText();
+    event->ignore();
+  }
+  return true;
+}
 
 }  // namespace motionlab

@@ -39,10 +39,13 @@ namespace motionlab {
 namespace {
 
 // Tableau's 10 categorical colours.
-const std::array<QColor, 10> kPalette = {
-    QColor(31, 119, 180),  QColor(255, 127, 14), QColor(44, 160, 44),   QColor(214, 39, 40),
-    QColor(148, 103, 189), QColor(140, 86, 75),  QColor(227, 119, 194), QColor(127, 127, 127),
-    QColor(188, 189, 34),  QColor(23, 190, 207)};
+// The Okabe-Ito palette (safe for the common colour-vision deficiencies), black left out: the
+// mark is near-black. Sequences beyond the seventh repeat the hues a shade lighter or darker
+// per round, and the legend says so.
+const std::array<QColor, 7> kPalette = {
+    QColor(0, 114, 178),   QColor(230, 159, 0),  QColor(0, 158, 115), QColor(213, 94, 0),
+    QColor(204, 121, 167), QColor(86, 180, 233), QColor(240, 228, 66)};
+const QColor kUnlabelled(130, 130, 130);
 
 // The sphere look of a splat: discs of the splat's radius, shaded as if lit from the viewer.
 // vtkPointGaussianMapper draws each point as one screen-aligned quad, so thousands of
@@ -129,6 +132,9 @@ LatentView::LatentView(QWidget* parent) : VtkViewWidget(parent), scene_(std::mak
 
   s.caption->GetTextProperty()->SetFontSize(14);
   s.caption->GetTextProperty()->SetColor(0.15, 0.15, 0.2);
+  // On a plate of its own: points drawn under the caption do not make it unreadable.
+  s.caption->GetTextProperty()->SetBackgroundColor(1.0, 1.0, 1.0);
+  s.caption->GetTextProperty()->SetBackgroundOpacity(0.85);
   s.caption->SetDisplayPosition(8, 8);
 
   // Picks the nearest latent point along the click ray: the polylines hold every point.
@@ -250,9 +256,45 @@ QColor LatentView::pointColour(int sequence) const {
         sequence >= 0 && sequence < static_cast<int>(labels_.size()) ? labels_[sequence] : "";
     if (label == "walk") return kPalette[0];
     if (label == "jog") return kPalette[1];
-    return kPalette[7];
+    return kUnlabelled;
   }
-  return kPalette[static_cast<std::size_t>(std::max(0, sequence)) % kPalette.size()];
+  const auto index = static_cast<std::size_t>(std::max(0, sequence));
+  const QColor hue = kPalette[index % kPalette.size()];
+  const std::size_t round = index / kPalette.size();
+  if (round == 0) return hue;
+  // Rounds alternate darker and lighter, further each time.
+  const int step = 100 + 30 * static_cast<int>((round + 1) / 2);
+  return round % 2 == 1 ? hue.darker(step) : hue.lighter(std::min(step, 160));
+}
+
+QString LatentView::legendHtml() const {
+  auto swatch = [](const QColor& colour, const QString& text) {
+    return QStringLiteral("<span style=\"color:%1\">&#9632;</span>&nbsp;%2")
+        .arg(colour.name(), text.toHtmlEscaped());
+  };
+  if (means_.rows() == 0) return {};
+  switch (colouring_) {
+    case Colouring::ByLabel:
+      return swatch(kPalette[0], tr("walk")) + QStringLiteral("&nbsp;&nbsp;") +
+             swatch(kPalette[1], tr("jog")) + QStringLiteral("&nbsp;&nbsp;") +
+             swatch(kUnlabelled, tr("other"));
+    case Colouring::ByTime:
+      return swatch(timeColour(0.0), tr("first frame")) + QStringLiteral(" &rarr; ") +
+             swatch(timeColour(0.5), tr("middle")) + QStringLiteral(" &rarr; ") +
+             swatch(timeColour(1.0), tr("last frame of each sequence"));
+    case Colouring::BySequence:
+      break;
+  }
+  const int sequences = static_cast<int>(ranges_.size());
+  QString text;
+  for (int q = 0; q < std::min<int>(sequences, static_cast<int>(kPalette.size())); ++q)
+    text += swatch(pointColour(q), QString::number(q + 1)) + QStringLiteral(" ");
+  if (sequences > static_cast<int>(kPalette.size()))
+    text += tr("… %1 sequences: the %2 hues repeat darker / lighter; click a point to name its "
+               "sequence")
+                .arg(sequences)
+                .arg(kPalette.size());
+  return text;
 }
 
 Eigen::Vector3d LatentView::position(int row) const {
@@ -503,6 +545,13 @@ LatentPanel::LatentPanel(QWidget* parent) : QWidget(parent) {
   for (std::size_t a = 0; a < 3; ++a) {
     axes_[a] = new QComboBox;
     axes_[a]->setObjectName(QStringLiteral("latentAxis") + names[a]);
+    // A fixed width that holds "9 · 0.123": the items change with every snapshot and must
+    // neither be cut nor widen the dock.
+    axes_[a]->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+    axes_[a]->setMinimumContentsLength(9);
+    axes_[a]->setToolTip(tr("The latent dimension on the %1 axis · its ARD weight (the larger, "
+                            "the more the model uses the dimension)")
+                             .arg(QString::fromLatin1(names[a])));
     controls->addWidget(new QLabel(QString::fromLatin1(names[a])));
     controls->addWidget(axes_[a]);
     connect(axes_[a], &QComboBox::activated, this, [this] {
@@ -533,21 +582,33 @@ LatentPanel::LatentPanel(QWidget* parent) : QWidget(parent) {
                                      : LatentView::Colouring::BySequence);
   });
   auto* frame = new QPushButton(tr("Frame"));
+  frame->setObjectName("latentFrameButton");
+  frame->setToolTip(tr("Frame all latent points again, looking down the third axis"));
   connect(frame, &QPushButton::clicked, view_, &LatentView::resetCamera);
-  controls->addWidget(followArd_);
-  controls->addSpacing(8);
-  controls->addWidget(new QLabel(tr("colour")));
-  controls->addWidget(colouring_);
-  controls->addWidget(frame);
   controls->addStretch(1);
+  // The colouring on a second row: one row of everything is wider than a small screen's
+  // centre.
+  auto* colours = new QHBoxLayout;
+  colours->addWidget(followArd_);
+  colours->addWidget(new QLabel(tr("colour")));
+  colours->addWidget(colouring_);
+  colours->addWidget(frame);
+  legend_ = new QLabel;
+  legend_->setObjectName("latentLegend");
+  legend_->setTextFormat(Qt::RichText);
+  legend_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+  colours->addWidget(legend_, 1);
+  connect(colouring_, &QComboBox::currentIndexChanged, this, [this] { updateLegend(); });
   info_ = new QLabel;
   info_->setObjectName("latentInfo");
+  info_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
   pendingTimer_ = new QTimer(this);
   pendingTimer_->setSingleShot(true);
   connect(pendingTimer_, &QTimer::timeout, this, &LatentPanel::flushPendingSnapshot);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);
   layout->addLayout(controls);
+  layout->addLayout(colours);
   layout->addWidget(view_, 1);
   layout->addWidget(info_);
 }
@@ -568,6 +629,7 @@ void LatentPanel::showSnapshot(const GpSnapshot& snapshot) {
   const std::array<int, 3> dims =
       updateDimensionBoxes(static_cast<int>(snapshot.means.cols()), weights_);
   view_->setLatent(snapshot.means, snapshot.variances, std::move(ranges), std::move(labels), &dims);
+  updateLegend();
   info_->setText(snapshot.final || snapshot.iteration >= snapshot.totalIterations
                      ? tr("%1 iterations, noise precision %2")
                            .arg(snapshot.iteration)
@@ -576,6 +638,12 @@ void LatentPanel::showSnapshot(const GpSnapshot& snapshot) {
                            .arg(snapshot.iteration)
                            .arg(snapshot.totalIterations)
                            .arg(snapshot.noisePrecision, 0, 'g', 4));
+}
+
+void LatentPanel::updateLegend() {
+  const QString html = view_->legendHtml();
+  legend_->setText(html);
+  legend_->setToolTip(html);  // the whole legend where the row is too narrow for it
 }
 
 void LatentPanel::queueSnapshot(const GpSnapshot& snapshot) {
@@ -604,7 +672,7 @@ std::array<int, 3> LatentPanel::updateDimensionBoxes(int latentDimensions,
     }
     for (int q = 0; q < latentDimensions; ++q)
       box->setItemText(q, weights.size() == latentDimensions
-                              ? tr("%1 (ARD %2)").arg(q + 1).arg(weights(q), 0, 'g', 3)
+                              ? tr("%1 · %2").arg(q + 1).arg(weights(q), 0, 'g', 2)
                               : QString::number(q + 1));
     if (current >= 0 && current < latentDimensions) box->setCurrentIndex(current);
   }

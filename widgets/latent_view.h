@@ -63,6 +63,8 @@ class LatentView : public VtkViewWidget {
   QColor pointColour(int sequence, int frame) const;
   // The time ramp at t in [0, 1] (clamped): dark purple, blue, teal, green, yellow (viridis).
   static QColor timeColour(double t);
+  // What the colours mean under the current colouring, as rich text (swatches and names).
+  QString legendHtml() const;
 
   // Marks one frame (a larger dark sphere); sequence < 0 removes the mark. Moves only the
   // mark: cheap enough for every frame of playback.
@@ -130,12 +132,14 @@ class LatentPanel : public QWidget {
   // The axes to show: the largest ARD weights when following them, else the boxes' choice.
   std::array<int, 3> updateDimensionBoxes(int latentDimensions, const Eigen::VectorXd& weights);
   void applyDimensions();
+  void updateLegend();
 
   LatentView* view_ = nullptr;
   std::array<QComboBox*, 3> axes_{};
   QCheckBox* followArd_ = nullptr;
   QComboBox* colouring_ = nullptr;
   QLabel* info_ = nullptr;
+  QLabel* legend_ = nullptr;
   Eigen::VectorXd weights_;
   bool updating_ = false;
   std::shared_ptr<const GpSnapshot> pending_;

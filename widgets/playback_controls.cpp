@@ -1,3 +1,4 @@
+// PlaybackControls (playback_controls.h): the buttons, the slider and the clock.
 #include "widgets/playback_controls.h"
 
 #include <QCheckBox>
@@ -9,6 +10,7 @@
 #include <QStyle>
 #include <QTimer>
 #include <QToolButton>
+#include <QVBoxLayout>
 
 #include <algorithm>
 #include <cmath>
@@ -20,13 +22,17 @@ PlaybackControls::PlaybackControls(QWidget* parent) : QWidget(parent) {
   playButton_->setObjectName("playButton");
   playButton_->setCheckable(true);
   playButton_->setIcon(style()->standardIcon(QStyle::SP_MediaPlay));
-  playButton_->setToolTip(tr("Play / pause"));
+  playButton_->setToolTip(tr("Play / pause (Space); Left / Right step a frame, Home / End jump"));
   connect(playButton_, &QToolButton::toggled, this, [this](bool on) { on ? play() : pause(); });
 
   slider_ = new QSlider(Qt::Horizontal);
   slider_->setObjectName("frameSlider");
   slider_->setRange(0, 0);
-  connect(slider_, &QSlider::valueChanged, this, &PlaybackControls::setCurrentFrame);
+  slider_->setToolTip(tr("The frame shown; drag to scrub"));
+  connect(slider_, &QSlider::valueChanged, this, [this](int frame) {
+    setCurrentFrame(frame);
+    if (isPlaying()) restartClock();  // playback goes on from the frame picked
+  });
 
   label_ = new QLabel;
   label_->setObjectName("frameLabel");
@@ -37,11 +43,16 @@ PlaybackControls::PlaybackControls(QWidget* parent) : QWidget(parent) {
   for (double factor : {0.25, 0.5, 1.0, 2.0, 4.0})
     speed_->addItem(QStringLiteral("%1×").arg(factor), factor);
   speed_->setCurrentIndex(2);
-  connect(speed_, &QComboBox::currentIndexChanged, this, [this] { updateInterval(); });
+  speed_->setToolTip(tr("Playback speed relative to the data's frame rate (1×: real time)"));
+  connect(speed_, &QComboBox::currentIndexChanged, this, [this] {
+    updateInterval();
+    restartClock();
+  });
 
   loop_ = new QCheckBox(tr("loop"));
   loop_->setObjectName("loopCheck");
   loop_->setChecked(true);
+  loop_->setToolTip(tr("Start again from the first frame after the last"));
 
   overlay_ = new QComboBox;
   overlay_->setObjectName("overlayCombo");
@@ -49,20 +60,38 @@ PlaybackControls::PlaybackControls(QWidget* parent) : QWidget(parent) {
   setOverlayChoices({});
   connect(overlay_, &QComboBox::currentIndexChanged, this, &PlaybackControls::overlayChoiceChanged);
 
+  auto* resetView = new QToolButton;
+  resetView->setObjectName("resetViewButton");
+  resetView->setText(tr("Reset view"));
+  resetView->setToolTip(tr("Frame the skeleton and the latent space again (R)"));
+  connect(resetView, &QToolButton::clicked, this, &PlaybackControls::resetViewRequested);
+
   timer_ = new QTimer(this);
   timer_->setTimerType(Qt::PreciseTimer);
   connect(timer_, &QTimer::timeout, this, &PlaybackControls::tick);
 
-  auto* layout = new QHBoxLayout(this);
+  // Two rows: on a small screen the centre is narrower than all of it in one.
+  auto* transport = new QHBoxLayout;
+  transport->addWidget(playButton_);
+  transport->addWidget(slider_, 1);
+  transport->addWidget(label_);
+  auto* options = new QHBoxLayout;
+  options->addWidget(new QLabel(tr("speed")));
+  options->addWidget(speed_);
+  options->addWidget(loop_);
+  options->addSpacing(6);
+  options->addWidget(new QLabel(tr("overlay")));
+  options->addWidget(overlay_);
+  options->addStretch(1);
+  options->addWidget(resetView);
+  auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(4, 2, 4, 2);
-  layout->addWidget(playButton_);
-  layout->addWidget(slider_, 1);
-  layout->addWidget(label_);
-  layout->addWidget(new QLabel(tr("speed")));
-  layout->addWidget(speed_);
-  layout->addWidget(loop_);
-  layout->addWidget(new QLabel(tr("overlay")));
-  layout->addWidget(overlay_);
+  layout->setSpacing(2);
+  layout->addLayout(transport);
+  layout->addLayout(options);
+  // The overlay names may be long: the combo shrinks with the window, the popup shows all.
+  overlay_->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
+  overlay_->setMinimumContentsLength(13);  // "GP reconstruction" in full (proportional text)
   updateInterval();
   updateLabel();
 }
@@ -112,6 +141,7 @@ int PlaybackControls::overlayChoice() const { return overlay_->currentIndex(); }
 void PlaybackControls::play() {
   if (frameCount_ < 2 || isPlaying()) return;
   if (frame_ >= frameCount_ - 1) setCurrentFrame(0);
+  restartClock();
   timer_->start();
   {
     const QSignalBlocker block(playButton_);
@@ -145,19 +175,43 @@ void PlaybackControls::setCurrentFrame(int frame) {
   emit frameChanged(frame_);
 }
 
+void PlaybackControls::togglePlay() { isPlaying() ? pause() : play(); }
+
+void PlaybackControls::stepFrames(int frames) {
+  pause();
+  setCurrentFrame(frame_ + frames);
+}
+
+void PlaybackControls::firstFrame() { stepFrames(-frameCount_); }
+
+void PlaybackControls::lastFrame() { stepFrames(frameCount_); }
+
+void PlaybackControls::restartClock() {
+  clock_.start();
+  clockFrame_ = frame_;
+}
+
+// The frame the clock says, not the next one: when a draw takes longer than a frame lasts,
+// the frames in between are skipped and the motion keeps the data's time.
 void PlaybackControls::tick() {
-  if (frame_ + 1 < frameCount_) {
-    setCurrentFrame(frame_ + 1);
+  const double perSecond = framesPerSecond_ * std::max(0.01, speed());
+  const auto elapsedFrames = static_cast<long long>(clock_.nsecsElapsed() * 1e-9 * perSecond);
+  const long long due = clockFrame_ + elapsedFrames;
+  if (due < frameCount_) {
+    if (due != frame_) setCurrentFrame(static_cast<int>(due));
   } else if (loops()) {
-    setCurrentFrame(0);
+    setCurrentFrame(static_cast<int>(due % frameCount_));
+    restartClock();
   } else {
+    setCurrentFrame(frameCount_ - 1);
     pause();
   }
 }
 
+// Ticks at the data's rate, at most ~60 per second (a faster timer only redraws more often).
 void PlaybackControls::updateInterval() {
   const double perSecond = framesPerSecond_ * std::max(0.01, speed());
-  timer_->setInterval(std::max(5, static_cast<int>(std::lround(1000.0 / perSecond))));
+  timer_->setInterval(std::max(16, static_cast<int>(std::lround(1000.0 / perSecond))));
 }
 
 void PlaybackControls::updateLabel() {

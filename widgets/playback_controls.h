@@ -1,6 +1,9 @@
 #pragma once
 // Play / pause, a scrub slider, speed and loop for a sequence of frames, driven by a QTimer
-// on the GUI thread. It only counts frames: whoever listens to frameChanged shows them.
+// on the GUI thread and kept on the data's clock: a frame is picked from the time elapsed
+// since play started, so frames are dropped when drawing is slower than the data's rate. It
+// only counts frames: whoever listens to frameChanged shows them.
+#include <QElapsedTimer>
 #include <QWidget>
 
 class QCheckBox;
@@ -36,16 +39,24 @@ class PlaybackControls : public QWidget {
   void pause();
   void setCurrentFrame(int frame);
   void setSpeed(double factor);
+  void togglePlay();
+  // Moves by `frames` (negative: back), pausing playback; clamped to the sequence.
+  void stepFrames(int frames);
+  void firstFrame();
+  void lastFrame();
 
  signals:
   void frameChanged(int frame);
   void playingChanged(bool playing);
   void overlayChoiceChanged(int index);
+  // The reset-view button was pressed (the owner frames its 3-D views again).
+  void resetViewRequested();
 
  private:
   void tick();
   void updateInterval();
   void updateLabel();
+  void restartClock();
 
   QToolButton* playButton_ = nullptr;
   QSlider* slider_ = nullptr;
@@ -57,6 +68,8 @@ class PlaybackControls : public QWidget {
   int frameCount_ = 0;
   int frame_ = 0;
   double framesPerSecond_ = 30.0;
+  QElapsedTimer clock_;  // since playback (re)started at clockFrame_
+  int clockFrame_ = 0;
 };
 
 }  // namespace motionlab

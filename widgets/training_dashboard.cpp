@@ -1,3 +1,5 @@
+// TrainingDashboard (training_dashboard.h): the run's controls, its plots and their exports, and
+// saving the model (the form is built in training_dashboard_form.cpp).
 #include "widgets/training_dashboard.h"
 
 #include <qcustomplot.h>
@@ -8,10 +10,16 @@
 #include <QFileDialog>
 #include <QFormLayout>
 #include <QFutureWatcher>
+#include <QGridLayout>
 #include <QHBoxLayout>
 #include <QLabel>
+#include <QPageSize>
+#include <QPdfWriter>
+#include <QPixmap>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QResizeEvent>
+#include <QScrollArea>
 #include <QSpinBox>
 #include <QStackedWidget>
 #include <QTextStream>
@@ -25,11 +33,11 @@
 #include <limits>
 #include <stdexcept>
 
+#include "core/gp/gp_latent_model.h"
+#include "core/motion/dataset.h"
+#include "core/numerics/progress.h"
 #include "core/rbm/ais.h"
 #include "core/rbm/crbm.h"
-#include "core/motion/dataset.h"
-#include "core/gp/gp_latent_model.h"
-#include "core/numerics/progress.h"
 #include "io/crbm_file.h"
 #include "io/gp_model_file.h"
 #include "widgets/background_priority.h"
@@ -39,30 +47,37 @@ namespace motionlab {
 
 namespace {
 
-QSpinBox* spinBox(int minimum, int maximum, int value, const QString& name) {
-  auto* box = new QSpinBox;
-  box->setRange(minimum, maximum);
-  box->setValue(value);
-  box->setObjectName(name);
-  return box;
-}
+// The Okabe-Ito palette: told apart by viewers with any common colour-vision deficiency.
+const QColor kBlue(0, 114, 178);
+const QColor kVermillion(213, 94, 0);
+const QColor kOrange(230, 159, 0);
+const QColor kPurple(204, 121, 167);
+const QColor kGreen(0, 158, 115);
+const QColor kGrey(110, 110, 110);
 
 void stylePlot(QCustomPlot* plot, const QString& title) {
   // replot() then repaints through update(), with the rest of the window's changes; with the
   // default immediate refresh every plot would recomposite the whole window on its own.
   plot->setPlottingHint(QCP::phImmediateRefresh, false);
-  plot->setMinimumHeight(150);
+  // Small enough for a 720-pixel screen: the plots share what the dock has left.
+  plot->setMinimumHeight(110);
   plot->plotLayout()->insertRow(0);
   auto* heading = new QCPTextElement(plot, title, QFont(plot->font().family(), 9, QFont::Bold));
   plot->plotLayout()->addElement(0, 0, heading);
   plot->legend->setFont(QFont(plot->font().family(), 8));
   // Compact and translucent: the plots are small and the legend sits on the curves.
   plot->legend->setIconSize(16, 8);
-  plot->legend->setRowSpacing(-2);
+  plot->legend->setRowSpacing(0);
   plot->legend->setMargins(QMargins(4, 2, 4, 2));
-  plot->legend->setBrush(QColor(255, 255, 255, 170));
-  plot->legend->setBorderPen(QPen(QColor(180, 180, 180)));
-  plot->axisRect()->insetLayout()->setInsetAlignment(0, Qt::AlignTop | Qt::AlignRight);
+  plot->legend->setBrush(Qt::NoBrush);
+  plot->legend->setBorderPen(Qt::NoPen);
+  // The legend in a row of its own under the axes, never over the curves.
+  plot->axisRect()->insetLayout()->take(plot->legend);
+  plot->plotLayout()->addElement(2, 0, plot->legend);
+  plot->legend->setFillOrder(QCPLayoutGrid::foColumnsFirst);
+  plot->legend->setWrap(2);
+  plot->plotLayout()->setRowStretchFactor(2, 0.001);
+  plot->plotLayout()->setRowSpacing(0);
   plot->setInteractions(QCP::iRangeDrag | QCP::iRangeZoom);
 }
 
@@ -129,173 +144,6 @@ TrainingDashboard::~TrainingDashboard() {
   }
 }
 
-void TrainingDashboard::buildForm() {
-  model_ = new QComboBox;
-  model_->setObjectName("modelCombo");
-  for (ModelFamily family :
-       {ModelFamily::Vgpds, ModelFamily::BayesianGplvm, ModelFamily::Gplvm, ModelFamily::Crbm})
-    model_->addItem(modelFamilyName(family), static_cast<int>(family));
-  sequences_ = spinBox(0, 1000, 0, "sequencesSpin");
-  sequences_->setSpecialValueText(tr("all"));
-  sequences_->setToolTip(tr("Train on the first N training sequences (all: the whole set)"));
-
-  const TrainingSettings defaults;
-  auto* gpPage = new QWidget;
-  auto* gpForm = new QFormLayout(gpPage);
-  gpForm->setContentsMargins(0, 0, 0, 0);
-  latentDim_ = spinBox(1, 30, defaults.latentDim, "latentDimSpin");
-  inducing_ = spinBox(1, 2000, defaults.inducing, "inducingSpin");
-  iterations_ = spinBox(1, 100000, defaults.iterations, "iterationsSpin");
-  snapshotEvery_ = spinBox(1, 1000, defaults.snapshotEvery, "snapshotEverySpin");
-  snapshotEvery_->setSuffix(tr(" iterations"));
-  snapshotEvery_->setToolTip(
-      tr("Iterations between live updates of the latent view (the bound is plotted for every "
-         "iteration; the model is fitted in one run either way)"));
-  gpForm->addRow(tr("Latent dimensions Q"), latentDim_);
-  gpForm->addRow(tr("Inducing points M"), inducing_);
-  gpForm->addRow(tr("Iterations"), iterations_);
-  gpForm->addRow(tr("Update every"), snapshotEvery_);
-  sequenceOffsets_ = new QCheckBox(tr("per-sequence offsets"));
-  sequenceOffsets_->setObjectName("sequenceOffsetsCheck");
-  sequenceOffsets_->setChecked(defaults.sequenceOffsets);
-  sequenceOffsets_->setToolTip(
-      tr("Fit each training sequence's own constant offset per channel (its posture), so that "
-         "the latent space keeps what the sequences share; needs two or more sequences"));
-  gpForm->addRow(QString(), sequenceOffsets_);
-  optimiser_ = new QComboBox;
-  optimiser_->setObjectName("optimiserCombo");
-  optimiser_->addItem(tr("L-BFGS"), static_cast<int>(OptimiserMethod::Lbfgs));
-  optimiser_->addItem(tr("scaled conjugate gradient"),
-                      static_cast<int>(OptimiserMethod::ScaledConjugateGradient));
-  optimiser_->setCurrentIndex(optimiser_->findData(static_cast<int>(defaults.optimiser)));
-  optimiser_->setToolTip(
-      tr("L-BFGS reaches a higher bound in fewer evaluations; the scaled conjugate gradient is "
-         "what the original GP-LVM / VGPDS toolboxes train with (two evaluations per "
-         "iteration)"));
-  gpForm->addRow(tr("Optimiser"), optimiser_);
-  timeKernel_ = new QComboBox;
-  timeKernel_->setObjectName("timeKernelCombo");
-  for (const std::string& name : vgpdsTimeKernelChoices())
-    timeKernel_->addItem(timeKernelLabel(name), QString::fromStdString(name));
-  timeKernel_->setCurrentIndex(timeKernel_->findData(QString::fromStdString(defaults.timeKernel)));
-  timeKernel_->setToolTip(
-      tr("VGPDS: the prior over each latent dimension's path in time (bias and white noise are "
-         "added). The published CMU-35 rows use RBF and Matern 3/2"));
-  gpForm->addRow(tr("Time kernel"), timeKernel_);
-
-  auto* crbmPage = new QWidget;
-  auto* crbmForm = new QFormLayout(crbmPage);
-  crbmForm->setContentsMargins(0, 0, 0, 0);
-  order_ = spinBox(1, 30, defaults.order, "orderSpin");
-  hidden_ = spinBox(1, 5000, defaults.hidden, "hiddenSpin");
-  cdSteps_ = spinBox(1, 100, defaults.cdSteps, "cdStepsSpin");
-  persistent_ = new QCheckBox(tr("persistent chains (PCD)"));
-  persistent_->setObjectName("persistentCheck");
-  persistent_->setChecked(defaults.persistent);
-  epochs_ = spinBox(1, 100000, defaults.epochs, "epochsSpin");
-  learningRate_ = new QDoubleSpinBox;
-  learningRate_->setObjectName("learningRateSpin");
-  learningRate_->setDecimals(5);
-  learningRate_->setRange(1e-5, 1.0);
-  learningRate_->setSingleStep(1e-4);
-  learningRate_->setValue(defaults.learningRate);
-  aisEveryBox_ = spinBox(0, 10000, defaults.aisEveryEpochs, "aisEverySpin");
-  aisEveryBox_->setSpecialValueText(tr("never"));
-  aisEveryBox_->setSuffix(tr(" epochs"));
-  aisEveryBox_->setToolTip(
-      tr("Estimate the held-out log-likelihood by AIS (%1 chains) in the background")
-          .arg(defaults.aisChains));
-  crbmForm->addRow(tr("Order"), order_);
-  crbmForm->addRow(tr("Hidden units"), hidden_);
-  crbmForm->addRow(tr("CD-k steps"), cdSteps_);
-  crbmForm->addRow(QString(), persistent_);
-  crbmForm->addRow(tr("Epochs"), epochs_);
-  crbmForm->addRow(tr("Learning rate"), learningRate_);
-  crbmForm->addRow(tr("AIS every"), aisEveryBox_);
-
-  pages_ = new QStackedWidget;
-  pages_->addWidget(gpPage);
-  pages_->addWidget(crbmPage);
-  connect(model_, &QComboBox::currentIndexChanged, this, [this] {
-    const auto family = static_cast<ModelFamily>(model_->currentData().toInt());
-    pages_->setCurrentIndex(isGpFamily(family) ? 0 : 1);
-    // The static models have no prior in time.
-    timeKernel_->setEnabled(family == ModelFamily::Vgpds);
-    if (isRunning()) return;
-    keepPreviousRun();  // the finished run's curves become the previous run's
-    preparePlots(family);
-  });
-
-  startButton_ = new QPushButton(tr("Start"));
-  startButton_->setObjectName("startButton");
-  pauseButton_ = new QPushButton(tr("Pause"));
-  pauseButton_->setObjectName("pauseButton");
-  resumeButton_ = new QPushButton(tr("Resume"));
-  resumeButton_->setObjectName("resumeButton");
-  stepButton_ = new QPushButton(tr("Step"));
-  stepButton_->setObjectName("stepButton");
-  stepButton_->setToolTip(
-      tr("While paused: one more iteration (GP) or epoch (CRBM), then paused again"));
-  cancelButton_ = new QPushButton(tr("Cancel"));
-  cancelButton_->setObjectName("cancelButton");
-  connect(startButton_, &QPushButton::clicked, this, &TrainingDashboard::start);
-  connect(pauseButton_, &QPushButton::clicked, this, &TrainingDashboard::pause);
-  connect(resumeButton_, &QPushButton::clicked, this, &TrainingDashboard::resume);
-  connect(stepButton_, &QPushButton::clicked, this, &TrainingDashboard::step);
-  connect(cancelButton_, &QPushButton::clicked, this, &TrainingDashboard::cancel);
-  pngButton_ = new QPushButton(tr("Export PNG…"));
-  pngButton_->setObjectName("pngButton");
-  csvButton_ = new QPushButton(tr("Export CSV…"));
-  csvButton_->setObjectName("csvButton");
-  connect(pngButton_, &QPushButton::clicked, this, &TrainingDashboard::exportPngInteractive);
-  connect(csvButton_, &QPushButton::clicked, this, &TrainingDashboard::exportCsvInteractive);
-  saveButton_ = new QPushButton(tr("Save model…"));
-  saveButton_->setObjectName("saveModelButton");
-  saveButton_->setToolTip(tr("Save the model of the latest run (finished or cancelled)"));
-  connect(saveButton_, &QPushButton::clicked, this, &TrainingDashboard::saveModelInteractive);
-
-  progress_ = new QProgressBar;
-  progress_->setObjectName("trainingProgress");
-  progress_->setRange(0, 1);
-  progress_->setValue(0);
-  status_ = new QLabel(tr("Open a data set to train on it."));
-  status_->setObjectName("trainingStatus");
-  status_->setWordWrap(true);
-
-  auto* common = new QFormLayout;
-  common->setContentsMargins(0, 0, 0, 0);
-  common->addRow(tr("Model"), model_);
-  common->addRow(tr("Sequences"), sequences_);
-  auto* buttons = new QHBoxLayout;
-  buttons->addWidget(startButton_);
-  buttons->addWidget(pauseButton_);
-  buttons->addWidget(resumeButton_);
-  buttons->addWidget(stepButton_);
-  buttons->addWidget(cancelButton_);
-  auto* exports = new QHBoxLayout;
-  exports->addWidget(saveButton_);
-  exports->addWidget(pngButton_);
-  exports->addWidget(csvButton_);
-
-  auto* layout = new QVBoxLayout(this);
-  layout->addLayout(common);
-  layout->addWidget(pages_);
-  layout->addLayout(buttons);
-  layout->addWidget(progress_);
-  layout->addWidget(status_);
-  showPrevious_ = new QCheckBox(tr("Show the previous run (grey, dashed)"));
-  showPrevious_->setObjectName("showPreviousCheck");
-  showPrevious_->setChecked(true);
-  showPrevious_->setToolTip(
-      tr("Keep the curves of the previous run of the same kind of model in the plots, to "
-         "compare settings (e.g. CD-1 with persistent CD)"));
-  connect(showPrevious_, &QCheckBox::toggled, this, &TrainingDashboard::setShowPrevious);
-  layout->addWidget(showPrevious_);
-  plotArea_ = new QWidget;
-  layout->addWidget(plotArea_, 1);
-  layout->addLayout(exports);
-}
-
 void TrainingDashboard::buildPlots() {
   objectivePlot_ = new QCustomPlot;
   objectivePlot_->setObjectName("objectivePlot");
@@ -315,11 +163,14 @@ void TrainingDashboard::buildPlots() {
 
 // Empties the plots and sets them up for this model family.
 void TrainingDashboard::preparePlots(ModelFamily family) {
+  // The axes start afresh with the model: no range of the run before (a -5e6 bound) stays.
   for (QCustomPlot* plot : {objectivePlot_, detailPlot_, ratePlot_}) {
     plot->clearPlottables();
     plot->yAxis2->setVisible(false);
     plot->legend->setVisible(false);
+    for (QCPAxis* axis : {plot->xAxis, plot->yAxis, plot->yAxis2}) axis->setRange(0.0, 1.0);
   }
+  lastIteration_ = 0;
   ardBars_ = nullptr;
   auto setTitle = [](QCustomPlot* plot, const QString& title) {
     if (auto* heading = qobject_cast<QCPTextElement*>(plot->plotLayout()->element(0, 0)))
@@ -328,47 +179,47 @@ void TrainingDashboard::preparePlots(ModelFamily family) {
   if (isGpFamily(family)) {
     setTitle(objectivePlot_, tr("Variational lower bound"));
     objectivePlot_->xAxis->setLabel(tr("iteration"));
-    objectivePlot_->yAxis->setLabel(tr("bound"));
-    addGraph(objectivePlot_, tr("bound"), QColor(31, 119, 180));
+    objectivePlot_->yAxis->setLabel(tr("bound (nats)"));
+    addGraph(objectivePlot_, tr("bound"), kBlue);
     setTitle(detailPlot_, tr("ARD weights (inverse squared lengthscales)"));
     detailPlot_->xAxis->setLabel(tr("latent dimension"));
     detailPlot_->yAxis->setLabel(tr("weight"));
     ardBars_ = new QCPBars(detailPlot_->xAxis, detailPlot_->yAxis);
     ardBars_->setName(tr("ARD weight"));
-    ardBars_->setPen(QPen(QColor(44, 100, 44)));
-    ardBars_->setBrush(QColor(44, 160, 44, 170));
+    ardBars_->setPen(QPen(kGreen.darker(130)));
+    ardBars_->setBrush(kGreen);
     ardBars_->setWidth(0.7);
     setTitle(ratePlot_, tr("Iterations per second"));
     ratePlot_->xAxis->setLabel(tr("iteration"));
     ratePlot_->yAxis->setLabel(tr("it/s"));
-    addGraph(ratePlot_, tr("iterations per second"), QColor(120, 120, 120));
+    addGraph(ratePlot_, tr("iterations per second"), kGrey);
   } else {
     setTitle(objectivePlot_, tr("Reconstruction error and free energies"));
     objectivePlot_->xAxis->setLabel(tr("epoch"));
-    objectivePlot_->yAxis->setLabel(tr("reconstruction error"));
-    objectivePlot_->yAxis2->setLabel(tr("mean free energy"));
+    objectivePlot_->yAxis->setLabel(tr("squared error"));
+    objectivePlot_->yAxis2->setLabel(tr("free energy (nats)"));
     objectivePlot_->yAxis2->setVisible(true);
-    addGraph(objectivePlot_, tr("reconstruction error"), QColor(31, 119, 180));
-    addGraph(objectivePlot_, tr("train free energy"), QColor(214, 39, 40), objectivePlot_->yAxis2);
-    addGraph(objectivePlot_, tr("held-out free energy"), QColor(255, 127, 14),
-             objectivePlot_->yAxis2);
+    addGraph(objectivePlot_, tr("reconstruction error"), kBlue);
+    addGraph(objectivePlot_, tr("train free energy"), kVermillion, objectivePlot_->yAxis2);
+    addGraph(objectivePlot_, tr("held-out free energy"), kOrange, objectivePlot_->yAxis2);
     objectivePlot_->legend->setVisible(true);
     setTitle(detailPlot_, tr("Held-out log-likelihood per frame (AIS, ±3σ)"));
     detailPlot_->xAxis->setLabel(tr("epoch"));
-    detailPlot_->yAxis->setLabel(tr("log p(v_t | history)"));
-    QCPGraph* low = addGraph(detailPlot_, tr("AIS low"), QColor(148, 103, 189, 120));
-    QCPGraph* high = addGraph(detailPlot_, tr("AIS high"), QColor(148, 103, 189, 120));
-    high->setBrush(QColor(148, 103, 189, 60));
+    detailPlot_->yAxis->setLabel(tr("nats per frame"));
+    const QColor edge(kPurple.red(), kPurple.green(), kPurple.blue(), 120);
+    QCPGraph* low = addGraph(detailPlot_, tr("AIS low"), edge);
+    QCPGraph* high = addGraph(detailPlot_, tr("AIS high"), edge);
+    high->setBrush(QColor(kPurple.red(), kPurple.green(), kPurple.blue(), 60));
     high->setChannelFillGraph(low);
     low->removeFromLegend();  // the band's edges: the mean's entry names the band
     high->removeFromLegend();
-    QCPGraph* mean = addGraph(detailPlot_, tr("AIS mean"), QColor(148, 103, 189));
+    QCPGraph* mean = addGraph(detailPlot_, tr("AIS mean"), kPurple.darker(140));
     detailPlot_->legend->setVisible(true);
     mean->setScatterStyle(QCPScatterStyle(QCPScatterStyle::ssDisc, 6));
     setTitle(ratePlot_, tr("Epochs per second"));
     ratePlot_->xAxis->setLabel(tr("epoch"));
     ratePlot_->yAxis->setLabel(tr("epochs/s"));
-    addGraph(ratePlot_, tr("epochs per second"), QColor(120, 120, 120));
+    addGraph(ratePlot_, tr("epochs per second"), kGrey);
   }
   addPreviousGraphs(family);
   for (QCustomPlot* plot : {objectivePlot_, detailPlot_, ratePlot_})
@@ -530,7 +381,33 @@ void TrainingDashboard::setSettings(const TrainingSettings& s) {
   aisEveryBox_->setValue(s.aisEveryEpochs);
 }
 
-bool TrainingDashboard::isAisRunning() const { return aisRunning_ > 0; }
+bool TrainingDashboard::isAisRunning() const { return aisRunning_ > 0 || !aisQueue_.empty(); }
+
+// The objective's axes on all its points, or on the last kRecentSpan iterations / epochs.
+void TrainingDashboard::rescaleObjective() {
+  objectivePlot_->rescaleAxes(true);
+  if (!recentOnly_->isChecked() || lastIteration_ <= kRecentSpan) return;
+  const QCPRange keys(lastIteration_ - kRecentSpan, lastIteration_);
+  objectivePlot_->xAxis->setRange(keys);
+  for (QCPAxis* axis : {objectivePlot_->yAxis, objectivePlot_->yAxis2}) {
+    bool found = false;
+    QCPRange values;
+    for (int i = 0; i < objectivePlot_->graphCount(); ++i) {
+      QCPGraph* graph = objectivePlot_->graph(i);
+      if (graph->valueAxis() != axis || !graph->visible()) continue;
+      bool graphFound = false;
+      const QCPRange range = graph->getValueRange(graphFound, QCP::sdBoth, keys);
+      if (!graphFound) continue;
+      values =
+          found ? QCPRange(std::min(values.lower, range.lower), std::max(values.upper, range.upper))
+                : range;
+      found = true;
+    }
+    if (!found) continue;
+    const double margin = std::max(1e-9, 0.05 * values.size());
+    axis->setRange(values.lower - margin, values.upper + margin);
+  }
+}
 
 void TrainingDashboard::updateButtons() {
   const bool running = isRunning();
@@ -566,6 +443,7 @@ void TrainingDashboard::start() {
   if (aisCancel_) aisCancel_->requestCancel();
   aisCancel_ = std::make_shared<CancellableObserver>();
   aisRunning_ = 0;  // counts this run's estimates only: a dropped one does not hold up the next
+  aisQueue_.clear();
   preparePlots(s.family);
   progress_->setRange(0, isGpFamily(s.family) ? s.iterations : s.epochs);
   progress_->setValue(0);
@@ -585,7 +463,7 @@ void TrainingDashboard::start() {
     held_ = true;
     status_->setText(tr("Paused at %1 %2.")
                          .arg(isGpFamily(runningFamily_) ? tr("iteration") : tr("epoch"))
-                         .arg(progress_->value()));
+                         .arg(lastIteration_));
     updateButtons();
   });
   connect(worker_, &TrainingWorker::resumed, this, [this] { status_->setText(tr("Resumed.")); });
@@ -626,6 +504,7 @@ void TrainingDashboard::cancel() {
   if (!worker_ || cancelling_) return;
   worker_->requestCancel();
   if (aisCancel_) aisCancel_->requestCancel();
+  aisQueue_.clear();
   cancelling_ = true;
   status_->setText(tr("Cancelling…"));
   updateButtons();
@@ -638,9 +517,12 @@ void TrainingDashboard::onGpSnapshot(const GpSnapshot& snapshot) {
   if (bound && !snapshot.newBounds.empty()) {
     int iteration = snapshot.firstBoundIteration;
     for (double value : snapshot.newBounds) bound->addData(iteration++, value);
-    objectivePlot_->rescaleAxes(true);
+    rescaleObjective();
     objectivePlot_->replot(QCustomPlot::rpQueuedReplot);
   }
+  // The optimiser's accepted iterations: the plot's last point, everywhere it is reported.
+  if (!snapshot.newBounds.empty())
+    lastIteration_ = snapshot.firstBoundIteration + static_cast<int>(snapshot.newBounds.size()) - 1;
   if (ardBars_ && snapshot.ardWeights.size() > 0) {
     QVector<double> keys, values;
     for (Eigen::Index q = 0; q < snapshot.ardWeights.size(); ++q) {
@@ -659,10 +541,10 @@ void TrainingDashboard::onGpSnapshot(const GpSnapshot& snapshot) {
     ratePlot_->yAxis->setRangeLower(0.0);
     ratePlot_->replot(QCustomPlot::rpQueuedReplot);
   }
-  setProgressLater(progress_, snapshot.iteration);
+  setProgressLater(progress_, lastIteration_);
   if (!snapshot.newBounds.empty() && !paused_ && !cancelling_)
     status_->setText(tr("Iteration %1 of %2: bound %3, %4 it/s")
-                         .arg(snapshot.iteration)
+                         .arg(lastIteration_)
                          .arg(snapshot.totalIterations)
                          .arg(snapshot.newBounds.back(), 0, 'f', 1)
                          .arg(snapshot.iterationsPerSecond, 0, 'g', 3));
@@ -674,7 +556,8 @@ void TrainingDashboard::onCrbmEpoch(const CrbmEpochUpdate& update) {
   objectivePlot_->graph(0)->addData(update.epoch, plottable(update.reconstructionError));
   objectivePlot_->graph(1)->addData(update.epoch, plottable(update.trainFreeEnergy));
   objectivePlot_->graph(2)->addData(update.epoch, plottable(update.heldOutFreeEnergy));
-  objectivePlot_->rescaleAxes(true);
+  lastIteration_ = update.epoch;
+  rescaleObjective();
   objectivePlot_->replot(QCustomPlot::rpQueuedReplot);
   ratePlot_->graph(0)->addData(update.epoch, update.epochsPerSecond);
   ratePlot_->rescaleAxes();
@@ -689,14 +572,24 @@ void TrainingDashboard::onCrbmEpoch(const CrbmEpochUpdate& update) {
                          .arg(update.epochsPerSecond, 0, 'g', 3));
   const bool due =
       aisEvery_ > 0 && (update.epoch % aisEvery_ == 0 || update.epoch == update.totalEpochs);
-  if (due && update.data && !update.data->heldOut.empty()) startAis(update);
+  if (due && update.data && !update.data->heldOut.empty()) {
+    aisQueue_.push_back(update);
+    startNextAis();
+  }
   emit crbmEpoch(update);
 }
 
+void TrainingDashboard::startNextAis() {
+  if (aisRunning_ > 0 || aisQueue_.empty()) return;
+  const CrbmEpochUpdate update = aisQueue_.front();
+  aisQueue_.pop_front();
+  startAis(update);
+}
+
 // A quick AIS estimate on a copy of the model, on the thread pool, one at a time: an epoch
-// that falls due while an estimate is still running is skipped.
+// that falls due while an estimate is still running waits its turn (every scheduled epoch
+// gets its point).
 void TrainingDashboard::startAis(const CrbmEpochUpdate& update) {
-  if (aisRunning_ > 0) return;
   ++aisRunning_;
   const TrainingSettings s = settings();
   AisOptions options;
@@ -714,6 +607,7 @@ void TrainingDashboard::startAis(const CrbmEpochUpdate& update) {
     watcher->deleteLater();
     if (cancel != aisCancel_) return;  // of an earlier run, dropped
     --aisRunning_;
+    startNextAis();
     if (!std::isfinite(result.meanLogLikelihood)) return;  // cancelled
     detailPlot_->graph(0)->addData(result.epoch, plottable(result.low));
     detailPlot_->graph(1)->addData(result.epoch, plottable(result.high));
@@ -744,7 +638,23 @@ void TrainingDashboard::startAis(const CrbmEpochUpdate& update) {
   }));
 }
 
+void TrainingDashboard::setRecentOnly(bool recent) { recentOnly_->setChecked(recent); }
+
+// The settings take what the plots' minimum heights leave, up to their whole form: a tall
+// dock shows every field, a short one scrolls them.
+void TrainingDashboard::resizeEvent(QResizeEvent* event) {
+  QWidget::resizeEvent(event);
+  const int baseline = 3 * fontMetrics().lineSpacing();
+  const int whole = settingsScroll_->widget()->sizeHint().height() + 4;
+  const int others = layout()->minimumSize().height() - settingsScroll_->minimumHeight();
+  const int plotsWanted = 3 * 165 - 120;  // room for curves and legends, beyond the minimum
+  const int wanted =
+      std::clamp(height() - others - plotsWanted, baseline, std::max(baseline, whole));
+  if (wanted != settingsScroll_->minimumHeight()) settingsScroll_->setMinimumHeight(wanted);
+}
+
 void TrainingDashboard::onFinished(bool cancelled, const QString& error) {
+  trainedCount_ = lastIteration_;
   thread_->quit();  // worker and thread delete themselves once the thread has ended
   worker_ = nullptr;
   thread_ = nullptr;
@@ -754,12 +664,14 @@ void TrainingDashboard::onFinished(bool cancelled, const QString& error) {
   if (!error.isEmpty())
     status_->setText(tr("Training failed: %1").arg(error));
   else if (cancelled)
-    status_->setText(tr("Cancelled after %1.").arg(progress_->value()));
+    status_->setText(tr("Cancelled after %1 %2.")
+                         .arg(lastIteration_)
+                         .arg(isGpFamily(runningFamily_) ? tr("iterations") : tr("epochs")));
   else if (isGpFamily(runningFamily_) && !stopReason_.isEmpty() &&
            stopReason_ != QStringLiteral("iterations"))
     status_->setText(tr("Finished %1 after %2 iterations: %3.")
                          .arg(modelFamilyName(runningFamily_))
-                         .arg(progress_->value())
+                         .arg(lastIteration_)
                          .arg(stopReason_));
   else
     status_->setText(tr("Finished %1.").arg(modelFamilyName(runningFamily_)));
@@ -769,6 +681,38 @@ void TrainingDashboard::onFinished(bool cancelled, const QString& error) {
 
 bool TrainingDashboard::exportPng(const QString& path) {
   return plotArea_->grab().save(path, "PNG");
+}
+
+bool TrainingDashboard::exportFigure(const QString& path, double scale) {
+  const QList<QCustomPlot*> plots{objectivePlot_, detailPlot_, ratePlot_};
+  if (path.endsWith(QStringLiteral(".pdf"), Qt::CaseInsensitive)) {
+    // Vectors: each plot paints itself into the page, stacked as on screen.
+    QPdfWriter writer(path);
+    writer.setCreator(QStringLiteral("MotionLab"));
+    writer.setResolution(96);
+    writer.setPageSize(QPageSize(plotArea_->size(), QPageSize::Point));
+    writer.setPageMargins(QMarginsF(0, 0, 0, 0));
+    QCPPainter painter(&writer);
+    if (!painter.isActive()) return false;
+    painter.setMode(QCPPainter::pmVectorized);
+    painter.setMode(QCPPainter::pmNoCaching);
+    const double toPage = writer.width() / std::max(1.0, static_cast<double>(plotArea_->width()));
+    for (QCustomPlot* plot : plots) {
+      painter.save();
+      painter.scale(toPage, toPage);
+      painter.translate(plot->mapTo(plotArea_, QPoint(0, 0)));
+      plot->toPainter(&painter, plot->width(), plot->height());
+      painter.restore();
+    }
+    return painter.end();
+  }
+  // A raster at `scale` times the screen's pixels: sharp in a paper or on a slide.
+  scale = std::clamp(scale, 0.5, 4.0);
+  QPixmap image(plotArea_->size() * scale);
+  image.setDevicePixelRatio(scale);
+  image.fill(Qt::white);
+  plotArea_->render(&image);
+  return image.save(path, "PNG");
 }
 
 bool TrainingDashboard::exportCsv(const QString& path) const {
@@ -816,7 +760,7 @@ bool TrainingDashboard::saveModel(const QString& path) {
       tr("trained in the MotionLab window: %1 on %2 (%3), %4 of %5 "
          "iterations, seed %6")
           .arg(modelFamilyName(lastFamily_), lastDatasetName_, sequences)
-          .arg(gp ? gp->trainedIterations() : 0)
+          .arg(trainedCount_)
           .arg(lastSettings_.iterations)
           .arg(lastSettings_.seed)
           .toStdString();
@@ -855,9 +799,17 @@ void TrainingDashboard::saveModelInteractive() {
 }
 
 void TrainingDashboard::exportPngInteractive() {
+  const QString png1 = tr("PNG image, screen size (*.png)");
+  const QString png2 = tr("PNG image, 2x (*.png)");
+  const QString png3 = tr("PNG image, 3x (*.png)");
+  const QString pdf = tr("PDF, vector (*.pdf)");
+  QString filter = png2;
   const QString path = QFileDialog::getSaveFileName(
-      this, tr("Export plots"), QStringLiteral("training.png"), tr("PNG image (*.png)"));
-  if (!path.isEmpty() && !exportPng(path)) status_->setText(tr("Cannot write %1").arg(path));
+      this, tr("Export plots"), QStringLiteral("training.png"),
+      QStringList{png1, png2, png3, pdf}.join(QStringLiteral(";;")), &filter);
+  if (path.isEmpty()) return;
+  const double scale = filter == png3 ? 3.0 : filter == png2 ? 2.0 : 1.0;
+  if (!exportFigure(path, scale)) status_->setText(tr("Cannot write %1").arg(path));
 }
 
 void TrainingDashboard::exportCsvInteractive() {

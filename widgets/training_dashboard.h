@@ -6,6 +6,7 @@
 #include <QColor>
 #include <QVector>
 #include <QWidget>
+#include <deque>
 #include <memory>
 #include <vector>
 
@@ -20,6 +21,8 @@ class QDoubleSpinBox;
 class QLabel;
 class QProgressBar;
 class QPushButton;
+class QResizeEvent;
+class QScrollArea;
 class QSpinBox;
 class QStackedWidget;
 class QThread;
@@ -65,6 +68,9 @@ class TrainingDashboard : public QWidget {
   // included under their legend names ("previous PCD-1: reconstruction error").
   // False when writing fails.
   bool exportPng(const QString& path);
+  // The plots as a figure: "*.pdf" as vectors, else a PNG at `scale` times the screen's
+  // pixels (2 or 3 for print). False when writing fails.
+  bool exportFigure(const QString& path, double scale = 2.0);
   bool exportCsv(const QString& path) const;
 
   // The model of the latest run, once it has finished or was cancelled (GP: the model at the
@@ -74,6 +80,12 @@ class TrainingDashboard : public QWidget {
   // Writes that model on the thread pool (GP: io/gp_model_file.h, CRBM: io/crbm_file.h, both
   // atomic) and emits modelSaved. False when there is nothing to save or a save is under way.
   bool saveModel(const QString& path);
+  // The optimiser's accepted iterations (GP) or the epochs of the run shown: the objective
+  // plot's last point, as the progress, the status and a saved model's description say.
+  int lastIteration() const { return lastIteration_; }
+  // The objective plot on its last kRecentSpan iterations / epochs only (the "Last N" box).
+  void setRecentOnly(bool recent);
+  static constexpr int kRecentSpan = 50;
 
  public slots:
   void start();
@@ -92,6 +104,9 @@ class TrainingDashboard : public QWidget {
   // error is empty when the file was written.
   void modelSaved(const QString& path, const QString& error);
 
+ protected:
+  void resizeEvent(QResizeEvent* event) override;
+
  private:
   void buildForm();
   void buildPlots();
@@ -103,6 +118,8 @@ class TrainingDashboard : public QWidget {
   void onGpSnapshot(const GpSnapshot& snapshot);
   void onCrbmEpoch(const CrbmEpochUpdate& update);
   void startAis(const CrbmEpochUpdate& update);
+  void startNextAis();
+  void rescaleObjective();
   void onFinished(bool cancelled, const QString& error);
   void exportPngInteractive();
   void exportCsvInteractive();
@@ -127,6 +144,9 @@ class TrainingDashboard : public QWidget {
   int aisEvery_ = 0;
   std::shared_ptr<CancellableObserver> aisCancel_;
   int aisRunning_ = 0;
+  std::deque<CrbmEpochUpdate> aisQueue_;  // epochs due for an estimate, waiting their turn
+  int lastIteration_ = 0;                 // the objective plot's last iteration / epoch
+  int trainedCount_ = 0;                  // ... of the latest finished or cancelled run
 
   QComboBox* model_ = nullptr;
   QSpinBox* sequences_ = nullptr;
@@ -151,6 +171,8 @@ class TrainingDashboard : public QWidget {
   QPushButton* stepButton_ = nullptr;
   QPushButton* cancelButton_ = nullptr;
   QCheckBox* showPrevious_ = nullptr;
+  QCheckBox* recentOnly_ = nullptr;
+  QScrollArea* settingsScroll_ = nullptr;
   QPushButton* pngButton_ = nullptr;
   QPushButton* csvButton_ = nullptr;
   QPushButton* saveButton_ = nullptr;

@@ -7,9 +7,9 @@
 #include <utility>
 #include <vector>
 
-#include "core/rbm/crbm.h"
-#include "core/motion/dataset.h"
 #include "core/gp/gp_latent_model.h"
+#include "core/motion/dataset.h"
+#include "core/rbm/crbm.h"
 #include "widgets/background_priority.h"
 #include "widgets/training_data.h"
 
@@ -73,6 +73,11 @@ class TrainingWorker::GpObserver : public ProgressObserver {
       if (due && static_cast<int>(size) == model_.numParameters())
         emitSnapshot(Eigen::Map<const Eigen::VectorXd>(best, static_cast<Eigen::Index>(size)));
     }
+    // About to hold: the iterations since the last snapshot are shown first, so that the
+    // paused plot, status and a step after it count from the same iteration.
+    if (!bounds_.empty() && worker_.pauseRequested() && !worker_.stepInProgress() &&
+        static_cast<int>(size) == model_.numParameters())
+      emitSnapshot(Eigen::Map<const Eigen::VectorXd>(best, static_cast<Eigen::Index>(size)));
     const Clock::time_point before = Clock::now();
     // A step runs through the line search's other evaluations (SCG: the curvature probe) and
     // stops after the next improving one (the end of one iteration).
@@ -80,14 +85,14 @@ class TrainingWorker::GpObserver : public ProgressObserver {
     pausedSeconds_ += secondsSince(before);  // time held paused does not count in the rate
   }
 
-  // The snapshot after fit() returned: the model itself, with the iterations the model
-  // counts (core's minimise() counts none for a phase that a failed line search ended, so
-  // this can be below the iterations counted here and plotted).
+  // The snapshot after fit() returned: the model itself, with the iterations counted here
+  // and plotted (the accepted ones; core's minimise() counts a phase that a cancel or a failed
+  // line search ended the same way, so the model's trainedIterations() agrees).
   void emitFinal(const GpLatentModel& model, const FitReport& report,
                  const QString& stopReason) const {
     GpSnapshot s = fill(model);
     s.stopReason = stopReason;
-    s.iteration = model.trainedIterations();
+    s.iteration = iteration_;
     s.final = true;
     s.iterationsPerSecond = report.seconds > 0 ? report.iterations / report.seconds : 0.0;
     s.model = std::make_shared<const GpLatentModel>(model);
@@ -229,6 +234,11 @@ void TrainingWorker::requestStep() {
     ++stepsRequested_;
   }
   wake_.notify_all();
+}
+
+bool TrainingWorker::pauseRequested() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return pauseRequested_;
 }
 
 bool TrainingWorker::stepInProgress() {

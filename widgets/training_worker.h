@@ -56,6 +56,7 @@ class TrainingWorker : public QObject {
   bool waitWhilePaused(bool iterationEnded = true);
   // A step was taken and has not reached the end of its iteration yet.
   bool stepInProgress();
+  bool pauseRequested();
 
   class GpObserver;
   class CrbmObserver;

@@ -302,9 +302,11 @@ void VtkViewWidget::forwardKey(QKeyEvent* event, bool press) {
   interactor_->SetKeyEventInformation(modifiers.testFlag(Qt::ControlModifier) ? 1 : 0,
                                       modifiers.testFlag(Qt::ShiftModifier) ? 1 : 0, keyCode,
                                       event->isAutoRepeat() ? 1 : 0, symbol);
+  // No CharEvent: the interactor styles' one-letter hotkeys (3 stereo, w wireframe, s
+  // surface, r reset to a distant camera, e / q exit, f fly to, p pick, j / t joystick) would
+  // surprise; the window offers its own reset-view key and button instead.
   if (press) {
     interactor_->InvokeEvent(vtkCommand::KeyPressEvent);
-    if (keyCode != 0) interactor_->InvokeEvent(vtkCommand::CharEvent);
   } else {
     interactor_->InvokeEvent(vtkCommand::KeyReleaseEvent);
   }

@@ -34,6 +34,7 @@
 #include "io/crbm_file.h"
 #include "io/csv.h"
 #include "io/parse_error.h"
+#include "physics_summary.h"
 #include "progress_bar.h"
 #include "verbs.h"
 
@@ -403,7 +404,7 @@ int ais(const std::vector<std::string>& args) {
 const char* const kGenerateUsage =
     "usage: motionlab-cli generate --model MODEL --seed-from cmu35:TRIAL --frames N\n"
     "                              --out FILE.bvh|FILE.amc|FILE.csv [--seed S] [--gibbs G]\n"
-    "                              [--report FILE]\n"
+    "                              [--report FILE] [--physics]\n"
     "\n"
     "Generates N frames from a crbm, rbm or cdbn model file. The model is seeded with the\n"
     "first frames of a CMU-35 trial (59-dim representation; a CRBM needs `order` frames, a\n"
@@ -416,15 +417,20 @@ const char* const kGenerateUsage =
     "  --seed S   sampling seed (default 1)\n"
     "  --gibbs G  alternating Gibbs steps per frame (default 30)\n"
     "  --report F write the range table to F instead of stdout\n"
+    "  --physics  clean the motion up before it is written (foot skate, ground, joint\n"
+    "             limits: `physics fix`) and show the physics report before and after\n"
     "Prints, for each of the 59 channels of the representation (50 joint angles in radians,\n"
     "the root's ground-plane steps, height and rotation sines/cosines), the training range\n"
     "(31 training trials) beside the generated range and the generated standard deviation over\n"
     "the last half, flagging channels that FREEZE (that deviation below 1% of the training one)\n"
-    "or DIVERGE (a value outside 1.5x the training range about its centre), and a summary line.\n";
+    "or DIVERGE (a value outside 1.5x the training range about its centre), and a summary line;\n"
+    "then the physics report and the gait report of the written motion against the real walks\n"
+    "(`physics report`).\n";
 
 int generate(const std::vector<std::string>& args) {
   const Arguments arguments(args,
-                            {"model", "seed-from", "frames", "out", "seed", "gibbs", "report"}, {});
+                            {"model", "seed-from", "frames", "out", "seed", "gibbs", "report"},
+                            {"physics"});
   arguments.expectPositional(0, "");
   const std::string path = arguments.required("model");
   const std::string seedFrom = arguments.required("seed-from");
@@ -509,6 +515,8 @@ int generate(const std::vector<std::string>& args) {
   }
   std::cout << "Channels         " << report.frozen << " frozen, " << report.diverged
             << " diverged of " << report.channels.size() << "\n";
+  // The physics and gait reports of the motion as written (FK of the file itself).
+  motionlab::cli::reportGeneratedMotion(out, arguments.has("physics"), std::cout);
   return 0;
 }
 

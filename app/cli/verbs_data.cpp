@@ -1,4 +1,4 @@
-// motionlab-cli verbs for data: dataset info/export, convert, baseline, demo.
+// motionlab-cli verbs for data: dataset info/export, convert, baseline (demo: verbs_demo.cpp).
 #include <cstdio>
 #include <filesystem>
 #include <functional>
@@ -43,6 +43,17 @@ std::string joined(const std::vector<std::string>& items, const std::string& sep
 
 // ---- dataset info / export ---------------------------------------------------------------
 
+// Six significant digits (23.9998, 120, 0.5), and whole numbers in full above a million
+// instead of an exponent (10000000, not 1e+07).
+std::string frameRateText(double rate) {
+  std::ostringstream text;
+  if (rate >= 1e6)
+    text << std::fixed << std::setprecision(0) << rate;
+  else
+    text << std::setprecision(6) << rate;
+  return text.str();
+}
+
 const char* const kDatasetInfoUsage =
     "usage: motionlab-cli dataset info <file or built-in name> [--skeleton FILE.asf]\n"
     "\n"
@@ -60,8 +71,7 @@ int datasetInfo(const std::vector<std::string>& args) {
   std::cout << "Frames       " << dataset.totalFrames() << "\n";
   std::cout << "Dimensions   " << dataset.dimension() << "\n";
   std::cout << "Frame rate   "
-            << (dataset.frameRate > 0 ? std::to_string(dataset.frameRate).substr(0, 6) + " fps"
-                                      : "unknown")
+            << (dataset.frameRate > 0 ? frameRateText(dataset.frameRate) + " fps" : "unknown")
             << "\n";
   std::cout << "Skeleton     " << dataset.skeletonSummary() << "\n";
   if (dataset.sequences.empty()) return 0;
@@ -145,7 +155,7 @@ int datasetExport(const std::vector<std::string>& args) {
 
 const char* const kConvertUsage =
     "usage: motionlab-cli convert IN --out OUT [--skeleton FILE.asf] [--fps F] [--order ZXY] "
-    "[--force]\n"
+    "[--units asf|metres] [--force]\n"
     "\n"
     "Converts motion between Acclaim (.asf + .amc) and BVH, preserving every joint position.\n"
     "  IN.amc -> OUT.bvh   the skeleton is IN's .asf (found beside it, or --skeleton)\n"
@@ -155,10 +165,12 @@ const char* const kConvertUsage =
     "  --fps    frame rate written to a BVH made from an AMC (AMC stores none; default 120,\n"
     "           the CMU capture rate)\n"
     "  --order  BVH rotation channel order for converted joints (default ZXY)\n"
+    "  --units  lengths of a BVH made from an AMC: asf (as in the ASF, default) or metres\n"
+    "           (Acclaim / CMU convention: inches times the ASF's ':units length' factor)\n"
     "Outputs are written atomically: on any error no partial file is left behind.\n";
 
 int convert(const std::vector<std::string>& args) {
-  const Arguments arguments(args, {"out", "skeleton", "fps", "order"}, {"force"});
+  const Arguments arguments(args, {"out", "skeleton", "fps", "order", "units"}, {"force"});
   arguments.expectPositional(1, "input file");
   const std::string in = arguments.positional()[0];
   const std::string out = arguments.required("out");
@@ -177,23 +189,36 @@ int convert(const std::vector<std::string>& args) {
     throw UsageError("--order '" + order + "' is not a permutation of XYZ");
   }
 
+  const std::string units = arguments.choice("units", {"asf", "metres"}, "asf");
+  if (units != "asf" && (inType != ".amc" || outType != ".bvh"))
+    throw UsageError("--units applies to AMC -> BVH conversions");
   if (inType == ".amc") {
     const Dataset dataset = openDataset(in, arguments.value("skeleton", ""));
     const AsfSkeleton& skeleton = std::get<AsfSkeleton>(*dataset.skeleton);
     const Eigen::MatrixXd& frames = dataset.sequences.front().frames;
-    if (outType == ".amc") {
-      writeAmcFile(out, skeleton, frames);
-    } else {
-      BvhConversion converted = asfToBvh(skeleton, frames, order);
-      writeBvhFile(
-          out, BvhMotion{std::move(converted.skeleton), std::move(converted.frames), 1.0 / fps});
+    try {
+      if (outType == ".amc") {
+        writeAmcFile(out, skeleton, frames);
+      } else {
+        BvhConversion converted = asfToBvh(skeleton, frames, order);
+        if (units == "metres")
+          scaleBvhLengths(converted.skeleton, converted.frames, asfLengthToMetres(skeleton));
+        writeBvhFile(
+            out, BvhMotion{std::move(converted.skeleton), std::move(converted.frames), 1.0 / fps});
+      }
+    } catch (const std::invalid_argument& failure) {  // what the writers refuse, named by input
+      throw ParseError(in, 0, std::string("cannot convert: ") + failure.what());
     }
     std::cerr << "wrote " << frames.rows() << " frames to " << out << "\n";
     return 0;
   }
   BvhMotion motion = readBvh(in);
   if (outType == ".bvh") {
-    writeBvhFile(out, motion);
+    try {
+      writeBvhFile(out, motion);
+    } catch (const std::invalid_argument& failure) {
+      throw ParseError(in, 0, std::string("cannot convert: ") + failure.what());
+    }
     std::cerr << "wrote " << motion.frames.rows() << " frames to " << out << "\n";
     return 0;
   }
@@ -209,12 +234,10 @@ int convert(const std::vector<std::string>& args) {
   if (asfExisted && !arguments.has("force"))
     throw UsageError("'" + asfPath +
                      "' exists; the AMC needs its own skeleton there (use --force to replace it)");
-  writeAsfFile(asfPath, converted.skeleton);
   try {
-    writeAmcFile(out, converted.skeleton, converted.frames);
-  } catch (...) {
-    if (!asfExisted) fs::remove(asfPath, error);
-    throw;
+    writeAsfAmcFiles(asfPath, out, converted.skeleton, converted.frames);  // both or neither
+  } catch (const std::invalid_argument& failure) {
+    throw ParseError(in, 0, std::string("cannot convert: ") + failure.what());
   }
   std::cerr << "wrote " << converted.frames.rows() << " frames to " << out
             << " and the skeleton to " << asfPath << " (the BVH's " << std::setprecision(6)
@@ -222,7 +245,7 @@ int convert(const std::vector<std::string>& args) {
   return 0;
 }
 
-// ---- baseline and demo --------------------------------------------------------------------
+// ---- baseline -----------------------------------------------------------------------------
 
 // The survey's figures as it prints them (its precision, not ours).
 struct PublishedRow {
@@ -284,53 +307,6 @@ int baseline(const std::vector<std::string>& args) {
   return 0;
 }
 
-const char* const kDemoUsage =
-    "usage: motionlab-cli demo\n"
-    "\n"
-    "The headless tour on the bundled data: summarises the CMU-35 benchmark and runs the\n"
-    "nearest-neighbour reconstruction baselines, side by side with the published figures.\n";
-
-int demo(const std::vector<std::string>& args) {
-  const Arguments arguments(args, {}, {});
-  arguments.expectPositional(0, "");
-  const Cmu35Benchmark benchmark = loadCmu35();
-  const Dataset dataset = cmu35Dataset(benchmark);
-  const Cmu35Gplvm59Split rows = cmu35Gplvm59Split(benchmark.train, benchmark.test);
-  int walks = 0, jogs = 0;
-  for (const Sequence& sequence : dataset.sequences)
-    (std::find(sequence.labels.begin(), sequence.labels.end(), "walk") != sequence.labels.end()
-         ? walks
-         : jogs)++;
-  std::cout << "CMU subject 35: " << dataset.sequences.size() << " sequences (" << walks
-            << " walks, " << jogs << " jogs), " << dataset.totalFrames() << " frames at "
-            << dataset.frameRate << " fps, " << dataset.dimension() << " channels; skeleton "
-            << dataset.skeletonSummary() << "\n";
-  std::cout << "GP-LVM representation: train " << rows.train.values.rows() << " x "
-            << rows.train.values.cols() << " in " << rows.train.sequenceNames.size()
-            << " sequences, test " << rows.test.values.rows() << " x " << rows.test.values.cols()
-            << " (trial 35_29)\n\n";
-  std::cout << "Reconstruction of frames 63-124 of 35_29 (SC: Taylor scaled-space error, RA: RMS "
-               "degrees)\n";
-  std::cout << std::left << std::setw(12) << "method" << std::right << std::setw(9) << "L SC"
-            << std::setw(9) << "L RA" << std::setw(9) << "B SC" << std::setw(9) << "B RA"
-            << "   published (L SC, L RA, B SC, B RA)\n";
-  for (const std::string method : {"nn", "nn-scaled"}) {
-    std::cout << std::left << std::setw(12) << method << std::right << std::fixed;
-    for (const auto& columns : {legIndices(), bodyIndices()}) {
-      const auto result = nearestNeighbourReconstruction(
-          rows.train.values, rows.test.values, columns, benchmark.taylorScale, spaceOf(method));
-      std::cout << std::setprecision(3) << std::setw(9) << result.errors.taylorScaled
-                << std::setprecision(4) << std::setw(9) << result.errors.rmsAngleDegrees;
-    }
-    const PublishedRow& p = kPublished.at(method);
-    std::cout << std::setprecision(2) << "   " << p.legSc << ", " << p.legRa << ", " << p.bodySc
-              << ", " << p.bodyRa << "\n";
-  }
-  std::cout
-      << "\nThe GP and CRBM models that improve on these rows arrive with their own commands.\n";
-  return 0;
-}
-
 // ---- dispatch ---------------------------------------------------------------------------
 
 }  // namespace
@@ -344,5 +320,4 @@ const bool kDataVerbsRegistered = registerVerbs({
     {"convert", "ASF/AMC <-> BVH conversion preserving joint positions", kConvertUsage, convert},
     {"baseline", "nearest-neighbour reconstruction baselines on cmu35 (SC and RA)", kBaselineUsage,
      baseline},
-    {"demo", "headless tour of the bundled CMU-35 benchmark", kDemoUsage, demo},
 });

@@ -6,10 +6,15 @@ find_package(VTK 9.1 REQUIRED COMPONENTS ${MOTIONLAB_VTK_COMPONENTS})
 # app and the GUI tests compile them once.
 file(GLOB MOTIONLAB_REACTION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/reactions/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/reactions/*.h)
-add_library(motionlab_window STATIC main_window.cpp main_window.h ${MOTIONLAB_REACTION_SOURCES})
+add_library(motionlab_window STATIC main_window.cpp main_window_files.cpp main_window.h
+            ${MOTIONLAB_REACTION_SOURCES})
 set_target_properties(motionlab_window PROPERTIES AUTOMOC ON)
 target_link_libraries(motionlab_window PUBLIC motionlab_widgets Qt6::Concurrent PRIVATE motionlab_warnings)
 vtk_module_autoinit(TARGETS motionlab_window MODULES ${MOTIONLAB_VTK_LIBRARIES})
+# The user guide (Help > User guide), compiled into the window's library.
+qt_add_resources(motionlab_window "user_guide" PREFIX "/guide"
+  BASE ${PROJECT_SOURCE_DIR}/resources/guide
+  FILES ${PROJECT_SOURCE_DIR}/resources/guide/user_guide.html)
 
 add_executable(motionlab main.cpp)
 target_link_libraries(motionlab PRIVATE motionlab_window motionlab_warnings)

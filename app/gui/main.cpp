@@ -1,10 +1,13 @@
-// motionlab: the desktop application.
+// motionlab: the desktop application. `motionlab [options] [file]` opens the CMU-35 benchmark,
+// or the file given (a motion file, or a saved model together with CMU-35).
 #include <QApplication>
 #include <QCommandLineOption>
 #include <QCommandLineParser>
 #include <QElapsedTimer>
+#include <QFileInfo>
 #include <QImage>
 #include <QPainter>
+#include <QScreen>
 #include <QTimer>
 
 #include <algorithm>
@@ -171,10 +174,25 @@ int main(int argc, char* argv[]) {
                      "then the run asked for, whose plots then show the CD-1 run as the previous "
                      "run (screenshots)."),
       QStringLiteral("n"));
+  parser.addPositionalArgument(
+      QStringLiteral("file"),
+      QStringLiteral("A motion file (.bvh, .amc with its .asf beside it, .asf, .csv) to open "
+                     "instead of CMU-35, or a saved model (.model) to open with it."));
   parser.addOptions({screenshotOption, trainOption, iterationsOption, epochsOption, sequencesOption,
                      offsetsOption, timeKernelOption, afterOption, latencyOption, frameOption,
                      delayOption, compareOption});
   parser.process(app);
+  const QStringList files = parser.positionalArguments();
+  if (files.size() > 1) {
+    std::fprintf(stderr, "motionlab: one file at a time (got %lld)\n",
+                 static_cast<long long>(files.size()));
+    return 2;
+  }
+  const QString startFile = files.value(0);
+  if (!startFile.isEmpty() && !QFileInfo(startFile).isFile()) {
+    std::fprintf(stderr, "motionlab: cannot open '%s': no such file\n", qUtf8Printable(startFile));
+    return 2;
+  }
   const QString screenshot = parser.value(screenshotOption);
   const double latencySeconds = parser.value(latencyOption).toDouble();
   const int screenshotAfter = parser.value(afterOption).toInt();
@@ -233,7 +251,9 @@ int main(int argc, char* argv[]) {
   }
 
   motionlab::MainWindow window;
-  window.resize(1280, 800);
+  // 1280 x 800 where there is room, else the screen's free area (a laptop, 150% scaling).
+  const QRect screen = window.screen()->availableGeometry();
+  window.resize(std::min(1280, screen.width()), std::min(800, screen.height()));
   const bool scripted = !screenshot.isEmpty() || latencySeconds > 0;
   window.setInteractive(!scripted);
   motionlab::TrainingDashboard* dashboard = window.dashboard();
@@ -315,6 +335,6 @@ int main(int argc, char* argv[]) {
     });
   });
   window.show();
-  window.openDatasetInBackground(QStringLiteral("cmu35"));
+  window.openStartupFile(startFile);
   return QApplication::exec();
 }

@@ -1,6 +1,6 @@
-// The main window (main_window.h): builds the docks, wires their signals, opens files and
-// models off the GUI thread and keeps the views on one frame. Menu actions are reactions
-// (app/gui/reactions/).
+// The main window (main_window.h): builds the docks, wires their signals and keeps the views
+// on one frame; what opens and exports files is in main_window_files.cpp. Menu actions are
+// reactions (app/gui/reactions/).
 #include "app/gui/main_window.h"
 
 #include <QCloseEvent>
@@ -16,6 +16,7 @@
 #include <QDir>
 #include <QDockWidget>
 #include <QFile>
+#include <QFileDialog>
 #include <QFileInfo>
 #include <QFutureWatcher>
 #include <QHeaderView>
@@ -25,6 +26,7 @@
 #include <QSplitter>
 #include <QStatusBar>
 #include <QStringList>
+#include <QTimer>
 #include <QTreeWidget>
 #include <QVBoxLayout>
 #include <QtConcurrent/QtConcurrentRun>
@@ -37,12 +39,18 @@
 #include <utility>
 #include <variant>
 
+#include "app/gui/reactions/demo_tour.h"
 #include "app/gui/reactions/file_reactions.h"
 #include "app/gui/reactions/help_reactions.h"
+#include "app/gui/reactions/view_reactions.h"
 #include "core/gp/gp_latent_model.h"
 #include "core/motion/dataset.h"
+#include "core/motion/skeleton_conversion.h"
 #include "core/rbm/crbm.h"
+#include "io/asf_amc.h"
+#include "io/bvh.h"
 #include "io/crbm_file.h"
+#include "io/csv.h"
 #include "io/datasets.h"
 #include "io/gp_model_file.h"
 #include "widgets/background_priority.h"
@@ -61,134 +69,12 @@ namespace {
 constexpr int kDatasetRole = Qt::UserRole;
 constexpr int kSequenceRole = Qt::UserRole + 1;
 
-// What a background load hands back to the GUI thread: a data set or the reason there is none.
-struct LoadResult {
-  std::shared_ptr<const Dataset> dataset;
-  QString error;
-};
-
 // A model's version of the shown sequence, decoded to raw frames on the thread pool.
 struct OverlayResult {
   Eigen::MatrixXd frames;  // raw channels
   int start = 0;           // raw frame of row 0
   QString error;
 };
-
-// What a background model load hands back: a GP snapshot or a CRBM update (with the data of
-// the open data set it was trained on, when one matches), or the reason there is none.
-struct ModelLoadResult {
-  bool gp = false;
-  GpSnapshot snapshot;
-  CrbmEpochUpdate crbm;
-  int datasetIndex = -1;
-  QString description;
-  QString error;
-};
-
-bool sameRanges(const std::vector<RowRange>& a, const std::vector<RowRange>& b) {
-  return std::equal(
-      a.begin(), a.end(), b.begin(), b.end(),
-      [](const RowRange& x, const RowRange& y) { return x.start == y.start && x.end == y.end; });
-}
-
-// Data set indices to try for a loaded model: the preferred one (if any) first, then the rest.
-std::vector<int> searchOrder(int preferred, int count) {
-  std::vector<int> order;
-  if (preferred >= 0) order.push_back(preferred);
-  for (int d = 0; d < count; ++d)
-    if (d != preferred) order.push_back(d);
-  return order;
-}
-
-// The open data set (dashboard's first) whose training rows are exactly the model's: the
-// first N training sequences of it, N the model's sequence count. -1 when none is.
-int matchGpData(const GpLatentModel& model,
-                const std::vector<std::shared_ptr<const Dataset>>& datasets, int preferred,
-                TrainingData& matched) {
-  const Eigen::MatrixXd rows = model.trainingData();
-  for (int d : searchOrder(preferred, static_cast<int>(datasets.size()))) {
-    try {
-      TrainingData data = prepareTrainingData(*datasets[static_cast<std::size_t>(d)],
-                                              static_cast<int>(model.sequences().size()));
-      if (data.rows.rows() != rows.rows() || data.rows.cols() != rows.cols() ||
-          !sameRanges(data.ranges, model.sequences()))
-        continue;
-      const double scale = 1.0 + rows.cwiseAbs().maxCoeff();
-      if ((data.rows - rows).cwiseAbs().maxCoeff() > 1e-9 * scale) continue;
-      matched = std::move(data);
-      return d;
-    } catch (const std::exception&) {
-      continue;  // nothing to train on in that data set
-    }
-  }
-  return -1;
-}
-
-// The open data set (dashboard's first) in the CRBM's input representation.
-int matchCrbmData(const Crbm& crbm, const std::vector<std::shared_ptr<const Dataset>>& datasets,
-                  int preferred, TrainingData& matched) {
-  for (int d : searchOrder(preferred, static_cast<int>(datasets.size()))) {
-    try {
-      TrainingData data = prepareTrainingData(*datasets[static_cast<std::size_t>(d)]);
-      if (data.rows.cols() != crbm.inputDimension()) continue;
-      matched = std::move(data);
-      return d;
-    } catch (const std::exception&) {
-      continue;
-    }
-  }
-  return -1;
-}
-
-ModelLoadResult loadModel(const std::string& path,
-                          const std::vector<std::shared_ptr<const Dataset>>& datasets,
-                          int preferred) {
-  ModelLoadResult result;
-  std::ifstream in(path);
-  std::string magic;
-  in >> magic;
-  in.close();
-  if (magic == "motionlab-crbm") {
-    auto crbm = std::make_shared<const Crbm>(loadCrbmFile(path));
-    TrainingData data;
-    result.datasetIndex = matchCrbmData(*crbm, datasets, preferred, data);
-    if (result.datasetIndex >= 0) result.crbm.data = std::make_shared<const TrainingData>(data);
-    result.crbm.epoch = result.crbm.totalEpochs = crbm->trainedEpochs;
-    result.crbm.reconstructionError = std::numeric_limits<double>::quiet_NaN();
-    result.crbm.trainFreeEnergy = result.crbm.heldOutFreeEnergy = result.crbm.reconstructionError;
-    result.crbm.model = crbm;
-    return result;
-  }
-  std::string description;
-  auto model = std::make_shared<const GpLatentModel>(loadGpModelFile(path, &description));
-  result.gp = true;
-  result.description = QString::fromStdString(description);
-  TrainingData data;
-  result.datasetIndex = matchGpData(*model, datasets, preferred, data);
-  if (result.datasetIndex < 0) {
-    // Not trained on an open data set: the model's own rows, with no skeleton to show them on.
-    data = TrainingData();
-    data.rows = model->trainingData();
-    data.ranges = model->sequences();
-    data.times = model->times();
-    for (std::size_t q = 0; q < data.ranges.size(); ++q) {
-      data.names.push_back("sequence " + std::to_string(q + 1));
-      data.labels.emplace_back();
-      data.datasetSequence.push_back(-1);
-    }
-  }
-  GpSnapshot& s = result.snapshot;
-  s.iteration = model->trainedIterations();
-  s.totalIterations = model->options().iterations;
-  s.final = true;
-  s.means = model->latentMeans();
-  s.variances = model->latentVariances();
-  s.ardWeights = model->ardWeights();
-  s.noisePrecision = model->noisePrecision();
-  s.model = model;
-  s.data = std::make_shared<const TrainingData>(std::move(data));
-  return result;
-}
 
 // The bones of one raw frame, whatever the skeleton kind (none: no bones).
 BoneSegments segmentsOf(const Dataset& data, const Eigen::VectorXd& frame) {
@@ -222,13 +108,22 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   setCentralWidget(centre);
   connect(playback_, &PlaybackControls::frameChanged, this, &MainWindow::showFrame);
   connect(playback_, &PlaybackControls::overlayChoiceChanged, this, &MainWindow::recomputeOverlay);
+  connect(playback_, &PlaybackControls::playingChanged, this, &MainWindow::showPlaybackStatus);
+  connect(playback_, &PlaybackControls::resetViewRequested, this, &MainWindow::resetViews);
 
   tree_ = new QTreeWidget;
   tree_->setColumnCount(3);
   tree_->setHeaderLabels({tr("Name"), tr("Frames"), tr("Labels")});
   tree_->setRootIsDecorated(true);
   tree_->setUniformRowHeights(true);
-  tree_->header()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  // Fixed starting widths, not "resize to contents": a long label would widen the dock and
+  // the window. Narrow columns elide; each item's tool tip holds its full text.
+  tree_->header()->setSectionResizeMode(QHeaderView::Interactive);
+  tree_->header()->setStretchLastSection(true);
+  tree_->setColumnWidth(
+      0, tree_->fontMetrics().horizontalAdvance(QStringLiteral("cmu35 (35_01)")) + 30);
+  tree_->setColumnWidth(1, tree_->fontMetrics().horizontalAdvance(QStringLiteral("Frames0")) + 8);
+  tree_->setTextElideMode(Qt::ElideRight);
   connect(tree_, &QTreeWidget::currentItemChanged, this,
           [this](QTreeWidgetItem* current, QTreeWidgetItem*) { onCurrentItemChanged(current); });
 
@@ -250,26 +145,47 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   trainingDock_->setObjectName("trainingDock");
   trainingDock_->setWidget(dashboard_);
   addDockWidget(Qt::RightDockWidgetArea, trainingDock_);
-  connect(dashboard_, &TrainingDashboard::trainingStarted, this, [this] {
+  connect(dashboard_, &TrainingDashboard::trainingStarted, this, [this](ModelFamily family) {
     trainedDataset_ = dashboardDataset_;
-    statusBar()->showMessage(tr("Training…"));
+    // For a while only: the dock shows the run's state (paused, step, cancelled) from here on.
+    statusBar()->showMessage(
+        tr("Training %1: its progress is in the Training dock").arg(modelFamilyName(family)), 5000);
+    modelPath_.clear();  // the next model is a new one
+    modelUnsaved_ = false;
+    updateTitle();
   });
   connect(dashboard_, &TrainingDashboard::gpSnapshot, this, &MainWindow::onGpSnapshot);
   connect(dashboard_, &TrainingDashboard::modelSaved, this,
           [this](const QString& path, const QString& error) {
-            if (error.isEmpty())
+            if (error.isEmpty()) {
               statusBar()->showMessage(tr("Saved the model to %1").arg(path));
-            else
+              modelPath_ = path;
+              modelUnsaved_ = false;
+              recent_->remember(path, {});
+            } else {
+              pendingClose_ = PendingClose::None;  // the window stays open with the work
               reportError(tr("Could not save the model"), error);
+            }
+            updateTitle();
+            emit modelSaveFinished(error.isEmpty());
+            if (error.isEmpty()) finishPendingClose();
           });
   connect(dashboard_, &TrainingDashboard::crbmEpoch, this, &MainWindow::onCrbmEpoch);
-  connect(dashboard_, &TrainingDashboard::trainingFinished, this,
-          [this](bool cancelled, const QString& error) {
-            latentPanel_->flushPendingSnapshot();  // the run's last model, without waiting
-            statusBar()->showMessage(!error.isEmpty() ? tr("Training failed: %1").arg(error)
-                                     : cancelled      ? tr("Training cancelled")
-                                                      : tr("Training finished"));
-          });
+  connect(
+      dashboard_, &TrainingDashboard::trainingFinished, this,
+      [this](bool cancelled, const QString& error) {
+        latentPanel_->flushPendingSnapshot();  // the run's last model, without waiting
+        const QString what =
+            isGpFamily(dashboard_->savableFamily()) ? tr("iterations") : tr("epochs");
+        statusBar()->showMessage(
+            !error.isEmpty() ? tr("Training failed: %1").arg(error)
+            : cancelled
+                ? tr("Training cancelled after %1 %2").arg(dashboard_->lastIteration()).arg(what)
+                : tr("Training finished after %1 %2").arg(dashboard_->lastIteration()).arg(what));
+        modelUnsaved_ = dashboard_->hasSavableModel();
+        updateTitle();
+        finishPendingClose();
+      });
 
   latentPanel_ = new LatentPanel;
   latentDock_ = new QDockWidget(tr("Latent space"), this);
@@ -289,9 +205,112 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   restoreGeometry(settings.value(QStringLiteral("window/geometry")).toByteArray());
   restoreState(settings.value(QStringLiteral("window/state")).toByteArray());
   statusBar()->showMessage(tr("Ready"));
+  updateTitle();
+}
+
+bool MainWindow::hasUnsavedModel() const { return modelUnsaved_ && dashboard_->hasSavableModel(); }
+
+void MainWindow::updateTitle() {
+  QString what;
+  if (dashboardDataset_ >= 0)
+    what = QString::fromStdString(datasets_[static_cast<std::size_t>(dashboardDataset_)]->name);
+  QString model;
+  if (!modelPath_.isEmpty())
+    model = QFileInfo(modelPath_).fileName();
+  else if (dashboard_->hasSavableModel() || dashboard_->isRunning())
+    model = tr("unsaved %1").arg(modelFamilyName(dashboard_->savableFamily()));
+  else if (!openedModel_.isEmpty())
+    model = QFileInfo(openedModel_).fileName();
+  if (!model.isEmpty()) what = what.isEmpty() ? model : model + QStringLiteral(" – ") + what;
+  // [*] is where Qt shows the unsaved mark.
+  setWindowTitle(what.isEmpty() ? tr("MotionLab[*]") : what + tr("[*] – MotionLab"));
+  setWindowModified(hasUnsavedModel() || dashboard_->isRunning());
+}
+
+QString MainWindow::askModelSavePath() {
+  const QString suggestion =
+      !modelPath_.isEmpty()
+          ? modelPath_
+          : (isGpFamily(dashboard_->savableFamily())
+                 ? modelFamilyName(dashboard_->savableFamily()).toLower().remove(QLatin1Char(' '))
+                 : QStringLiteral("crbm")) +
+                QStringLiteral(".model");
+  if (savePathPrompt_) return savePathPrompt_(suggestion);
+  return QFileDialog::getSaveFileName(this, tr("Save model"), suggestion,
+                                      tr("MotionLab model (*.model);;All files (*)"));
+}
+
+bool MainWindow::saveModelTo(const QString& path) {
+  if (path.isEmpty() || !dashboard_->saveModel(path)) return false;
+  statusBar()->showMessage(tr("Saving the model to %1…").arg(path));
+  return true;
+}
+
+void MainWindow::resetViews() {
+  view_->resetCamera();
+  view_->requestRender();
+  latentPanel_->view()->resetCamera();
+  latentPanel_->view()->requestRender();
+  statusBar()->showMessage(tr("Views reset"), 2000);
+}
+
+void MainWindow::finishPendingClose() {
+  if (pendingClose_ == PendingClose::None) return;
+  if (pendingClose_ == PendingClose::AfterTraining) {
+    if (dashboard_->isRunning()) return;
+    if (!pendingSavePath_.isEmpty()) {  // Save was chosen: the model so far, then close
+      const QString path = pendingSavePath_;
+      pendingSavePath_.clear();
+      pendingClose_ = PendingClose::AfterSave;
+      if (!saveModelTo(path)) pendingClose_ = PendingClose::None;
+      return;
+    }
+  }
+  pendingClose_ = PendingClose::None;
+  closeConfirmed_ = true;
+  QTimer::singleShot(0, this, &QWidget::close);
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
+  const bool running = dashboard_->isRunning();
+  if (!closeConfirmed_ && (running || hasUnsavedModel())) {
+    event->ignore();
+    if (pendingClose_ != PendingClose::None) return;  // already on its way out
+    const QString question =
+        running ? tr("A model is training. Stop it and save the model so far before closing?")
+                : tr("The trained %1 model is not saved. Save it before closing?")
+                      .arg(modelFamilyName(dashboard_->savableFamily()));
+    UnsavedAnswer answer = UnsavedAnswer::Discard;
+    if (unsavedPrompt_) {
+      answer = unsavedPrompt_(question);
+    } else if (interactive_) {
+      const auto button = QMessageBox::question(
+          this, tr("Unsaved model"), question,
+          QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
+      answer = button == QMessageBox::Save      ? UnsavedAnswer::Save
+               : button == QMessageBox::Discard ? UnsavedAnswer::Discard
+                                                : UnsavedAnswer::Cancel;
+    }
+    if (answer == UnsavedAnswer::Cancel) return;
+    QString path;
+    if (answer == UnsavedAnswer::Save) {
+      path = askModelSavePath();
+      if (path.isEmpty()) return;  // the dialog was cancelled: stay open
+    }
+    if (running) {
+      pendingClose_ = PendingClose::AfterTraining;
+      pendingSavePath_ = path;
+      statusBar()->showMessage(tr("Stopping the training before closing…"));
+      dashboard_->cancel();  // finishPendingClose() goes on when it has ended
+      return;
+    }
+    if (!path.isEmpty()) {
+      pendingClose_ = PendingClose::AfterSave;
+      if (!saveModelTo(path)) pendingClose_ = PendingClose::None;
+      return;
+    }
+  }
+  closeConfirmed_ = false;  // a window shown again asks again
   QSettings settings;
   settings.setValue(QStringLiteral("window/geometry"), saveGeometry());
   settings.setValue(QStringLiteral("window/state"), saveState());
@@ -325,6 +344,19 @@ void MainWindow::createMenus() {
   new OpenBenchmarkReaction(file->addAction(tr("Open CMU-35 &benchmark")), *this);
   recent_ = new RecentFilesReaction(file->addMenu(tr("Open &recent")), *this);
   file->addSeparator();
+  QAction* exportMotion = file->addAction(tr("&Export Motion…"));
+  exportMotion->setObjectName("exportMotionAction");
+  exportMotion->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_E));
+  new ExportMotionReaction(exportMotion, *this);
+  QAction* save = file->addAction(tr("&Save Model"));
+  save->setObjectName("saveModelAction");
+  save->setShortcut(QKeySequence::Save);
+  new SaveModelReaction(save, *this, SaveModelReaction::Mode::Save);
+  QAction* saveAs = file->addAction(tr("Save Model &As…"));
+  saveAs->setObjectName("saveModelAsAction");
+  saveAs->setShortcut(QKeySequence::SaveAs);
+  new SaveModelReaction(saveAs, *this, SaveModelReaction::Mode::SaveAs);
+  file->addSeparator();
   QAction* quit = file->addAction(tr("&Quit"));
   quit->setShortcut(QKeySequence::Quit);
   new QuitReaction(quit, *this);
@@ -333,120 +365,42 @@ void MainWindow::createMenus() {
   viewMenu->addAction(datasetsDock_->toggleViewAction());
   viewMenu->addAction(trainingDock_->toggleViewAction());
   viewMenu->addAction(latentDock_->toggleViewAction());
+  viewMenu->addSeparator();
+  QAction* reset = viewMenu->addAction(tr("&Reset view"));
+  reset->setObjectName("resetViewAction");
+  reset->setShortcut(Qt::Key_R);
+  new ResetViewReaction(reset, *this);
+
+  // Window-wide keys: they work wherever the focus is, except in text fields (a line edit
+  // or a spin box takes Space, the arrows, Home and End for itself).
+  QMenu* playback = menuBar()->addMenu(tr("&Playback"));
+  const struct {
+    PlaybackReaction::Kind kind;
+    const char* text;
+    Qt::Key key;
+    const char* name;
+  } keys[] = {
+      {PlaybackReaction::Kind::PlayPause, "&Play / pause", Qt::Key_Space, "playAction"},
+      {PlaybackReaction::Kind::Back, "Step &back", Qt::Key_Left, "stepBackAction"},
+      {PlaybackReaction::Kind::Forward, "Step &forward", Qt::Key_Right, "stepForwardAction"},
+      {PlaybackReaction::Kind::First, "F&irst frame", Qt::Key_Home, "firstFrameAction"},
+      {PlaybackReaction::Kind::Last, "&Last frame", Qt::Key_End, "lastFrameAction"}};
+  for (const auto& key : keys) {
+    QAction* action = playback->addAction(tr(key.text));
+    action->setObjectName(key.name);
+    action->setShortcut(key.key);
+    new PlaybackReaction(action, *playback_, key.kind);
+  }
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));
+  QAction* guide = help->addAction(tr("&User guide"));
+  guide->setObjectName("userGuideAction");
+  guide->setShortcut(QKeySequence::HelpContents);
+  new UserGuideReaction(guide, *this);
+  QAction* tour = help->addAction(tr("&Demo tour"));
+  tour->setObjectName("demoTourAction");
+  new DemoTourReaction(tour, *this);
   new AboutReaction(help->addAction(tr("&About MotionLab")), *this);
-}
-
-void MainWindow::openDatasetInBackground(const QString& nameOrPath, const QString& skeletonPath) {
-  statusBar()->showMessage(tr("Opening %1…").arg(nameOrPath));
-  const std::string source = nameOrPath.toStdString();
-  const std::string skeleton = skeletonPath.toStdString();
-  // Parsing 33 motion files takes long enough to freeze the window: do it on the pool.
-  auto* watcher = new QFutureWatcher<LoadResult>(this);
-  const QString skeletonForRecent = skeletonPath;
-  connect(watcher, &QFutureWatcher<LoadResult>::finished, this,
-          [this, watcher, nameOrPath, skeletonForRecent] {
-            const LoadResult result = watcher->result();
-            watcher->deleteLater();
-            if (result.dataset) {
-              if (nameOrPath != QStringLiteral("cmu35"))
-                recent_->remember(nameOrPath, skeletonForRecent);
-              addDataset(result.dataset);
-              emit datasetLoadFinished(true);
-            } else {
-              statusBar()->showMessage(tr("Could not open %1").arg(nameOrPath));
-              reportError(tr("Could not open %1").arg(nameOrPath), result.error);
-              emit datasetLoadFinished(false);
-            }
-          });
-  watcher->setFuture(QtConcurrent::run([source, skeleton]() -> LoadResult {
-    try {
-      return {std::make_shared<const Dataset>(openDataset(source, skeleton)), {}};
-    } catch (const std::exception& error) {
-      return {nullptr, QString::fromUtf8(error.what())};
-    } catch (...) {
-      return {nullptr, QStringLiteral("unknown error")};
-    }
-  }));
-}
-
-bool MainWindow::isModelFile(const QString& path) {
-  QFile file(path);
-  if (!file.open(QIODevice::ReadOnly)) return false;
-  const QByteArray head = file.read(32);
-  return head.startsWith("motionlab-gp-model") || head.startsWith("motionlab-crbm");
-}
-
-void MainWindow::openFileInBackground(const QString& path, const QString& skeletonPath) {
-  if (skeletonPath.isEmpty() && isModelFile(path))
-    openModelInBackground(path);
-  else
-    openDatasetInBackground(path, skeletonPath);
-}
-
-void MainWindow::openModelInBackground(const QString& path) {
-  statusBar()->showMessage(tr("Opening the model %1…").arg(path));
-  const std::string file = path.toStdString();
-  const std::vector<std::shared_ptr<const Dataset>> datasets = datasets_;  // immutable data
-  const int preferred = dashboardDataset_;
-  auto* watcher = new QFutureWatcher<ModelLoadResult>(this);
-  connect(watcher, &QFutureWatcher<ModelLoadResult>::finished, this, [this, watcher, path] {
-    const ModelLoadResult result = watcher->result();
-    watcher->deleteLater();
-    if (!result.error.isEmpty()) {
-      statusBar()->showMessage(tr("Could not open %1").arg(path));
-      reportError(tr("Could not open %1").arg(path), result.error);
-      emit modelLoadFinished(false);
-      return;
-    }
-    recent_->remember(path, {});
-    const QString name = QFileInfo(path).fileName();
-    if (result.gp) {
-      gp_ = result.snapshot;
-      gpDataset_ = result.datasetIndex;
-      latentPanel_->showSnapshot(gp_);
-      statusBar()->showMessage(
-          result.datasetIndex >= 0
-              ? tr("Opened %1: %2 latent points, trained on %3")
-                    .arg(name)
-                    .arg(gp_.means.rows())
-                    .arg(QString::fromStdString(
-                        datasets_[static_cast<std::size_t>(result.datasetIndex)]->name))
-              : tr("Opened %1: %2 latent points (its training data are not open: no overlay)")
-                    .arg(name)
-                    .arg(gp_.means.rows()));
-    } else {
-      crbm_ = result.crbm;
-      crbmDataset_ = result.datasetIndex;
-      statusBar()->showMessage(
-          result.datasetIndex >= 0
-              ? tr("Opened %1: CRBM of order %2, %3 hidden units; generation is offered as an "
-                   "overlay")
-                    .arg(name)
-                    .arg(crbm_.model->order)
-                    .arg(crbm_.model->hiddenCount())
-              : tr("Opened %1: open a data set of %2 channels to generate from it")
-                    .arg(name)
-                    .arg(crbm_.model->inputDimension()));
-    }
-    updateOverlayChoices();
-    recomputeOverlay();
-    emit modelLoadFinished(true);
-  });
-  watcher->setFuture(QtConcurrent::run([file, datasets, preferred]() -> ModelLoadResult {
-    try {
-      return loadModel(file, datasets, preferred);
-    } catch (const std::exception& error) {
-      ModelLoadResult failed;
-      failed.error = QString::fromUtf8(error.what());
-      return failed;
-    } catch (...) {
-      ModelLoadResult failed;
-      failed.error = QStringLiteral("unknown error");
-      return failed;
-    }
-  }));
 }
 
 void MainWindow::addDataset(std::shared_ptr<const Dataset> dataset) {
@@ -458,7 +412,9 @@ void MainWindow::addDataset(std::shared_ptr<const Dataset> dataset) {
   top->setText(0, QString::fromStdString(data.name));
   top->setText(1, QString::number(data.totalFrames()));
   top->setText(2, QString::fromStdString(data.skeletonSummary()));
-  top->setToolTip(0, QString::fromStdString(data.description));
+  top->setToolTip(0, QString::fromStdString(data.name + (data.description.empty() ? "" : "\n") +
+                                            data.description));
+  top->setToolTip(2, QString::fromStdString(data.skeletonSummary()));
   top->setData(0, kDatasetRole, datasetIndex);
   top->setData(0, kSequenceRole, -1);
   for (std::size_t s = 0; s < data.sequences.size(); ++s) {
@@ -470,6 +426,8 @@ void MainWindow::addDataset(std::shared_ptr<const Dataset> dataset) {
     item->setText(1, QString::number(sequence.frames.rows()));
     item->setTextAlignment(1, Qt::AlignRight | Qt::AlignVCenter);
     item->setText(2, labels.join(QStringLiteral(", ")));
+    item->setToolTip(0, item->text(0));  // the full text where a narrow column elides it
+    item->setToolTip(2, item->text(2));
     item->setData(0, kDatasetRole, datasetIndex);
     item->setData(0, kSequenceRole, static_cast<int>(s));
   }
@@ -481,8 +439,22 @@ void MainWindow::addDataset(std::shared_ptr<const Dataset> dataset) {
                                .arg(QString::fromStdString(data.skeletonSummary())));
   dashboardDataset_ = datasetIndex;
   dashboard_->setDataset(datasets_.back());
+  updateTitle();
   tree_->setCurrentItem(top->childCount() > 0 ? top->child(0) : top);
   if (top->childCount() == 0) showRestPose(data);  // an .asf alone: its skeleton, unposed
+}
+
+int MainWindow::datasetIndexNamed(const QString& name) const {
+  for (std::size_t d = 0; d < datasets_.size(); ++d)
+    if (QString::fromStdString(datasets_[d]->name) == name) return static_cast<int>(d);
+  return -1;
+}
+
+void MainWindow::showDataset(int datasetIndex) {
+  QTreeWidgetItem* top = tree_->topLevelItem(datasetIndex);
+  if (!top) return;
+  tree_->setCurrentItem(top->childCount() > 0 ? top->child(0) : top);
+  tree_->scrollToItem(top);
 }
 
 void MainWindow::showRestPose(const Dataset& data) {
@@ -500,6 +472,14 @@ void MainWindow::showRestPose(const Dataset& data) {
 
 void MainWindow::onCurrentItemChanged(QTreeWidgetItem* current) {
   if (!current) return;
+  // The data set picked in the browser is the one the next run trains on.
+  const int dataset = current->data(0, kDatasetRole).toInt();
+  if (dataset != dashboardDataset_ && dataset >= 0 &&
+      dataset < static_cast<int>(datasets_.size()) && !dashboard_->isRunning()) {
+    dashboardDataset_ = dataset;
+    dashboard_->setDataset(datasets_[static_cast<std::size_t>(dataset)]);
+    updateTitle();
+  }
   const int sequence = current->data(0, kSequenceRole).toInt();
   if (sequence < 0) return;  // a data set row: keep showing what is shown
   showSequence(current->data(0, kDatasetRole).toInt(), sequence);
@@ -514,7 +494,8 @@ void MainWindow::showSequence(int datasetIndex, int sequenceIndex) {
   overlayFrames_.resize(0, 0);
   QStringList channels;
   for (const std::string& channel : data.channelNames) channels << QString::fromStdString(channel);
-  channelPlot_->setSequence(QString::fromStdString(sequence.name), sequence.frames, channels);
+  channelPlot_->setSequence(QString::fromStdString(sequence.name), sequence.frames, channels,
+                            data.frameRate);
   playback_->setSequence(static_cast<int>(sequence.frames.rows()), data.frameRate);
   recomputeOverlay();
   showFrame(0);
@@ -547,7 +528,11 @@ void MainWindow::showFrame(int frame) {
     view_->setPose(segments, overlay, !reframe_);
     reframe_ = false;
     if (!playback_->isPlaying())
-      statusBar()->showMessage(tr("%1: frame %2 of %3").arg(name).arg(frame + 1).arg(frames));
+      statusBar()->showMessage(tr("%1: frame %2 of %3 (%4 s)")
+                                   .arg(name)
+                                   .arg(frame + 1)
+                                   .arg(frames)
+                                   .arg(frame / std::max(1e-9, data.frameRate), 0, 'f', 2));
   } catch (const std::exception& error) {
     view_->setSegments({});
     reportError(tr("Cannot show %1").arg(name), QString::fromUtf8(error.what()));
@@ -689,6 +674,21 @@ void MainWindow::recomputeOverlay() {
         }
         return result;
       }));
+}
+
+// The status bar while playing says so (the frame number would go stale at once).
+void MainWindow::showPlaybackStatus() {
+  if (currentDataset_ < 0) return;
+  if (!playback_->isPlaying()) {
+    showFrame(playback_->currentFrame());
+    return;
+  }
+  const Dataset& data = *datasets_.at(static_cast<std::size_t>(currentDataset_));
+  const Sequence& sequence = data.sequences.at(static_cast<std::size_t>(currentSequence_));
+  statusBar()->showMessage(tr("Playing %1 at %2 fps × %3 (frames are dropped to keep time)")
+                               .arg(QString::fromStdString(sequence.name))
+                               .arg(data.frameRate, 0, 'g', 4)
+                               .arg(playback_->speed(), 0, 'g', 3));
 }
 
 void MainWindow::reportError(const QString& title, const QString& message) {

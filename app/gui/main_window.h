@@ -3,6 +3,7 @@
 // middle, training on the right, the latent space below.
 #include <Eigen/Core>
 #include <QMainWindow>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -41,6 +42,12 @@ class MainWindow : public QMainWindow {
   // with a model file's header, else a data set.
   void openFileInBackground(const QString& path, const QString& skeletonPath = {});
   static bool isModelFile(const QString& path);
+  // What the application opens when it starts: CMU-35 (path empty), a data file instead of
+  // it, or CMU-35 and then the model file (so that the model finds the data it was trained
+  // on). datasetLoadFinished tells when the data set is there, modelLoadFinished the model.
+  void openStartupFile(const QString& path);
+  // Why a file named *.model is not one MotionLab can open (empty when it is a model file).
+  static QString notAModelReason(const QString& path);
   // Off for scripted runs: errors go to stderr instead of modal message boxes.
   void setInteractive(bool interactive) { interactive_ = interactive; }
   // The latest error shown (or, when not interactive, printed): "title: message".
@@ -58,6 +65,40 @@ class MainWindow : public QMainWindow {
   QStringList recentFiles() const;
   static constexpr int kMaxRecentFiles = 8;
 
+  // Unsaved work. The dashboard's latest model (finished or cancelled) is unsaved until it is
+  // written; the window's title then carries the [*] mark. Closing with unsaved work or
+  // during training asks first: Save (training is cancelled, the model so far written, then
+  // the window closes), Discard (training is cancelled cleanly, then the window closes) or
+  // Cancel (nothing happens). Interactive: a message box; scripted: Discard, unless a prompt
+  // is set (tests answer it).
+  enum class UnsavedAnswer { Save, Discard, Cancel };
+  using UnsavedPrompt = std::function<UnsavedAnswer(const QString& question)>;
+  void setUnsavedPrompt(UnsavedPrompt prompt) { unsavedPrompt_ = std::move(prompt); }
+  // The file name Save Model As... (and Save on close) write to; empty: cancelled. The
+  // default shows a file dialog.
+  using SavePathPrompt = std::function<QString(const QString& suggestion)>;
+  void setSavePathPrompt(SavePathPrompt prompt) { savePathPrompt_ = std::move(prompt); }
+  bool hasUnsavedModel() const;
+  // Where the dashboard's model was last saved (empty: not saved yet).
+  QString modelPath() const { return modelPath_; }
+  QString askModelSavePath();
+  // Writes the dashboard's model (atomically, off the GUI thread); false when there is
+  // nothing to save. modelSaveFinished tells when it is done.
+  bool saveModelTo(const QString& path);
+  // Frames the skeleton and the latent space again (View > Reset view, R, the button).
+  void resetViews();
+  // File > Export Motion: the overlay shown on the skeleton (a reconstruction or a
+  // generation) or else the shown sequence, as BVH, AMC (with its ASF beside it) or CSV by
+  // the file's extension. Throws std::exception with the reason when it cannot.
+  void exportMotion(const QString& path) const;
+  // What Export Motion would write: "the CRBM generation of 35_01", "35_01" ("" for nothing).
+  QString exportableMotion() const;
+  // The open data set of that name, or -1 (Open CMU-35 benchmark then shows it again).
+  int datasetIndexNamed(const QString& name) const;
+  // The data set the dashboard trains on next: the one picked in the browser.
+  int trainingDatasetIndex() const { return dashboardDataset_; }
+  void showDataset(int datasetIndex);
+
  protected:
   // The dock layout and window geometry are saved here and restored by the constructor.
   void closeEvent(QCloseEvent* event) override;
@@ -68,6 +109,7 @@ class MainWindow : public QMainWindow {
  signals:
   void datasetLoadFinished(bool succeeded);
   void modelLoadFinished(bool succeeded);
+  void modelSaveFinished(bool succeeded);
 
  private:
   // The menus: each action's work is done by its reaction (app/gui/reactions/).
@@ -88,6 +130,10 @@ class MainWindow : public QMainWindow {
   int trainingSequenceOf(const TrainingData* data, int modelDataset, int datasetIndex,
                          int sequenceIndex) const;
   void reportError(const QString& title, const QString& message);
+  void updateTitle();
+  // A close that waited for training to end or a save to finish goes on.
+  void finishPendingClose();
+  void showPlaybackStatus();
 
   SkeletonView* view_ = nullptr;
   PlaybackControls* playback_ = nullptr;
@@ -115,6 +161,16 @@ class MainWindow : public QMainWindow {
   std::vector<std::shared_ptr<const Dataset>> datasets_;
   bool interactive_ = true;
   QString lastError_;
+  UnsavedPrompt unsavedPrompt_;
+  SavePathPrompt savePathPrompt_;
+  QString modelPath_;    // where the dashboard's model was saved
+  QString openedModel_;  // the model file opened last (File > Open)
+  bool modelUnsaved_ = false;
+  // A close asked for while training ran or a save was under way: what to do when it ends.
+  enum class PendingClose { None, AfterTraining, AfterSave };
+  PendingClose pendingClose_ = PendingClose::None;
+  QString pendingSavePath_;  // Save chosen while training: written once training has ended
+  bool closeConfirmed_ = false;
 };
 
 }  // namespace motionlab

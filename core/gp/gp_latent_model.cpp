@@ -17,6 +17,7 @@
 #include "core/gp/gp_latent_model_internal.h"
 #include "core/gp/psi_statistics.h"
 #include "core/gp/vardtc.h"
+#include "core/gp/vardtc_gram.h"
 #include "core/motion/rotation.h"  // kPi
 #include "core/numerics/linalg.h"
 #include "core/numerics/optimizer.h"
@@ -177,6 +178,9 @@ GpLatentModel::GpLatentModel(const Eigen::MatrixXd& Y, std::vector<RowRange> seq
   original_ = Y;
   bias_ = Y.colwise().mean();
   Y_ = Y.rowwise() - bias_;
+  // Wide data (raw-pixel video): the bound then costs nothing per column.
+  if (!options.sequenceOffsets && Y_.cols() > Y_.rows())
+    gram_ = std::make_shared<const DataGram>(dataGram(Y_));
   const int q = options.latentDim;
   const double dataVariance = std::max(columnVarianceMean(Y_), 1e-12);
   beta_ = options.signalToNoise / dataVariance;
@@ -277,6 +281,7 @@ GpLatentModel::GpLatentModel(const GpLatentModel& other)
       offsetVariance_(other.offsetVariance_),
       offsetScale_(other.offsetScale_),
       beta_(other.beta_),
+      gram_(other.gram_),
       fixedMask_(other.fixedMask_),
       trainedIterations_(other.trainedIterations_) {}
 
@@ -406,7 +411,10 @@ double GpLatentModel::bound(const Eigen::VectorXd& x, Eigen::VectorXd* gradient)
   K.diagonal().array() += jitter;
   Eigen::MatrixXd lessOffsets;
   const Eigen::MatrixXd& Y = dataLessOffsets(u.offsets, lessOffsets);
-  const VarDtcGradients g = varDtcBound(psi.psi0, psi.psi1, psi.psi2, K, Y, u.beta);
+  const VarDtcGradients g =
+      gram_ && u.offsets.size() == 0
+          ? varDtcBoundFromGram(psi.psi0, psi.psi1, psi.psi2, K, *gram_, u.beta)
+          : varDtcBound(psi.psi0, psi.psi1, psi.psi2, K, Y, u.beta);
 
   double kl = 0.0;
   switch (options_.kind) {

@@ -20,6 +20,8 @@
 
 namespace motionlab {
 
+struct DataGram;  // vardtc_gram.h
+
 enum class LatentModelKind { Gplvm, BayesianGplvm, Vgpds };
 std::string latentModelName(LatentModelKind kind);  // "gplvm", "bgplvm", "vgpds"
 LatentModelKind parseLatentModelKind(const std::string& name);
@@ -153,6 +155,9 @@ class GpLatentModel {
   int latentDim() const { return options_.latentDim; }
   int outputDim() const { return static_cast<int>(Y_.cols()); }
   int rows() const { return static_cast<int>(Y_.rows()); }
+  // True when the bound reads the data only through Y Y^T (vardtc_gram.h): chosen when there
+  // are more columns than rows (video) and no sequence offsets.
+  bool usesDataGram() const { return gram_ != nullptr; }
   Eigen::MatrixXd latentMeans() const;
   Eigen::MatrixXd latentVariances() const;
   const Eigen::MatrixXd& inducingInputs() const { return Z_; }
@@ -247,6 +252,7 @@ class GpLatentModel {
   Eigen::RowVectorXd offsetVariance_;  // their prior variance v (sequenceOffsets)
   Eigen::MatrixXd offsetScale_;        // S x D: the flat parameters hold offsets_ / this
   double beta_ = 1.0;
+  std::shared_ptr<const DataGram> gram_;  // Y_ Y_^T when usesDataGram()
   std::vector<bool> fixedMask_;  // parameters held fixed in the current phase
   int trainedIterations_ = 0;    // optimiser iterations run so far (all calls to fit)
 };

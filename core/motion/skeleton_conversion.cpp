@@ -1,5 +1,7 @@
 #include "core/motion/skeleton_conversion.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -51,6 +53,57 @@ std::vector<int> asfDepthFirst(const AsfSkeleton& skeleton) {
         "asfToBvh: " + std::to_string(skeleton.bones.size() - order.size()) +
         " bones are not connected to the root");
   return order;
+}
+
+// An ASF name is one token that cannot start a comment or a section: white space becomes
+// '_', a leading '#' or ':' gets a '_' before it. BVH names may hold spaces (Blender joins
+// the tokens of "JOINT left thigh").
+std::string asfName(const std::string& bvhName) {
+  std::string name = bvhName.empty() ? std::string("joint") : bvhName;
+  for (char& c : name)
+    if (std::isspace(static_cast<unsigned char>(c))) c = '_';
+  if (name.front() == '#' || name.front() == ':') name.insert(name.begin(), '_');
+  return name;
+}
+
+// Position channels below the root that hold one value over the whole clip (MakeHuman's and
+// Truebones' exports) are an OFFSET written as channels: they become the OFFSET (a position
+// channel replaces the OFFSET, an axis without one is 0) and the channels go. Ones that move
+// cannot be expressed in ASF/AMC and are refused.
+void foldConstantPositionChannels(BvhSkeleton& skeleton, Eigen::MatrixXd& frames) {
+  const std::vector<int> offsets = skeleton.channelOffsets();
+  std::vector<Eigen::Index> keptColumns;
+  for (size_t j = 0; j < skeleton.joints.size(); ++j) {
+    BvhJoint& joint = skeleton.joints[j];
+    const bool hasPosition = std::any_of(joint.channels.begin(), joint.channels.end(), isPosition);
+    std::vector<BvhChannel> kept;
+    Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+    for (size_t c = 0; c < joint.channels.size(); ++c) {
+      const Eigen::Index column = offsets[j] + static_cast<Eigen::Index>(c);
+      const BvhChannel channel = joint.channels[c];
+      if (j == 0 || !isPosition(channel)) {
+        kept.push_back(channel);
+        keptColumns.push_back(column);
+        continue;
+      }
+      const double first =
+          frames.rows() > 0 ? frames(0, column) : joint.offset[channelAxis(channel)];
+      const double spread =
+          frames.rows() > 0 ? frames.col(column).maxCoeff() - frames.col(column).minCoeff() : 0.0;
+      if (spread > 1e-12 * std::max(1.0, std::abs(first)))
+        throw std::invalid_argument("bvhToAsf: joint '" + joint.name + "' has " +
+                                    bvhChannelName(channel) +
+                                    " values that change over the clip; ASF/AMC can only "
+                                    "translate the root");
+      offset[channelAxis(channel)] = first;
+    }
+    if (j > 0 && hasPosition) joint.offset = offset;
+    joint.channels = std::move(kept);
+  }
+  Eigen::MatrixXd folded(frames.rows(), static_cast<Eigen::Index>(keptColumns.size()));
+  for (size_t k = 0; k < keptColumns.size(); ++k)
+    folded.col(static_cast<Eigen::Index>(k)) = frames.col(keptColumns[k]);
+  frames = std::move(folded);
 }
 
 bool hasTranslation(const AsfBone& bone) {
@@ -189,14 +242,37 @@ BvhConversion asfToBvh(const AsfSkeleton& skeleton, const Eigen::MatrixXd& amcFr
   return result;
 }
 
-AsfConversion bvhToAsf(const BvhSkeleton& skeleton, const Eigen::MatrixXd& bvhFrames) {
-  const auto& joints = skeleton.joints;
-  if (joints.empty() || joints[0].parent != -1)
+void scaleBvhLengths(BvhSkeleton& skeleton, Eigen::MatrixXd& frames, double factor) {
+  if (!(factor > 0.0) || !std::isfinite(factor))
+    throw std::invalid_argument("scaleBvhLengths: the factor must be a positive number");
+  if (frames.cols() != skeleton.channelCount())
+    throw std::invalid_argument("scaleBvhLengths: frames do not match the skeleton");
+  const std::vector<int> offsets = skeleton.channelOffsets();
+  for (size_t j = 0; j < skeleton.joints.size(); ++j) {
+    BvhJoint& joint = skeleton.joints[j];
+    joint.offset *= factor;
+    for (size_t c = 0; c < joint.channels.size(); ++c)
+      if (isPosition(joint.channels[c])) frames.col(offsets[j] + static_cast<int>(c)) *= factor;
+  }
+}
+
+double asfLengthToMetres(const AsfSkeleton& skeleton) {
+  if (!(skeleton.lengthUnit > 0.0))
+    throw std::invalid_argument("asfLengthToMetres: the skeleton's length unit is not positive");
+  return 0.0254 / skeleton.lengthUnit;
+}
+
+AsfConversion bvhToAsf(const BvhSkeleton& bvhSkeleton, const Eigen::MatrixXd& originalFrames) {
+  if (bvhSkeleton.joints.empty() || bvhSkeleton.joints[0].parent != -1)
     throw std::invalid_argument("bvhToAsf: joints[0] must be the root");
-  if (bvhFrames.cols() != skeleton.channelCount())
-    throw std::invalid_argument("bvhToAsf: frames have " + std::to_string(bvhFrames.cols()) +
+  if (originalFrames.cols() != bvhSkeleton.channelCount())
+    throw std::invalid_argument("bvhToAsf: frames have " + std::to_string(originalFrames.cols()) +
                                 " columns, the skeleton has " +
-                                std::to_string(skeleton.channelCount()) + " channels");
+                                std::to_string(bvhSkeleton.channelCount()) + " channels");
+  BvhSkeleton skeleton = bvhSkeleton;
+  Eigen::MatrixXd bvhFrames = originalFrames;
+  foldConstantPositionChannels(skeleton, bvhFrames);
+  const auto& joints = skeleton.joints;
   // Per joint: its rotation axes in listing order, and the matching ASF axis order (applied
   // order = listing reversed, a missing axis appended; its angle is always 0).
   std::vector<std::vector<int>> rotationAxes(joints.size());
@@ -208,13 +284,7 @@ AsfConversion bvhToAsf(const BvhSkeleton& skeleton, const Eigen::MatrixXd& bvhFr
                                   "' does not come after its parent");
     bool seen[3] = {false, false, false};
     for (BvhChannel channel : joint.channels) {
-      if (isPosition(channel)) {
-        if (j > 0)
-          throw std::invalid_argument(
-              "bvhToAsf: joint '" + joint.name +
-              "' has position channels; ASF/AMC can only translate the root");
-        continue;
-      }
+      if (isPosition(channel)) continue;  // the root's only, after folding
       const int axis = channelAxis(channel);
       if (seen[axis])
         throw std::invalid_argument("bvhToAsf: joint '" + joint.name +
@@ -230,16 +300,29 @@ AsfConversion bvhToAsf(const BvhSkeleton& skeleton, const Eigen::MatrixXd& bvhFr
 
   AsfConversion result;
   AsfSkeleton& asf = result.skeleton;
-  asf.name = joints[0].name;
+  asf.name = asfName(joints[0].name);
   asf.version = "1.10";
   asf.documentation = "Converted from BVH by MotionLab";
+  // The specification composes the rotation dofs in the order the `order` (root) and `dof`
+  // (bones) lines list them, first listed applied first: the reverse of a BVH CHANNELS line,
+  // whose first rotation is outermost. `axis` stays the orientation preset of the bone's
+  // local frame (0 0 0 here), written in the same order so that readers agree either way.
+  // copies: (AMC column, BVH column), the root's translations first.
+  std::vector<std::pair<int, int>> copies;
   asf.rootOrder.clear();
   bool rootHasPosition = false;
-  for (BvhChannel channel : joints[0].channels) {
-    const int axis = channelAxis(channel);
-    rootHasPosition = rootHasPosition || isPosition(channel);
-    asf.rootOrder.push_back(isPosition(channel) ? static_cast<Dof>(axis)
-                                                : static_cast<Dof>(3 + axis));
+  for (size_t c = 0; c < joints[0].channels.size(); ++c) {
+    const BvhChannel channel = joints[0].channels[c];
+    if (!isPosition(channel)) continue;
+    rootHasPosition = true;
+    copies.emplace_back(static_cast<int>(asf.rootOrder.size()), static_cast<int>(c));
+    asf.rootOrder.push_back(static_cast<Dof>(channelAxis(channel)));
+  }
+  for (size_t c = joints[0].channels.size(); c-- > 0;) {
+    const BvhChannel channel = joints[0].channels[c];
+    if (isPosition(channel)) continue;
+    copies.emplace_back(static_cast<int>(asf.rootOrder.size()), static_cast<int>(c));
+    asf.rootOrder.push_back(static_cast<Dof>(3 + channelAxis(channel)));
   }
   asf.rootAxisOrder = appliedOrder[0];
   // BVH position channels replace the OFFSET (axes without a channel become 0).
@@ -258,18 +341,24 @@ AsfConversion bvhToAsf(const BvhSkeleton& skeleton, const Eigen::MatrixXd& bvhFr
     bone.id = static_cast<int>(j);
     // One child: the bone is the parent joint's; several: named by segment ("Spine_Neck",
     // "Spine_End" for an End Site).
-    const std::string base = parent.children.size() == 1 ? parent.name
-                             : joint.endSite             ? parent.name + "_End"
-                                                         : parent.name + "_" + joint.name;
+    const std::string base = parent.children.size() == 1 ? asfName(parent.name)
+                             : joint.endSite             ? asfName(parent.name) + "_End"
+                                             : asfName(parent.name) + "_" + asfName(joint.name);
     bone.name = uniqueName(base, used);
+    const std::string segment = parent.children.size() == 1 ? parent.name
+                                : joint.endSite             ? parent.name + " End Site"
+                                                            : parent.name + " -> " + joint.name;
+    if (asfName(parent.name) != parent.name ||
+        (!joint.endSite && asfName(joint.name) != joint.name))
+      asf.documentation += "\nbone " + bone.name + " is BVH '" + segment + "'";
     bone.length = joint.offset.norm();
     bone.direction =
         bone.length > 0.0 ? Eigen::Vector3d(joint.offset / bone.length) : Eigen::Vector3d::UnitZ();
     if (p > 0) {
       // Rotates with the parent joint: C = I, M = the parent's channels in their order.
       bone.axisOrder = appliedOrder[p];
-      for (int axis : rotationAxes[p]) {
-        bone.dofs.push_back(static_cast<Dof>(3 + axis));
+      for (auto axis = rotationAxes[p].rbegin(); axis != rotationAxes[p].rend(); ++axis) {
+        bone.dofs.push_back(static_cast<Dof>(3 + *axis));
         bone.limits.emplace_back(-kInfinity, kInfinity);
       }
       bone.parent = boneOfJoint[p];
@@ -284,14 +373,12 @@ AsfConversion bvhToAsf(const BvhSkeleton& skeleton, const Eigen::MatrixXd& bvhFr
 
   const std::vector<int> offsets = skeleton.channelOffsets();
   result.frames.resize(bvhFrames.rows(), asf.channelCount());
-  // Root channels copy one to one (same order); a bone copies its parent joint's rotations.
-  std::vector<std::pair<int, int>> copies;  // (AMC column, BVH column)
-  for (int c = 0; c < static_cast<int>(joints[0].channels.size()); ++c) copies.emplace_back(c, c);
+  // A bone copies its parent joint's rotations, last listed first (see the root above).
   int column = static_cast<int>(asf.rootOrder.size());
   for (size_t j = 1; j < joints.size(); ++j) {
     const size_t p = static_cast<size_t>(joints[j].parent);
     if (p == 0) continue;
-    for (size_t c = 0; c < joints[p].channels.size(); ++c)
+    for (size_t c = joints[p].channels.size(); c-- > 0;)
       copies.emplace_back(column++, offsets[p] + static_cast<int>(c));
   }
   for (const auto& [to, from] : copies) result.frames.col(to) = bvhFrames.col(from);

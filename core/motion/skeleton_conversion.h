@@ -19,14 +19,25 @@ struct BvhConversion {
 BvhConversion asfToBvh(const AsfSkeleton& skeleton, const Eigen::MatrixXd& amcFrames,
                        const std::string& order = "ZXY");
 
+// Scales every length of a BVH motion (OFFSETs and position channels) by `factor`, e.g.
+// asfLengthToMetres(skeleton) to turn a CMU character into one 1.7 units tall.
+void scaleBvhLengths(BvhSkeleton& skeleton, Eigen::MatrixXd& frames, double factor);
+// Metres per ASF length unit under the Acclaim / CMU convention: lengths are inches times
+// the ":units length" factor (0.45 in CMU's files), so one unit is 0.0254 / factor metres.
+double asfLengthToMetres(const AsfSkeleton& skeleton);
+
 struct AsfConversion {
   AsfSkeleton skeleton;
   Eigen::MatrixXd frames;  // AMC channels per frame
 };
 
 // One ASF bone per BVH parent-child segment; the segment rotates with its parent joint's
-// rotation. Throws std::invalid_argument if a non-root joint has position channels (ASF/AMC
-// cannot express them).
+// rotation. The rotation dofs are listed in the order they apply (the specification's
+// reading of `order` and `dof`, the reverse of the BVH CHANNELS line), with zero axis angles.
+// Joint names an ASF cannot hold (white space, a leading '#' or ':') are mapped ('_') and the
+// mapping is listed in the ASF's documentation. Position channels below the root that are
+// constant over the clip are folded into the OFFSET; ones that move throw
+// std::invalid_argument (ASF/AMC can only translate the root).
 AsfConversion bvhToAsf(const BvhSkeleton& skeleton, const Eigen::MatrixXd& bvhFrames);
 
 }  // namespace motionlab

@@ -130,6 +130,11 @@ OptimiserResult minimise(const Objective& f, Eigen::VectorXd& x, const Optimiser
   }
   Eigen::VectorXd best = x;
   double bestValue = std::numeric_limits<double>::infinity();
+  // Improving evaluations after the first: the steps taken when a cancel or a failed line
+  // search cuts a run short (the optimiser then returns no count of its own), so the count
+  // agrees with the improvements the front ends plot.
+  int improvements = -1;
+  auto stepsTaken = [&] { return std::max(0, improvements); };
   // `candidate`: a point the optimiser may move to (SCG's curvature probes are not: they are
   // never returned, nor reported as an improvement, so one improvement is one step).
   auto evaluateAt = [&](const Eigen::VectorXd& point, Eigen::VectorXd& gradient, bool candidate) {
@@ -142,6 +147,7 @@ OptimiserResult minimise(const Objective& f, Eigen::VectorXd& x, const Optimiser
     if (improved) {
       bestValue = value;
       best = point;
+      ++improvements;
     }
     if (onEvaluation) onEvaluation(result.evaluations, value);
     if (observer)
@@ -165,9 +171,11 @@ OptimiserResult minimise(const Objective& f, Eigen::VectorXd& x, const Optimiser
       result.iterations = scaledConjugateGradient(wrapped, probe, point, options.maxIterations,
                                                   options.relativeTolerance, result.stopReason);
     } catch (const Cancelled&) {
+      result.iterations = stepsTaken();
       result.cancelled = true;
       result.stopReason = "cancelled";
     } catch (const std::exception& error) {
+      result.iterations = stepsTaken();
       result.stopReason = std::string("ended (") + error.what() + ")";
     }
     x = best;
@@ -190,10 +198,12 @@ OptimiserResult minimise(const Objective& f, Eigen::VectorXd& x, const Optimiser
     result.iterations = solver.minimize(wrapped, x, value);
     result.stopReason = result.iterations >= options.maxIterations ? "iterations" : "converged";
   } catch (const Cancelled&) {
+    result.iterations = stepsTaken();
     result.cancelled = true;
     result.stopReason = "cancelled";
   } catch (const std::exception& error) {
     // LBFGSpp throws when the line search cannot make progress: near a (numerical) optimum.
+    result.iterations = stepsTaken();
     result.stopReason = std::string("line search ended (") + error.what() + ")";
   }
   x = best;

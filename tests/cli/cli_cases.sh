@@ -59,7 +59,19 @@ case "$case" in
     run 2 baseline cmu36 --missing leg --method nn
     ;;
   demo)
-    run 0 demo; contains "$out" "33 sequences"; contains "$out" "^nn +13\.498"; contains "$out" "train 2613 x 59"
+    # The tour without its VGPDS row (seconds, not a minute): NN's figures exactly, the short
+    # CRBM's in a band beside them, and a generated walk that reads back as 120 frames.
+    run 0 demo --skip-gp --frames 120 --out "$work/demo"
+    contains "$out" "33 sequences"; contains "$out" "train 2613 x 59"
+    contains "$out" "^nn +13\.498 +4\.444 +20\.856 +2\.622 .* 13\.5, 4\.44, 20\.8, 2\.62$"
+    contains "$out" "^nn-scaled +14\.010 +4\.112 +30\.888 +3\.198 "
+    crbm="$(grep -E '^crbm ' <<<"$out")" || fail "no crbm row in: $out"
+    read -r _ lsc lra bsc bra _ <<<"$crbm"
+    below "$lsc" 16 "CRBM leg SC"; below 8 "$lsc" "CRBM leg SC"; below "$bsc" 20.8 "CRBM body SC (NN's 20.856)"
+    below "$lra" 6 "CRBM leg RA"; below "$bra" 4 "CRBM body RA"
+    contains "$out" "generated_walk.bvh"; contains "$out" "motionlab-cli reproduce cmu35"
+    run 0 dataset info "$work/demo/generated_walk.bvh"; contains "$out" "^Frames +120$"
+    run 2 demo --frames 3; contains "$err" "--frames 3 must be an integer in \[10, 100000\]"
     ;;
   convert)
     run 0 convert "$cmu/35_01.amc" --out "$work/walk.bvh"
@@ -86,6 +98,7 @@ case "$case" in
       case "$base" in
         amc_*) run 1 convert "$file" --skeleton "$data/asf/tiny.asf" --out "$work/out.bvh" ;;
         asf_*) run 1 dataset info "$file" ;;
+        gpmodel_* | crbm_*) run 1 reconstruct --model "$file" --data cmu35 --missing leg --out "$work/out.bvh" ;;
         *) run 1 dataset info "$file" ;;
       esac
       contains "$err" "$base"
@@ -93,6 +106,45 @@ case "$case" in
       [ ! -e "$work/out.bvh" ] || fail "$base: partial output left behind"
     done
     run 1 dataset info "$work/missing.bvh"; contains "$err" "missing.bvh: no such file"
+    ;;
+  reliability)
+    # Bad data in the benchmark (1e308 in a channel): exit 1 naming file, line and column, for
+    # every model verb, instead of a usage error (exit 2) or a silently dropped channel.
+    mkdir "$work/data"; cp -r "$cmu" "$work/data/cmu35"
+    awk -F, -v OFS=, 'NR == 3 { $3 = "1e308" } { print }' "$cmu/cmu35WalkJog_train_raw62.csv" \
+      >"$work/data/cmu35/cmu35WalkJog_train_raw62.csv"
+    for verb in "train --model gplvm --data cmu35 --iters 1 --out $work/m.model" \
+                "train --model crbm --data cmu35 --epochs 1 --out $work/m.crbm" \
+                "baseline cmu35 --missing leg --method nn"; do
+      # shellcheck disable=SC2086
+      MOTIONLAB_DATA_DIR="$work/data" run 1 $verb
+      contains "$err" "cmu35WalkJog_train_raw62.csv:3: column 'root.TY' holds 1e\+308"
+    done
+    [ ! -e "$work/m.model" ] && [ ! -e "$work/m.crbm" ] || fail "a model was written from bad data"
+    # Inputs that are not files, and an empty output name.
+    mkdir "$work/folder.bvh"; mkfifo "$work/pipe.bvh"
+    run 1 dataset info "$work/folder.bvh"; contains "$err" "folder.bvh: is a directory"
+    run 1 dataset info "$work/pipe.bvh"; contains "$err" "pipe.bvh: is not a regular file"
+    run 1 dataset export cmu35 --out ""; contains "$err" "empty output file name"
+    # /dev/null is written, not replaced (as root the old code renamed a file over it).
+    run 0 dataset export cmu35 --split test --out /dev/null; [ -c /dev/null ] || fail "/dev/null replaced"
+    # Writers refuse up front what the readers would refuse.
+    printf 'HIERARCHY\nROOT a\n{\n OFFSET 0 0 0\n CHANNELS 1 Xrotation\n}\nMOTION\nFrames: 0\nFrame Time: 0.1\n' >"$work/empty.bvh"
+    run 1 convert "$work/empty.bvh" --out "$work/empty.amc"; contains "$err" "empty.bvh: cannot convert: AMC writer: no frames"
+    [ ! -e "$work/empty.amc" ] && [ ! -e "$work/empty.asf" ] || fail "a refused conversion left files"
+    # --units metres: the CMU skeleton's lengths are inches x 0.45, so every OFFSET scales by
+    # 0.0254 / 0.45.
+    run 0 convert "$cmu/35_01.amc" --out "$work/units.bvh"
+    run 0 convert "$cmu/35_01.amc" --units metres --out "$work/metres.bvh"
+    paste <(grep OFFSET "$work/units.bvh") <(grep OFFSET "$work/metres.bvh") | awk '
+      { for (k = 2; k <= 4; ++k) { a = $k; b = $(k + 4); if (a * a > 1e-6 && (b / a - 0.0254 / 0.45) ^ 2 > 1e-18) bad = 1 } }
+      END { exit bad }' || fail "--units metres does not scale the offsets by 0.0254 / 0.45"
+    run 2 convert "$work/units.bvh" --units metres --out "$work/x.amc"; contains "$err" "AMC -> BVH"
+    # dataset info prints the frame rate in full.
+    sed 's/^Frame Time: .*/Frame Time: 0.0416670/' "$data/bvh/three_joints.bvh" >"$work/film.bvh"
+    run 0 dataset info "$work/film.bvh"; contains "$out" "^Frame rate +23\.9998 fps$"
+    sed 's/^Frame Time: .*/Frame Time: 0.0000001/' "$data/bvh/three_joints.bvh" >"$work/fast.bvh"
+    run 0 dataset info "$work/fast.bvh"; contains "$out" "^Frame rate +10000000 fps$"
     ;;
   *) fail "unknown case" ;;
 esac

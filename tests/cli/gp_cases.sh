@@ -14,7 +14,7 @@ case "$case" in
     [ "$(wc -l <"$work/trace.csv")" -ge 7 ] || fail "trace: one row per evaluation"
     # The bound rises: the last traced value is above the first.
     awk -F, 'NR==2{first=$2} END{exit !($2 > first)}' "$work/trace.csv" || fail "the traced bound did not rise"; contains "$out" "^saved +"; [ -s "$work/v.model" ] || fail "no model file"
-    head -1 "$work/v.model" | grep -q "^motionlab-gp-model 3$" || fail "model header"
+    head -1 "$work/v.model" | grep -q "^motionlab-gp-model 4$" || fail "model header"
     grep -q "^optimiser lbfgs$" "$work/v.model" || fail "the model file does not name its optimiser"
     # The toolboxes' scaled conjugate gradient: recorded, and it raises the bound too.
     run 0 train --model vgpds --data cmu35 --latent 4 --inducing 20 --iters 6 --optimiser scg --out "$work/s.model" --trace "$work/strace.csv"

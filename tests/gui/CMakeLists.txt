@@ -21,6 +21,11 @@ target_link_libraries(test_app_smoke PRIVATE motionlab_window)
 motionlab_gui_test(test_main_window_state test_main_window_state.cpp)
 target_link_libraries(test_main_window_state PRIVATE motionlab_window)
 target_compile_definitions(test_main_window_state PRIVATE MOTIONLAB_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+motionlab_gui_test(test_window_fits_screen test_window_fits_screen.cpp)
+target_link_libraries(test_window_fits_screen PRIVATE motionlab_window)
+motionlab_gui_test(test_window_behaviour test_window_behaviour.cpp)
+target_link_libraries(test_window_behaviour PRIVATE motionlab_window)
+target_compile_definitions(test_window_behaviour PRIVATE MOTIONLAB_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 
 # No GL in the dashboard or the channel plot: the offscreen platform, no X server needed.
 foreach(name training_dashboard channel_plot)
@@ -37,6 +42,19 @@ if(XVFB_RUN)
     set_tests_properties(gui.${name} PROPERTIES
       ENVIRONMENT "QT_QPA_PLATFORM=xcb" LABELS gui TIMEOUT 120)
   endforeach()
+  add_test(NAME gui.window_behaviour
+    COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:test_window_behaviour>)
+  set_tests_properties(gui.window_behaviour PROPERTIES
+    ENVIRONMENT "QT_QPA_PLATFORM=xcb" LABELS gui TIMEOUT 120)
+  # A laptop screen, and one at 150% scaling (910 x 512 logical pixels).
+  add_test(NAME gui.fits_1280x720
+    COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x720x24" $<TARGET_FILE:test_window_fits_screen>)
+  add_test(NAME gui.fits_1366x768_scale_1.5
+    COMMAND ${XVFB_RUN} -a -s "-screen 0 1366x768x24" $<TARGET_FILE:test_window_fits_screen>)
+  set_tests_properties(gui.fits_1280x720 PROPERTIES
+    ENVIRONMENT "QT_QPA_PLATFORM=xcb" LABELS gui TIMEOUT 120)
+  set_tests_properties(gui.fits_1366x768_scale_1.5 PROPERTIES
+    ENVIRONMENT "QT_QPA_PLATFORM=xcb;QT_SCALE_FACTOR=1.5" LABELS gui TIMEOUT 120)
 else()
   message(STATUS "xvfb-run not found: the GL tests (gui.vtk_view, gui.latent_view, gui.app_smoke) are not registered")
 endif()

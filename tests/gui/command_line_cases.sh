@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The desktop application's own command line: options that cannot work together are refused
-# with exit code 2 and a message naming the option, before any window opens.
+# The desktop application's own command line: options that cannot work together, and a file
+# to open that is not there, are refused with exit code 2 and a message naming the option or
+# the file, before any window opens.
 set -u
 app="$1"
 work="$(mktemp -d)"
@@ -19,4 +20,8 @@ refused "--time-kernel needs --train vgpds" --train gplvm --time-kernel matern32
 refused "--time-kernel needs --train vgpds" --time-kernel rbf
 refused "--sequence-offsets needs --train" --train crbm --sequence-offsets
 refused "--compare-cd needs --train crbm" --train vgpds --compare-cd 5
+# A file to open at start-up must exist, and there is one at a time.
+refused "cannot open '$work/missing.bvh': no such file" "$work/missing.bvh"
+touch "$work/a.bvh" "$work/b.bvh"
+refused "one file at a time" "$work/a.bvh" "$work/b.bvh"
 echo "command line: all refusals as expected"

@@ -8,6 +8,7 @@
 #include <QFile>
 #include <QImage>
 #include <QPushButton>
+#include <QRegularExpression>
 #include <QSignalSpy>
 #include <QSpinBox>
 #include <QTemporaryDir>
@@ -129,6 +130,10 @@ class TestTrainingDashboard : public QObject {
   void gpTrainsWithPerSequenceOffsetsFromTheForm();
   void gpTrainsWithTheOptimiserChosenOnTheForm();
   void vgpdsTrainsWithTheTimeKernelChosenOnTheForm();
+  void everyScheduledAisEpochIsPlotted();
+  void axesResetWithTheModel();
+  void everyFormControlExplainsItself();
+  void figuresExportAtScaleAndAsPdf();
 };
 
 void TestTrainingDashboard::defaultsPerModel() {
@@ -621,6 +626,100 @@ void TestTrainingDashboard::savesTheTrainedModels() {
   QVERIFY(dashboard.saveModel(dir.filePath("no/such/folder/crbm.model")));
   QVERIFY(saved.wait(10000));
   QVERIFY(!saved.first().at(1).toString().isEmpty());
+}
+
+// Every AIS epoch the schedule names gets its point (none skipped while an estimate runs),
+// and so does the last epoch.
+void TestTrainingDashboard::everyScheduledAisEpochIsPlotted() {
+  TrainingDashboard dashboard;
+  dashboard.setDataset(syntheticDataset());
+  TrainingSettings s = tinyCrbm(7, true);
+  s.aisEveryEpochs = 2;
+  s.aisChains = 8;
+  s.aisTransitions = 400;  // slower than an epoch: estimates queue up behind each other
+  dashboard.setSettings(s);
+  QSignalSpy finished(&dashboard, &TrainingDashboard::trainingFinished);
+  dashboard.start();
+  QVERIFY(finished.wait(15000));
+  QTRY_VERIFY_WITH_TIMEOUT(!dashboard.isAisRunning(), 30000);
+  QCPGraph* mean = graphNamed(dashboard.findChild<QCustomPlot*>("detailPlot"), "AIS mean");
+  QVERIFY(mean);
+  QList<double> epochs;
+  for (auto it = mean->data()->constBegin(); it != mean->data()->constEnd(); ++it)
+    epochs << it->key;
+  QCOMPARE(epochs, (QList<double>{2, 4, 6, 7}));
+  QCOMPARE(dashboard.lastIteration(), 7);
+}
+
+// The "last N" view fits the objective's axes to the last epochs only; the axes of one model
+// family do not stay when the form switches to the other (a -5e6 bound axis on a CRBM plot).
+void TestTrainingDashboard::axesResetWithTheModel() {
+  TrainingDashboard dashboard;
+  dashboard.setDataset(syntheticDataset());
+  auto* objective = dashboard.findChild<QCustomPlot*>("objectivePlot");
+  dashboard.setSettings(tinyCrbm(60, false));
+  QSignalSpy finished(&dashboard, &TrainingDashboard::trainingFinished);
+  dashboard.start();
+  QVERIFY(finished.wait(20000));
+  const int last = dashboard.lastIteration();
+  QCOMPARE(last, 60);
+  QCOMPARE(objective->xAxis->range().upper, 60.0);
+  QVERIFY(objective->xAxis->range().lower < 2.0);
+  dashboard.setRecentOnly(true);
+  QCOMPARE(objective->xAxis->range().lower, static_cast<double>(last - TrainingDashboard::kRecentSpan));
+  QCPGraph* error = graphNamed(objective, "reconstruction error");
+  bool found = false;
+  const QCPRange recent = error->getValueRange(
+      found, QCP::sdBoth, QCPRange(last - TrainingDashboard::kRecentSpan, last));
+  QVERIFY(found);
+  // The value axis hugs the recent values (the first epochs' larger errors are off it).
+  QVERIFY(objective->yAxis->range().upper <= recent.upper + 0.1 * recent.size() + 1e-9);
+  QVERIFY(objective->yAxis->range().lower >= recent.lower - 0.1 * recent.size() - 1e-9);
+  dashboard.setRecentOnly(false);
+  QVERIFY(objective->xAxis->range().lower < 2.0);
+
+  dashboard.setSettings(tinyGp(5));  // the form switches to a GP: its plots start afresh
+  QCOMPARE(objective->yAxis->range().lower, 0.0);
+  QCOMPARE(objective->yAxis->range().upper, 1.0);
+  QCOMPARE(objective->xAxis->range().upper, 1.0);
+}
+
+// One sentence with a range in every training-form control's tool tip.
+void TestTrainingDashboard::everyFormControlExplainsItself() {
+  TrainingDashboard dashboard;
+  int controls = 0;
+  for (QWidget* widget : dashboard.findChildren<QWidget*>()) {
+    const bool control = qobject_cast<QAbstractSpinBox*>(widget) ||
+                         qobject_cast<QComboBox*>(widget) || qobject_cast<QAbstractButton*>(widget);
+    if (!control || widget->objectName().startsWith(QStringLiteral("qt_"))) continue;
+    if (qobject_cast<QAbstractSpinBox*>(widget->parentWidget())) continue;  // a spin box's parts
+    QVERIFY2(widget->toolTip().size() > 20,
+             qPrintable(widget->objectName() + QStringLiteral(" has no tool tip")));
+    if (qobject_cast<QSpinBox*>(widget) || qobject_cast<QDoubleSpinBox*>(widget))
+      QVERIFY2(widget->toolTip().contains(QRegularExpression(QStringLiteral("\\d.*\\d"))),
+               qPrintable(widget->objectName() + QStringLiteral(": no range in its tool tip")));
+    ++controls;
+  }
+  QVERIFY(controls >= 20);
+}
+
+// Figures for print: a PNG at 2x the plots' pixels, and a PDF.
+void TestTrainingDashboard::figuresExportAtScaleAndAsPdf() {
+  TrainingDashboard dashboard;
+  dashboard.resize(420, 700);
+  dashboard.show();
+  QTemporaryDir dir;
+  const QString png = dir.filePath("plots.png"), pdf = dir.filePath("plots.pdf");
+  QVERIFY(dashboard.exportFigure(png, 2.0));
+  QVERIFY(dashboard.exportFigure(pdf));
+  auto* area = dashboard.findChild<QCustomPlot*>("objectivePlot")->parentWidget();
+  const QImage image(png);
+  QCOMPARE(image.width(), 2 * area->width());
+  QCOMPARE(image.height(), 2 * area->height());
+  QFile file(pdf);
+  QVERIFY(file.open(QIODevice::ReadOnly));
+  QVERIFY(file.read(5) == "%PDF-");
+  QVERIFY(file.size() > 2000);
 }
 
 int main(int argc, char* argv[]) {

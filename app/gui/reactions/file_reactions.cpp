@@ -6,9 +6,14 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QMenu>
+#include <QMessageBox>
+#include <QStatusBar>
+
 #include <QSettings>
+#include <exception>
 
 #include "app/gui/main_window.h"
+#include "widgets/training_dashboard.h"
 
 namespace motionlab {
 
@@ -22,29 +27,31 @@ void OpenFileReaction::onTriggered() {
   if (path.isEmpty()) return;
   const QFileInfo info(path);
   lastDirectory_ = info.absolutePath();
-  if (MainWindow::isModelFile(path)) {
-    window_.openModelInBackground(path);
+  if (info.suffix().compare("amc", Qt::CaseInsensitive) != 0) {
+    window_.openFileInBackground(path);  // a model, a data set, or a message saying why not
     return;
   }
-  QString skeletonPath;
-  if (info.suffix().compare("amc", Qt::CaseInsensitive) == 0) {
-    // AMC holds only joint angles: the bones come from an ASF file.
-    // CMU names them 35_01.amc and 35.asf: offer the subject's skeleton when it is there.
-    const QString subject = info.completeBaseName().section(QLatin1Char('_'), 0, 0);
-    const QString guess = info.dir().filePath(subject + QStringLiteral(".asf"));
-    skeletonPath = QFileDialog::getOpenFileName(
-        &window_, tr("Skeleton for %1").arg(info.fileName()),
-        QFileInfo::exists(guess) ? guess : lastDirectory_, tr("Acclaim skeleton (*.asf)"));
-    if (skeletonPath.isEmpty()) return;
-  }
+  // AMC holds only joint angles: the bones come from an ASF file.
+  // CMU names them 35_01.amc and 35.asf: offer the subject's skeleton when it is there.
+  const QString subject = info.completeBaseName().section(QLatin1Char('_'), 0, 0);
+  const QString guess = info.dir().filePath(subject + QStringLiteral(".asf"));
+  const QString skeletonPath = QFileDialog::getOpenFileName(
+      &window_, tr("Skeleton for %1").arg(info.fileName()),
+      QFileInfo::exists(guess) ? guess : lastDirectory_, tr("Acclaim skeleton (*.asf)"));
+  if (skeletonPath.isEmpty()) return;
   window_.openDatasetInBackground(path, skeletonPath);
 }
 
 OpenBenchmarkReaction::OpenBenchmarkReaction(QAction* parent, MainWindow& window)
     : Reaction(parent), window_(window) {}
 
+// Opened once: a second time shows the one already open.
 void OpenBenchmarkReaction::onTriggered() {
-  window_.openDatasetInBackground(QStringLiteral("cmu35"));
+  const int open = window_.datasetIndexNamed(QStringLiteral("cmu35"));
+  if (open >= 0)
+    window_.showDataset(open);
+  else
+    window_.openDatasetInBackground(QStringLiteral("cmu35"));
 }
 
 RecentFilesReaction::RecentFilesReaction(QMenu* menu, MainWindow& window)
@@ -78,6 +85,54 @@ void RecentFilesReaction::rebuildMenu() {
         ->setToolTip(path);
   }
   menu_->setEnabled(!files.isEmpty());
+}
+
+SaveModelReaction::SaveModelReaction(QAction* parent, MainWindow& window, Mode mode)
+    : Reaction(parent), window_(window), mode_(mode) {
+  TrainingDashboard* dashboard = window.dashboard();
+  connect(dashboard, &TrainingDashboard::trainingStarted, this, [this] { updateEnabled(); });
+  connect(dashboard, &TrainingDashboard::trainingFinished, this, [this] { updateEnabled(); });
+  connect(dashboard, &TrainingDashboard::modelSaved, this, [this] { updateEnabled(); });
+  connect(&window, &MainWindow::modelSaveFinished, this, [this] { updateEnabled(); });
+  updateEnabled();
+}
+
+void SaveModelReaction::updateEnabled() {
+  const TrainingDashboard* dashboard = window_.dashboard();
+  action()->setEnabled(dashboard->hasSavableModel() && !dashboard->isRunning());
+}
+
+void SaveModelReaction::onTriggered() {
+  QString path = mode_ == Mode::Save ? window_.modelPath() : QString();
+  if (path.isEmpty()) path = window_.askModelSavePath();
+  if (!path.isEmpty()) window_.saveModelTo(path);
+}
+
+ExportMotionReaction::ExportMotionReaction(QAction* parent, MainWindow& window)
+    : Reaction(parent), window_(window) {
+  parent->setToolTip(
+      tr("Write the sequence shown, or the reconstruction or generation over it, "
+         "as BVH, AMC or CSV"));
+}
+
+void ExportMotionReaction::onTriggered() {
+  const QString what = window_.exportableMotion();
+  if (what.isEmpty()) {
+    QMessageBox::information(&window_, tr("Export Motion"),
+                             tr("Pick a sequence in the Data sets dock first."));
+    return;
+  }
+  const QString path = QFileDialog::getSaveFileName(
+      &window_, tr("Export %1").arg(what), QStringLiteral("motion.bvh"),
+      tr("BVH (*.bvh);;Acclaim AMC, with its ASF beside it (*.amc);;CSV (*.csv)"));
+  if (path.isEmpty()) return;
+  try {
+    window_.exportMotion(path);
+    window_.statusBar()->showMessage(tr("Exported %1 to %2").arg(what, path));
+  } catch (const std::exception& error) {
+    QMessageBox::critical(&window_, tr("Could not export %1").arg(what),
+                          QString::fromUtf8(error.what()));
+  }
 }
 
 QuitReaction::QuitReaction(QAction* parent, MainWindow& window)

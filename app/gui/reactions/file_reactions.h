@@ -1,7 +1,9 @@
 #pragma once
 // The File menu's reactions: Open (a data set or a saved model, asking for the skeleton of an
 // AMC), Open CMU-35 benchmark, Open recent (the list lives in QSettings; entries are added by
-// the window when a file opened successfully) and Quit.
+// the window when a file opened successfully), Save Model / Save Model As (the training
+// dashboard's latest model), Export Motion (the shown sequence or its overlay as BVH, AMC or
+// CSV) and Quit.
 #include <QString>
 #include <QStringList>
 
@@ -55,6 +57,38 @@ class RecentFilesReaction : public QObject {
  private:
   void rebuildMenu();
   QMenu* menu_;
+  MainWindow& window_;
+};
+
+// Save Model (Ctrl+S: where it was saved before, else as Save As does) and Save Model As
+// (Ctrl+Shift+S: asks for a file). Enabled while the dashboard has a model to save and no run
+// or save is under way.
+class SaveModelReaction : public Reaction {
+  Q_OBJECT
+
+ public:
+  enum class Mode { Save, SaveAs };
+  SaveModelReaction(QAction* parent, MainWindow& window, Mode mode);
+
+ protected:
+  void onTriggered() override;
+
+ private:
+  void updateEnabled();
+  MainWindow& window_;
+  Mode mode_;
+};
+
+class ExportMotionReaction : public Reaction {
+  Q_OBJECT
+
+ public:
+  ExportMotionReaction(QAction* parent, MainWindow& window);
+
+ protected:
+  void onTriggered() override;
+
+ private:
   MainWindow& window_;
 };
 

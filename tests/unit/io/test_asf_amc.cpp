@@ -251,7 +251,8 @@ INSTANTIATE_TEST_SUITE_P(
                       BadFile{"asf_bad_axis_order.asf", 21, "not a permutation"},
                       BadFile{"asf_no_hierarchy.asf", 0, "no :hierarchy"},
                       BadFile{"asf_two_parents.asf", 46, "bone 'spine' has two parents"},
-                      BadFile{"asf_empty.asf", 0, "empty"}, BadFile{"asf_binary.asf", 1, "binary"}),
+                      BadFile{"asf_empty.asf", 0, "empty"}, BadFile{"asf_binary.asf", 1, "binary"},
+                      BadFile{"asf_radians_overflow.asf", 21, "too large to express in degrees"}),
     [](const auto& info) {
       std::string name = info.param.name;
       return name.substr(0, name.find('.'));
@@ -279,7 +280,8 @@ INSTANTIATE_TEST_SUITE_P(
                       BadFile{"amc_no_frame_number.amc", 3, "before the first frame number"},
                       BadFile{"amc_absurd_frame_number.amc", 3, "out of range"},
                       BadFile{"amc_no_frames.amc", 0, "no frames"},
-                      BadFile{"amc_empty.amc", 0, "empty"}, BadFile{"amc_binary.amc", 2, "binary"}),
+                      BadFile{"amc_empty.amc", 0, "empty"}, BadFile{"amc_binary.amc", 2, "binary"},
+                      BadFile{"amc_radians_overflow.amc", 9, "too large to express in degrees"}),
     [](const auto& info) {
       std::string name = info.param.name;
       return name.substr(0, name.find('.'));

@@ -202,6 +202,7 @@ TEST(BvhReader, RejectsEveryFileOfTheBadInputCorpusNamingFileAndLine) {
       {"bvh_not_bvh.bvh", 1, "expected HIERARCHY"},
       {"bvh_binary_garbage.bvh", 2, "binary data"},
       {"bvh_empty.bvh", 0, "file is empty"},
+      {"bvh_frames_without_channels.bvh", 8, "no channels to animate"},
   };
   std::set<std::string> covered;
   for (const BadCase& bad : cases) {

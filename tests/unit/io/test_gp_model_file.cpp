@@ -8,6 +8,7 @@
 #include <sstream>
 #include <vector>
 
+#include "io/checksum.h"
 #include "io/gp_model_file.h"
 #include "io/parse_error.h"
 
@@ -152,7 +153,14 @@ TEST(GpModelFile, DamagedForeignAndNewerFilesGiveClearErrors) {
   std::stringstream buffer;
   buffer << in.rdbuf();
   const std::string text = buffer.str();
-  auto expectError = [&](const std::string& content, const std::string& fragment) {
+  // The edits below are written with a fresh checksum, so that the check under test is the
+  // one that answers (an edit without one is "damaged", tested in test_damaged_files.cpp).
+  auto expectError = [&](std::string content, const std::string& fragment) {
+    const size_t checksum = content.rfind("checksum crc32 ");
+    if (checksum != std::string::npos && content.rfind("motionlab-gp-model 4\n", 0) == 0) {
+      content.erase(checksum);
+      content += checksumLine(content) + "\n";
+    }
     const std::string bad = temp("bad.model");
     std::ofstream(bad) << content;
     try {

@@ -292,12 +292,14 @@ TEST(Conversion, BvhToAsfNamesBonesAfterSegments) {
   EXPECT_EQ(asf.skeleton.bones[1].name, "Spine");
   EXPECT_EQ(asf.skeleton.bones[2].name, "Head");
   EXPECT_TRUE(asf.skeleton.bones[0].dofs.empty());  // turns with the root
-  const std::vector<Dof> zxy{Dof::Rz, Dof::Rx, Dof::Ry};
-  EXPECT_EQ(asf.skeleton.bones[1].dofs, zxy);
+  // BVH "Zrotation Xrotation Yrotation" applies Y first: the ASF lists its dofs in the order
+  // they apply (the specification's reading), with the axis in the same order.
+  const std::vector<Dof> yxz{Dof::Ry, Dof::Rx, Dof::Rz};
+  EXPECT_EQ(asf.skeleton.bones[1].dofs, yxz);
   EXPECT_EQ(asf.skeleton.bones[1].axisOrder, parseRotationOrder("YXZ"));  // applied order
   EXPECT_DOUBLE_EQ(asf.skeleton.bones[1].length, 5.0);
   EXPECT_EQ(asf.skeleton.rootOrder,
-            (std::vector<Dof>{Dof::Tx, Dof::Ty, Dof::Tz, Dof::Rz, Dof::Rx, Dof::Ry}));
+            (std::vector<Dof>{Dof::Tx, Dof::Ty, Dof::Tz, Dof::Ry, Dof::Rx, Dof::Rz}));
   EXPECT_EQ(asf.skeleton.rootChildren, std::vector<int>{0});
 
   // A joint with several children yields one bone per child, named "<parent>_<child>".
@@ -312,7 +314,7 @@ TEST(Conversion, BvhToAsfNamesBonesAfterSegments) {
   const AsfConversion split = bvhToAsf(branched, bvh.frames);
   EXPECT_EQ(split.skeleton.bones[1].name, "Spine_Head");
   EXPECT_EQ(split.skeleton.bones[3].name, "Spine_End");
-  EXPECT_EQ(split.skeleton.bones[3].dofs, zxy);
+  EXPECT_EQ(split.skeleton.bones[3].dofs, yxz);
 }
 
 TEST(Conversion, BvhToAsfRejectsPositionChannelsBelowTheRoot) {
@@ -336,7 +338,7 @@ TEST(Conversion, BvhRootWithoutPositionChannelsKeepsItsOffset) {
   frames << bvh.frames.col(3), bvh.frames.col(4), bvh.frames.rightCols(6);
   const AsfConversion asf = bvhToAsf(bvh.skeleton, frames);
   EXPECT_EQ(asf.skeleton.rootPosition, Eigen::Vector3d(1, 2, 3));
-  EXPECT_EQ(asf.skeleton.rootOrder, (std::vector<Dof>{Dof::Ry, Dof::Rx}));
+  EXPECT_EQ(asf.skeleton.rootOrder, (std::vector<Dof>{Dof::Rx, Dof::Ry}));  // applied order
   const Discrepancy d = compareBvhWithAsf(bvh.skeleton, frames, asf.skeleton, asf.frames);
   EXPECT_LT(d.position, 1e-12 * bvhScale(bvh.skeleton));
   EXPECT_LT(d.rotation, 1e-12);

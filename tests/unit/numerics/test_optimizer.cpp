@@ -150,3 +150,32 @@ TEST(Optimizer, ScgStopsWhenCancelled) {
   EXPECT_EQ(calls, 5);
   EXPECT_TRUE(x.allFinite());
 }
+
+TEST(Optimizer, ACancelledRunCountsTheStepsItTookAsThePlotsDo) {
+  // The GUI plots one iteration per improving evaluation after the first; a run cut short by a
+  // cancel must report the same count (it used to report 0, and the saved model file said so).
+  for (const OptimiserMethod method :
+       {OptimiserMethod::Lbfgs, OptimiserMethod::ScaledConjugateGradient}) {
+    struct Counter : CancellableObserver {
+      mutable int improvements = 0;
+      void optimiserEvaluation(int, const double*, std::size_t, double,
+                               bool improved) const override {
+        if (improved) ++improvements;
+      }
+    } observer;
+    int calls = 0;
+    auto f = [&](const Eigen::VectorXd& x, Eigen::VectorXd& gradient) {
+      if (++calls == 25) observer.requestCancel();
+      return rosenbrock(x, gradient);
+    };
+    // A 20-dimensional Rosenbrock valley: neither optimiser is near its end after 25 calls.
+    Eigen::VectorXd x = Eigen::VectorXd::Constant(20, -1.2);
+    OptimiserOptions options;
+    options.method = method;
+    options.maxIterations = 1000;
+    const OptimiserResult result = minimise(f, x, options, nullptr, &observer);
+    ASSERT_TRUE(result.cancelled) << optimiserMethodName(method) << ": " << result.stopReason;
+    EXPECT_GE(result.iterations, 5) << optimiserMethodName(method);
+    EXPECT_EQ(result.iterations, observer.improvements - 1) << optimiserMethodName(method);
+  }
+}

@@ -1,0 +1,227 @@
+// The fixed-mask decoupled reconstruction of fixed_mask_reconstruction.h: one-off set-up (the
+// trained posterior, the products with the present test entries, the test latents' prior),
+// the D-independent objective and its gradient, and the filled frames.
+#include "core/gp/fixed_mask_reconstruction.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "core/gp/psi_statistics.h"
+#include "core/gp/temporal_prior.h"
+#include "core/gp/vardtc.h"
+#include "core/motion/rotation.h"  // kPi
+#include "core/numerics/optimizer.h"
+
+namespace motionlab {
+namespace {
+
+constexpr double kKuuJitter = 1e-6;  // as GpLatentModel's Kuu
+
+double median(Eigen::VectorXd v) {
+  std::nth_element(v.data(), v.data() + v.size() / 2, v.data() + v.size());
+  return v(v.size() / 2);
+}
+
+}  // namespace
+
+FixedMaskReconstructor::FixedMaskReconstructor(const GpLatentModel& model,
+                                               const Eigen::MatrixXd& test,
+                                               const Eigen::VectorXd& testTimes,
+                                               ReconstructionVariant variant)
+    : model_(model), variant_(variant), rows_(test.rows()), latent_(model.latentDim()) {
+  const Eigen::Index d = model.outputDim();
+  if (test.cols() != d)
+    throw std::invalid_argument("test frames have " + std::to_string(test.cols()) +
+                                " values, the model " + std::to_string(d));
+  if (rows_ < 1) throw std::invalid_argument("no test frames");
+  for (Eigen::Index c = 0; c < d; ++c) {
+    const bool missing = std::isnan(test(0, c));
+    for (Eigen::Index r = 1; r < rows_; ++r)
+      if (std::isnan(test(r, c)) != missing)
+        throw std::invalid_argument("the mask is not fixed: column " + std::to_string(c + 1) +
+                                    " is missing on some test frames only");
+    (missing ? missing_ : present_).push_back(static_cast<int>(c));
+  }
+  if (present_.empty()) throw std::invalid_argument("no present columns in the test frames");
+  if (model.kind() == LatentModelKind::Vgpds && testTimes.size() != rows_)
+    throw std::invalid_argument("one time stamp per test frame is needed");
+
+  const Kernel& kernel = model.kernel();
+  Z_ = model.inducingInputs();
+  beta_ = model.noisePrecision();
+  const Eigen::MatrixXd mu = model.latentMeans(), S = model.latentVariances();
+  const PsiStatistics train = computePsiStatistics(kernel, mu, S, Z_);
+  Eigen::MatrixXd K = kernel.K(Z_);
+  K.diagonal().array() += kKuuJitter * std::max(K.diagonal().mean(), 1e-300);
+  // One centred copy of the training data, for the posterior's alpha only (M x D, once).
+  Eigen::MatrixXd centred = model.trainingData();
+  centred.rowwise() -= model.dataMean();
+  const VarDtcPosterior posterior = varDtcPosterior(train.psi1, train.psi2, K, centred, beta_);
+  residualVariance_ = posterior.kuuInverse - posterior.sigmaInverse;
+  const Eigen::Index m = Z_.rows(), p = static_cast<Eigen::Index>(present_.size());
+  Eigen::MatrixXd y(rows_, p), alphaPresent(m, p);
+  for (Eigen::Index k = 0; k < p; ++k) {
+    const int c = present_[static_cast<size_t>(k)];
+    y.col(k) = test.col(c).array() - model.dataMean()(c);
+    alphaPresent.col(k) = posterior.alpha.col(c);
+  }
+  alphaMissing_.resize(m, static_cast<Eigen::Index>(missing_.size()));
+  for (size_t k = 0; k < missing_.size(); ++k)
+    alphaMissing_.col(static_cast<Eigen::Index>(k)) = posterior.alpha.col(missing_[k]);
+  if (variant_ == ReconstructionVariant::Joint) {
+    trainPsi0_ = train.psi0;
+    trainPsi1_ = train.psi1;
+    trainPsi2_ = train.psi2;
+    kuu_ = K;
+    Eigen::MatrixXd stacked(centred.rows() + rows_, p);
+    for (Eigen::Index k = 0; k < p; ++k)
+      stacked.col(k).head(centred.rows()) = centred.col(present_[static_cast<size_t>(k)]);
+    stacked.bottomRows(rows_) = y;
+    presentGram_ = std::make_shared<const DataGram>(dataGram(stacked));
+  }
+  presentSquares_ = y.squaredNorm();
+  presentCross_ = y * alphaPresent.transpose();
+  presentOuter_ = alphaPresent * alphaPresent.transpose();
+
+  // The test latents' prior.
+  if (model.kind() == LatentModelKind::Vgpds) {
+    const GpLatentModelState state = model.state();
+    std::unique_ptr<Kernel> timeKernel = makeKernel(model.options().timeKernel, 1);
+    timeKernel->setValues(state.timeKernelValues);
+    const TemporalPrior prior(*timeKernel, model.times(), model.sequences());
+    prior.predict(model.sequences().size() - 1, testTimes, state.variationalA,
+                  state.variationalB.array().exp().matrix(), priorMean_, priorVariance_);
+    priorVariance_ = priorVariance_.cwiseMax(1e-8);
+  } else {
+    priorMean_ = Eigen::MatrixXd::Zero(rows_, latent_);
+    priorVariance_ = Eigen::MatrixXd::Ones(rows_, latent_);
+  }
+
+  // Start: the latent mean of the training frame nearest on the present columns.
+  Eigen::MatrixXd startMu(rows_, latent_), startS(rows_, latent_);
+  for (Eigen::Index r = 0; r < rows_; ++r) {
+    double best = std::numeric_limits<double>::infinity();
+    Eigen::Index bestRow = 0;
+    for (Eigen::Index n = 0; n < centred.rows(); ++n) {
+      double distance = 0;
+      for (Eigen::Index k = 0; k < p; ++k) {
+        const double diff = centred(n, present_[static_cast<size_t>(k)]) - y(r, k);
+        distance += diff * diff;
+      }
+      if (distance < best) best = distance, bestRow = n;
+    }
+    startMu.row(r) = mu.row(bestRow);
+  }
+  for (Eigen::Index q = 0; q < latent_; ++q) {
+    const double trained = median(S.col(q));
+    for (Eigen::Index r = 0; r < rows_; ++r)
+      startS(r, q) = model.kind() == LatentModelKind::Vgpds
+                         ? std::min(priorVariance_(r, q), std::max(trained, 1e-6))
+                         : std::max(trained, 1e-6);
+  }
+  start_.resize(2 * rows_ * latent_);
+  start_.head(rows_ * latent_) = Eigen::Map<const Eigen::VectorXd>(startMu.data(), startMu.size());
+  const Eigen::MatrixXd logS = startS.array().log();
+  start_.tail(rows_ * latent_) = Eigen::Map<const Eigen::VectorXd>(logS.data(), logS.size());
+}
+
+double FixedMaskReconstructor::bound(const Eigen::VectorXd& x, Eigen::VectorXd* gradient) const {
+  const Eigen::Index block = rows_ * latent_;
+  if (x.size() != 2 * block)
+    throw std::invalid_argument("reconstruction parameters: " + std::to_string(x.size()) +
+                                " values, expected " + std::to_string(2 * block));
+  const Eigen::MatrixXd mu = Eigen::Map<const Eigen::MatrixXd>(x.data(), rows_, latent_);
+  const Eigen::MatrixXd S =
+      Eigen::Map<const Eigen::MatrixXd>(x.data() + block, rows_, latent_).array().exp();
+  const Kernel& kernel = model_.kernel();
+  const PsiStatistics psi = computePsiStatistics(kernel, mu, S, Z_);
+  const Eigen::ArrayXXd diff = (mu - priorMean_).array(), v = priorVariance_.array();
+  const double kl = 0.5 * ((S.array() + diff.square()) / v - 1.0 - S.array().log() + v.log()).sum();
+  const double p = static_cast<double>(present_.size()), t = static_cast<double>(rows_);
+  double value = -kl;
+  double dPsi0 = 0;
+  Eigen::MatrixXd dPsi1, dPsi2;
+  if (variant_ == ReconstructionVariant::Joint) {
+    Eigen::MatrixXd psi1(trainPsi1_.rows() + rows_, trainPsi1_.cols());
+    psi1 << trainPsi1_, psi.psi1;
+    const VarDtcGradients g = varDtcBoundFromGram(
+        trainPsi0_ + psi.psi0, psi1, trainPsi2_ + psi.psi2, kuu_, *presentGram_, beta_);
+    value += g.bound;
+    dPsi0 = g.dPsi0;
+    dPsi1 = g.dPsi1.bottomRows(rows_);
+    dPsi2 = g.dPsi2;
+  } else {
+    const double squared = presentSquares_ - 2.0 * psi.psi1.cwiseProduct(presentCross_).sum() +
+                           presentOuter_.cwiseProduct(psi.psi2).sum() +
+                           p * (psi.psi0 - residualVariance_.cwiseProduct(psi.psi2).sum());
+    value += -0.5 * t * p * std::log(2.0 * kPi / beta_) - 0.5 * beta_ * squared;
+    dPsi0 = -0.5 * beta_ * p;
+    dPsi1 = beta_ * presentCross_;
+    dPsi2 = -0.5 * beta_ * (presentOuter_ - p * residualVariance_);
+  }
+  if (!gradient) return value;
+  const PsiGradients pg = computePsiGradients(kernel, mu, S, Z_, dPsi0, dPsi1, dPsi2);
+  const Eigen::MatrixXd dMu = pg.dMu - (diff / v).matrix();
+  const Eigen::MatrixXd dLogS =
+      ((pg.dS.array() - 0.5 * (1.0 / v - 1.0 / S.array())) * S.array()).matrix();
+  gradient->resize(x.size());
+  gradient->head(block) = Eigen::Map<const Eigen::VectorXd>(dMu.data(), block);
+  gradient->tail(block) = Eigen::Map<const Eigen::VectorXd>(dLogS.data(), block);
+  return value;
+}
+
+FixedMaskResult FixedMaskReconstructor::fill(const Eigen::VectorXd& x) const {
+  const Eigen::Index block = rows_ * latent_;
+  FixedMaskResult result;
+  result.latentMean = Eigen::Map<const Eigen::MatrixXd>(x.data(), rows_, latent_);
+  result.latentVariance =
+      Eigen::Map<const Eigen::MatrixXd>(x.data() + block, rows_, latent_).array().exp();
+  const PsiStatistics psi =
+      computePsiStatistics(model_.kernel(), result.latentMean, result.latentVariance, Z_);
+  const Eigen::MatrixXd predicted = psi.psi1 * alphaMissing_;
+  result.filled = Eigen::MatrixXd::Constant(rows_, model_.outputDim(),
+                                            std::numeric_limits<double>::quiet_NaN());
+  for (size_t k = 0; k < missing_.size(); ++k)
+    result.filled.col(missing_[k]) =
+        predicted.col(static_cast<Eigen::Index>(k)).array() + model_.dataMean()(missing_[k]);
+  return result;
+}
+
+FixedMaskResult FixedMaskReconstructor::run(int iterations, ProgressObserver* observer) const {
+  const auto startTime = std::chrono::steady_clock::now();
+  Eigen::VectorXd x = start_;
+  std::vector<double> trace;
+  OptimiserOptions options;
+  options.maxIterations = iterations;
+  const OptimiserResult run = minimise(
+      [&](const Eigen::VectorXd& point, Eigen::VectorXd& gradient) {
+        const double value = bound(point, &gradient);
+        gradient = -gradient;
+        return -value;
+      },
+      x, options,
+      [&](int evaluation, double value) {
+        trace.push_back(-value);
+        if (observer)
+          observer->progress(optimiserProgress(evaluation, iterations),
+                             "bound " + std::to_string(-value));
+      },
+      observer);
+  FixedMaskResult result = fill(x);
+  result.report.boundTrace = std::move(trace);
+  result.report.iterations = run.iterations;
+  result.report.evaluations = run.evaluations;
+  result.report.cancelled = run.cancelled;
+  result.report.stopReason = run.stopReason;
+  result.report.finalBound = -run.value;
+  result.report.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - startTime).count();
+  return result;
+}
+
+}  // namespace motionlab

@@ -1,0 +1,133 @@
+// Analytic two-bone leg IK on ASF bones (see leg_ik.h).
+#include "core/physics/leg_ik.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+namespace motionlab {
+namespace {
+
+Eigen::Matrix3d axisMatrix(const AsfBone& bone) {
+  return eulerToMatrix(bone.axisDegrees * (kPi / 180.0), bone.axisOrder);
+}
+
+// The knee's hinge in the femur's frame, and whether the tibia can only turn about it.
+Eigen::Vector3d hingeAxis(const AsfBone& tibia, const Eigen::Vector3d& femurVector,
+                          const Eigen::Vector3d& tibiaVector) {
+  int rotations = 0, axis = 0;
+  for (Dof dof : tibia.dofs)
+    if (isRotation(dof)) {
+      ++rotations;
+      axis = dofAxis(dof);
+    }
+  if (rotations == 1) return axisMatrix(tibia) * Eigen::Vector3d::Unit(axis);
+  const Eigen::Vector3d normal = femurVector.cross(tibiaVector);
+  if (normal.norm() > 1e-6 * femurVector.norm() * tibiaVector.norm()) return normal.normalized();
+  return axisMatrix(tibia) * Eigen::Vector3d::UnitX();
+}
+
+struct LegGeometry {
+  Eigen::Vector3d femurVector, tibiaVector, hinge;  // femur frame
+  Eigen::Vector3d along, perpendicular;             // c' = f + v_par, and v_perp
+};
+
+LegGeometry geometry(const AsfSkeleton& skeleton, const FootChain& leg,
+                     const Eigen::VectorXd& frame) {
+  const AsfBone& femur = skeleton.bones[static_cast<size_t>(leg.femur)];
+  const AsfBone& tibia = skeleton.bones[static_cast<size_t>(leg.tibia)];
+  LegGeometry g;
+  g.femurVector = femur.direction * femur.length;
+  g.tibiaVector = boneLocalRotation(skeleton, leg.tibia, frame) * (tibia.direction * tibia.length);
+  g.hinge = hingeAxis(tibia, g.femurVector, g.tibiaVector);
+  const Eigen::Vector3d parallel = g.tibiaVector.dot(g.hinge) * g.hinge;
+  g.perpendicular = g.tibiaVector - parallel;
+  g.along = g.femurVector + parallel;
+  return g;
+}
+
+}  // namespace
+
+Eigen::Matrix3d boneLocalRotation(const AsfSkeleton& skeleton, int bone,
+                                  const Eigen::VectorXd& frame) {
+  const AsfBone& b = skeleton.bones[static_cast<size_t>(bone)];
+  Eigen::Vector3d rotation = Eigen::Vector3d::Zero();
+  const int first = skeleton.firstChannelOfBone(bone);
+  for (size_t d = 0; d < b.dofs.size(); ++d)
+    if (isRotation(b.dofs[d])) rotation[dofAxis(b.dofs[d])] += frame[first + static_cast<int>(d)];
+  return asfBoneLocalRotation(b, rotation);
+}
+
+void setBoneRotation(const AsfSkeleton& skeleton, int bone, Eigen::VectorXd& frame,
+                     const Eigen::Matrix3d& local) {
+  const AsfBone& b = skeleton.bones[static_cast<size_t>(bone)];
+  const Eigen::Matrix3d c = axisMatrix(b);
+  const Eigen::Vector3d angles = matrixToEuler(c.transpose() * local * c, b.axisOrder);
+  const int first = skeleton.firstChannelOfBone(bone);
+  for (size_t d = 0; d < b.dofs.size(); ++d) {
+    if (!isRotation(b.dofs[d])) continue;
+    double& value = frame[first + static_cast<int>(d)];
+    const double wanted = radToDeg(angles[dofAxis(b.dofs[d])]);
+    value = wanted + 360.0 * std::round((value - wanted) / 360.0);
+  }
+}
+
+double legReach(const AsfSkeleton& skeleton, const FootChain& leg, const Eigen::VectorXd& frame) {
+  const LegGeometry g = geometry(skeleton, leg, frame);
+  const Eigen::Vector3d alongPerp = g.along - g.along.dot(g.hinge) * g.hinge;
+  return std::sqrt(g.along.squaredNorm() + g.perpendicular.squaredNorm() +
+                   2.0 * alongPerp.norm() * g.perpendicular.norm());
+}
+
+double solveLegIk(const AsfSkeleton& skeleton, const FootChain& leg, Eigen::VectorXd& frame,
+                  const Eigen::Vector3d& ankleTarget) {
+  const AsfBone& femur = skeleton.bones[static_cast<size_t>(leg.femur)];
+  const Pose pose = forwardKinematics(skeleton, frame);
+  const size_t parentSlot = femur.parent < 0 ? 0 : static_cast<size_t>(femur.parent) + 1;
+  const Eigen::Vector3d hip = pose.positions[parentSlot];
+  const Eigen::Matrix3d parentGlobal = pose.rotations[parentSlot];
+  const Eigen::Matrix3d femurGlobal = pose.rotations[static_cast<size_t>(leg.femur) + 1];
+  const Eigen::Vector3d toTarget = ankleTarget - hip;
+  const double distance = toTarget.norm();
+  if (distance < 1e-12)
+    return (pose.positions[static_cast<size_t>(leg.tibia) + 1] - ankleTarget).norm();
+
+  // Knee: distance^2 = |c'|^2 + |v_perp|^2 + 2 |c_perp| |v_perp| cos(alpha + phi).
+  const LegGeometry g = geometry(skeleton, leg, frame);
+  const Eigen::Vector3d alongPerp = g.along - g.along.dot(g.hinge) * g.hinge;
+  const double a = alongPerp.norm(), b = g.perpendicular.norm();
+  double phi = 0.0;
+  if (a > 1e-12 && b > 1e-12) {
+    const double alpha =
+        std::atan2(g.hinge.dot(alongPerp.cross(g.perpendicular)), alongPerp.dot(g.perpendicular));
+    const double base = g.along.squaredNorm() + g.perpendicular.squaredNorm();
+    const double q = std::clamp((distance * distance - base) / (2.0 * a * b), -1.0, 1.0);
+    const double angle = std::acos(q);
+    phi = (alpha >= 0.0 ? angle : -angle) - alpha;
+  }
+  const Eigen::Matrix3d bend(Eigen::AngleAxisd(phi, g.hinge));
+  const Eigen::Matrix3d tibiaLocal = bend * boneLocalRotation(skeleton, leg.tibia, frame);
+  const Eigen::Vector3d ankleInFemur = g.femurVector + bend * g.tibiaVector;
+
+  // Swing the ankle onto the hip-target line, then twist about it back to the original knee.
+  const Eigen::Matrix3d swing(
+      Eigen::Quaterniond::FromTwoVectors(femurGlobal * ankleInFemur, toTarget));
+  Eigen::Matrix3d global = swing * femurGlobal;
+  const Eigen::Vector3d u = toTarget / distance;
+  auto across = [&](const Eigen::Vector3d& v) { return Eigen::Vector3d(v - v.dot(u) * u); };
+  const Eigen::Vector3d kneeNow = across(global * g.femurVector);
+  const Eigen::Vector3d kneeWas = across(femurGlobal * g.femurVector);
+  // Only a bent knee defines a pole: near a straight leg the knee's offset from the line is
+  // noise, and the swing alone (the least rotation) keeps the leg's plane.
+  const double poleFloor = 0.05 * g.femurVector.norm();
+  if (kneeNow.norm() > poleFloor && kneeWas.norm() > poleFloor) {
+    const double twist = std::atan2(u.dot(kneeNow.cross(kneeWas)), kneeNow.dot(kneeWas));
+    global = Eigen::Matrix3d(Eigen::AngleAxisd(twist, u)) * global;
+  }
+  setBoneRotation(skeleton, leg.femur, frame, parentGlobal.transpose() * global);
+  setBoneRotation(skeleton, leg.tibia, frame, tibiaLocal);
+  const Pose solved = forwardKinematics(skeleton, frame);
+  return (solved.positions[static_cast<size_t>(leg.tibia) + 1] - ankleTarget).norm();
+}
+
+}  // namespace motionlab

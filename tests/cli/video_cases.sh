@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# End-to-end cases for the video verbs of motionlab-cli (dataset info / export on a video
+# source, reproduce video --quick). Usage: video_cases.sh CLI CASE
+set -uo pipefail
+cli="$1"; case="$2"
+work="$(mktemp -d)"; trap 'rm -rf "$work"' EXIT
+# shellcheck source=common.sh
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+data="${MOTIONLAB_DATA_DIR:?}/video"
+
+case "$case" in
+  info-export)
+    run 0 dataset info "$data/ocean-dyntex-seawave/seawave.avi"
+    contains "$out" "^frames +250$"; contains "$out" "^size +352x288$"; contains "$out" "^codec +"
+    run 0 dataset info "$data/missa-shearlab/derived_missamericaseq_128f_128x128_u8.gray"
+    contains "$out" "^frames +128$"; contains "$out" "^size +128x128$"
+    run 0 dataset info "video:$data/dog-davis"
+    contains "$out" "^frames +60$"; contains "$out" "^size +854x480$"
+    run 0 dataset export "video:$data/dog-davis" --size 64x36 --frames 1:3 --out "$work/dog.f32"
+    [ "$(stat -c %s "$work/dog.f32")" -eq $((3 * 64 * 36 * 4)) ] || fail "raw float32 size"
+    run 0 dataset export "video:$data/dog-davis" --size 64x36 --frames 1:3 --out "$work/f%02d.png"
+    [ -s "$work/f02.png" ] && [ ! -e "$work/f03.png" ] || fail "PNG frames 0..2"
+    run 0 dataset export "video:$work/f%02d.png" --out "$work/back.avi"
+    run 0 dataset info "$work/back.avi"
+    contains "$out" "^size +64x36$"
+    ;;
+  bad-input)
+    printf 'not a video at all' >"$work/broken.avi"
+    run 1 dataset info "$work/broken.avi"
+    contains "$err" "broken.avi: cannot open as a video"
+    head -c 1000 /dev/zero >"$work/clip_2f_16x16_.gray"
+    run 1 dataset info "$work/clip_2f_16x16_.gray"
+    contains "$err" "size mismatch: 1000 bytes"
+    mkdir "$work/seq"; printf 'x' >"$work/seq/a.png"
+    run 1 dataset export "video:$work/seq" --out "$work/seq.f32"
+    contains "$err" "a.png: frame 1: unreadable image"
+    [ ! -e "$work/seq.f32" ] || fail "a partial export was written"
+    run 2 dataset export "video:$data/dog-davis" --size 64 --out "$work/x.f32"
+    run 2 reproduce video --data waves
+    contains "$err" "unknown video data set 'waves'"
+    ;;
+  reproduce-quick)
+    run 0 reproduce video --quick --json "$work/t.json" --predictions "$work/p"
+    for d in missa ocean dog; do contains "$out" "^== $d: "; done
+    contains "$out" "^   vgpds +[0-9]+\.[0-9]+"
+    contains "$out" "^   nn k=5 +[0-9]+\.[0-9]+"
+    contains "$out" "peak resident memory"
+    grep -q '"name": "ocean"' "$work/t.json" || fail "JSON lacks ocean"
+    grep -q '"split_seed": 1' "$work/t.json" || fail "JSON lacks the ocean split seed"
+    # Missa quick: 57 test frames of 32 x 32, float32.
+    [ "$(stat -c %s "$work/p/missa_vgpds_test.f32")" -eq $((57 * 32 * 32 * 4)) ] || fail "prediction size"
+    [ -s "$work/p/dog_nn-k3_test.f32" ] || fail "no k-NN predictions"
+    grep -q '"test_frames_0based": \[53,54,55,56,57,58,59\]' "$work/p/dog_split.json" || fail "dog split"
+    ;;
+  *) fail "unknown case" ;;
+esac
+echo "ok [$case]"

@@ -1,0 +1,35 @@
+# libFuzzer targets, one per parser entry point (ASF, AMC, BVH, CSV, GP model file, CRBM model
+# file), each with a seed corpus (the bundled and test data and the bad-input corpus) and a
+# dictionary of the format's keywords. Built only in a clang build configured with
+# -DMOTIONLAB_FUZZ=ON (which instruments core and io too); skipped with a message otherwise.
+# ctest -L fuzz runs each for MOTIONLAB_FUZZ_SECONDS (the CI smoke run).
+if(NOT MOTIONLAB_FUZZ)
+  return()
+endif()
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(STATUS "MOTIONLAB_FUZZ: libFuzzer needs clang++ (Debian's clang package); fuzz targets skipped")
+  return()
+endif()
+set(MOTIONLAB_FUZZ_SECONDS 20 CACHE STRING "Seconds each fuzz target runs under ctest -L fuzz")
+
+set(data ${PROJECT_SOURCE_DIR}/tests/data)
+set(fuzz_seeds_asf ${data}/asf ${data}/bad ${MOTIONLAB_SOURCE_DATA_DIR}/cmu35/35.asf)
+set(fuzz_seeds_amc ${data}/asf ${data}/bad)
+set(fuzz_seeds_bvh ${data}/bvh ${data}/bad)
+set(fuzz_seeds_csv ${data}/bad ${CMAKE_CURRENT_SOURCE_DIR}/seeds)
+set(fuzz_seeds_gp_model ${data}/bad ${CMAKE_CURRENT_SOURCE_DIR}/seeds)
+set(fuzz_seeds_crbm_model ${data}/bad ${CMAKE_CURRENT_SOURCE_DIR}/seeds)
+
+foreach(format asf amc bvh csv gp_model crbm_model)
+  add_executable(fuzz_${format} fuzz_${format}.cpp fuzz_support.h)
+  target_link_libraries(fuzz_${format} PRIVATE motionlab_io motionlab_warnings)
+  target_compile_options(fuzz_${format} PRIVATE -fsanitize=fuzzer)
+  target_link_options(fuzz_${format} PRIVATE -fsanitize=fuzzer)
+  add_test(NAME fuzz.${format}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.sh $<TARGET_FILE:fuzz_${format}>
+                   ${MOTIONLAB_FUZZ_SECONDS} ${CMAKE_CURRENT_SOURCE_DIR}/dict/${format}.dict
+                   ${fuzz_seeds_${format}})
+  math(EXPR timeout "${MOTIONLAB_FUZZ_SECONDS} + 120")
+  set_tests_properties(fuzz.${format} PROPERTIES LABELS fuzz TIMEOUT ${timeout})
+endforeach()
+target_compile_definitions(fuzz_amc PRIVATE MOTIONLAB_FUZZ_SKELETON="${data}/asf/tiny.asf")

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Runs one libFuzzer target for a while on a fresh working corpus seeded from the given files
+# and folders (which are only read), failing on any crash, sanitizer report, timeout or
+# memory blow-up. Prints libFuzzer's final line (executions, coverage).
+# Usage: run_fuzzer.sh TARGET SECONDS DICTIONARY SEED_FILE_OR_FOLDER...
+set -uo pipefail
+target="$1"; seconds="$2"; dictionary="$3"; shift 3
+work="$(mktemp -d)"; trap 'rm -rf "$work"' EXIT
+mkdir "$work/corpus" "$work/seeds" "$work/findings"
+for seed in "$@"; do
+  if [ -d "$seed" ]; then
+    find "$seed" -maxdepth 1 -type f -exec cp {} "$work/seeds/" \;
+  elif [ -f "$seed" ]; then
+    cp "$seed" "$work/seeds/"
+  fi
+done
+cd "$work" || exit 1
+# -max_len covers the seeds (the hand-made files are small); -timeout: one input taking 10 s
+# is a hang; -rss_limit_mb: a parser that allocates from a number in the file shows here.
+"$target" -max_total_time="$seconds" -dict="$dictionary" -timeout=10 -rss_limit_mb=2048 \
+  -malloc_limit_mb=1024 -max_len=16384 -print_final_stats=1 -artifact_prefix="$work/findings/" \
+  corpus seeds >"$work/log" 2>&1
+code=$?
+grep -E "^(Done|stat::number_of_executed_units|stat::peak_rss_mb|#[0-9]+.*DONE)" "$work/log"
+if [ "$code" -ne 0 ] || [ -n "$(ls -A "$work/findings")" ]; then
+  tail -60 "$work/log"
+  for finding in "$work"/findings/*; do
+    [ -e "$finding" ] && echo "finding: $(basename "$finding") ($(wc -c <"$finding") bytes, base64 below)" && base64 "$finding" | head -40
+  done
+  exit 1
+fi

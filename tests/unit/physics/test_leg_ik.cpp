@@ -1,0 +1,136 @@
+// Analytic two-bone leg IK on the CMU-35 skeleton, and the BVH <-> ASF channel recovery.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "core/motion/skeleton_conversion.h"
+#include "core/physics/bvh_channels.h"
+#include "core/physics/leg_ik.h"
+#include "io/asf_amc.h"
+#include "test_support.h"
+
+namespace motionlab {
+namespace {
+
+using test_support::cmuData;
+
+struct Cmu {
+  AsfSkeleton skeleton = readAsf(cmuData("35.asf"));
+  Eigen::MatrixXd frames = readAmc(cmuData("35_01.amc"), skeleton).frames;
+};
+const Cmu& cmu() {
+  static const Cmu data;
+  return data;
+}
+
+double distance(const Pose& pose, int a, int b) {
+  return (pose.positions[static_cast<size_t>(a)] - pose.positions[static_cast<size_t>(b)]).norm();
+}
+
+TEST(LegIk, ReachesReachableTargetsAndKeepsBoneLengths) {
+  const AsfSkeleton& skeleton = cmu().skeleton;
+  const auto feet = findFeet(skeleton);
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int solved = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const Eigen::VectorXd start = cmu().frames.row(trial % cmu().frames.rows()).transpose();
+    const FootChain& leg = feet[static_cast<size_t>(trial % 2)];
+    // A reachable target: the ankle of the same frame with the leg's dofs drawn within limits.
+    Eigen::VectorXd drawn = start;
+    for (int bone : {leg.femur, leg.tibia}) {
+      const AsfBone& b = skeleton.bones[static_cast<size_t>(bone)];
+      const int first = skeleton.firstChannelOfBone(bone);
+      for (size_t d = 0; d < b.dofs.size(); ++d) {
+        const auto [low, high] = b.limits[d];
+        drawn[first + static_cast<int>(d)] = low + (high - low) * unit(random);
+      }
+    }
+    const Eigen::Vector3d target =
+        forwardKinematics(skeleton, drawn).positions[static_cast<size_t>(leg.ankleSlot())];
+    Eigen::VectorXd frame = start;
+    const double residual = solveLegIk(skeleton, leg, frame, target);
+    const Pose pose = forwardKinematics(skeleton, frame);
+    EXPECT_LT(residual, 1e-6) << "trial " << trial;
+    EXPECT_LT((pose.positions[static_cast<size_t>(leg.ankleSlot())] - target).norm(), 1e-6);
+    const AsfBone& femur = skeleton.bones[static_cast<size_t>(leg.femur)];
+    const AsfBone& tibia = skeleton.bones[static_cast<size_t>(leg.tibia)];
+    EXPECT_NEAR(distance(pose, femur.parent + 1, leg.femur + 1), femur.length, 1e-9);
+    EXPECT_NEAR(distance(pose, leg.femur + 1, leg.tibia + 1), tibia.length, 1e-9);
+    // Only the leg's own channels moved.
+    for (Eigen::Index c = 0; c < frame.size(); ++c) {
+      const int femurFirst = skeleton.firstChannelOfBone(leg.femur);
+      const int tibiaFirst = skeleton.firstChannelOfBone(leg.tibia);
+      const bool leg3 = (c >= femurFirst && c < femurFirst + 3) || c == tibiaFirst;
+      if (!leg3) {
+        EXPECT_EQ(frame[c], start[c]);
+      }
+    }
+    ++solved;
+  }
+  EXPECT_EQ(solved, 200);
+}
+
+TEST(LegIk, StopsAtTheLegsReachAndKeepsTheKneeSide) {
+  const AsfSkeleton& skeleton = cmu().skeleton;
+  const FootChain leg = findFeet(skeleton)[0];
+  Eigen::VectorXd frame = cmu().frames.row(40).transpose();
+  const Pose pose = forwardKinematics(skeleton, frame);
+  const AsfBone& femur = skeleton.bones[static_cast<size_t>(leg.femur)];
+  const Eigen::Vector3d hip = pose.positions[static_cast<size_t>(femur.parent) + 1];
+  const double reach = legReach(skeleton, leg, frame);
+  EXPECT_LE(reach, femur.length + skeleton.bones[static_cast<size_t>(leg.tibia)].length + 1e-9);
+  const Eigen::Vector3d far = hip + 1.5 * reach * Eigen::Vector3d(0, -1, 0);
+  const double residual = solveLegIk(skeleton, leg, frame, far);
+  EXPECT_NEAR(residual, 0.5 * reach, 1e-6 * reach);
+  // A bent target: the knee stays in front (same side as the original knee's bend).
+  Eigen::VectorXd bent = cmu().frames.row(40).transpose();
+  const double kneeBefore = bent[skeleton.firstChannelOfBone(leg.tibia)];
+  const Eigen::Vector3d near = hip + 0.8 * reach * Eigen::Vector3d(0, -1, 0);
+  EXPECT_LT(solveLegIk(skeleton, leg, bent, near), 1e-6);
+  const double kneeAfter = bent[skeleton.firstChannelOfBone(leg.tibia)];
+  EXPECT_GT(kneeBefore * kneeAfter, 0.0) << kneeBefore << " -> " << kneeAfter;
+}
+
+TEST(BvhChannels, RecoversAmcChannelsFromTheBvhOfAnAsf) {
+  const AsfSkeleton& skeleton = cmu().skeleton;
+  const Eigen::MatrixXd frames = cmu().frames.topRows(50);
+  for (const std::string order : {"ZXY", "XYZ"}) {
+    const BvhConversion bvh = asfToBvh(skeleton, frames, order);
+    std::string found;
+    ASSERT_TRUE(bvhMatchesAsf(bvh.skeleton, skeleton, &found));
+    EXPECT_EQ(found, order);
+    const Eigen::MatrixXd back = asfFramesFromBvh(skeleton, bvh.skeleton, bvh.frames);
+    ASSERT_EQ(back.cols(), frames.cols());
+    EXPECT_LT((back - frames).cwiseAbs().maxCoeff(), 1e-6) << order;
+  }
+  // Another skeleton's BVH is refused by name.
+  AsfSkeleton other = skeleton;
+  other.bones[3].length *= 1.1;
+  const BvhConversion bvh = asfToBvh(other, frames);
+  EXPECT_FALSE(bvhMatchesAsf(bvh.skeleton, skeleton));
+  test_support::expectInvalid([&] { asfFramesFromBvh(skeleton, bvh.skeleton, bvh.frames); },
+                              "not the one asfToBvh writes");
+}
+
+TEST(BvhChannels, WritesEditsOfBvhToAsfChannelsBack) {
+  const BvhConversion bvh = asfToBvh(cmu().skeleton, cmu().frames.topRows(20));
+  const AsfConversion asf = bvhToAsf(bvh.skeleton, bvh.frames);
+  Eigen::MatrixXd edited = asf.frames;
+  edited(3, 0) += 1.5;   // a root channel
+  edited(5, 10) -= 7.0;  // a joint channel
+  const Eigen::MatrixXd back = bvhFramesFromBvhToAsf(bvh.skeleton, bvh.frames, edited);
+  const AsfConversion again = bvhToAsf(bvh.skeleton, back);
+  EXPECT_LT((again.frames.row(3) - edited.row(3)).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT(
+      (again.frames.row(5).segment(10, 1) - edited.row(5).segment(10, 1)).cwiseAbs().maxCoeff(),
+      1e-12);
+  EXPECT_EQ((back - bvh.frames).cwiseAbs().maxCoeff() > 0.0, true);
+  EXPECT_LT((bvhFramesFromBvhToAsf(bvh.skeleton, bvh.frames, asf.frames) - bvh.frames)
+                .cwiseAbs()
+                .maxCoeff(),
+            1e-12);
+}
+
+}  // namespace
+}  // namespace motionlab

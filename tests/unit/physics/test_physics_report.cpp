@@ -1,0 +1,221 @@
+// The physics report, the cleanup and the gait report, on the CMU-35 skeleton: a real trial's
+// figures held, a motion with known contacts and a known slide detected and fixed, a clean
+// motion left alone, clamping, and the refusals.
+#include <gtest/gtest.h>
+
+#include "core/motion/gait_report.h"
+#include "core/physics/foot_cleanup.h"
+#include "core/physics/physics_report.h"
+#include "io/asf_amc.h"
+#include "test_support.h"
+
+namespace motionlab {
+namespace {
+
+using test_support::cmuData;
+using test_support::expectInvalid;
+
+PhysicsMotion trial(const std::string& name) {
+  PhysicsMotion motion;
+  motion.skeleton = readAsf(cmuData("35.asf"));
+  motion.frames = readAmc(cmuData(name + ".amc"), motion.skeleton).frames;
+  motion.frameRate = 120.0;
+  motion.metresPerUnit = asfMetresPerUnit(motion.skeleton);
+  return motion;
+}
+const PhysicsMotion& walk01() {
+  static const PhysicsMotion motion = trial("35_01");
+  return motion;
+}
+
+TEST(PhysicsReport, FindsFeetAndUnitsOfTheCmuSkeleton) {
+  const auto feet = findFeet(walk01().skeleton);
+  EXPECT_EQ(walk01().skeleton.bones[static_cast<size_t>(feet[0].foot)].name, "lfoot");
+  EXPECT_EQ(walk01().skeleton.bones[static_cast<size_t>(feet[1].tibia)].name, "rtibia");
+  EXPECT_EQ(walk01().skeleton.bones[static_cast<size_t>(feet[1].toes)].name, "rtoes");
+  EXPECT_NEAR(walk01().metresPerUnit, 0.0254 / 0.45, 1e-12);
+  std::string name;
+  EXPECT_NEAR(inferMetresPerUnit(walk01().skeleton, &name), 0.0254 / 0.45, 1e-12);
+  EXPECT_NE(name.find("CMU"), std::string::npos);
+}
+
+// The report of CMU 35_01 (120 fps), held: a real walk has a planted foot that barely moves.
+TEST(PhysicsReport, RealCmuTrialHeld) {
+  std::array<FootTrack, 2> tracks;
+  const PhysicsReport r = physicsReport(walk01(), {}, &tracks);
+  EXPECT_EQ(r.frames, 358);
+  for (const FootSummary& foot : r.feet) {
+    EXPECT_GE(foot.spans, 2);
+    EXPECT_LE(foot.spans, 4);
+    EXPECT_GT(foot.plantedShare, 0.3);
+    EXPECT_LT(foot.plantedShare, 0.8);
+    EXPECT_LT(foot.plantedSpeed, 0.25);
+  }
+  // Figures of this code on 35_01 (a change to any measure shows here).
+  EXPECT_EQ(r.feet[0].spans, 3);
+  EXPECT_EQ(r.feet[1].spans, 3);
+  EXPECT_NEAR(std::max(r.feet[0].maxDrift, r.feet[1].maxDrift), 97.27, 0.05);
+  EXPECT_NEAR(r.ground.floorHeight, 0.01630, 0.00005);
+  EXPECT_NEAR(r.penetrationMean, 0.156, 0.002);
+  EXPECT_NEAR(r.meanJerk, 4737.5, 1.0);
+  // The subject's wrists and thumbs leave their ASF limits (35.asf's rwrist ry, lthumb rz).
+  EXPECT_EQ(r.asfLimits.outside, 988);
+  EXPECT_EQ(r.asfLimits.worstChannel, "lthumb.rz");
+  EXPECT_NEAR(r.asfLimits.maxExcess, 24.125, 0.001);
+  EXPECT_FALSE(r.empiricalLimits.available);
+  EXPECT_EQ(r.balance.segmentsFound, 14);
+  EXPECT_NEAR(r.skatingRatio, 0.3855, 0.0005);
+  EXPECT_EQ(r.balance.slowFrames, 0);  // a steady walk: the centre of mass never slows down
+}
+
+TEST(PhysicsReport, RefusesBadOptionsAndSkeletonsWithoutFeet) {
+  PhysicsReportOptions options;
+  options.contact.heightThreshold = -0.05;
+  expectInvalid([&] { physicsReport(walk01(), options); },
+                "contact height threshold must be positive");
+  options.contact = ContactOptions{};
+  options.contact.exitFactor = 0.5;
+  expectInvalid([&] { physicsReport(walk01(), options); }, "exit factor must be at least 1");
+  options.contact = ContactOptions{};
+  options.contact.speedWindow = 0;
+  expectInvalid([&] { physicsReport(walk01(), options); }, "speed window");
+  PhysicsMotion footless = walk01();
+  for (AsfBone& bone : footless.skeleton.bones)
+    if (bone.name == "rfoot") bone.name = "rpaw";
+  expectInvalid([&] { physicsReport(footless, {}); }, "no right foot");
+  PhysicsMotion noRate = walk01();
+  noRate.frameRate = 0.0;
+  expectInvalid([&] { physicsReport(noRate, {}); }, "frame rate must be positive");
+  CleanupOptions cleanup;
+  cleanup.blendFrames = -1;
+  expectInvalid([&] { cleanupMotion(walk01(), cleanup); }, "blend frames");
+}
+
+TEST(PhysicsCleanup, ClampingRespectsTheAsfLimits) {
+  PhysicsMotion motion = walk01();
+  motion.frames = motion.frames.topRows(40);
+  Eigen::MatrixXd frames = motion.frames;
+  const int knee = motion.skeleton.firstChannelOfBone(motion.skeleton.findBone("ltibia"));
+  frames.col(knee).array() += 200.0;  // past the knee's 170 degrees
+  frames(3, knee + 1) -= 400.0;       // the next bone far below its limit
+  const Eigen::MatrixXd before = frames;
+  ASSERT_GT(asfLimitSummary(motion.skeleton, frames).outside, 0);
+  const int moved = clampToLimits(motion.skeleton, frames);
+  EXPECT_GT(moved, 40);
+  const LimitSummary after = asfLimitSummary(motion.skeleton, frames);
+  EXPECT_EQ(after.outside, 0);
+  EXPECT_GT(after.checked, 0);
+  for (Eigen::Index f = 0; f < frames.rows(); ++f) {
+    EXPECT_DOUBLE_EQ(frames(f, knee), 170.0);
+    for (Eigen::Index c = 0; c < frames.cols(); ++c)
+      if (frames(f, c) != before(f, c)) {
+        // Only values outside their limits moved, and onto the nearest limit.
+        const LimitSummary single = asfLimitSummary(motion.skeleton, before.row(f));
+        EXPECT_GT(single.outside, 0);
+      }
+  }
+  // The root and unlimited values are untouched.
+  EXPECT_EQ(frames.leftCols(6), before.leftCols(6));
+}
+
+TEST(PhysicsCleanup, CleanMotionIsLeftUnchanged) {
+  // Standing in the rest pose (feet on the floor, nothing outside a limit) while the arms swing.
+  PhysicsMotion motion = walk01();
+  motion.frames = Eigen::MatrixXd::Zero(90, motion.skeleton.channelCount());
+  const int shoulder = motion.skeleton.firstChannelOfBone(motion.skeleton.findBone("lhumerus"));
+  for (int f = 0; f < 90; ++f) motion.frames(f, shoulder) = 30.0 * std::sin(0.1 * f);
+  ASSERT_EQ(asfLimitSummary(motion.skeleton, motion.frames).outside, 0);
+  const CleanupResult result = cleanupMotion(motion);
+  EXPECT_LE((result.frames - motion.frames).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_EQ(result.framesChanged, 0);
+  const PhysicsReport report = physicsReport(motion);
+  EXPECT_EQ(report.feet[0].spans, 1);
+  EXPECT_NEAR(report.feet[0].maxDrift, 0.0, 1e-9);
+  EXPECT_EQ(report.penetrationMean, 0.0);
+  EXPECT_GT(report.meanJerk, 0.0);                                 // the arm swings
+  EXPECT_EQ(report.balance.supported, report.balance.slowFrames);  // standing balanced
+  EXPECT_EQ(report.balance.segmentsFound, 14);
+}
+
+// Known contacts by construction (the real walk with its planted feet pinned by the cleanup),
+// then a known slide (the root drifting 3 cm/s sideways): detected, and fixed back.
+TEST(PhysicsCleanup, SyntheticSlideIsDetectedAndFixed) {
+  const CleanupResult pinned = cleanupMotion(walk01());
+  PhysicsMotion base = walk01();
+  base.frames = pinned.frames;
+  PhysicsReportOptions same;
+  same.ground = &pinned.ground;
+  std::array<FootTrack, 2> baseTracks;
+  const PhysicsReport clean = physicsReport(base, same, &baseTracks);
+  for (const FootSummary& foot : clean.feet) EXPECT_LE(foot.maxDrift, 2.0);
+
+  PhysicsMotion slid = base;
+  const double perFrame = 0.03 / base.frameRate / base.metresPerUnit;
+  for (Eigen::Index f = 0; f < slid.frames.rows(); ++f) slid.frames(f, 0) += perFrame * f;
+  std::array<FootTrack, 2> slidTracks;
+  const PhysicsReport before = physicsReport(slid, same, &slidTracks);
+  for (size_t side = 0; side < 2; ++side) {
+    EXPECT_EQ(slidTracks[side].spans.size(), baseTracks[side].spans.size());
+    for (size_t s = 0; s < before.feet[side].spanDrift.size(); ++s) {
+      const ContactSpan& span = slidTracks[side].spans[s];
+      const double expected = 30.0 * (span.length() - 1) / base.frameRate;  // mm
+      EXPECT_NEAR(before.feet[side].spanDrift[s], expected, 2.0 + 0.1 * expected);
+    }
+  }
+  const CleanupResult fixed = cleanupMotion(slid);
+  PhysicsMotion after = slid;
+  after.frames = fixed.frames;
+  std::array<FootTrack, 2> afterTracks;
+  const PhysicsReport report = physicsReport(after, same, &afterTracks);
+  for (size_t side = 0; side < 2; ++side) {
+    EXPECT_LE(report.feet[side].maxDrift, 2.0);
+    // Pinned where the slid foot stood on average: the base position plus the mean slide.
+    for (const ContactSpan& span : slidTracks[side].spans) {
+      const double meanSlide = perFrame * base.metresPerUnit * (span.start + span.end - 1) / 2.0;
+      const int middle = (span.start + span.end) / 2;
+      const Eigen::Vector3d wanted =
+          baseTracks[side].ball.col(middle) + Eigen::Vector3d(meanSlide, 0.0, 0.0);
+      EXPECT_LT((afterTracks[side].ball.col(middle) - wanted).norm(), 0.004);
+    }
+  }
+  EXPECT_LE(report.penetrationMean, 0.0 + 1e-12);
+}
+
+TEST(GaitReport, RealWalkAtThirtyFramesPerSecond) {
+  PhysicsMotion motion = walk01();
+  Eigen::MatrixXd every4(motion.frames.rows() / 4, motion.frames.cols());
+  for (Eigen::Index f = 0; f < every4.rows(); ++f) every4.row(f) = motion.frames.row(4 * f);
+  motion.frames = every4;
+  motion.frameRate = 30.0;
+  std::array<FootTrack, 2> tracks;
+  physicsReport(motion, {}, &tracks);
+  const auto feet = findFeet(motion.skeleton);
+  std::array<GaitLeg, 2> legs;
+  for (size_t side = 0; side < 2; ++side) {
+    legs[side].femur = feet[side].femur;
+    legs[side].tibia = feet[side].tibia;
+    for (const ContactSpan& span : tracks[side].spans) legs[side].footStrikes.push_back(span.start);
+  }
+  GaitOptions options;
+  options.frameRate = 30.0;
+  options.metresPerUnit = motion.metresPerUnit;
+  const GaitReport gait = gaitReport(motion.skeleton, motion.frames, legs, options);
+  EXPECT_EQ(gait.windows.size(), 1u);
+  // The table: real walks 1.24-1.30 m/s with a 55-57 degree knee range.
+  EXPECT_NEAR(gait.tail.rootSpeed, 1.2877, 0.001);
+  EXPECT_NEAR(gait.tail.cadence, 125.0, 0.01);
+  EXPECT_NEAR(gait.tail.stepLength, 0.6181, 0.001);
+  EXPECT_NEAR(gait.tail.kneeRange, 55.28, 0.01);
+  EXPECT_NEAR(gait.tail.hipRange, 43.53, 0.01);
+  options.windowSeconds = -1.0;
+  expectInvalid([&] { gaitReport(motion.skeleton, motion.frames, legs, options); },
+                "window seconds");
+  const GaitReference reference = gaitReference({gait.tail, gait.tail});
+  EXPECT_TRUE(compareGait(gait.tail, reference).within);
+  GaitMeasures slow = gait.tail;
+  slow.rootSpeed *= 0.5;
+  EXPECT_FALSE(compareGait(slow, reference).within);
+}
+
+}  // namespace
+}  // namespace motionlab
