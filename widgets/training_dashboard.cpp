@@ -159,6 +159,9 @@ void TrainingDashboard::buildPlots() {
   stylePlot(objectivePlot_, tr("Objective"));
   stylePlot(detailPlot_, tr("Details"));
   stylePlot(ratePlot_, tr("Speed"));
+  // The speed plot is the smallest (about 60 pixels of axis at 768 rows): five tick labels
+  // overlap there, three read.
+  ratePlot_->yAxis->ticker()->setTickCount(3);
 }
 
 // Empties the plots and sets them up for this model family.
