@@ -2,8 +2,10 @@
 // and file modes survive; a pair is written both-or-neither; a signal during a save leaves
 // no temporary behind; and the reader side refuses FIFOs and directories without blocking.
 #include <gtest/gtest.h>
+
 #include <sys/stat.h>
 #include <unistd.h>
+#include "test_support.h"
 
 #include <algorithm>
 #include <csignal>
@@ -22,32 +24,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-class AtomicTempDir {
- public:
-  AtomicTempDir() {
-    std::random_device device;
-    path_ = fs::temp_directory_path() /
-            ("motionlab_atomic_" + std::to_string(device()) + std::to_string(device()));
-    fs::create_directories(path_);
-  }
-  ~AtomicTempDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  AtomicTempDir(const AtomicTempDir&) = delete;
-  AtomicTempDir& operator=(const AtomicTempDir&) = delete;
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  std::vector<std::string> names() const {
-    std::vector<std::string> result;
-    for (const auto& entry : fs::directory_iterator(path_))
-      result.push_back(entry.path().filename().string());
-    std::sort(result.begin(), result.end());
-    return result;
-  }
-
- private:
-  fs::path path_;
-};
+using AtomicTempDir = motionlab::test_support::TempDir;
 
 std::string contentOf(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

@@ -4,6 +4,8 @@
 // the readers refuse, and implausible channel values in the benchmark data.
 #include <gtest/gtest.h>
 
+#include "test_support.h"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -28,29 +30,7 @@ namespace {
 
 const std::string kData = MOTIONLAB_TEST_DATA_DIR;
 
-class DamageTempDir {
- public:
-  DamageTempDir() {
-    std::random_device device;
-    path_ = fs::temp_directory_path() /
-            ("motionlab_damage_" + std::to_string(device()) + std::to_string(device()));
-    fs::create_directories(path_);
-  }
-  ~DamageTempDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  DamageTempDir(const DamageTempDir&) = delete;
-  DamageTempDir& operator=(const DamageTempDir&) = delete;
-  std::string file(const std::string& name) const { return (path_ / name).string(); }
-  std::string write(const std::string& name, const std::string& content) const {
-    std::ofstream(file(name), std::ios::binary) << content;
-    return file(name);
-  }
-
- private:
-  fs::path path_;
-};
+using DamageTempDir = motionlab::test_support::TempDir;
 
 std::string contentOf(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
