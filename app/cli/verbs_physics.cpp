@@ -68,7 +68,7 @@ LoadedMotion loadMotion(const std::string& source, const LoadOptions& options) {
   LoadedMotion loaded;
   PhysicsMotion& motion = loaded.motion;
   auto asfUnits = [&] {
-    motion.metresPerUnit = asfMetresPerUnit(motion.skeleton);
+    motion.metresPerUnit = asfLengthToMetres(motion.skeleton);
     motion.unitsSource = "ASF ':units length' (inches / length)";
   };
   if (source.rfind("cmu35:", 0) == 0) {
@@ -219,7 +219,7 @@ const References& cmu35References(const ContactOptions& contact) {
     stacked.middleRows(rows, s.frames.rows()) = s.frames;
     rows += s.frames.rows();
     if (s.labels.empty() || s.labels.front() != "walk") continue;
-    PhysicsMotion walk{benchmark.skeleton, s.frames, 30.0, asfMetresPerUnit(benchmark.skeleton),
+    PhysicsMotion walk{benchmark.skeleton, s.frames, 30.0, asfLengthToMetres(benchmark.skeleton),
                        ""};
     std::array<FootTrack, 2> tracks;
     PhysicsReportOptions options;

@@ -46,12 +46,6 @@ void PhysicsMotion::validate() const {
                                 std::to_string(metresPerUnit));
 }
 
-double asfMetresPerUnit(const AsfSkeleton& skeleton) {
-  if (!(skeleton.lengthUnit > 0.0))
-    throw std::invalid_argument("ASF ':units length' must be positive");
-  return 0.0254 / skeleton.lengthUnit;
-}
-
 double legLengthUnits(const AsfSkeleton& skeleton) {
   const auto feet = findFeet(skeleton);
   double sum = 0.0;

@@ -23,8 +23,6 @@ struct PhysicsMotion {
   void validate() const;       // throws std::invalid_argument naming what is wrong
 };
 
-// The CMU convention: ASF lengths are inches divided by ":units length" (0.45 for CMU).
-double asfMetresPerUnit(const AsfSkeleton& skeleton);
 // Sum of both legs' femur + tibia lengths over 2, in skeleton units.
 double legLengthUnits(const AsfSkeleton& skeleton);
 // The common length unit (metre, centimetre, millimetre, inch, CMU unit) that makes the leg

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "core/motion/gait_report.h"
+#include "core/motion/skeleton_conversion.h"
 #include "core/physics/foot_cleanup.h"
 #include "core/physics/physics_report.h"
 #include "io/asf_amc.h"
@@ -20,7 +21,7 @@ PhysicsMotion trial(const std::string& name) {
   motion.skeleton = readAsf(cmuData("35.asf"));
   motion.frames = readAmc(cmuData(name + ".amc"), motion.skeleton).frames;
   motion.frameRate = 120.0;
-  motion.metresPerUnit = asfMetresPerUnit(motion.skeleton);
+  motion.metresPerUnit = asfLengthToMetres(motion.skeleton);
   return motion;
 }
 const PhysicsMotion& walk01() {
