@@ -14,14 +14,6 @@
 
 namespace motionlab {
 
-namespace {
-
-// GpLatentModel::kuu()'s jitter (relative to the mean diagonal), so that the cached posterior
-// is the one predict() uses.
-constexpr double kKuuJitter = 1e-6;
-
-}  // namespace
-
 LatentDecoder::LatentDecoder(const GpLatentModel& model)
     : kernel_(model.kernel().clone()),
       inducing_(model.inducingInputs()),
@@ -29,19 +21,8 @@ LatentDecoder::LatentDecoder(const GpLatentModel& model)
       beta_(model.noisePrecision()),
       latents_(model.latentMeans()),
       ardWeights_(model.ardWeights()) {
-  const Eigen::MatrixXd latentVariances = model.latentVariances();
-  const PsiStatistics train = computePsiStatistics(*kernel_, latents_, latentVariances, inducing_);
-  Eigen::MatrixXd kuu = kernel_->K(inducing_);
-  kuu.diagonal().array() += kKuuJitter * std::max(kuu.diagonal().mean(), 1e-300);
-  // The centred training data less each training sequence's offset (zeros without them).
-  Eigen::MatrixXd centred = model.trainingData().rowwise() - bias_;
-  const Eigen::MatrixXd offsets = model.trainingSequenceOffsets();
-  for (size_t s = 0; s < model.sequences().size(); ++s) {
-    const RowRange range = model.sequences()[s];
-    centred.middleRows(range.start, range.size()).rowwise() -=
-        offsets.row(static_cast<Eigen::Index>(s));
-  }
-  const VarDtcPosterior posterior = varDtcPosterior(train.psi1, train.psi2, kuu, centred, beta_);
+  // The model's own posterior, so that decoding is exactly its predict().
+  const VarDtcPosterior posterior = model.trainingPosterior();
   alpha_ = posterior.alpha;
   varianceMatrix_ = posterior.kuuInverse - posterior.sigmaInverse;
   // k(x, x) of a cross-covariance leaves out the white component; Kdiag keeps it.

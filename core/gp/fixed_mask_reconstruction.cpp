@@ -20,8 +20,6 @@
 namespace motionlab {
 namespace {
 
-constexpr double kKuuJitter = 1e-6;  // as GpLatentModel's Kuu
-
 double median(Eigen::VectorXd v) {
   std::nth_element(v.data(), v.data() + v.size() / 2, v.data() + v.size());
   return v(v.size() / 2);
@@ -56,8 +54,7 @@ FixedMaskReconstructor::FixedMaskReconstructor(const GpLatentModel& model,
   beta_ = model.noisePrecision();
   const Eigen::MatrixXd mu = model.latentMeans(), S = model.latentVariances();
   const PsiStatistics train = computePsiStatistics(kernel, mu, S, Z_);
-  Eigen::MatrixXd K = kernel.K(Z_);
-  K.diagonal().array() += kKuuJitter * std::max(K.diagonal().mean(), 1e-300);
+  const Eigen::MatrixXd K = model.kuu();
   // One centred copy of the training data, for the posterior's alpha only (M x D, once).
   Eigen::MatrixXd centred = model.trainingData();
   centred.rowwise() -= model.dataMean();

@@ -14,6 +14,7 @@
 
 #include "core/gp/kernel.h"
 #include "core/gp/temporal_prior.h"
+#include "core/gp/vardtc.h"
 #include "core/motion/cmu35_representation.h"  // RowRange
 #include "core/numerics/optimizer.h"
 #include "core/numerics/progress.h"
@@ -175,6 +176,11 @@ class GpLatentModel {
 
   // Predictive mean (and per-output variance) of Y at uncertain latent inputs; for a new
   // sequence, so without any training sequence's offset (the offsets' prior mean is 0).
+  // The posterior of the inducing outputs given the training data (what predict() decodes
+  // with), and Kuu with the model's jitter: for callers that cache them (authoring's decoder,
+  // video reconstruction).
+  VarDtcPosterior trainingPosterior() const;
+  Eigen::MatrixXd kuu() const;
   void predict(const Eigen::MatrixXd& mu, const Eigen::MatrixXd& S, Eigen::MatrixXd& mean,
                Eigen::MatrixXd* variance = nullptr) const;
   // VGPDS: latent posterior and Y at new time stamps of training sequence `sequence` (its
@@ -230,7 +236,6 @@ class GpLatentModel {
   double reconstructionBound(const ReconstructionSetup& setup, const Eigen::VectorXd& x,
                              Eigen::VectorXd* gradient) const;
   Unpacked unpack(const Eigen::VectorXd& parameters) const;
-  Eigen::MatrixXd kuu() const;
   Eigen::Index betaIndex() const;  // of log beta in the flat parameters
   int offsetParameters() const;    // S * D with sequence offsets, else 0
   // The centred training data less each row's sequence offset: Y_ itself without offsets.
@@ -253,8 +258,8 @@ class GpLatentModel {
   Eigen::MatrixXd offsetScale_;        // S x D: the flat parameters hold offsets_ / this
   double beta_ = 1.0;
   std::shared_ptr<const DataGram> gram_;  // Y_ Y_^T when usesDataGram()
-  std::vector<bool> fixedMask_;  // parameters held fixed in the current phase
-  int trainedIterations_ = 0;    // optimiser iterations run so far (all calls to fit)
+  std::vector<bool> fixedMask_;           // parameters held fixed in the current phase
+  int trainedIterations_ = 0;             // optimiser iterations run so far (all calls to fit)
 };
 
 }  // namespace motionlab

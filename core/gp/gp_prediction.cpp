@@ -13,13 +13,17 @@
 
 namespace motionlab {
 
-void GpLatentModel::predict(const Eigen::MatrixXd& mu, const Eigen::MatrixXd& S,
-                            Eigen::MatrixXd& mean, Eigen::MatrixXd* variance) const {
+VarDtcPosterior GpLatentModel::trainingPosterior() const {
   const Unpacked u = unpack(parameters());
   const PsiStatistics train = computePsiStatistics(*kernel_, u.mu, u.S, Z_);
   Eigen::MatrixXd lessOffsets;
-  const VarDtcPosterior posterior =
-      varDtcPosterior(train.psi1, train.psi2, kuu(), dataLessOffsets(offsets_, lessOffsets), beta_);
+  return varDtcPosterior(train.psi1, train.psi2, kuu(), dataLessOffsets(offsets_, lessOffsets),
+                         beta_);
+}
+
+void GpLatentModel::predict(const Eigen::MatrixXd& mu, const Eigen::MatrixXd& S,
+                            Eigen::MatrixXd& mean, Eigen::MatrixXd* variance) const {
+  const VarDtcPosterior posterior = trainingPosterior();
   const Eigen::Index rows = mu.rows();
   mean.resize(rows, Y_.cols());
   if (variance) variance->resize(rows, Y_.cols());
