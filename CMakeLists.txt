@@ -27,6 +27,12 @@ endif()
 
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g -DNDEBUG")
+if(MOTIONLAB_FUZZ)
+  # -O1 compiles the instrumented core quickly (the CI smoke run builds it from scratch) and
+  # still fuzzes at a useful rate. Assertions stay off as in the release build the users run.
+  set(CMAKE_CXX_FLAGS_RELEASE "-O1 -g -DNDEBUG")
+  set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O1 -g -DNDEBUG")
+endif()
 
 # Project code is compiled with warnings on; third-party headers come in as SYSTEM.
 add_library(motionlab_warnings INTERFACE)

@@ -20,3 +20,19 @@ target_link_libraries(motionlab_bench_video PRIVATE motionlab_core motionlab_war
 # on 35_29. Built by: ninja motionlab_bench_authoring
 add_executable(motionlab_bench_authoring authoring_benchmark.cpp)
 target_link_libraries(motionlab_bench_authoring PRIVATE motionlab_io motionlab_warnings)
+
+# Gait of generated walks (CRBM / conditional DBN) against the CMU-35 training walks (issue 16).
+# Built by: ninja motionlab_bench_gait
+add_executable(motionlab_bench_gait gait_benchmark.cpp)
+target_link_libraries(motionlab_bench_gait PRIVATE motionlab_io motionlab_warnings)
+
+# Authoring in the window (issue 17's GUI): mouse move on the latent editor -> skeleton frame
+# swapped, and the 150 x 150 confidence background. Run under xvfb. Built by: ninja
+# motionlab_bench_authoring_drag
+if(TARGET motionlab_window)
+  find_package(Qt6 6.2 REQUIRED COMPONENTS Test)
+  find_package(VTK 9.1 REQUIRED COMPONENTS ${MOTIONLAB_VTK_COMPONENTS})
+  add_executable(motionlab_bench_authoring_drag authoring_drag_benchmark.cpp)
+  target_link_libraries(motionlab_bench_authoring_drag PRIVATE motionlab_window Qt6::Test motionlab_warnings)
+  vtk_module_autoinit(TARGETS motionlab_bench_authoring_drag MODULES ${MOTIONLAB_VTK_LIBRARIES})
+endif()

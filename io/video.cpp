@@ -27,6 +27,25 @@ namespace fs = std::filesystem;
 constexpr int kMaxSide = 16384;
 constexpr long long kMaxValues = 1LL << 31;  // 16 GiB of doubles: refuse before allocating
 
+// A count or size written as decimal digits in a file name or option: VideoError rather than
+// std::out_of_range from std::stoi when it has more digits than any real clip.
+int parseDigits(const std::string& digits, const std::string& what) {
+  if (digits.empty() || digits.size() > 7)
+    throw VideoError(what + " '" + digits + "' is out of range");
+  return std::stoi(digits);
+}
+
+// A count from a container's header (a double in OpenCV): 0 when it is not a sane count, so a
+// damaged header cannot overflow the conversion to int.
+int propertyCount(double value) {
+  return std::isfinite(value) && value >= 0 && value <= 1e8 ? static_cast<int>(value) : 0;
+}
+
+// A frame rate from a container's header: 0 (unknown) unless finite and plausible.
+double propertyRate(double value) {
+  return std::isfinite(value) && value > 0 && value <= 10000 ? value : 0;
+}
+
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
   return s;
@@ -84,8 +103,9 @@ RawLayout rawLayout(const std::string& path, const VideoReadOptions& options) {
   std::smatch match;
   if (layout.width <= 0 || layout.height <= 0) {
     if (std::regex_search(name, match, std::regex("(^|[_.-])([0-9]+)x([0-9]+)([_.-]|$)"))) {
-      layout.height = std::stoi(match[2]);  // ROWSxCOLS, as the bundled files are named
-      layout.width = std::stoi(match[3]);
+      // ROWSxCOLS, as the bundled files are named
+      layout.height = parseDigits(match[2], path + ": raw frame rows");
+      layout.width = parseDigits(match[3], path + ": raw frame columns");
     } else if (layout.yuv && name.find("qcif") != std::string::npos) {
       layout.width = 176, layout.height = 144;
     } else if (layout.yuv && name.find("cif") != std::string::npos) {
@@ -107,7 +127,7 @@ RawLayout rawLayout(const std::string& path, const VideoReadOptions& options) {
   if (error) fail(path, "cannot read: " + error.message());
   int expected = options.rawFrames;
   if (expected <= 0 && std::regex_search(name, match, std::regex("[_.-]([0-9]+)f([_.-]|$)")))
-    expected = std::stoi(match[1]);
+    expected = parseDigits(match[1], path + ": raw frame count");
   if (expected > 0) {
     if (bytes != layout.frameBytes * static_cast<std::uintmax_t>(expected))
       fail(path, "size mismatch: " + std::to_string(bytes) + " bytes, but " +
@@ -154,7 +174,8 @@ class FramePipeline {
     if (options_.cropWidth > 0 || options_.cropHeight > 0) {
       const cv::Rect rect(options_.cropX, options_.cropY, options_.cropWidth, options_.cropHeight);
       if (rect.width < 1 || rect.height < 1 || rect.x < 0 || rect.y < 0 ||
-          rect.x + rect.width > image.cols || rect.y + rect.height > image.rows)
+          static_cast<long long>(rect.x) + rect.width > image.cols ||
+          static_cast<long long>(rect.y) + rect.height > image.rows)
         fail(path_,
              "crop " + std::to_string(rect.width) + "x" + std::to_string(rect.height) + "+" +
                  std::to_string(rect.x) + "+" + std::to_string(rect.y) + " does not fit the " +
@@ -275,10 +296,10 @@ VideoInfo probeVideo(const std::string& path, const VideoReadOptions& options) {
     if (!capture.isOpened()) fail(path, "cannot open as a video (unknown container or codec)");
     info.kind = "video file";
     info.codec = fourccName(capture.get(cv::CAP_PROP_FOURCC));
-    info.frames = static_cast<int>(capture.get(cv::CAP_PROP_FRAME_COUNT));
-    info.width = static_cast<int>(capture.get(cv::CAP_PROP_FRAME_WIDTH));
-    info.height = static_cast<int>(capture.get(cv::CAP_PROP_FRAME_HEIGHT));
-    info.fps = capture.get(cv::CAP_PROP_FPS);
+    info.frames = propertyCount(capture.get(cv::CAP_PROP_FRAME_COUNT));
+    info.width = propertyCount(capture.get(cv::CAP_PROP_FRAME_WIDTH));
+    info.height = propertyCount(capture.get(cv::CAP_PROP_FRAME_HEIGHT));
+    info.fps = propertyRate(capture.get(cv::CAP_PROP_FPS));
   }
   return info;
 }
@@ -335,9 +356,10 @@ VideoFrames readVideo(const std::string& path, const VideoReadOptions& options) 
   } else {
     cv::VideoCapture capture(path, cv::CAP_FFMPEG);
     if (!capture.isOpened()) fail(path, "cannot open as a video (unknown container or codec)");
-    out.fps = capture.get(cv::CAP_PROP_FPS) > 0 ? capture.get(cv::CAP_PROP_FPS) : 25.0;
+    const double rate = propertyRate(capture.get(cv::CAP_PROP_FPS));
+    out.fps = rate > 0 ? rate : 25.0;
     out.codec = fourccName(capture.get(cv::CAP_PROP_FOURCC));
-    const int reported = static_cast<int>(capture.get(cv::CAP_PROP_FRAME_COUNT));
+    const int reported = propertyCount(capture.get(cv::CAP_PROP_FRAME_COUNT));
     if (reported > 0) {
       const int last = options.lastFrame < 0 ? reported - 1 : std::min(options.lastFrame, reported);
       pipeline.expectFrames(std::max(1, last - options.firstFrame + 1));

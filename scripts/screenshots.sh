@@ -28,3 +28,8 @@ echo "screenshots: wrote docs/screenshots/training_dashboard.png"
 shoot --train vgpds --sequences 8 --iterations 40 \
   --screenshot docs/screenshots/latent_view.png
 echo "screenshots: wrote docs/screenshots/latent_view.png"
+# The Video dock: Missa at 32 x 32 after a short VGPDS from the dashboard, a test frame shown
+# (the window test's end-to-end case saves it).
+QT_QPA_PLATFORM=xcb MOTIONLAB_VIDEO_SCREENSHOT="$root/docs/screenshots/video_dock.png" \
+  xvfb-run -a -s "-screen 0 1366x768x24" "$build/tests/gui/test_video_window" endToEnd >/dev/null
+echo "screenshots: wrote docs/screenshots/video_dock.png"

@@ -1,5 +1,5 @@
 # Qt 6 widgets and VTK views. Depends on core and io, Qt Widgets/OpenGLWidgets, VTK, QCustomPlot.
-find_package(Qt6 6.2 REQUIRED COMPONENTS Widgets OpenGL OpenGLWidgets PrintSupport Concurrent)
+find_package(Qt6 6.2 REQUIRED COMPONENTS Widgets OpenGL OpenGLWidgets PrintSupport Concurrent Svg)
 # QCustomPlot's package expects Qt6::PrintSupport to exist already.
 find_package(QCustomPlotQt6 REQUIRED)
 # An explicit list: without COMPONENTS VTK drags in GUISupportQt, which loads Qt 5.
@@ -20,9 +20,14 @@ set_target_properties(motionlab_widgets PROPERTIES AUTOMOC ON)
 # keeps its warnings, third-party headers add none.
 target_link_libraries(motionlab_widgets
   PUBLIC motionlab_io Qt6::Widgets Qt6::OpenGLWidgets Qt6::OpenGL Qt6::PrintSupport Qt6::Concurrent
+         Qt6::Svg
          QCustomPlotQt6::QCustomPlotQt6 ${VTK_LIBRARIES}
   PRIVATE motionlab_warnings)
 vtk_module_autoinit(TARGETS motionlab_widgets MODULES ${VTK_LIBRARIES})
+# The video panels (video_*.cpp): io/video.h, and OpenCV core / imgproc for the frame images.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+target_link_libraries(motionlab_widgets PUBLIC motionlab_io_video PRIVATE opencv_core opencv_imgproc)
+target_include_directories(motionlab_widgets SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_precompile_headers(motionlab_widgets PRIVATE
   <Eigen/Core> <vector> <QtWidgets/QWidget> <QtOpenGLWidgets/QOpenGLWidget>
   <vtkSmartPointer.h> <vtkRenderer.h> <vtkActor.h>)

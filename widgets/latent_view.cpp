@@ -1,13 +1,8 @@
+// The latent view: its VTK pipeline, colourings, camera and picking (the panel around it is
+// in latent_panel.cpp).
 #include "widgets/latent_view.h"
 
-#include <QCheckBox>
-#include <QComboBox>
-#include <QHBoxLayout>
-#include <QLabel>
 #include <QMouseEvent>
-#include <QPushButton>
-#include <QTimer>
-#include <QVBoxLayout>
 
 #include <vtkActor.h>
 #include <vtkCamera.h>
@@ -32,13 +27,10 @@
 #include <initializer_list>
 #include <numeric>
 
-#include "widgets/training_types.h"
-
 namespace motionlab {
 
 namespace {
 
-// Tableau's 10 categorical colours.
 // The Okabe-Ito palette (safe for the common colour-vision deficiencies), black left out: the
 // mark is near-black. Sequences beyond the seventh repeat the hues a shade lighter or darker
 // per round, and the legend says so.
@@ -241,7 +233,46 @@ QColor LatentView::timeColour(double t) {
   return QColor(rgb[0], rgb[1], rgb[2]);
 }
 
+QColor LatentView::categoryColour(int category) {
+  if (category < 0) return noValueColour();
+  const auto index = static_cast<std::size_t>(category);
+  const QColor hue = kPalette[index % kPalette.size()];
+  const std::size_t round = index / kPalette.size();
+  if (round == 0) return hue;
+  // Rounds alternate darker and lighter, further each time.
+  const int step = 100 + 30 * static_cast<int>((round + 1) / 2);
+  return round % 2 == 1 ? hue.darker(step) : hue.lighter(std::min(step, 160));
+}
+
+void LatentView::setPointValues(const Eigen::VectorXd& values, double low, double high) {
+  values_ = values;
+  valueLow_ = low;
+  valueHigh_ = high;
+  colouring_ = Colouring::ByValue;
+  rebuildTopology();
+  requestRender();
+}
+
+void LatentView::setPointCategories(std::vector<int> categories, std::vector<QString> names) {
+  categories_ = std::move(categories);
+  categoryNames_ = std::move(names);
+  colouring_ = Colouring::ByCategory;
+  rebuildTopology();
+  requestRender();
+}
+
 QColor LatentView::pointColour(int sequence, int frame) const {
+  if (colouring_ == Colouring::ByValue || colouring_ == Colouring::ByCategory) {
+    const int row = rowOf(sequence, frame);
+    if (row < 0) return noValueColour();
+    if (colouring_ == Colouring::ByCategory)
+      return row < static_cast<int>(categories_.size())
+                 ? categoryColour(categories_[static_cast<std::size_t>(row)])
+                 : noValueColour();
+    if (values_.size() != pointCount() || !std::isfinite(values_(row))) return noValueColour();
+    const double span = valueHigh_ - valueLow_;
+    return timeColour(span > 0.0 ? (values_(row) - valueLow_) / span : 0.5);
+  }
   if (colouring_ != Colouring::ByTime) return pointColour(sequence);
   const int n = sequence >= 0 && sequence < static_cast<int>(ranges_.size())
                     ? ranges_[static_cast<std::size_t>(sequence)].size()
@@ -250,7 +281,9 @@ QColor LatentView::pointColour(int sequence, int frame) const {
 }
 
 QColor LatentView::pointColour(int sequence) const {
-  if (colouring_ == Colouring::ByTime) return QColor(150, 150, 150);
+  if (colouring_ == Colouring::ByTime || colouring_ == Colouring::ByValue ||
+      colouring_ == Colouring::ByCategory)
+    return QColor(150, 150, 150);
   if (colouring_ == Colouring::ByLabel) {
     const std::string& label =
         sequence >= 0 && sequence < static_cast<int>(labels_.size()) ? labels_[sequence] : "";
@@ -258,13 +291,7 @@ QColor LatentView::pointColour(int sequence) const {
     if (label == "jog") return kPalette[1];
     return kUnlabelled;
   }
-  const auto index = static_cast<std::size_t>(std::max(0, sequence));
-  const QColor hue = kPalette[index % kPalette.size()];
-  const std::size_t round = index / kPalette.size();
-  if (round == 0) return hue;
-  // Rounds alternate darker and lighter, further each time.
-  const int step = 100 + 30 * static_cast<int>((round + 1) / 2);
-  return round % 2 == 1 ? hue.darker(step) : hue.lighter(std::min(step, 160));
+  return categoryColour(std::max(0, sequence));
 }
 
 QString LatentView::legendHtml() const {
@@ -282,6 +309,15 @@ QString LatentView::legendHtml() const {
       return swatch(timeColour(0.0), tr("first frame")) + QStringLiteral(" &rarr; ") +
              swatch(timeColour(0.5), tr("middle")) + QStringLiteral(" &rarr; ") +
              swatch(timeColour(1.0), tr("last frame of each sequence"));
+    case Colouring::ByValue:
+      return {};
+    case Colouring::ByCategory: {
+      QString text;
+      for (std::size_t c = 0; c < categoryNames_.size(); ++c)
+        text += swatch(categoryColour(static_cast<int>(c)), categoryNames_[c]) +
+                QStringLiteral("&nbsp;&nbsp;");
+      return text;  // grey: none (the combo box's tool tip says so)
+    }
     case Colouring::BySequence:
       break;
   }
@@ -324,11 +360,12 @@ void LatentView::rebuildTopology() {
                                   static_cast<unsigned char>(c.green()),
                                   static_cast<unsigned char>(c.blue())};
     const int first = std::clamp(range.start, 0, n), last = std::clamp(range.end, first, n);
-    const bool byTime = colouring_ == Colouring::ByTime;
+    const bool perFrame = colouring_ == Colouring::ByTime || colouring_ == Colouring::ByValue ||
+                          colouring_ == Colouring::ByCategory;
     s.lineCells->InsertNextCell(last - first);
     for (int r = first; r < last; ++r) {
       s.lineCells->InsertCellPoint(r);
-      if (byTime) {
+      if (perFrame) {
         const QColor t = pointColour(static_cast<int>(q), r - range.start);
         const unsigned char frameRgb[3] = {static_cast<unsigned char>(t.red()),
                                            static_cast<unsigned char>(t.green()),
@@ -384,19 +421,29 @@ void LatentView::rebuildGeometry() {
   s.pointActor->SetVisibility(n > 0);
   s.lineActor->SetVisibility(n > 0);
 
-  const std::string text =
-      n > 0 ? tr("x: latent %1   y: latent %2   z: latent %3   (%4 frames)")
-                  .arg(dimensions_[0] + 1)
-                  .arg(dimensions_[1] + 1)
-                  .arg(dimensions_[2] + 1)
-                  .arg(n)
-                  .toStdString()
-            : tr("No latent space yet: train a GP model or open one").toStdString();
+  const std::string text = captionText().toStdString();
   if (text != s.captionText) {  // a new caption is a new texture: only when it changes
     s.captionText = text;
     s.caption->SetInput(text.c_str());
   }
   renderer()->ResetCameraClippingRange();
+}
+
+void LatentView::setTitle(const QString& title) {
+  if (title == title_) return;
+  title_ = title;
+  rebuildGeometry();
+  requestRender();
+}
+
+QString LatentView::captionText() const {
+  if (pointCount() == 0) return tr("No latent space yet: train a GP model or open one");
+  const QString axes = tr("x: latent %1   y: latent %2   z: latent %3   (%4 frames)")
+                           .arg(dimensions_[0] + 1)
+                           .arg(dimensions_[1] + 1)
+                           .arg(dimensions_[2] + 1)
+                           .arg(pointCount());
+  return title_.isEmpty() ? axes : title_ + QLatin1Char('\n') + axes;
 }
 
 void LatentView::updateMarker() {
@@ -536,162 +583,6 @@ void LatentView::mouseReleaseEvent(QMouseEvent* event) {
     pressed_ = false;
     if ((event->position() - pressPosition_).manhattanLength() < 4) pick(event->position());
   }
-}
-
-LatentPanel::LatentPanel(QWidget* parent) : QWidget(parent) {
-  view_ = new LatentView;
-  auto* controls = new QHBoxLayout;
-  const char* names[3] = {"x", "y", "z"};
-  for (std::size_t a = 0; a < 3; ++a) {
-    axes_[a] = new QComboBox;
-    axes_[a]->setObjectName(QStringLiteral("latentAxis") + names[a]);
-    // A fixed width that holds "9 · 0.123": the items change with every snapshot and must
-    // neither be cut nor widen the dock.
-    axes_[a]->setSizeAdjustPolicy(QComboBox::AdjustToMinimumContentsLengthWithIcon);
-    axes_[a]->setMinimumContentsLength(9);
-    axes_[a]->setToolTip(tr("The latent dimension on the %1 axis · its ARD weight (the larger, "
-                            "the more the model uses the dimension)")
-                             .arg(QString::fromLatin1(names[a])));
-    controls->addWidget(new QLabel(QString::fromLatin1(names[a])));
-    controls->addWidget(axes_[a]);
-    connect(axes_[a], &QComboBox::activated, this, [this] {
-      followArd_->setChecked(false);
-      applyDimensions();
-    });
-  }
-  followArd_ = new QCheckBox(tr("largest ARD"));
-  followArd_->setObjectName("followArdCheck");
-  followArd_->setChecked(true);
-  followArd_->setToolTip(tr("Show the three dimensions with the largest ARD weights"));
-  connect(followArd_, &QCheckBox::toggled, this, [this](bool on) {
-    if (!on) return;
-    updateDimensionBoxes(view_->latentDimensions(), weights_);
-    applyDimensions();
-  });
-  colouring_ = new QComboBox;
-  colouring_->setObjectName("colouringCombo");
-  colouring_->addItem(tr("by sequence"));
-  colouring_->addItem(tr("by label"));
-  colouring_->addItem(tr("by time"));
-  colouring_->setToolTip(
-      tr("By time: each frame's place in its sequence, from the first (dark purple) to the "
-         "last (yellow)"));
-  connect(colouring_, &QComboBox::currentIndexChanged, this, [this](int index) {
-    view_->setColouring(index == 1   ? LatentView::Colouring::ByLabel
-                        : index == 2 ? LatentView::Colouring::ByTime
-                                     : LatentView::Colouring::BySequence);
-  });
-  auto* frame = new QPushButton(tr("Frame"));
-  frame->setObjectName("latentFrameButton");
-  frame->setToolTip(tr("Frame all latent points again, looking down the third axis"));
-  connect(frame, &QPushButton::clicked, view_, &LatentView::resetCamera);
-  controls->addStretch(1);
-  // The colouring on a second row: one row of everything is wider than a small screen's
-  // centre.
-  auto* colours = new QHBoxLayout;
-  colours->addWidget(followArd_);
-  colours->addWidget(new QLabel(tr("colour")));
-  colours->addWidget(colouring_);
-  colours->addWidget(frame);
-  legend_ = new QLabel;
-  legend_->setObjectName("latentLegend");
-  legend_->setTextFormat(Qt::RichText);
-  legend_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
-  colours->addWidget(legend_, 1);
-  connect(colouring_, &QComboBox::currentIndexChanged, this, [this] { updateLegend(); });
-  info_ = new QLabel;
-  info_->setObjectName("latentInfo");
-  info_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
-  pendingTimer_ = new QTimer(this);
-  pendingTimer_->setSingleShot(true);
-  connect(pendingTimer_, &QTimer::timeout, this, &LatentPanel::flushPendingSnapshot);
-  auto* layout = new QVBoxLayout(this);
-  layout->setContentsMargins(2, 2, 2, 2);
-  layout->addLayout(controls);
-  layout->addLayout(colours);
-  layout->addWidget(view_, 1);
-  layout->addWidget(info_);
-}
-
-void LatentPanel::showSnapshot(const GpSnapshot& snapshot) {
-  if (pendingTimer_->isActive() && pending_ && pending_.get() != &snapshot) {
-    pendingTimer_->stop();  // this one is newer than what waited
-    pending_.reset();
-  }
-  sinceShown_.start();
-  weights_ = snapshot.ardWeights;
-  std::vector<RowRange> ranges;
-  std::vector<std::string> labels;
-  if (snapshot.data) {
-    ranges = snapshot.data->ranges;
-    labels = snapshot.data->labels;
-  }
-  const std::array<int, 3> dims =
-      updateDimensionBoxes(static_cast<int>(snapshot.means.cols()), weights_);
-  view_->setLatent(snapshot.means, snapshot.variances, std::move(ranges), std::move(labels), &dims);
-  updateLegend();
-  info_->setText(snapshot.final || snapshot.iteration >= snapshot.totalIterations
-                     ? tr("%1 iterations, noise precision %2")
-                           .arg(snapshot.iteration)
-                           .arg(snapshot.noisePrecision, 0, 'g', 4)
-                     : tr("Iteration %1 of %2, noise precision %3")
-                           .arg(snapshot.iteration)
-                           .arg(snapshot.totalIterations)
-                           .arg(snapshot.noisePrecision, 0, 'g', 4));
-}
-
-void LatentPanel::updateLegend() {
-  const QString html = view_->legendHtml();
-  legend_->setText(html);
-  legend_->setToolTip(html);  // the whole legend where the row is too narrow for it
-}
-
-void LatentPanel::queueSnapshot(const GpSnapshot& snapshot) {
-  pending_ = std::make_shared<const GpSnapshot>(snapshot);
-  if (pendingTimer_->isActive()) return;  // the newest replaces what waits
-  const qint64 since = sinceShown_.isValid() ? sinceShown_.elapsed() : kMinimumIntervalMs;
-  pendingTimer_->start(static_cast<int>(std::max<qint64>(kDelayMs, kMinimumIntervalMs - since)));
-}
-
-void LatentPanel::flushPendingSnapshot() {
-  pendingTimer_->stop();
-  if (!pending_) return;
-  const std::shared_ptr<const GpSnapshot> snapshot = std::move(pending_);
-  pending_.reset();
-  showSnapshot(*snapshot);
-}
-
-std::array<int, 3> LatentPanel::updateDimensionBoxes(int latentDimensions,
-                                                     const Eigen::VectorXd& weights) {
-  updating_ = true;
-  for (QComboBox* box : axes_) {
-    const int current = box->currentIndex();
-    if (box->count() != latentDimensions) {
-      box->clear();
-      for (int q = 0; q < latentDimensions; ++q) box->addItem(QString::number(q + 1));
-    }
-    for (int q = 0; q < latentDimensions; ++q)
-      box->setItemText(q, weights.size() == latentDimensions
-                              ? tr("%1 · %2").arg(q + 1).arg(weights(q), 0, 'g', 2)
-                              : QString::number(q + 1));
-    if (current >= 0 && current < latentDimensions) box->setCurrentIndex(current);
-  }
-  std::array<int, 3> dims = view_->dimensions();
-  if (followArd_->isChecked() && weights.size() == latentDimensions && latentDimensions > 0)
-    dims = LatentView::largestDimensions(weights);
-  for (std::size_t a = 0; a < 3; ++a) {
-    dims[a] = std::clamp(dims[a], 0, std::max(0, latentDimensions - 1));
-    if (dims[a] < latentDimensions) axes_[a]->setCurrentIndex(dims[a]);
-  }
-  updating_ = false;
-  return dims;
-}
-
-void LatentPanel::applyDimensions() {
-  if (updating_) return;
-  view_->setDimensions({std::max(0, axes_[0]->currentIndex()),
-                        std::max(0, axes_[1]->currentIndex()),
-                        std::max(0, axes_[2]->currentIndex())});
 }
 
 }  // namespace motionlab

@@ -273,7 +273,10 @@ void TrainingDashboard::keepPreviousRun() {
   if (curves.empty()) return;
   previous_ = std::move(curves);
   previousGp_ = gp;
-  previousLabel_ = runLabel(lastSettings_);
+  // Which data set the curves came from: runs on different data sets are compared too.
+  previousLabel_ = lastDatasetName_.isEmpty()
+                       ? runLabel(lastSettings_)
+                       : tr("%1 on %2").arg(runLabel(lastSettings_), lastDatasetName_);
 }
 
 // The previous run's curves in the plots just prepared, when they are of the same kind:

@@ -74,14 +74,16 @@ std::string lowerExtension(const std::string& path) {
   return extension;
 }
 
-std::vector<Sequence> sequencesOf(const Cmu35Gplvm59& rows) {
-  std::vector<Sequence> sequences;
-  for (std::size_t s = 0; s < rows.ranges.size(); ++s) {
-    const RowRange& range = rows.ranges[s];
-    sequences.push_back(
-        Sequence{rows.sequenceNames[s], rows.values.middleRows(range.start, range.size()), {}});
+Eigen::MatrixXd stackedFrames(const std::vector<Sequence>& sequences) {
+  Eigen::Index rows = 0;
+  for (const Sequence& s : sequences) rows += s.frames.rows();
+  Eigen::MatrixXd stacked(rows, sequences.empty() ? 0 : sequences.front().frames.cols());
+  rows = 0;
+  for (const Sequence& s : sequences) {
+    stacked.middleRows(rows, s.frames.rows()) = s.frames;
+    rows += s.frames.rows();
   }
-  return sequences;
+  return stacked;
 }
 
 void requireCmu35(const Arguments& arguments) {
@@ -114,10 +116,11 @@ const char* const kTrainUsage =
     "usage: motionlab-cli train --model rbm|crbm|cdbn --data cmu35 --out MODEL\n"
     "                           [--order n] [--hidden H] [--cd k] [--persistent]\n"
     "                           [--fast-weights] [--epochs E] [--batch B] [--learning-rate LR]\n"
-    "                           [--ar-scale F] [--seed S]\n"
+    "                           [--ar-scale F] [--trials walks|all] [--seed S]\n"
     "\n"
     "Trains a model of human motion with contrastive divergence (docs/MODELS.md section 1) on\n"
-    "the 31 training trials of CMU subject 35 and saves it to MODEL (versioned text format).\n"
+    "the training walks of CMU subject 35 (or all 31 training trials) and saves it to MODEL\n"
+    "(versioned text format).\n"
     "Data: the 59-dim GP-LVM representation (2613 frames, radians; root as frame-to-frame\n"
     "ground-plane differences, height, and sin/cos of the root rotations), z-scored by the\n"
     "model. It is used instead of the raw 62 channels because the raw absolute root position\n"
@@ -129,16 +132,20 @@ const char* const kTrainUsage =
     "                 zero history weights, which is the same distribution)\n"
     "  --model crbm   conditional RBM of order n (default)\n"
     "  --model cdbn   two-layer conditional DBN, both layers of order n and H hidden units\n"
-    "  --order n      history length in frames (default 3)\n"
+    "  --order n      history length in frames (default 6: with 3, generated walks lose their\n"
+    "                 knee swing within 10 s; docs/BENCHMARKS.md, gait)\n"
     "  --hidden H     hidden units (default 150)\n"
     "  --cd k         Gibbs steps per update (default 1)\n"
     "  --persistent   persistent CD (one chain per training frame)\n"
     "  --fast-weights fast-weights persistent CD (implies --persistent)\n"
-    "  --epochs E     passes over the data (default 100)\n"
+    "  --epochs E     passes over the data (default 200)\n"
     "  --batch B      mini-batch size (default 100)\n"
     "  --learning-rate LR (default 1e-3)\n"
     "  --ar-scale F   the autoregressive (history) weights learn at F x LR (default 1; the\n"
     "                 CRBM row of `reproduce cmu35` uses 0.1 with 400 epochs)\n"
+    "  --trials T     walks (default: the 22 training walks, a walk model; with the jogs its\n"
+    "                 generated walks slow to 0.3-0.45 m/s) or all (the 31 training trials,\n"
+    "                 as `reproduce cmu35` trains its CRBM row)\n"
     "  --seed S       initialisation and sampling seed (default 1)\n"
     "Progress goes to stderr; the summary (epochs, final reconstruction error, free-energy gap\n"
     "between the held-out trial 35_29 and the training frames, seconds) to stdout.\n";
@@ -146,18 +153,19 @@ const char* const kTrainUsage =
 int train(const std::vector<std::string>& args) {
   const Arguments arguments(args,
                             {"model", "data", "order", "hidden", "cd", "epochs", "batch",
-                             "learning-rate", "ar-scale", "seed", "out"},
+                             "learning-rate", "ar-scale", "trials", "seed", "out"},
                             {"persistent", "fast-weights"});
   arguments.expectPositional(0, "");
   const std::string model = arguments.choice("model", {"rbm", "crbm", "cdbn"}, "crbm");
   if (!arguments.has("data")) throw UsageError("missing required option --data");
   requireCmu35(arguments);
   const std::string out = arguments.required("out");
-  const int order = intOption(arguments, "order", 3, 1, 100);
+  const std::string trials = arguments.choice("trials", {"walks", "all"}, "walks");
+  const int order = intOption(arguments, "order", 6, 1, 100);
   const int hidden = intOption(arguments, "hidden", 150, 1, 100000);
   CdTrainingOptions options;
   options.cdSteps = intOption(arguments, "cd", 1, 1, 10000);
-  options.epochs = intOption(arguments, "epochs", 100, 1, 10000000);
+  options.epochs = intOption(arguments, "epochs", 200, 1, 10000000);
   options.batchSize = intOption(arguments, "batch", 100, 1, 1000000);
   options.seed = static_cast<std::uint64_t>(intOption(arguments, "seed", 1, 0, 2147483647));
   options.learningRate = arguments.number("learning-rate", 1e-3);
@@ -183,7 +191,10 @@ int train(const std::vector<std::string>& args) {
 
   const Cmu35Benchmark benchmark = loadCmu35();
   const Cmu35Gplvm59Split rows = cmu35Gplvm59Split(benchmark.train, benchmark.test);
-  const std::vector<Sequence> training = sequencesOf(rows.train);
+  const std::vector<Sequence> training =
+      trials == "walks" ? sequencesLabelled(rows.train, benchmark.train, "walk")
+                         : sequencesOf(rows.train);
+  const Eigen::MatrixXd trainingFrames = stackedFrames(training);
   const std::vector<Sequence> heldOut = sequencesOf(rows.test);
 
   const auto start = std::chrono::steady_clock::now();
@@ -199,7 +210,7 @@ int train(const std::vector<std::string>& args) {
     // z-score with the same normalisation a CRBM would use, train a static RBM on the
     // frames, and store it as an order-1 CRBM with A = B = 0.
     Crbm crbm = initCrbm(training, 1, hidden, options);
-    const Eigen::MatrixXd data = crbm.normalisation.normalise(rows.train.values);
+    const Eigen::MatrixXd data = crbm.normalisation.normalise(trainingFrames);
     const Eigen::MatrixXd held = crbm.normalisation.normalise(rows.test.values);
     Rbm rbm;
     rbm.visible = VisibleUnits::Gaussian;
@@ -226,9 +237,9 @@ int train(const std::vector<std::string>& args) {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::cout << "Model            cdbn (order " << order << " + " << order << ", " << hidden
               << " + " << hidden << " hidden, " << toString(options.method) << "-"
-              << options.cdSteps << ")\n"
-              << "Epochs           " << two.layer1.epochs.size() << " + "
-              << two.layer2.epochs.size() << "\n"
+              << options.cdSteps << ", " << training.size()
+              << (trials == "walks" ? " walks)\n" : " trials)\n") << "Epochs           "
+              << two.layer1.epochs.size() << " + " << two.layer2.epochs.size() << "\n"
               << "Reconstruction   layer 1 "
               << number(two.layer1.epochs.empty() ? std::nan("")
                                                   : two.layer1.epochs.back().reconstructionError)
@@ -250,9 +261,9 @@ int train(const std::vector<std::string>& args) {
   else
     std::cout << " (static";
   std::cout << ", " << hidden << " hidden, " << toString(options.method) << "-" << options.cdSteps
-            << ", data cmu35 gplvm59: " << rows.train.values.rows() << " frames in "
-            << training.size() << " trials)\n"
-            << "Epochs           " << report.epochs.size() << "\n"
+            << ", data cmu35 gplvm59: " << trainingFrames.rows() << " frames in " << training.size()
+            << (trials == "walks" ? " walks)\n" : " trials)\n") << "Epochs           "
+            << report.epochs.size() << "\n"
             << "Reconstruction   " << number(last.reconstructionError)
             << " (mean squared one-step error per frame, z-scored units)\n"
             << "Free-energy gap  " << number(last.freeEnergyGap)

@@ -154,7 +154,7 @@ int datasetExport(const std::vector<std::string>& args) {
 // ---- convert ----------------------------------------------------------------------------
 
 const char* const kConvertUsage =
-    "usage: motionlab-cli convert IN --out OUT [--skeleton FILE.asf] [--fps F] [--order ZXY] "
+    "usage: motionlab-cli convert IN --out OUT [--skeleton FILE.asf] [--fps F] [--order ZYX] "
     "[--units asf|metres] [--force]\n"
     "\n"
     "Converts motion between Acclaim (.asf + .amc) and BVH, preserving every joint position.\n"
@@ -164,7 +164,8 @@ const char* const kConvertUsage =
     "  .amc -> .amc and .bvh -> .bvh rewrite the file in MotionLab's standard layout.\n"
     "  --fps    frame rate written to a BVH made from an AMC (AMC stores none; default 120,\n"
     "           the CMU capture rate)\n"
-    "  --order  BVH rotation channel order for converted joints (default ZXY)\n"
+    "  --order  BVH rotation channel order for converted joints (default ZYX, the order\n"
+    "           Blender imports most exactly)\n"
     "  --units  lengths of a BVH made from an AMC: asf (as in the ASF, default) or metres\n"
     "           (Acclaim / CMU convention: inches times the ASF's ':units length' factor)\n"
     "Outputs are written atomically: on any error no partial file is left behind.\n";
@@ -182,7 +183,7 @@ int convert(const std::vector<std::string>& args) {
     throw UsageError("output would overwrite the input");
   const double fps = arguments.number("fps", 120.0);
   if (fps <= 0 || fps > 100000) throw UsageError("--fps must be positive and at most 100000");
-  const std::string order = arguments.value("order", "ZXY");
+  const std::string order = arguments.value("order", "ZYX");
   try {
     parseRotationOrder(order);
   } catch (const std::invalid_argument&) {

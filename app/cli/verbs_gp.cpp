@@ -492,8 +492,10 @@ int reproduce(const std::vector<std::string>& args) {
   return 0;
 }
 
+// A GP model on anything but a video (verbs_video.cpp trains on --data video:PATH).
 bool isGpModelRequest(const std::vector<std::string>& args) {
-  return kGpModels.count(motionlab::cli::optionValue(args, "model")) > 0;
+  return kGpModels.count(motionlab::cli::optionValue(args, "model")) > 0 &&
+         motionlab::cli::optionValue(args, "data").rfind("video:", 0) != 0;
 }
 
 // A saved GP model file starts with its magic word.

@@ -17,6 +17,7 @@
 #include "core/physics/bvh_channels.h"
 #include "core/physics/foot_cleanup.h"
 #include "core/physics/physics_report.h"
+#include "core/physics/walk_gait.h"
 #include "io/asf_amc.h"
 #include "io/atomic_file.h"
 #include "io/bvh.h"
@@ -188,23 +189,6 @@ struct References {
   GaitReference walks;           // training walks, 30 fps, same code
 };
 
-std::vector<int> footStrikes(const FootTrack& track) {
-  std::vector<int> strikes;
-  for (const ContactSpan& span : track.spans) strikes.push_back(span.start);
-  return strikes;
-}
-
-GaitReport gaitOf(const PhysicsMotion& motion, const std::array<FootTrack, 2>& tracks) {
-  const auto feet = findFeet(motion.skeleton);
-  std::array<GaitLeg, 2> legs;
-  for (size_t side = 0; side < 2; ++side)
-    legs[side] = GaitLeg{feet[side].femur, feet[side].tibia, footStrikes(tracks[side])};
-  GaitOptions options;
-  options.frameRate = motion.frameRate;
-  options.metresPerUnit = motion.metresPerUnit;
-  return gaitReport(motion.skeleton, motion.frames, legs, options);
-}
-
 const References& cmu35References(const ContactOptions& contact) {
   static std::optional<References> cached;
   if (cached) return *cached;
@@ -225,7 +209,7 @@ const References& cmu35References(const ContactOptions& contact) {
     PhysicsReportOptions options;
     options.contact = contact;
     physicsReport(walk, options, &tracks);
-    walks.push_back(gaitOf(walk, tracks).tail);
+    walks.push_back(gaitOfMotion(walk, tracks).tail);
   }
   references.ranges = empiricalRanges(benchmark.skeleton.channelNames(), stacked);
   references.walks = gaitReference(walks);
@@ -316,7 +300,7 @@ FixOutcome fixMotion(const LoadedMotion& loaded, const CleanupOptions& cleanupOp
   outcome.reports.push_back(reportOf(loaded, cleanupOptions.contact, &outcome.cleanup.ground,
                                      nullptr, &tracks, &fixedMotion));
   outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  outcome.gaitAfter = gaitOf(fixedMotion, tracks);
+  outcome.gaitAfter = gaitOfMotion(fixedMotion, tracks);
   return outcome;
 }
 
@@ -372,7 +356,7 @@ int physicsReportVerb(const std::vector<std::string>& args) {
       reportOf(loaded, contact, nullptr, floor ? &*floor : nullptr, &tracks);
   std::cout << "Motion           " << loaded.description << "\n"
             << formatPhysicsReports({"motion"}, {report});
-  const GaitReport gait = gaitOf(loaded.motion, tracks);
+  const GaitReport gait = gaitOfMotion(loaded.motion, tracks);
   std::cout << formatGaitReport(gait, &cmu35References(contact).walks);
   if (arguments.has("json")) {
     const std::string path = arguments.required("json");
@@ -457,7 +441,7 @@ void reportGeneratedMotion(const std::string& path, bool fix, std::ostream& out)
       std::array<FootTrack, 2> tracks;
       const PhysicsReport report = reportOf(loaded, contact, nullptr, nullptr, &tracks);
       out << formatPhysicsReports({"generated"}, {report})
-          << formatGaitReport(gaitOf(loaded.motion, tracks), &cmu35References(contact).walks);
+          << formatGaitReport(gaitOfMotion(loaded.motion, tracks), &cmu35References(contact).walks);
     } catch (const std::invalid_argument& error) {
       out << "Physics          no report: " << error.what() << "\n";
     }

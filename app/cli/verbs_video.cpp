@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -14,8 +15,12 @@
 
 #include "arguments.h"
 #include "core/experiments/video_table2.h"
+#include "core/gp/gp_latent_model.h"
 #include "io/atomic_file.h"
+#include "io/csv.h"
 #include "io/datasets.h"
+#include "io/gp_model_file.h"
+#include "io/number_format.h"
 #include "io/video.h"
 #include "progress_bar.h"
 #include "verbs.h"
@@ -143,6 +148,8 @@ const char* const kReproduceUsage =
     "usage: motionlab-cli reproduce video [--data missa,ocean,dog] [--quick] [--seeds 1,2,3]\n"
     "                                     [--json OUT] [--predictions DIR] [--iters N]\n"
     "                                     [--test-iters N] [--optimiser lbfgs|scg]\n"
+    "                                     [--fixed-iters N] [--snr R] [--init-jitter S]\n"
+    "                                     [--time-width W] [--latent Q]\n"
     "  The survey's Table 2: missing pixels of test frames (a fixed mask), MAE per missing\n"
     "  pixel in grey levels 0-255 (MSE beside it), VGPDS (present pixels; time only) and k-NN\n"
     "  k = 1..5 on the present pixels, beside the published figures.\n"
@@ -150,6 +157,15 @@ const char* const kReproduceUsage =
     "  --iters N        training iterations (default 300, 50 of them with the noise fixed)\n"
     "  --test-iters N   test-time iterations (default 100)\n"
     "  --optimiser M    lbfgs (default) or scg, the toolbox's, for training\n"
+    "  --fixed-iters N  of the training iterations, those with the noise fixed (default\n"
+    "                   min(iters / 3, 50))\n"
+    "  --snr R          initial signal-to-noise var(Y) beta (default 100, the toolbox's)\n"
+    "  --init-jitter S  sd of the seeded noise on the PCA start and the inducing inputs\n"
+    "                   (default 0.1; latent dimensions have unit variance)\n"
+    "  --latent Q       initial latent dimensions for every clip (default: the protocol's,\n"
+    "                   missa 25, ocean 20, dog 35)\n"
+    "  --time-width W   time kernel's initial inverse width W / range(t)^2 (default 100, the\n"
+    "                   video demo's; 0: the CMU-35 default)\n"
     "  --predictions D  writes <data>_<method>_test.f32 (test frames x rows x cols, grey\n"
     "                   levels, little-endian float32) and <data>_split.json\n";
 
@@ -205,7 +221,9 @@ double peakResidentMegabytes() {
 
 int reproduceVideo(const std::vector<std::string>& args) {
   const Arguments arguments(
-      args, {"data", "seeds", "json", "predictions", "iters", "test-iters", "optimiser"},
+      args,
+      {"data", "seeds", "json", "predictions", "iters", "test-iters", "optimiser", "fixed-iters",
+       "snr", "init-jitter", "time-width", "latent"},
       {"quick"});
   arguments.expectPositional(1, "benchmark name (video)");
   const bool quick = arguments.has("quick");
@@ -229,6 +247,24 @@ int reproduceVideo(const std::vector<std::string>& args) {
   VideoSchedule schedule;
   schedule.iterations = integer("iters", quick ? 60 : 300);
   schedule.fixedBetaIterations = std::min(schedule.iterations / 3, quick ? 20 : 50);
+  if (arguments.has("fixed-iters")) {
+    const double v = arguments.number("fixed-iters", 0);
+    if (v < 0 || v > schedule.iterations || v != std::floor(v))
+      throw UsageError("--fixed-iters must be an integer in [0, --iters]");
+    schedule.fixedBetaIterations = static_cast<int>(v);
+  }
+  schedule.signalToNoise = arguments.number("snr", schedule.signalToNoise);
+  if (!(schedule.signalToNoise > 0) || !std::isfinite(schedule.signalToNoise))
+    throw UsageError("--snr must be a positive number");
+  schedule.initialJitter = arguments.number("init-jitter", schedule.initialJitter);
+  if (!(schedule.initialJitter >= 0) || !std::isfinite(schedule.initialJitter))
+    throw UsageError("--init-jitter must be a non-negative number");
+  if (arguments.has("latent")) schedule.latentDim = integer("latent", 0);
+  schedule.timeInverseWidthMultiplier =
+      arguments.number("time-width", schedule.timeInverseWidthMultiplier);
+  if (!(schedule.timeInverseWidthMultiplier >= 0) ||
+      !std::isfinite(schedule.timeInverseWidthMultiplier))
+    throw UsageError("--time-width must be a non-negative number");
   schedule.testIterations = integer("test-iters", quick ? 30 : 100);
   schedule.optimiser =
       parseOptimiserMethod(arguments.choice("optimiser", {"lbfgs", "scg"}, "lbfgs"));
@@ -236,11 +272,22 @@ int reproduceVideo(const std::vector<std::string>& args) {
   if (!predictions.empty()) fs::create_directories(predictions);
 
   const auto wallStart = std::chrono::steady_clock::now();
+  std::cout << "schedule: " << schedule.iterations << " training iterations ("
+            << schedule.fixedBetaIterations << " with the noise fixed, "
+            << optimiserMethodName(schedule.optimiser) << "), " << schedule.testIterations
+            << " test iterations, initial SNR " << schedule.signalToNoise
+            << ", seeded initial jitter " << schedule.initialJitter << ", time inverse width "
+            << schedule.timeInverseWidthMultiplier << " / range(t)^2, seeds "
+            << arguments.value("seeds", "1") << "\n";
   std::ostringstream json;
   json << "{\n  \"benchmark\": \"video\",\n  \"quick\": " << (quick ? "true" : "false")
        << ",\n  \"iterations\": " << schedule.iterations
        << ",\n  \"fixed_noise_iterations\": " << schedule.fixedBetaIterations
-       << ",\n  \"test_iterations\": " << schedule.testIterations << ",\n  \"optimiser\": \""
+       << ",\n  \"test_iterations\": " << schedule.testIterations
+       << ",\n  \"signal_to_noise\": " << jsonNumber(schedule.signalToNoise)
+       << ",\n  \"initial_jitter\": " << jsonNumber(schedule.initialJitter)
+       << ",\n  \"time_inverse_width_multiplier\": "
+       << jsonNumber(schedule.timeInverseWidthMultiplier) << ",\n  \"optimiser\": \""
        << optimiserMethodName(schedule.optimiser) << "\""
        << ",\n  \"data\": [";
   bool firstData = true;
@@ -258,9 +305,10 @@ int reproduceVideo(const std::vector<std::string>& args) {
               << " train / " << protocol.test.size() << " test, missing: " << protocol.missingRule
               << (protocol.splitSeed ? ", split seed " + std::to_string(protocol.splitSeed) : "")
               << "\n   time kernel " << protocol.timeKernel << ", initial Q "
-              << protocol.initialLatentDim << "; survey: VGPDS " << std::fixed
-              << std::setprecision(2) << protocol.surveyVgpds << " (Q " << protocol.surveyQ
-              << ") vs NN " << protocol.surveyNn << std::defaultfloat << "\n";
+              << (schedule.latentDim > 0 ? schedule.latentDim : protocol.initialLatentDim)
+              << "; survey: VGPDS " << std::fixed << std::setprecision(2) << protocol.surveyVgpds
+              << " (Q " << protocol.surveyQ << ") vs NN " << protocol.surveyNn << std::defaultfloat
+              << "\n";
     if (!predictions.empty())
       writeFileAtomically(predictions + "/" + name + "_split.json", [&](std::ostream& out) {
         out << "{\n  \"data\": \"" << name << "\",\n  \"rows\": " << clip.height
@@ -275,8 +323,10 @@ int reproduceVideo(const std::vector<std::string>& args) {
     std::ostringstream traces;
     for (unsigned seed : seeds) {
       schedule.seed = seed;
+      // Predictions are written for the first seed only; otherwise scored and dropped.
+      schedule.keepPredictions = !predictions.empty() && seed == seeds.front();
       ProgressBar bar(name + " seed " + std::to_string(seed));
-      const VideoRunResult run = runVideoTable2(clip, protocol, schedule, &bar);
+      VideoRunResult run = runVideoTable2(clip, protocol, schedule, &bar);
       bar.finish();
       traces << (traces.tellp() > 0 ? ", " : "") << "{\"seed\": " << seed << ", \"bound\": [";
       for (size_t i = 0; i < run.boundTrace.size(); ++i)
@@ -284,18 +334,18 @@ int reproduceVideo(const std::vector<std::string>& args) {
       traces << "]}";
       std::cout << "   seed " << seed << ": bound " << std::setprecision(8)
                 << run.boundTrace.front() << " -> " << run.boundTrace.back() << " in "
-                << run.boundTrace.size() << " evaluations (" << run.stopReason << "), "
-                << std::setprecision(3) << run.trainingSeconds << " s training\n";
-      for (const VideoMethodResult& m : run.methods) {
+                << run.boundTrace.size() << " evaluations (" << run.stopReason << ", "
+                << run.restarts << " restarts after a failed line search), " << std::setprecision(3)
+                << run.trainingSeconds << " s training\n";
+      for (VideoMethodResult& m : run.methods) {
         if (!byMethod.count(m.method)) order.push_back(m.method);
-        if (!predictions.empty() && seed == seeds.front()) {
+        if (schedule.keepPredictions) {
           const std::string file =
               predictions + "/" + name + "_" + methodFileName(m.method) + "_test.f32";
           writeRawFloat32(file, m.prediction);
+          m.prediction.resize(0, 0);
         }
-        VideoMethodResult kept = m;
-        kept.prediction.resize(0, 0);
-        byMethod[m.method].push_back(std::move(kept));
+        byMethod[m.method].push_back(std::move(m));
       }
     }
     std::cout << "   " << std::left << std::setw(20) << "method" << std::right << std::setw(9)
@@ -312,6 +362,16 @@ int reproduceVideo(const std::vector<std::string>& args) {
          << ", \"survey_vgpds\": " << protocol.surveyVgpds
          << ", \"survey_nn\": " << protocol.surveyNn << ", \"survey_q\": " << protocol.surveyQ
          << ",\n     \"traces\": [" << traces.str() << "],\n     \"methods\": [";
+    // The best k (mean MAE over seeds): the survey's NN figure is printed beside it.
+    double bestNn = 1e300;
+    std::string bestK;
+    for (const std::string& m : order)
+      if (m.rfind("nn", 0) == 0) {
+        double mean = 0;
+        for (const VideoMethodResult& r : byMethod[m]) mean += r.errors.mae;
+        mean /= static_cast<double>(byMethod[m].size());
+        if (mean < bestNn) bestNn = mean, bestK = m;
+      }
     for (size_t i = 0; i < order.size(); ++i) {
       const std::vector<VideoMethodResult>& runs = byMethod[order[i]];
       double mae = 0, mse = 0, seconds = 0, q = 0;
@@ -323,7 +383,7 @@ int reproduceVideo(const std::vector<std::string>& args) {
       for (const VideoMethodResult& r : runs) spread += (r.errors.mae - mae) * (r.errors.mae - mae);
       spread = runs.size() > 1 ? std::sqrt(spread / (n - 1)) : 0.0;
       const bool isVgpds = order[i] == "vgpds";
-      const bool isNn = order[i] == "nn k=1";
+      const bool isNn = order[i] == bestK;
       std::cout << "   " << std::left << std::setw(20) << order[i] << std::right << std::fixed
                 << std::setprecision(3) << std::setw(9) << mae << std::setw(9) << spread
                 << std::setw(10) << std::setprecision(2) << mse << std::setw(7)
@@ -350,15 +410,6 @@ int reproduceVideo(const std::vector<std::string>& args) {
            << "], \"q_kept\": " << jsonNumber(q) << ", \"seconds\": " << jsonNumber(seconds) << "}";
     }
     json << "]}";
-    double bestNn = 1e300;
-    std::string bestK;
-    for (const std::string& m : order)
-      if (m.rfind("nn", 0) == 0) {
-        double mean = 0;
-        for (const VideoMethodResult& r : byMethod[m]) mean += r.errors.mae;
-        mean /= static_cast<double>(byMethod[m].size());
-        if (mean < bestNn) bestNn = mean, bestK = m;
-      }
     double vgpds = 0;
     for (const VideoMethodResult& r : byMethod["vgpds"]) vgpds += r.errors.mae;
     vgpds /= static_cast<double>(byMethod["vgpds"].size());
@@ -380,6 +431,212 @@ bool isVideoBenchmark(const std::vector<std::string>& args) {
   return !args.empty() && args[0] == "video";
 }
 
+// ---- train / sample on a video ----------------------------------------------------------
+
+const std::string kTrainUsage =
+    std::string(
+        "usage: motionlab-cli train --model gplvm|bgplvm|vgpds --data video:PATH --out MODEL\n"
+        "                           [--size WxH] [--frames A:B] [--crop X,Y,W,H] [--latent Q]\n"
+        "                           [--inducing M] [--time-kernel T] [--iters N] [--seed S]\n"
+        "                           [--optimiser lbfgs|scg] [--trace BOUND.csv]\n"
+        "\n"
+        "Fits a GP latent variable model to the frames of a video, raw grey pixels (one frame per\n"
+        "row; each pixel centred, one global scale, as Table 2 does); the bound reads the data\n"
+        "through Y Y^T. Time stamps 2 pi (f + 1) / F for frame f of F (the toolbox's).\n"
+        "  --latent Q        latent dimensions before ARD (default 10)\n"
+        "  --inducing M      inducing points (default: one per frame)\n"
+        "  --time-kernel T   vgpds: rbf (default), matern32, matern52, periodic, rbf+periodic\n"
+        "  --iters N         optimiser iterations (default 300, the first min(50, N/3) with the\n"
+        "                    noise fixed)\n"
+        "  --seed S          seed of the initial jitter and the inducing choice (default 1)\n"
+        "The model file records the frame size, frame rate and scale, for `sample`.\n") +
+    kVideoSourceHelp;
+
+bool isVideoTrainRequest(const std::vector<std::string>& args) {
+  // The prefix, not the extension: verbs_gp.cpp's train leaves exactly these to this one.
+  return motionlab::cli::optionValue(args, "data").rfind("video:", 0) == 0;
+}
+
+int trainOnVideo(const std::vector<std::string>& args) {
+  const Arguments arguments(
+      args,
+      with(kReadOptions, {"model", "data", "out", "latent", "inducing", "time-kernel", "iters",
+                          "seed", "optimiser", "trace"}),
+      {"colour"});
+  arguments.expectPositional(0, "");
+  const std::string kind = arguments.choice("model", {"gplvm", "bgplvm", "vgpds"});
+  const std::string source = sourcePath(arguments.required("data"));
+  const std::string out = arguments.required("out");
+  auto integer = [&](const std::string& name, int fallback, int low, int high) {
+    const double v = arguments.number(name, fallback);
+    if (v < low || v > high || v != std::floor(v))
+      throw UsageError("--" + name + " must be an integer in [" + std::to_string(low) + ", " +
+                       std::to_string(high) + "]");
+    return static_cast<int>(v);
+  };
+  const VideoFrames clip = readVideo(source, readOptions(arguments));
+  if (clip.frames() < 3)
+    throw UsageError(source + ": " + std::to_string(clip.frames()) +
+                     " frames; a model needs at least 3");
+  GpTrainingOptions options;
+  options.kind = parseLatentModelKind(kind);
+  options.latentDim = integer("latent", std::min(10, clip.frames() - 1), 1, clip.frames() - 1);
+  options.inducing = integer("inducing", clip.frames(), 1, clip.frames());
+  options.kernel = "rbf+bias+white";
+  options.timeKernel =
+      vgpdsTimeKernel(arguments.choice("time-kernel", vgpdsTimeKernelChoices(), "rbf"));
+  options.iterations = integer("iters", 300, 0, 1000000);
+  options.fixedBetaIterations = std::min(50, options.iterations / 3);
+  options.seed = static_cast<unsigned>(integer("seed", 1, 0, 2147483647));
+  options.initialJitter = VideoSchedule{}.initialJitter;
+  options.optimiser =
+      parseOptimiserMethod(arguments.choice("optimiser", {"lbfgs", "scg"}, "lbfgs"));
+  // One global scale (the toolbox's scaleVal): the model's initial white and bias variances
+  // are absolute, so the data enter with unit overall variance.
+  Eigen::MatrixXd values = clip.values;
+  const Eigen::RowVectorXd mean = values.colwise().mean();
+  double squares = 0;
+  for (Eigen::Index c = 0; c < values.cols(); ++c)
+    squares += (values.col(c).array() - mean(c)).square().sum();
+  const double scale = std::max(std::sqrt(squares / static_cast<double>(values.size())), 1e-9);
+  values /= scale;
+  std::unique_ptr<GpLatentModel> model;
+  try {
+    model = std::make_unique<GpLatentModel>(values, std::vector<RowRange>{},
+                                            videoTimeStamps(clip.frames()), options);
+  } catch (const std::invalid_argument& error) {
+    throw UsageError(error.what());
+  }
+  values.resize(0, 0);
+  ProgressBar bar("train " + kind + " on " + fs::path(source).filename().string());
+  const FitReport report = model->fit(&bar);
+  bar.finish();
+  std::ostringstream description;
+  description << "video " << clip.width << "x" << clip.height << " channels " << clip.channels
+              << " fps " << formatShortest(clip.fps) << " scale " << formatShortest(scale)
+              << " frames " << clip.frames() << " source " << source << " model " << kind
+              << " Q=" << options.latentDim << " M=" << options.inducing
+              << (options.kind == LatentModelKind::Vgpds ? " time " + options.timeKernel : "")
+              << " iters " << options.iterations << " seed " << options.seed;
+  saveGpModelFile(out, *model, description.str());
+  const std::string trace = arguments.value("trace", "");
+  if (!trace.empty()) {
+    Eigen::MatrixXd rows(static_cast<Eigen::Index>(report.boundTrace.size()), 2);
+    for (size_t i = 0; i < report.boundTrace.size(); ++i)
+      rows.row(static_cast<Eigen::Index>(i)) << static_cast<double>(i + 1), report.boundTrace[i];
+    writeCsvFile(trace, {"evaluation", "bound"}, rows);
+  }
+  std::cout << "model          " << description.str() << "\n"
+            << "data           " << clip.frames() << " frames x " << clip.values.cols()
+            << " values (Y Y^T bound: " << (model->usesDataGram() ? "yes" : "no") << ")\n"
+            << "iterations     " << report.iterations << " (" << report.evaluations
+            << " evaluations, stop: " << report.stopReason << ")\n"
+            << "bound          " << std::setprecision(10) << report.finalBound << "\n"
+            << "active dims    " << model->activeDimensions().size() << " of " << options.latentDim
+            << "\n"
+            << "seconds        " << std::fixed << std::setprecision(1) << report.seconds << "\n"
+            << "saved          " << out << "\n";
+  for (const std::string& warning : report.warnings) std::cerr << "warning: " << warning << "\n";
+  return 0;
+}
+
+const std::string kSampleUsage =
+    "usage: motionlab-cli sample --model VIDEO_MODEL --frames N --out OUT [--from continue|start]\n"
+    "                            [--seed S]\n"
+    "\n"
+    "Draws a new video from a VGPDS model trained on a video (train --data video:PATH): one\n"
+    "joint draw of the latent paths from the temporal posterior, each frame the predictive\n"
+    "mean of the pixels at its latent point, in grey levels.\n"
+    "  --frames N        frames to draw (default 100)\n"
+    "  --from continue   time stamps after the last training frame (default)\n"
+    "  --from start      time stamps from the first training frame: a variation of the clip\n"
+    "  --seed S          random seed (default 1); the same seed gives the same frames\n"
+    "  OUT               .mp4 / .avi, .f32 (raw float32) or a PNG pattern (frames/%04d.png)\n";
+
+// The frame layout a video model was trained on, from its file's description line.
+struct VideoModelLayout {
+  int width = 0, height = 0, channels = 1;
+  double fps = 25.0, scale = 1.0;
+};
+
+bool readVideoModelLayout(const std::string& path, VideoModelLayout* layout) {
+  std::ifstream in(path);
+  std::string magic, line;
+  std::getline(in, magic);
+  if (magic.rfind("motionlab-gp-model", 0) != 0 || !std::getline(in, line)) return false;
+  std::istringstream words(line);
+  std::string key, tag, size;
+  if (!(words >> key >> tag) || key != "description" || tag != "video") return false;
+  if (!layout) return true;
+  std::string channelsKey, fpsKey, scaleKey;
+  char x = 0;
+  std::istringstream sizeText;
+  if (!(words >> size >> channelsKey >> layout->channels >> fpsKey >> layout->fps >> scaleKey >>
+        layout->scale) ||
+      channelsKey != "channels" || fpsKey != "fps" || scaleKey != "scale")
+    throw std::runtime_error(path + ": line 2: not a video model description");
+  sizeText.str(size);
+  if (!(sizeText >> layout->width >> x >> layout->height) || x != 'x' || layout->width < 1 ||
+      layout->height < 1 || !(layout->scale > 0) || !(layout->fps > 0))
+    throw std::runtime_error(path + ": line 2: bad frame size, frame rate or scale");
+  return true;
+}
+
+bool isVideoModelFile(const std::vector<std::string>& args) {
+  return readVideoModelLayout(motionlab::cli::optionValue(args, "model"), nullptr);
+}
+
+int sampleVideo(const std::vector<std::string>& args) {
+  const Arguments arguments(args, {"model", "frames", "out", "from", "seed"}, {});
+  arguments.expectPositional(0, "");
+  const std::string path = arguments.required("model");
+  const std::string out = arguments.required("out");
+  const double framesValue = arguments.number("frames", 100);
+  if (framesValue < 1 || framesValue > 100000 || framesValue != std::floor(framesValue))
+    throw UsageError("--frames must be an integer in [1, 100000]");
+  const int frames = static_cast<int>(framesValue);
+  const double seedValue = arguments.number("seed", 1);
+  if (seedValue < 0 || seedValue > 2147483647 || seedValue != std::floor(seedValue))
+    throw UsageError("--seed must be a non-negative integer");
+  const std::string from = arguments.choice("from", {"continue", "start"}, "continue");
+  const std::string type = fs::path(out).extension().string();
+  if (type != ".mp4" && type != ".avi" && type != ".f32" && out.find('%') == std::string::npos)
+    throw UsageError("--out must end in .mp4, .avi or .f32 or be a PNG pattern, got '" + out + "'");
+  VideoModelLayout layout;
+  readVideoModelLayout(path, &layout);
+  const GpLatentModel model = loadGpModelFile(path);
+  if (model.kind() != LatentModelKind::Vgpds)
+    throw UsageError("model '" + path + "' is a " + latentModelName(model.kind()) +
+                     " model: sampling a video needs the dynamics of a vgpds model");
+  if (static_cast<Eigen::Index>(layout.width) * layout.height * layout.channels !=
+      model.outputDim())
+    throw UsageError("model '" + path + "' has " + std::to_string(model.outputDim()) +
+                     " outputs, its description says " + std::to_string(layout.width) + "x" +
+                     std::to_string(layout.height) + "x" + std::to_string(layout.channels));
+  const Eigen::VectorXd& trained = model.times();
+  const double step = trained.size() > 1 ? trained(1) - trained(0) : 1.0;
+  const double first = from == "continue" ? trained(trained.size() - 1) + step : trained(0);
+  const Eigen::VectorXd times =
+      Eigen::VectorXd::LinSpaced(frames, first, first + step * (frames - 1));
+  const GpLatentModel::SampledSequence drawn =
+      model.sampleSequence(0, times, static_cast<std::uint64_t>(seedValue));
+  VideoFrames video;
+  video.values = drawn.frames * layout.scale;
+  video.width = layout.width, video.height = layout.height, video.channels = layout.channels;
+  video.fps = layout.fps;
+  if (type == ".f32")
+    writeRawFloat32(out, video.values);
+  else if (out.find('%') != std::string::npos)
+    writePngFrames(out, video);
+  else
+    writeVideoFile(out, video);
+  std::cout << "frames   " << frames << " (" << from << ", seed " << seedValue << ")\nsize     "
+            << video.width << "x" << video.height << "\nrange    " << std::setprecision(4)
+            << video.values.minCoeff() << " .. " << video.values.maxCoeff()
+            << " grey levels\nsaved    " << out << "\n";
+  return 0;
+}
+
 }  // namespace
 
 const bool kVideoVerbsRegistered = registerVerbs({
@@ -389,4 +646,8 @@ const bool kVideoVerbsRegistered = registerVerbs({
      firstPositionalIsVideo},
     {"reproduce", "the survey's Table 2 (raw-pixel video) beside the published figures",
      kReproduceUsage, reproduceVideo, isVideoBenchmark},
+    {"train", "train a GP model (gplvm, bgplvm, vgpds) on the frames of a video", kTrainUsage,
+     trainOnVideo, isVideoTrainRequest},
+    {"sample", "draw a new video from a VGPDS model trained on a video", kSampleUsage, sampleVideo,
+     isVideoModelFile},
 });

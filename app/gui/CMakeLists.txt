@@ -6,8 +6,12 @@ find_package(VTK 9.1 REQUIRED COMPONENTS ${MOTIONLAB_VTK_COMPONENTS})
 # app and the GUI tests compile them once.
 file(GLOB MOTIONLAB_REACTION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/reactions/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/reactions/*.h)
+# Authoring (issue 17): the dock, its undo stack, projects and autosave.
+file(GLOB MOTIONLAB_AUTHORING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/authoring/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/authoring/*.h)
 add_library(motionlab_window STATIC main_window.cpp main_window_files.cpp main_window.h
-            ${MOTIONLAB_REACTION_SOURCES})
+            video_controller.cpp video_controller.h
+            ${MOTIONLAB_REACTION_SOURCES} ${MOTIONLAB_AUTHORING_SOURCES})
 set_target_properties(motionlab_window PROPERTIES AUTOMOC ON)
 target_link_libraries(motionlab_window PUBLIC motionlab_widgets Qt6::Concurrent PRIVATE motionlab_warnings)
 vtk_module_autoinit(TARGETS motionlab_window MODULES ${MOTIONLAB_VTK_LIBRARIES})

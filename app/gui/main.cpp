@@ -1,5 +1,6 @@
 // motionlab: the desktop application. `motionlab [options] [file]` opens the CMU-35 benchmark,
 // or the file given (a motion file, or a saved model together with CMU-35).
+#include <QAction>
 #include <QApplication>
 #include <QCommandLineOption>
 #include <QCommandLineParser>
@@ -17,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "app/gui/authoring/authoring_controller.h"
 #include "app/gui/main_window.h"
 #include "core/gp/gp_latent_model.h"
 #include "core/numerics/parallel.h"
@@ -178,9 +180,18 @@ int main(int argc, char* argv[]) {
       QStringLiteral("file"),
       QStringLiteral("A motion file (.bvh, .amc with its .asf beside it, .asf, .csv) to open "
                      "instead of CMU-35, or a saved model (.model) to open with it."));
+  const QCommandLineOption colourOption(
+      QStringLiteral("latent-colour"),
+      QStringLiteral("Colour the latent view by <choice> (sequence, label, time, channel, speed, "
+                     "gait phase, support, predictive variance); \"first,second\" colours the "
+                     "two views of --split-latent."),
+      QStringLiteral("choice"));
+  const QCommandLineOption splitOption(
+      QStringLiteral("split-latent"),
+      QStringLiteral("Show a second latent view beside the first (View > Split latent view)."));
   parser.addOptions({screenshotOption, trainOption, iterationsOption, epochsOption, sequencesOption,
                      offsetsOption, timeKernelOption, afterOption, latencyOption, frameOption,
-                     delayOption, compareOption});
+                     delayOption, compareOption, colourOption, splitOption});
   parser.process(app);
   const QStringList files = parser.positionalArguments();
   if (files.size() > 1) {
@@ -257,6 +268,20 @@ int main(int argc, char* argv[]) {
   const bool scripted = !screenshot.isEmpty() || latencySeconds > 0;
   window.setInteractive(!scripted);
   motionlab::TrainingDashboard* dashboard = window.dashboard();
+  if (parser.isSet(splitOption)) {
+    auto* split = window.findChild<QAction*>(QStringLiteral("splitLatentViewAction"));
+    if (split && !split->isChecked()) split->trigger();
+  }
+  const QStringList colours = parser.value(colourOption).split(QLatin1Char(','));
+  for (int v = 0; parser.isSet(colourOption) && v < std::min<int>(2, colours.size()); ++v) {
+    motionlab::LatentPanel* panel = v == 0 ? window.latentPanel() : window.secondLatentPanel();
+    if (!panel->setColourByName(colours[v].trimmed())) {
+      const QString known = motionlab::LatentPanel::colourByNames().join(QStringLiteral(", "));
+      std::fprintf(stderr, "motionlab: unknown latent colouring '%s' (%s)\n",
+                   qUtf8Printable(colours[v]), qUtf8Printable(known));
+      return 2;
+    }
+  }
 
   auto saveAndExit = [&window, screenshot](int code) {
     // Let the layout settle and the views paint first.
@@ -336,5 +361,7 @@ int main(int argc, char* argv[]) {
   });
   window.show();
   window.openStartupFile(startFile);
+  // Authoring work autosaved by a session that did not end cleanly: offered once the window is up.
+  if (!scripted) QTimer::singleShot(0, &window, [&window] { window.authoring()->offerRecovery(); });
   return QApplication::exec();
 }

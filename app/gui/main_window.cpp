@@ -39,10 +39,13 @@
 #include <utility>
 #include <variant>
 
+#include "app/gui/authoring/authoring_controller.h"
+#include "app/gui/reactions/analysis_reactions.h"
 #include "app/gui/reactions/demo_tour.h"
 #include "app/gui/reactions/file_reactions.h"
 #include "app/gui/reactions/help_reactions.h"
 #include "app/gui/reactions/view_reactions.h"
+#include "app/gui/video_controller.h"
 #include "core/gp/gp_latent_model.h"
 #include "core/motion/dataset.h"
 #include "core/motion/skeleton_conversion.h"
@@ -55,6 +58,7 @@
 #include "io/gp_model_file.h"
 #include "widgets/background_priority.h"
 #include "widgets/channel_plot.h"
+#include "widgets/latent_models.h"
 #include "widgets/latent_view.h"
 #include "widgets/playback_controls.h"
 #include "widgets/skeleton_view.h"
@@ -64,10 +68,6 @@
 namespace motionlab {
 
 namespace {
-
-// Tree items remember which data set and sequence they show (sequence -1: the data set).
-constexpr int kDatasetRole = Qt::UserRole;
-constexpr int kSequenceRole = Qt::UserRole + 1;
 
 // A model's version of the shown sequence, decoded to raw frames on the thread pool.
 struct OverlayResult {
@@ -126,6 +126,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   tree_->setTextElideMode(Qt::ElideRight);
   connect(tree_, &QTreeWidget::currentItemChanged, this,
           [this](QTreeWidgetItem* current, QTreeWidgetItem*) { onCurrentItemChanged(current); });
+  tree_->setContextMenuPolicy(Qt::CustomContextMenu);  // Close Data Set on a right click
+  connect(tree_, &QWidget::customContextMenuRequested, this, &MainWindow::showDatasetMenu);
 
   // Under the sequences, the selected one's channels with the playback frame marked.
   channelPlot_ = new ChannelPlot;
@@ -161,6 +163,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
               statusBar()->showMessage(tr("Saved the model to %1").arg(path));
               modelPath_ = path;
               modelUnsaved_ = false;
+              authoring_->onModelSaved(path);
               recent_->remember(path, {});
             } else {
               pendingClose_ = PendingClose::None;  // the window stays open with the work
@@ -188,17 +191,34 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
       });
 
   latentPanel_ = new LatentPanel;
+  // View > Split latent view: beside it, in the same dock (docks tabbed with it then widen
+  // the window less), a second panel with its own model and axes.
+  latentModels_ = new LatentModelList(this);
+  secondLatentPanel_ = new LatentPanel;
+  secondLatentPanel_->setModelList(latentModels_);
+  secondLatentPanel_->hide();
+  latentSplit_ = new QSplitter(Qt::Horizontal);
+  latentSplit_->setObjectName("latentSplitter");
+  latentSplit_->addWidget(latentPanel_);
+  latentSplit_->addWidget(secondLatentPanel_);
   latentDock_ = new QDockWidget(tr("Latent space"), this);
   latentDock_->setObjectName("latentDock");
-  latentDock_->setWidget(latentPanel_);
+  latentDock_->setWidget(latentSplit_);
   addDockWidget(Qt::BottomDockWidgetArea, latentDock_);
   connect(latentPanel_->view(), &LatentView::pointPicked, this, &MainWindow::onLatentPicked);
+  for (LatentPanel* panel : {latentPanel_, secondLatentPanel_})  // channels, speed, gait phase
+    panel->setDatasetLookup([this](const TrainingData& data) -> std::shared_ptr<const Dataset> {
+      const int index = datasetIndexNamed(QString::fromStdString(data.datasetName));
+      return index >= 0 ? datasets_[static_cast<std::size_t>(index)] : nullptr;
+    });
   // The side docks run the full height; the latent space sits under the pose.
   setCorner(Qt::BottomLeftCorner, Qt::LeftDockWidgetArea);
   setCorner(Qt::BottomRightCorner, Qt::RightDockWidgetArea);
   resizeDocks({datasetsDock_, trainingDock_}, {280, 430}, Qt::Horizontal);
   resizeDocks({latentDock_}, {360}, Qt::Vertical);
 
+  video_ = new VideoController(*this);          // its dock, and its entries in the menus
+  authoring_ = new AuthoringController(*this);  // the Authoring dock, projects, undo
   createMenus();
   setAcceptDrops(true);
   QSettings settings;
@@ -206,6 +226,17 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   restoreState(settings.value(QStringLiteral("window/state")).toByteArray());
   statusBar()->showMessage(tr("Ready"));
   updateTitle();
+}
+
+MainWindow::UnsavedAnswer MainWindow::askAboutUnsaved(const QString& question) {
+  if (unsavedPrompt_) return unsavedPrompt_(question);
+  if (!interactive_) return UnsavedAnswer::Discard;
+  const auto button = QMessageBox::question(
+      this, tr("Unsaved model"), question,
+      QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
+  return button == QMessageBox::Save      ? UnsavedAnswer::Save
+         : button == QMessageBox::Discard ? UnsavedAnswer::Discard
+                                          : UnsavedAnswer::Cancel;
 }
 
 bool MainWindow::hasUnsavedModel() const { return modelUnsaved_ && dashboard_->hasSavableModel(); }
@@ -251,6 +282,7 @@ void MainWindow::resetViews() {
   view_->requestRender();
   latentPanel_->view()->resetCamera();
   latentPanel_->view()->requestRender();
+  secondLatentPanel_->view()->resetCamera();
   statusBar()->showMessage(tr("Views reset"), 2000);
 }
 
@@ -280,17 +312,7 @@ void MainWindow::closeEvent(QCloseEvent* event) {
         running ? tr("A model is training. Stop it and save the model so far before closing?")
                 : tr("The trained %1 model is not saved. Save it before closing?")
                       .arg(modelFamilyName(dashboard_->savableFamily()));
-    UnsavedAnswer answer = UnsavedAnswer::Discard;
-    if (unsavedPrompt_) {
-      answer = unsavedPrompt_(question);
-    } else if (interactive_) {
-      const auto button = QMessageBox::question(
-          this, tr("Unsaved model"), question,
-          QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
-      answer = button == QMessageBox::Save      ? UnsavedAnswer::Save
-               : button == QMessageBox::Discard ? UnsavedAnswer::Discard
-                                                : UnsavedAnswer::Cancel;
-    }
+    const UnsavedAnswer answer = askAboutUnsaved(question);
     if (answer == UnsavedAnswer::Cancel) return;
     QString path;
     if (answer == UnsavedAnswer::Save) {
@@ -343,11 +365,18 @@ void MainWindow::createMenus() {
   new OpenFileReaction(open, *this);  // owned by its action, as every reaction
   new OpenBenchmarkReaction(file->addAction(tr("Open CMU-35 &benchmark")), *this);
   recent_ = new RecentFilesReaction(file->addMenu(tr("Open &recent")), *this);
+  video_->addOpenActions(file);
+  QAction* closeData = file->addAction(tr("&Close Data Set"));
+  closeData->setObjectName("closeDatasetAction");
+  closeData->setShortcut(QKeySequence::Close);
+  new CloseDatasetReaction(closeData, *this);
   file->addSeparator();
   QAction* exportMotion = file->addAction(tr("&Export Motion…"));
   exportMotion->setObjectName("exportMotionAction");
   exportMotion->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_E));
   new ExportMotionReaction(exportMotion, *this);
+  video_->addExportActions(file);
+  addExportFigureActions(file->addMenu(tr("Export &Figure")), *this);
   QAction* save = file->addAction(tr("&Save Model"));
   save->setObjectName("saveModelAction");
   save->setShortcut(QKeySequence::Save);
@@ -356,15 +385,23 @@ void MainWindow::createMenus() {
   saveAs->setObjectName("saveModelAsAction");
   saveAs->setShortcut(QKeySequence::SaveAs);
   new SaveModelReaction(saveAs, *this, SaveModelReaction::Mode::SaveAs);
+  authoring_->addProjectActions(file);
   file->addSeparator();
   QAction* quit = file->addAction(tr("&Quit"));
   quit->setShortcut(QKeySequence::Quit);
   new QuitReaction(quit, *this);
 
+  authoring_->fillEditMenu(menuBar()->addMenu(tr("&Edit")));
   QMenu* viewMenu = menuBar()->addMenu(tr("&View"));
   viewMenu->addAction(datasetsDock_->toggleViewAction());
   viewMenu->addAction(trainingDock_->toggleViewAction());
   viewMenu->addAction(latentDock_->toggleViewAction());
+  viewMenu->addAction(authoring_->dockWidget()->toggleViewAction());
+  viewMenu->addAction(video_->dockWidget()->toggleViewAction());
+  QAction* split = viewMenu->addAction(tr("&Split latent view"));
+  split->setObjectName("splitLatentViewAction");
+  split->setCheckable(true);
+  connect(split, &QAction::toggled, secondLatentPanel_, &QWidget::setVisible);
   viewMenu->addSeparator();
   QAction* reset = viewMenu->addAction(tr("&Reset view"));
   reset->setObjectName("resetViewAction");
@@ -391,6 +428,11 @@ void MainWindow::createMenus() {
     action->setShortcut(key.key);
     new PlaybackReaction(action, *playback_, key.kind);
   }
+
+  QMenu* analysis = menuBar()->addMenu(tr("&Analysis"));
+  QAction* taylor = analysis->addAction(tr("&Taylor reconstruction of 35_29…"));
+  taylor->setObjectName("taylorReconstructionAction");
+  new TaylorReconstructionReaction(taylor, *this);
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));
   QAction* guide = help->addAction(tr("&User guide"));
@@ -492,10 +534,13 @@ void MainWindow::showSequence(int datasetIndex, int sequenceIndex) {
   currentSequence_ = sequenceIndex;
   reframe_ = true;
   overlayFrames_.resize(0, 0);
-  QStringList channels;
-  for (const std::string& channel : data.channelNames) channels << QString::fromStdString(channel);
-  channelPlot_->setSequence(QString::fromStdString(sequence.name), sequence.frames, channels,
-                            data.frameRate);
+  if (!video_->plotChannels(datasetIndex, sequence)) {  // a video plots its mean grey level
+    QStringList channels;
+    for (const std::string& channel : data.channelNames)
+      channels << QString::fromStdString(channel);
+    channelPlot_->setSequence(QString::fromStdString(sequence.name), sequence.frames, channels,
+                              data.frameRate);
+  }
   playback_->setSequence(static_cast<int>(sequence.frames.rows()), data.frameRate);
   recomputeOverlay();
   showFrame(0);
@@ -512,6 +557,7 @@ void MainWindow::showFrame(int frame) {
     statusBar()->showMessage(tr("%1 has no frames").arg(name));
     return;
   }
+  if (video_->showFrame(frame)) return;  // a video's frame: the Video dock shows it
   if (!data.skeleton) {
     view_->setSegments({});
     statusBar()->showMessage(tr("%1: %2 frames, no skeleton to show").arg(name).arg(frames));
@@ -567,6 +613,8 @@ void MainWindow::onGpSnapshot(const GpSnapshot& snapshot) {
   gp_ = snapshot;
   gpDataset_ = trainedDataset_;
   latentPanel_->queueSnapshot(snapshot);  // coalesced: a burst costs one draw
+  latentModels_->offer(snapshot);         // the second view's choices
+  authoring_->onGpSnapshot(snapshot);
   updateOverlayChoices();
   if (playback_->overlayBox()->currentText() == tr("GP reconstruction")) recomputeOverlay();
 }

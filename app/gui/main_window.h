@@ -10,18 +10,23 @@
 #include "widgets/training_types.h"
 
 class QDockWidget;
+class QMenu;
+class QSplitter;
 class QTreeWidget;
 class QTreeWidgetItem;
 
 namespace motionlab {
 
 struct Dataset;
+class AuthoringController;
 class ChannelPlot;
+class LatentModelList;
 class LatentPanel;
 class PlaybackControls;
 class RecentFilesReaction;
 class SkeletonView;
 class TrainingDashboard;
+class VideoController;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -55,8 +60,16 @@ class MainWindow : public QMainWindow {
   SkeletonView* skeletonView() const { return view_; }
   TrainingDashboard* dashboard() const { return dashboard_; }
   LatentPanel* latentPanel() const { return latentPanel_; }
+  // View > Split latent view: a second latent panel (its own model, axes and colouring) and
+  // the models it can choose from.
+  LatentPanel* secondLatentPanel() const { return secondLatentPanel_; }
+  LatentModelList* latentModels() const { return latentModels_; }
   PlaybackControls* playback() const { return playback_; }
   ChannelPlot* channelPlot() const { return channelPlot_; }
+  // The Video dock and what feeds it (video_controller.h).
+  VideoController* video() const { return video_; }
+  // The Authoring dock, its undo stack and projects (app/gui/authoring/).
+  AuthoringController* authoring() const { return authoring_; }
   // Selects a frame everywhere: the browser's sequence, the playback position, the latent mark.
   void selectFrame(int datasetIndex, int sequenceIndex, int frame);
   int currentDatasetIndex() const { return currentDataset_; }
@@ -74,6 +87,9 @@ class MainWindow : public QMainWindow {
   enum class UnsavedAnswer { Save, Discard, Cancel };
   using UnsavedPrompt = std::function<UnsavedAnswer(const QString& question)>;
   void setUnsavedPrompt(UnsavedPrompt prompt) { unsavedPrompt_ = std::move(prompt); }
+  // Asks `question` with Save / Discard / Cancel: the set prompt, a message box when
+  // interactive, else Discard.
+  UnsavedAnswer askAboutUnsaved(const QString& question);
   // The file name Save Model As... (and Save on close) write to; empty: cancelled. The
   // default shows a file dialog.
   using SavePathPrompt = std::function<QString(const QString& suggestion)>;
@@ -98,6 +114,19 @@ class MainWindow : public QMainWindow {
   // The data set the dashboard trains on next: the one picked in the browser.
   int trainingDatasetIndex() const { return dashboardDataset_; }
   void showDataset(int datasetIndex);
+  int datasetCount() const { return static_cast<int>(datasets_.size()); }
+  // File > Close Data Set and the browser's context menu: removes the data set, its browser
+  // item and every link to it (the models trained on it keep their latent points but no
+  // longer show on its skeleton; the dashboard trains on another open data set). When the
+  // dashboard's unsaved model was trained on it, asks first as closing the window does
+  // (Save, Discard: close anyway, Cancel); refused while a model trains on it. False when
+  // nothing was closed.
+  bool closeDataset(int datasetIndex);
+  // The browser's context menu for a data set's rows (Close Data Set).
+  std::unique_ptr<QMenu> datasetContextMenu(int datasetIndex);
+  // The latest models (trained in the dashboard or opened), for the analysis tools.
+  const GpSnapshot& latestGpModel() const { return gp_; }
+  const CrbmEpochUpdate& latestCrbm() const { return crbm_; }
 
  protected:
   // The dock layout and window geometry are saved here and restored by the constructor.
@@ -110,12 +139,21 @@ class MainWindow : public QMainWindow {
   void datasetLoadFinished(bool succeeded);
   void modelLoadFinished(bool succeeded);
   void modelSaveFinished(bool succeeded);
+  void datasetClosed(const QString& name);
 
  private:
+  friend class VideoController;  // video data sets go through the same browser and views
+  VideoController* video_ = nullptr;
+  friend class AuthoringController;  // binds models, shows poses, adds authored motions
+  AuthoringController* authoring_ = nullptr;
   // The menus: each action's work is done by its reaction (app/gui/reactions/).
   void createMenus();
   RecentFilesReaction* recent_ = nullptr;
   void onCurrentItemChanged(QTreeWidgetItem* current);
+  void showDatasetMenu(const QPoint& position);
+  // Tree items remember which data set and sequence they show (sequence -1: the data set).
+  static constexpr int kDatasetRole = Qt::UserRole;
+  static constexpr int kSequenceRole = Qt::UserRole + 1;
   void addDataset(std::shared_ptr<const Dataset> dataset);
   void showSequence(int datasetIndex, int sequenceIndex);
   void showFrame(int frame);
@@ -140,6 +178,9 @@ class MainWindow : public QMainWindow {
   TrainingDashboard* dashboard_ = nullptr;
   LatentPanel* latentPanel_ = nullptr;
   QDockWidget* latentDock_ = nullptr;
+  LatentPanel* secondLatentPanel_ = nullptr;
+  QSplitter* latentSplit_ = nullptr;  // the latent dock: the first panel, then the second
+  LatentModelList* latentModels_ = nullptr;
   int currentDataset_ = -1;
   int currentSequence_ = -1;
   // The latest models from the dashboard (immutable copies) and the overlay they give.

@@ -1,7 +1,7 @@
 // The main window (main_window.h), its files: opening data sets and saved models off the GUI
 // thread (a model is linked to the open data set it was trained on), telling a model file from
-// other files, and exporting the shown motion. The docks and their wiring are in
-// main_window.cpp.
+// other files, closing a data set, and exporting the shown motion. The docks and their wiring
+// are in main_window.cpp.
 #include "app/gui/main_window.h"
 
 #include <QCloseEvent>
@@ -22,8 +22,10 @@
 #include <QFutureWatcher>
 #include <QHeaderView>
 #include <QKeySequence>
+#include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QSignalBlocker>
 #include <QSplitter>
 #include <QStatusBar>
 #include <QStringList>
@@ -40,10 +42,12 @@
 #include <utility>
 #include <variant>
 
+#include "app/gui/authoring/authoring_controller.h"
 #include "app/gui/reactions/demo_tour.h"
 #include "app/gui/reactions/file_reactions.h"
 #include "app/gui/reactions/help_reactions.h"
 #include "app/gui/reactions/view_reactions.h"
+#include "app/gui/video_controller.h"
 #include "core/gp/gp_latent_model.h"
 #include "core/motion/dataset.h"
 #include "core/motion/skeleton_conversion.h"
@@ -54,8 +58,10 @@
 #include "io/csv.h"
 #include "io/datasets.h"
 #include "io/gp_model_file.h"
+#include "io/project_file.h"
 #include "widgets/background_priority.h"
 #include "widgets/channel_plot.h"
+#include "widgets/latent_models.h"
 #include "widgets/latent_view.h"
 #include "widgets/playback_controls.h"
 #include "widgets/skeleton_view.h"
@@ -242,8 +248,12 @@ bool MainWindow::isModelFile(const QString& path) {
 }
 
 void MainWindow::openFileInBackground(const QString& path, const QString& skeletonPath) {
-  if (skeletonPath.isEmpty() && isModelFile(path)) {
+  if (skeletonPath.isEmpty() && VideoController::isVideoPath(path)) {
+    video_->open(path);  // a video file or a folder of frames
+  } else if (skeletonPath.isEmpty() && isModelFile(path)) {
     openModelInBackground(path);
+  } else if (skeletonPath.isEmpty() && looksLikeProjectFile(path.toStdString())) {
+    authoring_->openProject(path);  // an authoring project: its model, then its work
   } else if (QFileInfo(path).suffix().compare(QStringLiteral("model"), Qt::CaseInsensitive) == 0) {
     // The Open dialog offers *.model: say what is wrong with it, not "unknown file type".
     statusBar()->showMessage(tr("Could not open %1").arg(path));
@@ -273,51 +283,61 @@ void MainWindow::openModelInBackground(const QString& path) {
   const std::vector<std::shared_ptr<const Dataset>> datasets = datasets_;  // immutable data
   const int preferred = dashboardDataset_;
   auto* watcher = new QFutureWatcher<ModelLoadResult>(this);
-  connect(watcher, &QFutureWatcher<ModelLoadResult>::finished, this, [this, watcher, path] {
-    const ModelLoadResult result = watcher->result();
-    watcher->deleteLater();
-    if (!result.error.isEmpty()) {
-      statusBar()->showMessage(tr("Could not open %1").arg(path));
-      reportError(tr("Could not open %1").arg(path), result.error);
-      emit modelLoadFinished(false);
-      return;
-    }
-    recent_->remember(path, {});
-    openedModel_ = path;
-    updateTitle();
-    const QString name = QFileInfo(path).fileName();
-    if (result.gp) {
-      gp_ = result.snapshot;
-      gpDataset_ = result.datasetIndex;
-      latentPanel_->showSnapshot(gp_);
-      statusBar()->showMessage(
-          result.datasetIndex >= 0
-              ? tr("Opened %1: %2 latent points, trained on %3")
-                    .arg(name)
-                    .arg(gp_.means.rows())
-                    .arg(QString::fromStdString(
-                        datasets_[static_cast<std::size_t>(result.datasetIndex)]->name))
-              : tr("Opened %1: %2 latent points (its training data are not open: no overlay)")
-                    .arg(name)
-                    .arg(gp_.means.rows()));
-    } else {
-      crbm_ = result.crbm;
-      crbmDataset_ = result.datasetIndex;
-      statusBar()->showMessage(
-          result.datasetIndex >= 0
-              ? tr("Opened %1: CRBM of order %2, %3 hidden units; generation is offered as an "
-                   "overlay")
-                    .arg(name)
-                    .arg(crbm_.model->order)
-                    .arg(crbm_.model->hiddenCount())
-              : tr("Opened %1: open a data set of %2 channels to generate from it")
-                    .arg(name)
-                    .arg(crbm_.model->inputDimension()));
-    }
-    updateOverlayChoices();
-    recomputeOverlay();
-    emit modelLoadFinished(true);
-  });
+  connect(
+      watcher, &QFutureWatcher<ModelLoadResult>::finished, this, [this, watcher, path, datasets] {
+        ModelLoadResult result = watcher->result();
+        watcher->deleteLater();
+        // The data set it matched, where it is now (one closed meanwhile shifts the others).
+        if (result.datasetIndex >= 0) {
+          const auto matched = datasets[static_cast<std::size_t>(result.datasetIndex)];
+          const auto now = std::find(datasets_.begin(), datasets_.end(), matched);
+          result.datasetIndex =
+              now == datasets_.end() ? -1 : static_cast<int>(now - datasets_.begin());
+        }
+        if (!result.error.isEmpty()) {
+          statusBar()->showMessage(tr("Could not open %1").arg(path));
+          reportError(tr("Could not open %1").arg(path), result.error);
+          emit modelLoadFinished(false);
+          return;
+        }
+        recent_->remember(path, {});
+        openedModel_ = path;
+        updateTitle();
+        const QString name = QFileInfo(path).fileName();
+        if (result.gp) {
+          gp_ = result.snapshot;
+          gpDataset_ = result.datasetIndex;
+          latentPanel_->showSnapshot(gp_);
+          latentModels_->offer(gp_, name);
+          authoring_->onModelOpened(path);
+          statusBar()->showMessage(
+              result.datasetIndex >= 0
+                  ? tr("Opened %1: %2 latent points, trained on %3")
+                        .arg(name)
+                        .arg(gp_.means.rows())
+                        .arg(QString::fromStdString(
+                            datasets_[static_cast<std::size_t>(result.datasetIndex)]->name))
+                  : tr("Opened %1: %2 latent points (its training data are not open: no overlay)")
+                        .arg(name)
+                        .arg(gp_.means.rows()));
+        } else {
+          crbm_ = result.crbm;
+          crbmDataset_ = result.datasetIndex;
+          statusBar()->showMessage(
+              result.datasetIndex >= 0
+                  ? tr("Opened %1: CRBM of order %2, %3 hidden units; generation is offered as an "
+                       "overlay")
+                        .arg(name)
+                        .arg(crbm_.model->order)
+                        .arg(crbm_.model->hiddenCount())
+                  : tr("Opened %1: open a data set of %2 channels to generate from it")
+                        .arg(name)
+                        .arg(crbm_.model->inputDimension()));
+        }
+        updateOverlayChoices();
+        recomputeOverlay();
+        emit modelLoadFinished(true);
+      });
   watcher->setFuture(QtConcurrent::run([file, datasets, preferred]() -> ModelLoadResult {
     try {
       return loadModel(file, datasets, preferred);
@@ -331,6 +351,104 @@ void MainWindow::openModelInBackground(const QString& path) {
       return failed;
     }
   }));
+}
+
+bool MainWindow::closeDataset(int datasetIndex) {
+  if (datasetIndex < 0 || datasetIndex >= datasetCount()) return false;
+  const QString name =
+      QString::fromStdString(datasets_[static_cast<std::size_t>(datasetIndex)]->name);
+  if (dashboard_->isRunning() && trainedDataset_ == datasetIndex) {
+    reportError(tr("Cannot close %1").arg(name),
+                tr("A model is training on it: cancel the training first."));
+    return false;
+  }
+  if (hasUnsavedModel() && trainedDataset_ == datasetIndex) {
+    const QString question = tr("The %1 model trained on %2 is not saved. Save it before "
+                                "closing the data set? (The model stays in the Training dock "
+                                "either way, without the data to show it on.)")
+                                 .arg(modelFamilyName(dashboard_->savableFamily()), name);
+    const UnsavedAnswer answer = askAboutUnsaved(question);
+    if (answer == UnsavedAnswer::Cancel) return false;
+    if (answer == UnsavedAnswer::Save) {
+      const QString path = askModelSavePath();
+      // The model is the dashboard's own copy: saving goes on while the data set closes.
+      if (path.isEmpty() || !saveModelTo(path)) return false;
+    }
+  }
+
+  // Every index that names the data set is dropped; those after it move down by one.
+  const bool wasShown = currentDataset_ == datasetIndex;
+  const bool dashboardLost = dashboardDataset_ == datasetIndex;
+  for (int* index :
+       {&currentDataset_, &dashboardDataset_, &trainedDataset_, &gpDataset_, &crbmDataset_}) {
+    if (*index == datasetIndex)
+      *index = -1;
+    else if (*index > datasetIndex)
+      --*index;
+  }
+  datasets_.erase(datasets_.begin() + datasetIndex);
+  {
+    const QSignalBlocker quiet(tree_);  // the tree is renumbered before anyone reads it
+    delete tree_->takeTopLevelItem(datasetIndex);
+    for (int d = datasetIndex; d < tree_->topLevelItemCount(); ++d) {
+      QTreeWidgetItem* top = tree_->topLevelItem(d);
+      top->setData(0, kDatasetRole, d);
+      for (int s = 0; s < top->childCount(); ++s) top->child(s)->setData(0, kDatasetRole, d);
+    }
+  }
+  if (wasShown) {
+    currentSequence_ = -1;
+    overlayFrames_.resize(0, 0);
+    tree_->setCurrentItem(nullptr);
+    if (datasets_.empty()) {
+      view_->setSegments({});
+      channelPlot_->clear();
+      playback_->setSequence(0, 30.0);
+      latentPanel_->view()->setSelected(-1, -1);
+    } else {
+      showDataset(std::min(datasetIndex, datasetCount() - 1));  // picks it for training too
+    }
+  } else if (currentDataset_ >= 0) {
+    // The sequence shown stays shown (and where it was): only the browser's row is put back.
+    const QSignalBlocker quiet(tree_);
+    tree_->setCurrentItem(tree_->topLevelItem(currentDataset_)->child(currentSequence_));
+    if (dashboardDataset_ < 0) dashboardDataset_ = currentDataset_;
+  }
+  if (dashboardDataset_ < 0 && !datasets_.empty())
+    dashboardDataset_ = std::min(datasetIndex, datasetCount() - 1);
+  if (dashboardLost && !dashboard_->isRunning())
+    dashboard_->setDataset(
+        dashboardDataset_ >= 0 ? datasets_[static_cast<std::size_t>(dashboardDataset_)] : nullptr);
+  updateOverlayChoices();
+  recomputeOverlay();  // the overlay of a model no longer linked is dropped
+  updateTitle();
+  statusBar()->showMessage(tr("Closed %1").arg(name));
+  emit datasetClosed(name);
+  return true;
+}
+
+std::unique_ptr<QMenu> MainWindow::datasetContextMenu(int datasetIndex) {
+  if (datasetIndex < 0 || datasetIndex >= datasetCount()) return nullptr;
+  auto menu = std::make_unique<QMenu>();
+  const QString name =
+      QString::fromStdString(datasets_[static_cast<std::size_t>(datasetIndex)]->name);
+  // The index is read again when the entry is chosen: the menu may outlive a close.
+  const auto dataset = datasets_[static_cast<std::size_t>(datasetIndex)];
+  const auto indexNow = [this, dataset] {
+    const auto found = std::find(datasets_.begin(), datasets_.end(), dataset);
+    return found == datasets_.end() ? -1 : static_cast<int>(found - datasets_.begin());
+  };
+  QAction* close = menu->addAction(tr("Close Data Set “%1”").arg(name), this,
+                                   [this, indexNow] { closeDataset(indexNow()); });
+  close->setObjectName("closeDatasetMenuAction");
+  return menu;
+}
+
+void MainWindow::showDatasetMenu(const QPoint& position) {
+  QTreeWidgetItem* item = tree_->itemAt(position);
+  if (!item) return;
+  const std::unique_ptr<QMenu> menu = datasetContextMenu(item->data(0, kDatasetRole).toInt());
+  if (menu) menu->exec(tree_->viewport()->mapToGlobal(position));
 }
 
 QString MainWindow::exportableMotion() const {

@@ -33,17 +33,6 @@ class SubProgress : public ProgressObserver {
   double from_, to_;
 };
 
-std::vector<Sequence> trainingSequences(const Cmu35Gplvm59& rows) {
-  std::vector<Sequence> sequences;
-  sequences.reserve(rows.ranges.size());
-  for (std::size_t s = 0; s < rows.ranges.size(); ++s)
-    sequences.push_back(
-        Sequence{s < rows.sequenceNames.size() ? rows.sequenceNames[s] : "",
-                 rows.values.middleRows(rows.ranges[s].start, rows.ranges[s].size()),
-                 {}});
-  return sequences;
-}
-
 }  // namespace
 
 Cmu35MethodResult runCmu35Crbm(const Cmu35Problem& problem, const Cmu35RunOptions& options,
@@ -63,7 +52,7 @@ Cmu35MethodResult runCmu35Crbm(const Cmu35Problem& problem, const Cmu35RunOption
   training.autoregressiveLearningRateScale = 0.1;
   training.seed = options.seed;
 
-  const std::vector<Sequence> sequences = trainingSequences(problem.train);
+  const std::vector<Sequence> sequences = sequencesOf(problem.train);
   Crbm crbm = initCrbm(sequences, kOrder, hidden, training);
   SubProgress trainProgress(observer, 0.0, 0.9);
   const TrainingReport report = trainCrbm(crbm, sequences, training, &trainProgress);

@@ -124,15 +124,18 @@ PixelErrors missingPixelErrors(const Eigen::MatrixXd& prediction, const Eigen::M
   return e;
 }
 
-std::vector<Eigen::MatrixXd> nearestNeighbourVideo(const Eigen::MatrixXd& train,
-                                                   const Eigen::MatrixXd& test,
-                                                   const std::vector<bool>& missing, int maxK) {
+namespace {
+
+// For each test frame, the training frames ordered by squared Euclidean distance on the
+// present columns (||a||^2 + ||b||^2 - 2 a.b, as one product), nearest first.
+std::vector<std::vector<int>> neighbourOrder(const Eigen::MatrixXd& train,
+                                             const Eigen::MatrixXd& test,
+                                             const std::vector<bool>& missing, int maxK) {
   if (train.cols() != test.cols() || static_cast<size_t>(test.cols()) != missing.size())
     throw std::invalid_argument("k-NN: training, test and mask sizes disagree");
   if (maxK < 1 || maxK > train.rows())
     throw std::invalid_argument("k-NN: k = " + std::to_string(maxK) + " with " +
                                 std::to_string(train.rows()) + " training frames");
-  // Squared distances on the present columns, ||a||^2 + ||b||^2 - 2 a.b, as one product.
   std::vector<Eigen::Index> present;
   for (Eigen::Index c = 0; c < test.cols(); ++c)
     if (!missing[static_cast<size_t>(c)]) present.push_back(c);
@@ -145,23 +148,42 @@ std::vector<Eigen::MatrixXd> nearestNeighbourVideo(const Eigen::MatrixXd& train,
   const Eigen::MatrixXd distance = (-2.0 * testPresent * trainPresent.transpose()).colwise() +
                                    testPresent.rowwise().squaredNorm();
   const Eigen::RowVectorXd trainNorms = trainPresent.rowwise().squaredNorm().transpose();
-  std::vector<Eigen::MatrixXd> weights(static_cast<size_t>(maxK),
-                                       Eigen::MatrixXd::Zero(test.rows(), train.rows()));
+  std::vector<std::vector<int>> orders;
   for (Eigen::Index r = 0; r < test.rows(); ++r) {
     const Eigen::RowVectorXd d = distance.row(r) + trainNorms;
     std::vector<int> order(static_cast<size_t>(train.rows()));
     std::iota(order.begin(), order.end(), 0);
     std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return d(a) < d(b); });
-    for (int k = 1; k <= maxK; ++k)
-      for (int j = 0; j < k; ++j)
-        weights[static_cast<size_t>(k - 1)](r, order[static_cast<size_t>(j)]) = 1.0 / k;
+    orders.push_back(std::move(order));
   }
+  return orders;
+}
+
+// The k-NN prediction for one k: the mean of the k nearest training frames, the present
+// columns copied from the test frames.
+Eigen::MatrixXd nearestNeighbourPrediction(const Eigen::MatrixXd& train,
+                                           const Eigen::MatrixXd& test,
+                                           const std::vector<bool>& missing,
+                                           const std::vector<std::vector<int>>& orders, int k) {
+  Eigen::MatrixXd weights = Eigen::MatrixXd::Zero(test.rows(), train.rows());
+  for (Eigen::Index r = 0; r < test.rows(); ++r)
+    for (int j = 0; j < k; ++j)
+      weights(r, orders[static_cast<size_t>(r)][static_cast<size_t>(j)]) = 1.0 / k;
+  Eigen::MatrixXd p = weights * train;
+  for (Eigen::Index c = 0; c < test.cols(); ++c)
+    if (!missing[static_cast<size_t>(c)]) p.col(c) = test.col(c);
+  return p;
+}
+
+}  // namespace
+
+std::vector<Eigen::MatrixXd> nearestNeighbourVideo(const Eigen::MatrixXd& train,
+                                                   const Eigen::MatrixXd& test,
+                                                   const std::vector<bool>& missing, int maxK) {
+  const std::vector<std::vector<int>> orders = neighbourOrder(train, test, missing, maxK);
   std::vector<Eigen::MatrixXd> predictions;
-  for (int k = 1; k <= maxK; ++k) {
-    Eigen::MatrixXd p = weights[static_cast<size_t>(k - 1)] * train;  // means of the k nearest
-    for (Eigen::Index c : present) p.col(c) = test.col(c);
-    predictions.push_back(std::move(p));
-  }
+  for (int k = 1; k <= maxK; ++k)
+    predictions.push_back(nearestNeighbourPrediction(train, test, missing, orders, k));
   return predictions;
 }
 
@@ -181,28 +203,37 @@ VideoRunResult runVideoTable2(const VideoFrames& clip, const VideoProtocol& prot
   for (size_t i = 0; i < protocol.test.size(); ++i)
     testTimes(static_cast<Eigen::Index>(i)) = allTimes(protocol.test[i]);
 
-  // k-NN first: it needs nothing but the frames.
+  // k-NN first: it needs nothing but the frames. One k at a time, so that without
+  // keepPredictions a single T x D prediction is alive.
   {
     const auto start = std::chrono::steady_clock::now();
-    const std::vector<Eigen::MatrixXd> knn =
-        nearestNeighbourVideo(train, truth, protocol.missing, std::min<int>(5, train.rows()));
-    const double seconds =
+    const int maxK = std::min<int>(5, static_cast<int>(train.rows()));
+    const std::vector<std::vector<int>> orders =
+        neighbourOrder(train, truth, protocol.missing, maxK);
+    const double orderSeconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    for (size_t k = 0; k < knn.size(); ++k) {
+    for (int k = 1; k <= maxK; ++k) {
+      const auto kStart = std::chrono::steady_clock::now();
       VideoMethodResult m;
-      m.method = "nn k=" + std::to_string(k + 1);
-      m.errors = missingPixelErrors(knn[k], truth, protocol.missing);
-      m.seconds = seconds;
-      m.prediction = knn[k];
+      m.method = "nn k=" + std::to_string(k);
+      Eigen::MatrixXd prediction =
+          nearestNeighbourPrediction(train, truth, protocol.missing, orders, k);
+      m.errors = missingPixelErrors(prediction, truth, protocol.missing);
+      if (schedule.keepPredictions) m.prediction = std::move(prediction);
+      m.seconds = orderSeconds +
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - kStart).count();
       run.methods.push_back(std::move(m));
     }
   }
 
   // VGPDS: each pixel centred (inside the model), one global scale.
   const auto start = std::chrono::steady_clock::now();
-  const Eigen::RowVectorXd mean = train.colwise().mean();
-  const double scale = std::max(
-      std::sqrt((train.rowwise() - mean).squaredNorm() / static_cast<double>(train.size())), 1e-9);
+  // One global scale, the toolbox's scaleVal = sqrt(var(Ytr(:))): the sample standard
+  // deviation of all training entries about their overall mean (no N x D temporary).
+  const double overall = train.mean();
+  const double squares = (train.array() - overall).square().sum();
+  const double scale =
+      std::max(std::sqrt(squares / std::max(1.0, static_cast<double>(train.size()) - 1.0)), 1e-9);
   GpTrainingOptions options;
   options.kind = LatentModelKind::Vgpds;
   options.latentDim = schedule.latentDim > 0 ? schedule.latentDim : protocol.initialLatentDim;
@@ -213,13 +244,31 @@ VideoRunResult runVideoTable2(const VideoFrames& clip, const VideoProtocol& prot
   options.iterations = schedule.iterations;
   options.fixedBetaIterations = schedule.fixedBetaIterations;
   options.seed = schedule.seed;
+  options.initialJitter = schedule.initialJitter;
+  options.signalToNoise = schedule.signalToNoise;
+  if (schedule.timeInverseWidthMultiplier > 0) {
+    const double range = allTimes(allTimes.size() - 1) - allTimes(0);
+    options.timeInverseWidth = schedule.timeInverseWidthMultiplier / (range * range);
+    options.timeWhiteVariance = schedule.timeWhiteVariance;
+  }
   options.optimiser = schedule.optimiser;
   train /= scale;  // in place: no second N x D copy beside the model's
   GpLatentModel model(train, {}, trainTimes, options);
   train.resize(0, 0);  // the model keeps its own
-  const FitReport report = model.fit(observer);
-  run.boundTrace = report.boundTrace;
-  run.stopReason = report.stopReason;
+  // L-BFGS's line search ends runs on these clips early (the curvature of the bound changes
+  // sharply between noise and latent parameters): each time it does, the run goes on from the
+  // point reached with a fresh memory, until the iterations are spent, it converges, or a
+  // restart gains nothing.
+  int remaining = schedule.iterations;
+  for (int restart = 0; remaining > 0 && restart <= schedule.restarts; ++restart) {
+    const FitReport report = model.fit(observer, remaining);
+    run.boundTrace.insert(run.boundTrace.end(), report.boundTrace.begin(), report.boundTrace.end());
+    run.stopReason = report.stopReason;
+    remaining -= std::max(report.iterations, 1);
+    if (report.cancelled || report.stopReason.rfind("line search ended", 0) != 0) break;
+    ++run.restarts;
+    if (report.iterations < 2) break;  // stuck where it is
+  }
   run.trainingSeconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   run.parameters = model.numParameters();
@@ -229,38 +278,42 @@ VideoRunResult runVideoTable2(const VideoFrames& clip, const VideoProtocol& prot
   for (Eigen::Index c = 0; c < observed.cols(); ++c)
     if (protocol.missing[static_cast<size_t>(c)])
       observed.col(c).setConstant(std::numeric_limits<double>::quiet_NaN());
+  // A VGPDS prediction in model units (only its missing columns are read) scaled to grey
+  // levels in place, scored, and kept with the present pixels copied from the truth.
+  auto score = [&](VideoMethodResult& m, Eigen::MatrixXd& predicted) {
+    predicted *= scale;
+    m.errors = missingPixelErrors(predicted, truth, protocol.missing);
+    if (!schedule.keepPredictions) return;
+    for (Eigen::Index c = 0; c < truth.cols(); ++c)
+      if (!protocol.missing[static_cast<size_t>(c)]) predicted.col(c) = truth.col(c);
+    m.prediction = std::move(predicted);
+  };
   // The two fixed-mask variants: decoupled (the table's row) and joint with training fixed.
   for (const ReconstructionVariant variant :
        {ReconstructionVariant::Decoupled, ReconstructionVariant::Joint}) {
     const auto testStart = std::chrono::steady_clock::now();
     const FixedMaskReconstructor reconstructor(model, observed, testTimes, variant);
-    const FixedMaskResult filled = reconstructor.run(schedule.testIterations, observer);
+    FixedMaskResult filled = reconstructor.run(schedule.testIterations, observer);
     VideoMethodResult m;
     m.method = variant == ReconstructionVariant::Decoupled ? "vgpds" : "vgpds (joint)";
-    m.prediction = truth;
-    for (Eigen::Index c = 0; c < truth.cols(); ++c)
-      if (protocol.missing[static_cast<size_t>(c)])
-        m.prediction.col(c) = filled.filled.col(c) * scale;
-    m.errors = missingPixelErrors(m.prediction, truth, protocol.missing);
     m.latentKept = kept;
     m.seconds = run.trainingSeconds +
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - testStart).count();
+    score(m, filled.filled);
     run.methods.insert(run.methods.begin() + (variant == ReconstructionVariant::Joint ? 1 : 0),
                        std::move(m));
   }
+  observed.resize(0, 0);
   {
     const auto testStart = std::chrono::steady_clock::now();
     Eigen::MatrixXd predicted;
     model.predictFromTimes(0, testTimes, predicted);
     VideoMethodResult m;
     m.method = "vgpds (time only)";
-    m.prediction = truth;
-    for (Eigen::Index c = 0; c < truth.cols(); ++c)
-      if (protocol.missing[static_cast<size_t>(c)]) m.prediction.col(c) = predicted.col(c) * scale;
-    m.errors = missingPixelErrors(m.prediction, truth, protocol.missing);
     m.latentKept = kept;
     m.seconds = run.trainingSeconds +
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - testStart).count();
+    score(m, predicted);
     run.methods.insert(run.methods.begin() + 2, std::move(m));
   }
   return run;

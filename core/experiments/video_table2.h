@@ -64,10 +64,27 @@ std::vector<Eigen::MatrixXd> nearestNeighbourVideo(const Eigen::MatrixXd& train,
 struct VideoSchedule {
   int iterations = 300;          // training, L-BFGS, fixed-noise warm-up included
   int fixedBetaIterations = 50;  // warm-up with beta and the signal variance fixed
-  int testIterations = 100;      // test-time optimisation of the test latents
-  int latentDim = 0;             // 0: the protocol's initial Q
+  double signalToNoise = 100.0;  // initial var(Y) * beta (the toolbox's 1 / 0.01)
+  // The time kernel's initial inverse width (RBF, Matern, periodic) is this over the squared
+  // range of all the clip's time stamps, its white variance timeWhiteVariance: the video
+  // demo's invWidthMultDyn = 100 and whiteVar = 0.1 (vargplvmInitDynKernel.m). 0: the
+  // model's CMU-35 default (30 over the training range squared; Matern width 1).
+  double timeInverseWidthMultiplier = 100.0;
+  double timeWhiteVariance = 0.1;
+  int testIterations = 100;                            // test-time optimisation of the test latents
+  int latentDim = 0;                                   // 0: the protocol's initial Q
   OptimiserMethod optimiser = OptimiserMethod::Lbfgs;  // training (test time: L-BFGS)
+  // Seeded initialisation: the latent start (PCA, unit variance per dimension) and the
+  // inducing inputs each get N(0, initialJitter^2) noise drawn from `seed`
+  // (GpTrainingOptions::initialJitter); the split (Ocean's splitSeed) does not depend on it.
   unsigned seed = 1;
+  double initialJitter = 0.1;
+  // Restarts of the training optimiser after a line-search failure (a fresh L-BFGS memory
+  // from the point reached), within `iterations` in all.
+  int restarts = 20;
+  // false: each method's test-frame prediction is scored and dropped (VideoMethodResult::
+  // prediction stays empty), so at most one T x D prediction is alive at a time.
+  bool keepPredictions = true;
 };
 
 struct VideoMethodResult {
@@ -75,22 +92,23 @@ struct VideoMethodResult {
   PixelErrors errors;
   int latentKept = 0;  // ARD dimensions kept (VGPDS), 0 for NN
   double seconds = 0;
-  Eigen::MatrixXd prediction;  // test frames x D, grey levels
+  Eigen::MatrixXd prediction;  // test frames x D, grey levels (empty: !keepPredictions)
 };
 
 struct VideoRunResult {
   std::vector<VideoMethodResult> methods;  // vgpds, vgpds (joint), vgpds (time only), nn k=1..5
   std::vector<double> boundTrace;          // the training bound per evaluation
   std::string stopReason;                  // the optimiser's, for the last training phase
+  int restarts = 0;                        // line-search failures the training went on after
   double trainingSeconds = 0;
   int parameters = 0;
 };
 
 // Trains VGPDS on the protocol's training frames (data centred per pixel and divided by one
-// global standard deviation; inducing points = the training frames, mapping kernel ARD RBF +
-// bias + white), reconstructs the test frames' missing pixels with the fixed-mask variants
-// (core/gp/fixed_mask_reconstruction.h: decoupled, and joint with training fixed) and from
-// time alone, and runs k-NN.
+// global standard deviation, the toolbox's sqrt(var(Ytr(:))); inducing points = the training
+// frames, mapping kernel ARD RBF + bias + white), reconstructs the test frames' missing pixels with
+// the fixed-mask variants (core/gp/fixed_mask_reconstruction.h: decoupled, and joint with training
+// fixed) and from time alone, and runs k-NN.
 VideoRunResult runVideoTable2(const VideoFrames& clip, const VideoProtocol& protocol,
                               const VideoSchedule& schedule, ProgressObserver* observer = nullptr);
 

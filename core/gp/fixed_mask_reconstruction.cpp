@@ -55,31 +55,53 @@ FixedMaskReconstructor::FixedMaskReconstructor(const GpLatentModel& model,
   const Eigen::MatrixXd mu = model.latentMeans(), S = model.latentVariances();
   const PsiStatistics train = computePsiStatistics(kernel, mu, S, Z_);
   const Eigen::MatrixXd K = model.kuu();
-  // One centred copy of the training data, for the posterior's alpha only (M x D, once).
-  Eigen::MatrixXd centred = model.trainingData();
-  centred.rowwise() -= model.dataMean();
-  const VarDtcPosterior posterior = varDtcPosterior(train.psi1, train.psi2, K, centred, beta_);
-  residualVariance_ = posterior.kuuInverse - posterior.sigmaInverse;
+  // The model's centred data, read in place: no N x D copy here, and the posterior's alpha
+  // (M x D) is formed in column chunks straight into its present / missing parts.
+  const Eigen::MatrixXd& centred = model.centredTrainingData();
   const Eigen::Index m = Z_.rows(), p = static_cast<Eigen::Index>(present_.size());
-  Eigen::MatrixXd y(rows_, p), alphaPresent(m, p);
+  const Eigen::Index n = centred.rows();
+  Eigen::MatrixXd y(rows_, p);
   for (Eigen::Index k = 0; k < p; ++k) {
     const int c = present_[static_cast<size_t>(k)];
     y.col(k) = test.col(c).array() - model.dataMean()(c);
-    alphaPresent.col(k) = posterior.alpha.col(c);
   }
+  Eigen::MatrixXd alphaPresent(m, p);
   alphaMissing_.resize(m, static_cast<Eigen::Index>(missing_.size()));
-  for (size_t k = 0; k < missing_.size(); ++k)
-    alphaMissing_.col(static_cast<Eigen::Index>(k)) = posterior.alpha.col(missing_[k]);
+  Eigen::MatrixXd jointGram;
+  if (variant_ == ReconstructionVariant::Joint)
+    jointGram = Eigen::MatrixXd::Zero(n + rows_, n + rows_);
+  constexpr Eigen::Index kChunk = 4096;
+  auto posteriorOfColumns = [&](const std::vector<int>& columns, Eigen::MatrixXd& alpha,
+                                bool present) {
+    const auto count = static_cast<Eigen::Index>(columns.size());
+    for (Eigen::Index first = 0; first < count; first += kChunk) {
+      const Eigen::Index width = std::min(kChunk, count - first);
+      // Training rows, then (joint, present columns) the test rows below them.
+      Eigen::MatrixXd chunk(present && jointGram.size() ? n + rows_ : n, width);
+      for (Eigen::Index k = 0; k < width; ++k)
+        chunk.col(k).head(n) = centred.col(columns[static_cast<size_t>(first + k)]);
+      const VarDtcPosterior posterior =
+          varDtcPosterior(train.psi1, train.psi2, K, chunk.topRows(n), beta_);
+      alpha.middleCols(first, width) = posterior.alpha;
+      if (residualVariance_.size() == 0)
+        residualVariance_ = posterior.kuuInverse - posterior.sigmaInverse;
+      if (present && jointGram.size()) {
+        chunk.bottomRows(rows_) = y.middleCols(first, width);
+        jointGram.selfadjointView<Eigen::Lower>().rankUpdate(chunk);
+      }
+    }
+  };
+  posteriorOfColumns(present_, alphaPresent, true);  // present_ is not empty: sets residual
+  posteriorOfColumns(missing_, alphaMissing_, false);
   if (variant_ == ReconstructionVariant::Joint) {
     trainPsi0_ = train.psi0;
     trainPsi1_ = train.psi1;
     trainPsi2_ = train.psi2;
     kuu_ = K;
-    Eigen::MatrixXd stacked(centred.rows() + rows_, p);
-    for (Eigen::Index k = 0; k < p; ++k)
-      stacked.col(k).head(centred.rows()) = centred.col(present_[static_cast<size_t>(k)]);
-    stacked.bottomRows(rows_) = y;
-    presentGram_ = std::make_shared<const DataGram>(dataGram(stacked));
+    DataGram gram;
+    gram.yyT = jointGram.selfadjointView<Eigen::Lower>();
+    gram.columns = p;
+    presentGram_ = std::make_shared<const DataGram>(std::move(gram));
   }
   presentSquares_ = y.squaredNorm();
   presentCross_ = y * alphaPresent.transpose();
@@ -104,13 +126,13 @@ FixedMaskReconstructor::FixedMaskReconstructor(const GpLatentModel& model,
   for (Eigen::Index r = 0; r < rows_; ++r) {
     double best = std::numeric_limits<double>::infinity();
     Eigen::Index bestRow = 0;
-    for (Eigen::Index n = 0; n < centred.rows(); ++n) {
+    for (Eigen::Index i = 0; i < n; ++i) {
       double distance = 0;
       for (Eigen::Index k = 0; k < p; ++k) {
-        const double diff = centred(n, present_[static_cast<size_t>(k)]) - y(r, k);
+        const double diff = centred(i, present_[static_cast<size_t>(k)]) - y(r, k);
         distance += diff * diff;
       }
-      if (distance < best) best = distance, bestRow = n;
+      if (distance < best) best = distance, bestRow = i;
     }
     startMu.row(r) = mu.row(bestRow);
   }

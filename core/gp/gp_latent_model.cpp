@@ -75,16 +75,38 @@ Eigen::VectorXd initialKernelValues(const Kernel& kernel, const Eigen::MatrixXd&
   return values;
 }
 
+// Unit variance per dimension (the toolbox's scaling); degenerate columns get small noise.
+Eigen::MatrixXd unitVarianceLatents(Eigen::MatrixXd X);
+
 Eigen::MatrixXd pcaLatents(const Eigen::MatrixXd& centred, int q) {
   Eigen::BDCSVD<Eigen::MatrixXd> svd(centred, Eigen::ComputeThinU);
   const int available = static_cast<int>(std::min<Eigen::Index>(q, svd.singularValues().size()));
   Eigen::MatrixXd X = Eigen::MatrixXd::Zero(centred.rows(), q);
   X.leftCols(available) =
       svd.matrixU().leftCols(available) * svd.singularValues().head(available).asDiagonal();
-  // Unit variance per dimension (the toolbox's scaling); degenerate columns get small noise.
+  return unitVarianceLatents(std::move(X));
+}
+
+// The same start from Y Y^T = U diag(s^2) U^T (N x N) for wide data: U s are the scores the
+// thin SVD gives (up to each column's sign), at N^3 instead of an SVD of the N x D data.
+Eigen::MatrixXd pcaLatentsFromGram(const Eigen::MatrixXd& yyT, int q) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(yyT);
+  if (eigen.info() != Eigen::Success)
+    throw std::invalid_argument("the PCA start failed: no eigen-decomposition of Y Y^T");
+  const Eigen::Index n = yyT.rows();
+  const int available = static_cast<int>(std::min<Eigen::Index>(q, n));
+  Eigen::MatrixXd X = Eigen::MatrixXd::Zero(n, q);
+  for (int j = 0; j < available; ++j)  // eigenvalues ascending: the largest last
+    X.col(j) = eigen.eigenvectors().col(n - 1 - j) *
+               std::sqrt(std::max(eigen.eigenvalues()(n - 1 - j), 0.0));
+  return unitVarianceLatents(std::move(X));
+}
+
+Eigen::MatrixXd unitVarianceLatents(Eigen::MatrixXd X) {
+  const Eigen::Index q = X.cols();
   std::mt19937 generator(17);
   std::normal_distribution<double> normal(0.0, 1e-3);
-  for (int j = 0; j < q; ++j) {
+  for (Eigen::Index j = 0; j < q; ++j) {
     const double sd = std::sqrt((X.col(j).array() - X.col(j).mean()).square().sum() /
                                 std::max<Eigen::Index>(1, X.rows() - 1));
     if (sd > 1e-12) {
@@ -175,12 +197,14 @@ GpLatentModel::GpLatentModel(const Eigen::MatrixXd& Y, std::vector<RowRange> seq
     times_ = Eigen::VectorXd::LinSpaced(n, 0.0, 0.05 * static_cast<double>(n - 1));
   if (times_.size() != n) throw std::invalid_argument("one time stamp per training row is needed");
 
-  original_ = Y;
   bias_ = Y.colwise().mean();
   Y_ = Y.rowwise() - bias_;
-  // Wide data (raw-pixel video): the bound then costs nothing per column.
+  // Wide data (raw-pixel video): the bound then costs nothing per column, and the model keeps
+  // one N x D copy (the centred one) instead of two.
   if (!options.sequenceOffsets && Y_.cols() > Y_.rows())
     gram_ = std::make_shared<const DataGram>(dataGram(Y_));
+  else
+    original_ = Y;
   const int q = options.latentDim;
   const double dataVariance = std::max(columnVarianceMean(Y_), 1e-12);
   beta_ = options.signalToNoise / dataVariance;
@@ -204,8 +228,21 @@ GpLatentModel::GpLatentModel(const Eigen::MatrixXd& Y, std::vector<RowRange> seq
       offsetScale_.row(row) = (dataPrecision + 1.0 / v).rsqrt().matrix();
     }
   }
-  const Eigen::MatrixXd X =
-      pcaLatents(options.sequenceOffsets ? subtractOffsets(Y_, sequences_, offsets_) : Y_, q);
+  Eigen::MatrixXd X =
+      gram_
+          ? pcaLatentsFromGram(gram_->yyT, q)
+          : pcaLatents(options.sequenceOffsets ? subtractOffsets(Y_, sequences_, offsets_) : Y_, q);
+  if (!(options.initialJitter >= 0) || !std::isfinite(options.initialJitter))
+    throw std::invalid_argument("the initial jitter must be a non-negative number");
+  // Its own generator, so that the inducing subset below is what it is without jitter.
+  std::mt19937 jitterGenerator(options.seed);
+  auto addJitter = [&](Eigen::MatrixXd& m) {
+    if (options.initialJitter <= 0) return;
+    std::normal_distribution<double> noise(0.0, options.initialJitter);
+    for (Eigen::Index c = 0; c < m.cols(); ++c)
+      for (Eigen::Index r = 0; r < m.rows(); ++r) m(r, c) += noise(jitterGenerator);
+  };
+  addJitter(X);
 
   kernel_ = makeKernel(options.kernel, q);
   std::string reason;
@@ -222,6 +259,7 @@ GpLatentModel::GpLatentModel(const Eigen::MatrixXd& Y, std::vector<RowRange> seq
   std::shuffle(order.begin(), order.end(), generator);
   Z_.resize(options.inducing, q);
   for (int m = 0; m < options.inducing; ++m) Z_.row(m) = X.row(order[static_cast<size_t>(m)]);
+  addJitter(Z_);
 
   switch (options.kind) {
     case LatentModelKind::Gplvm:
@@ -611,7 +649,10 @@ void GpLatentModel::setState(const GpLatentModelState& state) {
   trainedIterations_ = state.trainedIterations;
 }
 
-Eigen::MatrixXd GpLatentModel::trainingData() const { return original_; }
+Eigen::MatrixXd GpLatentModel::trainingData() const {
+  if (gram_) return Y_.rowwise() + bias_;
+  return original_;
+}
 
 Eigen::MatrixXd GpLatentModel::latentMeans() const { return unpack(parameters()).mu; }
 Eigen::MatrixXd GpLatentModel::latentVariances() const { return unpack(parameters()).S; }

@@ -58,6 +58,11 @@ struct GpTrainingOptions {
   // each sequence's mean shrunk by the prior (the latent PCA start uses the data less them).
   // Needs at least two sequences. Not part of the published models.
   bool sequenceOffsets = false;
+  // Seeded initialisation (0: none, the start is the PCA one whatever the seed): the latent
+  // start (PCA, unit variance per dimension) gets N(0, initialJitter^2) noise drawn from
+  // `seed`, and the inducing inputs independent noise of the same size, so runs with different
+  // seeds start apart even when the inducing points are all the training rows.
+  double initialJitter = 0.0;
 };
 
 struct FitReport {
@@ -140,8 +145,11 @@ class GpLatentModel {
   void setState(const GpLatentModelState& state);
   const std::vector<RowRange>& sequences() const { return sequences_; }
   const Eigen::VectorXd& times() const { return times_; }
-  // The training data in original units (the model stores them centred).
+  // The training data in original units (the model stores them centred; wide data, see
+  // usesDataGram(), only centred: this then adds the means back, exact to rounding).
   Eigen::MatrixXd trainingData() const;
+  // The centred training data the bound sees (without sequence offsets removed), no copy.
+  const Eigen::MatrixXd& centredTrainingData() const { return Y_; }
 
   // The bound F and its gradient w.r.t. the flat parameter vector (unconstrained; training
   // sequence offsets enter divided by their initial posterior sd, for the optimiser's sake).
@@ -243,7 +251,7 @@ class GpLatentModel {
                                          Eigen::MatrixXd& storage) const;
 
   GpTrainingOptions options_;
-  Eigen::MatrixXd original_;  // the training data as given (saved with the model)
+  Eigen::MatrixXd original_;  // the training data as given (saved); empty with the Gram
   Eigen::MatrixXd Y_;         // centred
   Eigen::RowVectorXd bias_;
   std::vector<RowRange> sequences_;

@@ -145,6 +145,30 @@ Cmu35Gplvm59 toGplvm59(const std::vector<Sequence>& raw62) {
   return result;
 }
 
+std::vector<Sequence> sequencesOf(const Cmu35Gplvm59& rows) {
+  std::vector<Sequence> sequences;
+  sequences.reserve(rows.ranges.size());
+  for (std::size_t s = 0; s < rows.ranges.size(); ++s) {
+    const RowRange& range = rows.ranges[s];
+    sequences.push_back(Sequence{s < rows.sequenceNames.size() ? rows.sequenceNames[s] : "",
+                                 rows.values.middleRows(range.start, range.size()),
+                                 {}});
+  }
+  return sequences;
+}
+
+std::vector<Sequence> sequencesLabelled(const Cmu35Gplvm59& rows, const std::vector<Sequence>& raw,
+                                        const std::string& label) {
+  std::vector<Sequence> labelled;
+  for (Sequence& sequence : sequencesOf(rows))
+    for (const Sequence& trial : raw)
+      if (trial.name == sequence.name && !trial.labels.empty() && trial.labels.front() == label) {
+        labelled.push_back(std::move(sequence));
+        break;
+      }
+  return labelled;
+}
+
 Cmu35Gplvm59Split cmu35Gplvm59Split(const std::vector<Sequence>& train,
                                     const std::vector<Sequence>& test) {
   if (train.size() != 31)

@@ -76,6 +76,14 @@ struct Cmu35Gplvm59Split {
 Cmu35Gplvm59Split cmu35Gplvm59Split(const std::vector<Sequence>& train,
                                     const std::vector<Sequence>& test);
 
+// The representation's sequences, one Sequence per range (named, no labels).
+std::vector<Sequence> sequencesOf(const Cmu35Gplvm59& rows);
+// Those of them whose raw trial (the sequence of the same name in `raw`) has `label` as its
+// first label, e.g. the 22 training walks ("walk") for a walk model: jogs pull a CRBM's
+// generated walks off the gait (docs/BENCHMARKS.md, gait).
+std::vector<Sequence> sequencesLabelled(const Cmu35Gplvm59& rows, const std::vector<Sequence>& raw,
+                                        const std::string& label);
+
 // Root state of the raw frame before the first row (what differencing removed).
 struct Cmu35RootState {
   double x = 0.0;          // root.TX

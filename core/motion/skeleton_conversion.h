@@ -13,11 +13,13 @@ struct BvhConversion {
 
 // One BVH joint per ASF bone (at the bone's start), End Sites at the ends of leaf bones;
 // the root gets Xposition Yposition Zposition, every joint three rotations in `order`
-// (BVH listing order; default "ZXY", i.e. Zrotation Xrotation Yrotation).
+// (BVH listing order; default "ZYX", i.e. Zrotation Yrotation Xrotation: Blender imports it
+// within 1.4e-5 units on every CMU-35 trial, where ZXY shows single-precision spikes of up to
+// 1.1e-2 near gimbal lock; docs/BENCHMARKS.md, "BVH channel order in Blender").
 // The joint named after ASF bone b sits where bone b starts; positions and global
 // rotations reproduce the ASF forward kinematics.
 BvhConversion asfToBvh(const AsfSkeleton& skeleton, const Eigen::MatrixXd& amcFrames,
-                       const std::string& order = "ZXY");
+                       const std::string& order = "ZYX");
 
 // Scales every length of a BVH motion (OFFSETs and position channels) by `factor`, e.g.
 // asfLengthToMetres(skeleton) to turn a CMU character into one 1.7 units tall.

@@ -500,7 +500,10 @@ Eigen::MatrixXd generateCrbmModelSpace(const Crbm& crbm, const Eigen::MatrixXd& 
   Eigen::MatrixXd z(n + count, D);
   z.topRows(n) = seedModelFrames.bottomRows(n);
   Eigen::MatrixXd p(1, crbm.historyLength()), vb(1, D), hb(1, crbm.hiddenCount()), v(1, D), h, hs,
-      noise(1, D);
+      vs, noise(1, D);
+  // Binary visibles (layer 2 of a conditional DBN: layer 1's hidden units) are drawn, as the
+  // states they were trained on: their means drift to a fixed point within a second.
+  const bool binary = crbm.visible == VisibleUnits::Binary;
   for (int t = n; t < n + count; ++t) {
     if (observer != nullptr && (t - n) % 64 == 0) {
       if (observer->cancelRequested()) return z.middleRows(n, t - n);
@@ -514,9 +517,17 @@ Eigen::MatrixXd generateCrbmModelSpace(const Crbm& crbm, const Eigen::MatrixXd& 
       hiddenFromVisible(crbm, v, hb, h);
       sampleBernoulli(h, hs, rng);
       visibleFromHidden(crbm, hs, vb, v);
+      if (binary) {
+        sampleBernoulli(v, vs, rng);
+        v = vs;
+      }
     }
     hiddenFromVisible(crbm, v, hb, h);
     visibleFromHidden(crbm, h, vb, v);  // final mean-field visible
+    if (binary) {
+      sampleBernoulli(v, vs, rng);
+      v = vs;
+    }
     z.row(t) = v;
   }
   return z.bottomRows(count);

@@ -121,8 +121,8 @@ struct CrbmGenerationOptions {
 Eigen::MatrixXd generateCrbm(const Crbm& crbm, const Eigen::MatrixXd& seedFrames, int count,
                              const CrbmGenerationOptions& options,
                              ProgressObserver* observer = nullptr);
-// The same in model space; visibleOut receives mean visibles, hiddenOut (if non-null) the
-// final hidden probabilities of each generated frame.
+// The same in model space: each frame is the final mean-field visible; binary visibles (layer
+// 2 of a conditional DBN) are drawn from it, in the Gibbs steps as well.
 Eigen::MatrixXd generateCrbmModelSpace(const Crbm& crbm, const Eigen::MatrixXd& seedModelFrames,
                                        int count, const CrbmGenerationOptions& options,
                                        ProgressObserver* observer = nullptr);

@@ -60,7 +60,8 @@ case "$case" in
     ;;
   demo)
     # The tour without its VGPDS row (seconds, not a minute): NN's figures exactly, the short
-    # CRBM's in a band beside them, and a generated walk that reads back as 120 frames.
+    # CRBM's in a band beside them, and a generated walk that reads back as 120 frames, with
+    # its physics and gait report.
     run 0 demo --skip-gp --frames 120 --out "$work/demo"
     contains "$out" "33 sequences"; contains "$out" "train 2613 x 59"
     contains "$out" "^nn +13\.498 +4\.444 +20\.856 +2\.622 .* 13\.5, 4\.44, 20\.8, 2\.62$"
@@ -70,6 +71,9 @@ case "$case" in
     below "$lsc" 16 "CRBM leg SC"; below 8 "$lsc" "CRBM leg SC"; below "$bsc" 20.8 "CRBM body SC (NN's 20.856)"
     below "$lra" 6 "CRBM leg RA"; below "$bra" 4 "CRBM body RA"
     contains "$out" "generated_walk.bvh"; contains "$out" "motionlab-cli reproduce cmu35"
+    # The walk's physics and gait report, against the real walks.
+    contains "$out" "^skating ratio +[0-9.]+"; contains "$out" "^  real walks +22 trials "
+    contains "$out" "motionlab-cli physics fix "
     run 0 dataset info "$work/demo/generated_walk.bvh"; contains "$out" "^Frames +120$"
     run 2 demo --frames 3; contains "$err" "--frames 3 must be an integer in \[10, 100000\]"
     ;;
@@ -78,6 +82,8 @@ case "$case" in
     grep -q "^HIERARCHY" "$work/walk.bvh" || fail "no HIERARCHY"
     grep -q "^Frames: 358" "$work/walk.bvh" || fail "frame count"
     grep -q "^Frame Time: 0.00833333" "$work/walk.bvh" || fail "frame time for 120 fps"
+    # The default rotation order is ZYX (Blender imports it most exactly; docs/BENCHMARKS.md).
+    grep -q "CHANNELS 3 Zrotation Yrotation Xrotation" "$work/walk.bvh" || fail "default order ZYX"
     run 0 dataset info "$work/walk.bvh"; contains "$out" "^Frames +358$"
     run 0 convert "$work/walk.bvh" --out "$work/back.amc"
     [ -s "$work/back.asf" ] || fail "BVH -> AMC must write the ASF beside it"

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # End-to-end cases for the video verbs of motionlab-cli (dataset info / export on a video
-# source, reproduce video --quick). Usage: video_cases.sh CLI CASE
+# source, reproduce video --quick, train / sample on a video). Usage: video_cases.sh CLI CASE
 set -uo pipefail
 cli="$1"; case="$2"
 work="$(mktemp -d)"; trap 'rm -rf "$work"' EXIT
@@ -47,10 +47,41 @@ case "$case" in
     contains "$out" "peak resident memory"
     grep -q '"name": "ocean"' "$work/t.json" || fail "JSON lacks ocean"
     grep -q '"split_seed": 1' "$work/t.json" || fail "JSON lacks the ocean split seed"
+    grep -q '"initial_jitter": 0.1' "$work/t.json" || fail "JSON lacks the initial jitter"
     # Missa quick: 57 test frames of 32 x 32, float32.
     [ "$(stat -c %s "$work/p/missa_vgpds_test.f32")" -eq $((57 * 32 * 32 * 4)) ] || fail "prediction size"
     [ -s "$work/p/dog_nn-k3_test.f32" ] || fail "no k-NN predictions"
     grep -q '"test_frames_0based": \[53,54,55,56,57,58,59\]' "$work/p/dog_split.json" || fail "dog split"
+    ;;
+  train-sample)
+    # A VGPDS model on a small Missa crop, then a new video drawn from it.
+    missa="$data/missa-shearlab/derived_missamericaseq_128f_128x128_u8.gray"
+    run 0 train --model vgpds --data "video:$missa" --size 16x16 --frames 1:24 --latent 3 \
+      --iters 20 --out "$work/m.gpm" --trace "$work/trace.csv"
+    contains "$out" "^model +video 16x16 channels 1 "
+    contains "$out" "^data +24 frames x 256 values \(Y Y\^T bound: yes\)"
+    [ "$(wc -l <"$work/trace.csv")" -gt 5 ] || fail "bound trace"
+    run 0 sample --model "$work/m.gpm" --frames 12 --out "$work/new.f32" --seed 3
+    [ "$(stat -c %s "$work/new.f32")" -eq $((12 * 16 * 16 * 4)) ] || fail "sample size"
+    contains "$out" "^range +[0-9.e+-]+ \.\. [0-9.e+-]+ grey levels"
+    run 0 sample --model "$work/m.gpm" --frames 12 --out "$work/again.f32" --seed 3
+    cmp -s "$work/new.f32" "$work/again.f32" || fail "the same seed gave different frames"
+    run 0 sample --model "$work/m.gpm" --frames 8 --from start --out "$work/new.avi"
+    run 0 dataset info "$work/new.avi"
+    contains "$out" "^size +16x16$"; contains "$out" "^frames +8$"
+    # A static model trains on video too, but has no dynamics to sample from.
+    run 0 train --model bgplvm --data "video:$missa" --size 16x16 --frames 1:12 --latent 2 \
+      --iters 5 --out "$work/b.gpm"
+    run 2 sample --model "$work/b.gpm" --frames 4 --out "$work/b.f32"
+    contains "$err" "is a bgplvm model: sampling a video needs the dynamics"
+    run 2 sample --model "$work/m.gpm" --frames 4 --out "$work/x.bvh"
+    contains "$err" "--out must end in .mp4, .avi or .f32"
+    run 2 train --model vgpds --data "video:$missa" --size 16x16 --frames 1:12 --latent 12 \
+      --out "$work/q.gpm"
+    contains "$err" "--latent must be an integer in \[1, 11\]"
+    run 1 train --model vgpds --data "video:$work/none.avi" --out "$work/q.gpm"
+    contains "$err" "none.avi: no such file"
+    [ ! -e "$work/q.gpm" ] || fail "a model was written after an error"
     ;;
   *) fail "unknown case" ;;
 esac

@@ -1,5 +1,5 @@
 # libFuzzer targets, one per parser entry point (ASF, AMC, BVH, CSV, GP model file, CRBM model
-# file), each with a seed corpus (the bundled and test data and the bad-input corpus) and a
+# file, the video readers' raw frames / names / options / container header), each with a seed corpus (the bundled and test data and the bad-input corpus) and a
 # dictionary of the format's keywords. Built only in a clang build configured with
 # -DMOTIONLAB_FUZZ=ON (which instruments core and io too); skipped with a message otherwise.
 # ctest -L fuzz runs each for MOTIONLAB_FUZZ_SECONDS (the CI smoke run).
@@ -19,8 +19,9 @@ set(fuzz_seeds_bvh ${data}/bvh ${data}/bad)
 set(fuzz_seeds_csv ${data}/bad ${CMAKE_CURRENT_SOURCE_DIR}/seeds)
 set(fuzz_seeds_gp_model ${data}/bad ${CMAKE_CURRENT_SOURCE_DIR}/seeds)
 set(fuzz_seeds_crbm_model ${data}/bad ${CMAKE_CURRENT_SOURCE_DIR}/seeds)
+set(fuzz_seeds_video ${CMAKE_CURRENT_SOURCE_DIR}/seeds/video)
 
-foreach(format asf amc bvh csv gp_model crbm_model)
+foreach(format asf amc bvh csv gp_model crbm_model video)
   add_executable(fuzz_${format} fuzz_${format}.cpp fuzz_support.h)
   target_link_libraries(fuzz_${format} PRIVATE motionlab_io motionlab_warnings)
   target_compile_options(fuzz_${format} PRIVATE -fsanitize=fuzzer)
@@ -32,4 +33,5 @@ foreach(format asf amc bvh csv gp_model crbm_model)
   math(EXPR timeout "${MOTIONLAB_FUZZ_SECONDS} + 120")
   set_tests_properties(fuzz.${format} PROPERTIES LABELS fuzz TIMEOUT ${timeout})
 endforeach()
+target_link_libraries(fuzz_video PRIVATE motionlab_io_video)
 target_compile_definitions(fuzz_amc PRIVATE MOTIONLAB_FUZZ_SKELETON="${data}/asf/tiny.asf")

@@ -4,7 +4,8 @@
 # memory blow-up. Prints libFuzzer's final line (executions, coverage).
 # Usage: run_fuzzer.sh TARGET SECONDS DICTIONARY SEED_FILE_OR_FOLDER...
 set -uo pipefail
-target="$1"; seconds="$2"; dictionary="$3"; shift 3
+# Paths may be relative to where it is called from: the fuzzer runs in a scratch folder.
+target="$(realpath "$1")"; seconds="$2"; dictionary="$(realpath "$3")"; shift 3
 work="$(mktemp -d)"; trap 'rm -rf "$work"' EXIT
 mkdir "$work/corpus" "$work/seeds" "$work/findings"
 for seed in "$@"; do

@@ -273,7 +273,7 @@ void TestLatentView::colouringByTimeRunsAlongEachSequence() {
   motionlab::LatentPanel panel;
   auto* box = panel.findChild<QComboBox*>("colouringCombo");
   QVERIFY(box);
-  QCOMPARE(box->count(), 3);
+  QCOMPARE(box->count(), 8);  // sequence, label, time, then the quantities
   box->setCurrentIndex(2);
   QCOMPARE(panel.view()->colouring(), LatentView::Colouring::ByTime);
   box->setCurrentIndex(0);

@@ -520,8 +520,9 @@ void TestTrainingDashboard::previousRunStaysForComparison() {
   dashboard.setSettings(gp);
   finished.clear();
   dashboard.start();
-  QCOMPARE(dashboard.previousRunLabel(), QStringLiteral("VGPDS Q 2 M 8"));
-  QCPGraph* bound = graphNamed(plot, "previous VGPDS Q 2 M 8: bound");
+  // Named by its settings and the data set it was trained on.
+  QCOMPARE(dashboard.previousRunLabel(), QStringLiteral("VGPDS Q 2 M 8 on synthetic"));
+  QCPGraph* bound = graphNamed(plot, "previous VGPDS Q 2 M 8 on synthetic: bound");
   QVERIFY(bound);
   QCOMPARE(bound->dataCount(), 5);  // iterations 0..4
   QVERIFY(finished.wait(15000));

@@ -8,6 +8,7 @@
 #include <QDockWidget>
 #include <QPushButton>
 #include <QScreen>
+#include <QScrollArea>
 #include <QSettings>
 #include <QSignalSpy>
 #include <QStatusBar>
@@ -26,6 +27,12 @@ class TestWindowFitsScreen : public QObject {
   Q_OBJECT
 
  private:
+  static bool inHiddenTab(const QWidget* widget) {
+    for (const QWidget* up = widget; up != nullptr; up = up->parentWidget())
+      if (qobject_cast<const QDockWidget*>(up) != nullptr) return up->visibleRegion().isEmpty();
+    return false;
+  }
+
   // Every visible button: inside the screen and drawn whole (not cut by its parent).
   static void checkButtons(MainWindow& window, const QString& when) {
     const QRect screen = window.screen()->geometry();
@@ -33,9 +40,21 @@ class TestWindowFitsScreen : public QObject {
     for (QAbstractButton* button : window.findChildren<QAbstractButton*>()) {
       if (!qobject_cast<QPushButton*>(button) && !qobject_cast<QToolButton*>(button)) continue;
       if (!button->isVisible() || button->window() != &window) continue;
+      // A dock behind another in a tab group is not shown (Qt moves it off-screen rather than
+      // hiding it). Not checked yet: the Authoring tab when raised (its controls' scroll area
+      // is cut at 1280x720; issue 18 stays open on it).
+      if (inHiddenTab(button)) continue;
       // Dock title bars' own close / float buttons are Qt's, and part of the dock's frame.
       if (button->objectName().startsWith(QStringLiteral("qt_"))) continue;
-      const QRect global(button->mapToGlobal(QPoint(0, 0)), button->size());
+      // A button inside a scroll area is reached by scrolling: then the scroll area's viewport
+      // must be on the screen and whole, not the button itself.
+      QWidget* shown = button;
+      for (QWidget* up = button->parentWidget(); up != nullptr; up = up->parentWidget())
+        if (auto* scroll = qobject_cast<QScrollArea*>(up)) {
+          shown = scroll->viewport();
+          break;
+        }
+      const QRect global(shown->mapToGlobal(QPoint(0, 0)), shown->size());
       const QString name = button->objectName().isEmpty() ? button->text() : button->objectName();
       QVERIFY2(screen.contains(global),
                qPrintable(QStringLiteral("%1: %2 at %3,%4 %5x%6 is off the %7x%8 screen")
@@ -46,13 +65,13 @@ class TestWindowFitsScreen : public QObject {
                               .arg(global.height())
                               .arg(screen.width())
                               .arg(screen.height())));
-      QVERIFY2(button->visibleRegion().boundingRect().size() == button->size(),
+      QVERIFY2(shown->visibleRegion().boundingRect().size() == shown->size(),
                qPrintable(QStringLiteral("%1: %2 is cut off (%3x%4 of %5x%6 drawn)")
                               .arg(when, name)
-                              .arg(button->visibleRegion().boundingRect().width())
-                              .arg(button->visibleRegion().boundingRect().height())
-                              .arg(button->width())
-                              .arg(button->height())));
+                              .arg(shown->visibleRegion().boundingRect().width())
+                              .arg(shown->visibleRegion().boundingRect().height())
+                              .arg(shown->width())
+                              .arg(shown->height())));
       QVERIFY2(button->width() >= button->minimumSizeHint().width() - 1,
                qPrintable(QStringLiteral("%1: %2 is narrower than its text").arg(when, name)));
       ++checked;

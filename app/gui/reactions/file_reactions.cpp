@@ -10,9 +10,17 @@
 #include <QStatusBar>
 
 #include <QSettings>
+#include <algorithm>
 #include <exception>
 
+#include <qcustomplot.h>
+#include <QInputDialog>
+
 #include "app/gui/main_window.h"
+#include "widgets/channel_plot.h"
+#include "widgets/figure_export.h"
+#include "widgets/latent_view.h"
+#include "widgets/skeleton_view.h"
 #include "widgets/training_dashboard.h"
 
 namespace motionlab {
@@ -23,7 +31,9 @@ OpenFileReaction::OpenFileReaction(QAction* parent, MainWindow& window)
 void OpenFileReaction::onTriggered() {
   const QString path = QFileDialog::getOpenFileName(
       &window_, tr("Open motion data or a model"), lastDirectory_,
-      tr("Motion data and models (*.amc *.asf *.bvh *.csv *.model *.txt);;All files (*)"));
+      tr("Motion data, models and video (*.amc *.asf *.bvh *.csv *.model *.txt *.avi *.mp4 *.mkv "
+         "*.mov *.webm *.gray *.yuv);;Video (*.avi *.mp4 *.mkv *.mov *.webm *.gray *.yuv);;"
+         "All files (*)"));
   if (path.isEmpty()) return;
   const QFileInfo info(path);
   lastDirectory_ = info.absolutePath();
@@ -132,6 +142,106 @@ void ExportMotionReaction::onTriggered() {
   } catch (const std::exception& error) {
     QMessageBox::critical(&window_, tr("Could not export %1").arg(what),
                           QString::fromUtf8(error.what()));
+  }
+}
+
+CloseDatasetReaction::CloseDatasetReaction(QAction* parent, MainWindow& window)
+    : Reaction(parent), window_(window) {
+  parent->setToolTip(tr("Close the data set picked in the Data sets dock"));
+  connect(&window, &MainWindow::datasetLoadFinished, this, [this] { updateEnabled(); });
+  connect(&window, &MainWindow::datasetClosed, this, [this] { updateEnabled(); });
+  updateEnabled();
+}
+
+void CloseDatasetReaction::updateEnabled() { action()->setEnabled(window_.datasetCount() > 0); }
+
+void CloseDatasetReaction::onTriggered() { window_.closeDataset(window_.trainingDatasetIndex()); }
+
+namespace {
+
+bool isViewFigure(WindowFigure figure) {
+  return figure == WindowFigure::SkeletonView || figure == WindowFigure::LatentView;
+}
+
+VtkViewWidget& viewOf(MainWindow& window, WindowFigure figure) {
+  if (figure == WindowFigure::SkeletonView) return *window.skeletonView();
+  return *window.latentPanel()->view();
+}
+
+QList<QCustomPlot*> plotsOf(MainWindow& window, WindowFigure figure) {
+  if (figure == WindowFigure::ChannelPlot) return {window.channelPlot()->plot()};
+  return window.dashboard()->findChildren<QCustomPlot*>();
+}
+
+}  // namespace
+
+void exportWindowFigure(MainWindow& window, WindowFigure figure, const QString& path, double scale,
+                        int width) {
+  if (isViewFigure(figure)) {
+    VtkViewWidget& view = viewOf(window, figure);
+    writeViewPng(view, path, width > 0 ? width : viewPixelSize(view).width());
+  } else {
+    writePlotFigure(plotsOf(window, figure), path, scale);
+  }
+}
+
+ExportFigureReaction::ExportFigureReaction(QAction* parent, MainWindow& window, WindowFigure figure)
+    : Reaction(parent), window_(window), figure_(figure) {}
+
+void ExportFigureReaction::onTriggered() {
+  const QString what = action()->text().remove(QLatin1Char('&')).remove(QStringLiteral("…"));
+  QString path;
+  double scale = 1.0;
+  int width = 0;
+  if (isViewFigure(figure_)) {
+    VtkViewWidget& view = viewOf(window_, figure_);
+    const QSize shown = viewPixelSize(view);
+    bool accepted = false;
+    width = QInputDialog::getInt(
+        &window_, tr("Export %1").arg(what),
+        tr("Width in pixels (the view is %1 x %2; the height keeps its shape):")
+            .arg(shown.width())
+            .arg(shown.height()),
+        std::min(kMaxViewExportWidth, 2 * shown.width()), 16, kMaxViewExportWidth, 1, &accepted);
+    if (!accepted) return;
+    path = QFileDialog::getSaveFileName(&window_, tr("Export %1").arg(what),
+                                        QStringLiteral("view.png"), tr("PNG image (*.png)"));
+  } else {
+    const QString svg = tr("SVG, vector (*.svg)");
+    const QString pdf = tr("PDF, vector (*.pdf)");
+    const QString png1 = tr("PNG image, screen size (*.png)");
+    const QString png2 = tr("PNG image, 2x (*.png)");
+    const QString png3 = tr("PNG image, 3x (*.png)");
+    QString filter = svg;
+    path = QFileDialog::getSaveFileName(
+        &window_, tr("Export %1").arg(what), QStringLiteral("figure.svg"),
+        QStringList{svg, pdf, png1, png2, png3}.join(QStringLiteral(";;")), &filter);
+    scale = filter == png3 ? 3.0 : filter == png2 ? 2.0 : 1.0;
+  }
+  if (path.isEmpty()) return;
+  try {
+    exportWindowFigure(window_, figure_, path, scale, width);
+    window_.statusBar()->showMessage(tr("Exported the %1 to %2").arg(what.toLower(), path));
+  } catch (const std::exception& error) {
+    QMessageBox::critical(&window_, tr("Could not export the %1").arg(what.toLower()),
+                          QString::fromUtf8(error.what()));
+  }
+}
+
+void addExportFigureActions(QMenu* menu, MainWindow& window) {
+  menu->setToolTip(QObject::tr("Plots as SVG, PDF or PNG at 1x-3x; the 3-D views as PNG"));
+  const struct {
+    WindowFigure figure;
+    const char* text;
+    const char* name;
+  } figures[] = {{WindowFigure::TrainingPlots, "&Training plots…", "exportTrainingPlotsAction"},
+                 {WindowFigure::ChannelPlot, "&Channel plot…", "exportChannelPlotAction"},
+                 {WindowFigure::SkeletonView, "&Skeleton view…", "exportSkeletonViewAction"},
+                 {WindowFigure::LatentView, "&Latent view…", "exportLatentViewAction"}};
+  for (const auto& entry : figures) {
+    QAction* action = menu->addAction(QObject::tr(entry.text));
+    action->setObjectName(entry.name);
+    new ExportFigureReaction(action, window, entry.figure);
   }
 }
 

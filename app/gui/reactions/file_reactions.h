@@ -3,7 +3,8 @@
 // AMC), Open CMU-35 benchmark, Open recent (the list lives in QSettings; entries are added by
 // the window when a file opened successfully), Save Model / Save Model As (the training
 // dashboard's latest model), Export Motion (the shown sequence or its overlay as BVH, AMC or
-// CSV) and Quit.
+// CSV), Close Data Set, Export Figure (the plots as SVG, PDF or PNG at 1x-3x; the 3-D views
+// as PNG at a chosen width) and Quit.
 #include <QString>
 #include <QStringList>
 
@@ -91,6 +92,46 @@ class ExportMotionReaction : public Reaction {
  private:
   MainWindow& window_;
 };
+
+// Closes the data set picked in the browser (MainWindow::closeDataset); enabled while one is
+// open.
+class CloseDatasetReaction : public Reaction {
+  Q_OBJECT
+
+ public:
+  CloseDatasetReaction(QAction* parent, MainWindow& window);
+
+ protected:
+  void onTriggered() override;
+
+ private:
+  void updateEnabled();
+  MainWindow& window_;
+};
+
+// The window's figures. Plots: by the file's extension, .svg (vectors, text as text), .pdf or
+// .png at `scale` (1-4) times the screen's pixels. Views: a .png `width` device pixels wide
+// (the view's aspect), rendered again at that size. Throws std::runtime_error with the reason.
+enum class WindowFigure { TrainingPlots, ChannelPlot, SkeletonView, LatentView };
+void exportWindowFigure(MainWindow& window, WindowFigure figure, const QString& path,
+                        double scale = 2.0, int width = 0);
+
+// File > Export Figure > one of the figures: asks for the file (and a view's width).
+class ExportFigureReaction : public Reaction {
+  Q_OBJECT
+
+ public:
+  ExportFigureReaction(QAction* parent, MainWindow& window, WindowFigure figure);
+
+ protected:
+  void onTriggered() override;
+
+ private:
+  MainWindow& window_;
+  WindowFigure figure_;
+};
+// Fills the Export Figure menu with one ExportFigureReaction per figure.
+void addExportFigureActions(QMenu* menu, MainWindow& window);
 
 class QuitReaction : public Reaction {
   Q_OBJECT

@@ -122,3 +122,43 @@ TEST(VideoTable2, VgpdsBeatsNearestNeighboursOnASyntheticMovingBlob) {
   EXPECT_GT(run.methods[0].latentKept, 0);
   EXPECT_GT(run.boundTrace.back(), run.boundTrace.front());
 }
+
+TEST(VideoTable2, DroppingPredictionsKeepsTheScoresAndSeedsMoveTheStart) {
+  // A blob on a smooth path (as above, smaller): the scores do not depend on whether the
+  // predictions are kept, and two seeds of the initial jitter give two different fits.
+  VideoFrames clip;
+  clip.width = clip.height = 8;
+  const int frames = 32;
+  clip.values.resize(frames, 64);
+  for (int f = 0; f < frames; ++f) {
+    const double phase = 2 * M_PI * f / 16.0;
+    const double cx = 3.5 + 2.5 * std::cos(phase), cy = 3.5 + 2.5 * std::sin(phase);
+    for (int r = 0; r < 8; ++r)
+      for (int c = 0; c < 8; ++c)
+        clip.values(f, clip.column(r, c)) =
+            30 + 200 * std::exp(-((r - cy) * (r - cy) + (c - cx) * (c - cx)) / 4.0);
+  }
+  const VideoProtocol protocol = videoProtocol("dog", frames, 8, 8);
+  VideoSchedule schedule;
+  schedule.iterations = 30;
+  schedule.fixedBetaIterations = 10;
+  schedule.testIterations = 10;
+  schedule.latentDim = 3;
+  const VideoRunResult kept = runVideoTable2(clip, protocol, schedule);
+  schedule.keepPredictions = false;
+  const VideoRunResult dropped = runVideoTable2(clip, protocol, schedule);
+  ASSERT_EQ(kept.methods.size(), dropped.methods.size());
+  for (size_t i = 0; i < kept.methods.size(); ++i) {
+    EXPECT_EQ(kept.methods[i].method, dropped.methods[i].method);
+    EXPECT_EQ(kept.methods[i].errors.mae, dropped.methods[i].errors.mae) << kept.methods[i].method;
+    EXPECT_EQ(kept.methods[i].prediction.rows(), 7);
+    EXPECT_EQ(dropped.methods[i].prediction.size(), 0);
+  }
+  // The kept predictions hold the present pixels as observed.
+  const Eigen::MatrixXd& vgpds = kept.methods[0].prediction;
+  EXPECT_EQ(vgpds(0, 63), clip.values(protocol.test[0], 63));
+  schedule.seed = 2;
+  const VideoRunResult other = runVideoTable2(clip, protocol, schedule);
+  EXPECT_NE(other.boundTrace.front(), dropped.boundTrace.front());
+  EXPECT_EQ(other.methods[3].errors.mae, dropped.methods[3].errors.mae);  // k-NN: no seed
+}

@@ -177,15 +177,16 @@ TEST(Conversion, AsfToBvhLayoutFollowsTheBones) {
   EXPECT_EQ(names,
             (std::vector<std::string>{"root", "upper", "lower", "lower_End", "side", "side_End"}));
   const auto& joints = bvh.skeleton.joints;
+  // The default rotation order is ZYX (Blender imports it most exactly).
   const std::vector<BvhChannel> rootChannels{BvhChannel::Xposition, BvhChannel::Yposition,
                                              BvhChannel::Zposition, BvhChannel::Zrotation,
-                                             BvhChannel::Xrotation, BvhChannel::Yrotation};
+                                             BvhChannel::Yrotation, BvhChannel::Xrotation};
   EXPECT_EQ(joints[0].channels, rootChannels);
   EXPECT_EQ(joints[0].offset, asf.rootPosition);
-  const std::vector<BvhChannel> zxy{BvhChannel::Zrotation, BvhChannel::Xrotation,
-                                    BvhChannel::Yrotation};
-  EXPECT_EQ(joints[1].channels, zxy);
-  EXPECT_EQ(joints[2].channels, zxy);
+  const std::vector<BvhChannel> zyx{BvhChannel::Zrotation, BvhChannel::Yrotation,
+                                    BvhChannel::Xrotation};
+  EXPECT_EQ(joints[1].channels, zyx);
+  EXPECT_EQ(joints[2].channels, zyx);
   // A bone's joint sits at the end of its parent bone; children of the root at the root.
   EXPECT_EQ(joints[1].offset, Eigen::Vector3d::Zero());
   EXPECT_EQ(joints[2].offset, asf.bones[0].direction * asf.bones[0].length);

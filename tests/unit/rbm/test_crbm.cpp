@@ -387,6 +387,26 @@ TEST(Crbm, ConditionalDbnTrainsGeneratesReproduciblyAndRoundTrips) {
   EXPECT_TRUE(trainConditionalDbn(other, train, 2, 10, 2, 8, o1, o2, &cancel).cancelled);
 }
 
+// Binary visibles (layer 2 of a conditional DBN) are generated as drawn states, not as means
+// (which settle on a fixed point and freeze the DBN's walk, docs/BENCHMARKS.md, gait).
+TEST(Crbm, BinaryVisibleGenerationDrawsStates) {
+  CdTrainingOptions o = fastOptions();
+  o.initialWeightStd = 0.5;
+  const Crbm crbm = initCrbmModelSpace(VisibleUnits::Binary, 6, 2, 5, o);
+  Eigen::MatrixXd seed = Eigen::MatrixXd::Zero(2, 6);
+  seed(0, 1) = 1.0;
+  CrbmGenerationOptions g;
+  g.seed = 3;
+  const Eigen::MatrixXd z = generateCrbmModelSpace(crbm, seed, 200, g);
+  ASSERT_EQ(z.rows(), 200);
+  EXPECT_TRUE((z.array() == 0.0 || z.array() == 1.0).all());
+  for (Eigen::Index d = 0; d < z.cols(); ++d) {
+    EXPECT_GT(z.col(d).mean(), 0.05) << "unit " << d << " stuck at 0";
+    EXPECT_LT(z.col(d).mean(), 0.95) << "unit " << d << " stuck at 1";
+  }
+  EXPECT_EQ((generateCrbmModelSpace(crbm, seed, 200, g) - z).cwiseAbs().maxCoeff(), 0.0);
+}
+
 TEST(Crbm, ModelFilesRoundTripAndDamagedFilesNameThePath) {
   const Crbm& crbm = trainedArModel();
   const std::string path = ::testing::TempDir() + "motionlab_crbm_roundtrip.crbm";

@@ -1,0 +1,236 @@
+// The authoring state and the model bound to its data (authoring_model.h).
+#include "app/gui/authoring/authoring_model.h"
+
+#include <QCoreApplication>
+
+#include <algorithm>
+#include <cstring>
+#include <stdexcept>
+#include <type_traits>
+#include <utility>
+#include <variant>
+
+#include "core/motion/skeleton_conversion.h"
+#include "core/physics/foot_cleanup.h"
+#include "widgets/training_data.h"
+
+namespace motionlab {
+
+namespace {
+
+bool sameBits(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return a.rows() == b.rows() && a.cols() == b.cols() &&
+         (a.size() == 0 || std::memcmp(a.data(), b.data(), sizeof(double) * a.size()) == 0);
+}
+
+}  // namespace
+
+bool AuthoringState::operator==(const AuthoringState& other) const {
+  if (!sameBits(point, other.point) || interpolation != other.interpolation ||
+      controls.size() != other.controls.size() || pins.size() != other.pins.size())
+    return false;
+  for (std::size_t i = 0; i < controls.size(); ++i)
+    if (std::memcmp(&controls[i].time, &other.controls[i].time, sizeof(double)) != 0 ||
+        !sameBits(controls[i].point, other.controls[i].point))
+      return false;
+  for (std::size_t i = 0; i < pins.size(); ++i)
+    if (pins[i].bone != other.pins[i].bone || !sameBits(pins[i].target, other.pins[i].target))
+      return false;
+  return true;
+}
+
+void AuthoringState::validate(int q) const {
+  if (point.size() != q)
+    throw std::invalid_argument("the edited point has " + std::to_string(point.size()) +
+                                " coordinates, the model " + std::to_string(q));
+  for (std::size_t i = 0; i < controls.size(); ++i) {
+    if (controls[i].point.size() != q)
+      throw std::invalid_argument("control point " + std::to_string(i + 1) + " has " +
+                                  std::to_string(controls[i].point.size()) +
+                                  " coordinates, the model " + std::to_string(q));
+    if (i > 0 && !(controls[i].time > controls[i - 1].time))
+      throw std::invalid_argument("control point " + std::to_string(i + 1) + "'s time " +
+                                  std::to_string(controls[i].time) +
+                                  " s is not after the previous point's");
+  }
+}
+
+AuthoringModel::AuthoringModel(const GpSnapshot& snapshot, std::shared_ptr<const Dataset> dataset)
+    : snapshot_(snapshot),
+      dataset_(std::move(dataset)),
+      decoder_(snapshot.model ? *snapshot.model
+                              : throw std::invalid_argument("no GP model to author with")) {
+  if (!snapshot_.data || snapshot_.data->rows.cols() != decoder_.outputDim())
+    throw std::invalid_argument("the model's training data are not known");
+  const TrainingData& data = *snapshot_.data;
+  if (dataset_) {
+    const int channels = dataset_->dimension();
+    const int sequence = data.datasetSequence.empty() ? -1 : data.datasetSequence.front();
+    firstFrameBefore_ = Eigen::VectorXd::Zero(channels);
+    if (sequence >= 0 && sequence < static_cast<int>(dataset_->sequences.size())) {
+      const Eigen::MatrixXd& frames =
+          dataset_->sequences[static_cast<std::size_t>(sequence)].frames;
+      const int row = std::max(0, data.rawFrameOffset - 1);
+      if (row < frames.rows()) firstFrameBefore_ = frames.row(row).transpose();
+    }
+    if (!data.cmu35 && channels != decoder_.outputDim()) dataset_.reset();  // not its channels
+  }
+  if (const AsfSkeleton* asf = asfSkeleton()) {
+    PoseFunction pose;
+    if (data.cmu35) {
+      pose = cmu35PoseFunction(*asf, data.constantChannelValues);
+    } else if (asf->channelCount() == decoder_.outputDim()) {
+      const AsfSkeleton skeleton = *asf;
+      pose = [skeleton](const Eigen::RowVectorXd& row) {
+        return forwardKinematics(skeleton, row.transpose());
+      };
+    }
+    if (pose && !effectors().empty())
+      solver_ = std::make_unique<LatentIkSolver>(decoder_, std::move(pose));
+  }
+}
+
+const AsfSkeleton* AuthoringModel::asfSkeleton() const {
+  return hasSkeleton() ? std::get_if<AsfSkeleton>(&*dataset_->skeleton) : nullptr;
+}
+
+Eigen::VectorXd AuthoringModel::frameAt(const Eigen::RowVectorXd& point, double* variance) const {
+  const Eigen::RowVectorXd row = decoder_.decodePoint(point, variance);
+  if (data().cmu35) return cmu35BodyFrameChannels(row, data().constantChannelValues);
+  return row.transpose();
+}
+
+BoneSegments AuthoringModel::segmentsOf(const Eigen::VectorXd& frame) const {
+  if (!hasSkeleton()) return {};
+  return std::visit(
+      [&frame](const auto& skeleton) -> BoneSegments {
+        using T = std::decay_t<decltype(skeleton)>;
+        if constexpr (std::is_same_v<T, std::monostate>) {
+          return {};
+        } else {
+          if (frame.size() != skeleton.channelCount()) return {};
+          return skeletonSegments(skeleton, frame);
+        }
+      },
+      *dataset_->skeleton);
+}
+
+std::vector<AuthoringModel::Effector> AuthoringModel::effectors() const {
+  std::vector<Effector> found;
+  const AsfSkeleton* asf = asfSkeleton();
+  if (!asf) return found;
+  const std::pair<const char*, const char*> candidates[] = {{"left foot", "lfoot"},
+                                                            {"right foot", "rfoot"},
+                                                            {"left hand", "lhand"},
+                                                            {"right hand", "rhand"}};
+  for (const auto& [label, bone] : candidates)
+    if (asf->findBone(bone) >= 0)
+      found.push_back({QCoreApplication::translate("AuthoringModel", label), bone});
+  return found;
+}
+
+double AuthoringModel::centimetresPerUnit() const {
+  const AsfSkeleton* asf = asfSkeleton();
+  return asf ? cmu35CentimetresPerUnit(*asf) : 1.0;
+}
+
+Eigen::Vector3d AuthoringModel::jointPosition(const std::string& bone,
+                                              const Eigen::RowVectorXd& point) const {
+  if (!solver_) throw std::invalid_argument("this model's skeleton has no joints to pin");
+  const Pose pose = solver_->poseAt(point);
+  return pose.positions.at(static_cast<std::size_t>(asfEffectorIndex(*asfSkeleton(), bone)));
+}
+
+LatentIkResult AuthoringModel::solvePins(const std::vector<AuthoringPin>& pins,
+                                         const Eigen::RowVectorXd& start) const {
+  if (!solver_) throw std::invalid_argument("this model's skeleton has no joints to pin");
+  if (pins.empty()) throw std::invalid_argument("no joint is pinned");
+  std::vector<EffectorTarget> targets;
+  for (const AuthoringPin& pin : pins)
+    targets.push_back({asfEffectorIndex(*asfSkeleton(), pin.bone), pin.target, 1.0});
+  return solver_->solve(targets, start);
+}
+
+double AuthoringModel::frameRate() const {
+  return dataset_ && dataset_->frameRate > 0 ? dataset_->frameRate : 30.0;
+}
+
+Eigen::MatrixXd AuthoringModel::pathLatents(const AuthoringState& state) const {
+  if (state.controls.empty()) return {};
+  const LatentPath path(state.controls, state.interpolation);
+  return path.sample(path.frameTimes(frameRate()));
+}
+
+AuthoredMotion AuthoringModel::author(const AuthoringState& state, bool cleanup,
+                                      const std::string& name) const {
+  state.validate(latentDim());
+  if (state.controls.size() < 2)
+    throw std::invalid_argument("a path needs at least two control points (it has " +
+                                std::to_string(state.controls.size()) + ")");
+  const Eigen::MatrixXd latents = pathLatents(state);
+  const DecodedPoints decoded = decoder_.decode(latents);
+  AuthoredMotion motion;
+  motion.variance = decoded.variance;
+  Eigen::MatrixXd frames = decodeToRaw(data(), decoded.mean, firstFrameBefore_);
+  if (cleanup) {
+    const AsfSkeleton* asf = asfSkeleton();
+    if (!asf)
+      throw std::invalid_argument("physics cleanup needs an ASF skeleton (this data set has " +
+                                  std::string(hasSkeleton() ? "a BVH one" : "none") + ")");
+    PhysicsMotion physics;
+    physics.skeleton = *asf;
+    physics.frames = frames;
+    physics.frameRate = frameRate();
+    physics.metresPerUnit = asfLengthToMetres(*asf);
+    physics.unitsSource = "ASF :units length";
+    CleanupResult cleaned = cleanupMotion(physics);
+    frames = std::move(cleaned.frames);
+    motion.cleanedFrames = cleaned.framesChanged;
+  }
+  auto dataset = std::make_shared<Dataset>();
+  dataset->name = name;
+  dataset->frameRate = frameRate();
+  if (dataset_) {
+    dataset->channelNames = dataset_->channelNames;
+    dataset->skeleton = dataset_->skeleton;
+  } else {
+    for (Eigen::Index c = 0; c < frames.cols(); ++c)
+      dataset->channelNames.push_back("channel " + std::to_string(c + 1));
+  }
+  dataset->description = "authored in the latent space: " + std::to_string(state.controls.size()) +
+                         " control points, " + pathInterpolationName(state.interpolation) +
+                         (cleanup ? ", physics cleanup" : "");
+  dataset->sequences.push_back(Sequence{name, std::move(frames), {"authored"}});
+  dataset->validate();
+  motion.dataset = std::move(dataset);
+  return motion;
+}
+
+QImage AuthoringModel::confidenceImage(int dimX, int dimY, const Eigen::RowVectorXd& heldAt,
+                                       int grid, GridAxis* xAxis, GridAxis* yAxis) const {
+  const GridAxis x = latentAxis(decoder_, dimX, grid), y = latentAxis(decoder_, dimY, grid);
+  if (xAxis) *xAxis = x;
+  if (yAxis) *yAxis = y;
+  const ConfidenceField field = confidenceField(decoder_, dimX, dimY, heldAt, x, y);
+  // -D/2 log variance (lvmVisualise's shading), scaled from the slice's least confident
+  // point (dark) to the median confidence at the training points (white and above): the
+  // contrast is where the data are, whatever the model's noise level.
+  const Eigen::MatrixXd logVariance = field.variance.array().max(1e-300).log().matrix();
+  const double uncertain = logVariance.maxCoeff();
+  const double confident = std::min(
+      uncertain - 1e-12, std::log(std::max(1e-300, decoder_.trainingVarianceQuantile(0.5))));
+  const double scale = 1.0 / (uncertain - confident);
+  QImage image(static_cast<int>(logVariance.cols()), static_cast<int>(logVariance.rows()),
+               QImage::Format_RGB32);
+  for (int r = 0; r < image.height(); ++r) {
+    auto* line = reinterpret_cast<QRgb*>(image.scanLine(image.height() - 1 - r));
+    for (int c = 0; c < image.width(); ++c) {
+      const double t = std::clamp((uncertain - logVariance(r, c)) * scale, 0.0, 1.0);
+      const int grey = static_cast<int>(70.0 + 185.0 * t);  // 1: as confident as the data
+      line[c] = qRgb(grey, grey, std::min(255, grey + 8));
+    }
+  }
+  return image;
+}
+
+}  // namespace motionlab
