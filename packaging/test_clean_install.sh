@@ -61,6 +61,6 @@ in_chroot apt-get install -y -qq --no-install-recommends xvfb xauth >/dev/null
 in_chroot sh -c 'cd /tmp/run && QT_QPA_PLATFORM=xcb xvfb-run -a -s "-screen 0 1366x768x24" \
   motionlab --screenshot /tmp/run/window.png'
 in_chroot test -s /tmp/run/window.png
-cp "$chroot_dir/tmp/run/window.png" "${SCREENSHOT_OUT:-$root/build-chroot-window.png}"
+cp "$chroot_dir/tmp/run/window.png" "${SCREENSHOT_OUT:-$chroot_dir/window.png}"
 echo "ok: installed on a clean Debian 12, demo and GUI screenshot from the installed paths" \
-  "(screenshot: ${SCREENSHOT_OUT:-$root/build-chroot-window.png})"
+  "(screenshot: ${SCREENSHOT_OUT:-$chroot_dir/window.png})"
