@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "arguments.h"
+#include "bound_trace.h"
 #include "column_errors.h"
 #include "core/experiments/cmu35_experiment.h"
 #include "core/gp/gp_latent_model.h"
@@ -134,12 +135,7 @@ int train(const std::vector<std::string>& args) {
                       : "");
   saveGpModelFile(out, *trained, description.str());
   const std::string trace = arguments.value("trace", "");
-  if (!trace.empty()) {
-    Eigen::MatrixXd rows(static_cast<Eigen::Index>(report.boundTrace.size()), 2);
-    for (size_t i = 0; i < report.boundTrace.size(); ++i)
-      rows.row(static_cast<Eigen::Index>(i)) << static_cast<double>(i + 1), report.boundTrace[i];
-    writeCsvFile(trace, {"evaluation", "bound"}, rows);
-  }
+  if (!trace.empty()) motionlab::cli::writeBoundTraceCsv(trace, report.boundTrace);
   const Eigen::VectorXd ard = trained->ardWeights();
   std::cout << "model          " << description.str() << "\n"
             << "iterations     " << report.iterations << " (" << report.evaluations

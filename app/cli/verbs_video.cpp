@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "arguments.h"
+#include "bound_trace.h"
 #include "core/experiments/video_table2.h"
 #include "core/gp/gp_latent_model.h"
 #include "io/atomic_file.h"
@@ -520,12 +521,7 @@ int trainOnVideo(const std::vector<std::string>& args) {
               << " iters " << options.iterations << " seed " << options.seed;
   saveGpModelFile(out, *model, description.str());
   const std::string trace = arguments.value("trace", "");
-  if (!trace.empty()) {
-    Eigen::MatrixXd rows(static_cast<Eigen::Index>(report.boundTrace.size()), 2);
-    for (size_t i = 0; i < report.boundTrace.size(); ++i)
-      rows.row(static_cast<Eigen::Index>(i)) << static_cast<double>(i + 1), report.boundTrace[i];
-    writeCsvFile(trace, {"evaluation", "bound"}, rows);
-  }
+  if (!trace.empty()) motionlab::cli::writeBoundTraceCsv(trace, report.boundTrace);
   std::cout << "model          " << description.str() << "\n"
             << "data           " << clip.frames() << " frames x " << clip.values.cols()
             << " values (Y Y^T bound: " << (model->usesDataGram() ? "yes" : "no") << ")\n"

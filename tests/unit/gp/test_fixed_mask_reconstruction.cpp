@@ -51,6 +51,27 @@ GpLatentModel trained(const WideTask& task, LatentModelKind kind) {
   return model;
 }
 
+// The bound's gradient at the start moved by N(0, 0.2^2) noise (from `seed`) against central
+// differences, entry by entry.
+void expectGradientMatchesFiniteDifferences(const FixedMaskReconstructor& reconstructor,
+                                            unsigned seed) {
+  Eigen::VectorXd x = reconstructor.start();
+  std::mt19937 generator(seed);
+  std::normal_distribution<double> normal(0.0, 0.2);
+  for (Eigen::Index i = 0; i < x.size(); ++i) x(i) += normal(generator);
+  Eigen::VectorXd gradient;
+  reconstructor.bound(x, &gradient);
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    const double h = 1e-5;
+    Eigen::VectorXd plus = x, minus = x;
+    plus(i) += h;
+    minus(i) -= h;
+    const double numeric =
+        (reconstructor.bound(plus, nullptr) - reconstructor.bound(minus, nullptr)) / (2 * h);
+    EXPECT_NEAR(gradient(i), numeric, 2e-5 * std::max(1.0, std::abs(numeric))) << "entry " << i;
+  }
+}
+
 }  // namespace
 
 TEST(FixedMaskReconstruction, StaticObjectiveIsTheModelsDecoupledObjective) {
@@ -73,21 +94,7 @@ TEST(FixedMaskReconstruction, VgpdsGradientMatchesFiniteDifferences) {
   const FixedMaskReconstructor reconstructor(model, task.test, task.testTimes);
   EXPECT_EQ(reconstructor.priorMean().rows(), 3);
   EXPECT_TRUE((reconstructor.priorVariance().array() > 0).all());
-  Eigen::VectorXd x = reconstructor.start();
-  std::mt19937 generator(4);
-  std::normal_distribution<double> normal(0.0, 0.2);
-  for (Eigen::Index i = 0; i < x.size(); ++i) x(i) += normal(generator);
-  Eigen::VectorXd gradient;
-  reconstructor.bound(x, &gradient);
-  for (Eigen::Index i = 0; i < x.size(); ++i) {
-    const double h = 1e-5;
-    Eigen::VectorXd plus = x, minus = x;
-    plus(i) += h;
-    minus(i) -= h;
-    const double numeric =
-        (reconstructor.bound(plus, nullptr) - reconstructor.bound(minus, nullptr)) / (2 * h);
-    EXPECT_NEAR(gradient(i), numeric, 2e-5 * std::max(1.0, std::abs(numeric))) << "entry " << i;
-  }
+  expectGradientMatchesFiniteDifferences(reconstructor, 4);
 }
 
 TEST(FixedMaskReconstruction, FillsOnlyTheMissingColumnsAndRaisesTheObjective) {
@@ -137,19 +144,5 @@ TEST(FixedMaskReconstruction, JointVgpdsGradientMatchesFiniteDifferences) {
   const GpLatentModel model = trained(task, LatentModelKind::Vgpds);
   const FixedMaskReconstructor reconstructor(model, task.test, task.testTimes,
                                              ReconstructionVariant::Joint);
-  Eigen::VectorXd x = reconstructor.start();
-  std::mt19937 generator(10);
-  std::normal_distribution<double> normal(0.0, 0.2);
-  for (Eigen::Index i = 0; i < x.size(); ++i) x(i) += normal(generator);
-  Eigen::VectorXd gradient;
-  reconstructor.bound(x, &gradient);
-  for (Eigen::Index i = 0; i < x.size(); ++i) {
-    const double h = 1e-5;
-    Eigen::VectorXd plus = x, minus = x;
-    plus(i) += h;
-    minus(i) -= h;
-    const double numeric =
-        (reconstructor.bound(plus, nullptr) - reconstructor.bound(minus, nullptr)) / (2 * h);
-    EXPECT_NEAR(gradient(i), numeric, 2e-5 * std::max(1.0, std::abs(numeric))) << "entry " << i;
-  }
+  expectGradientMatchesFiniteDifferences(reconstructor, 10);
 }
