@@ -13,6 +13,7 @@
 
 #include "core/motion/dataset.h"
 #include "widgets/colour_bar.h"
+#include "widgets/control_strip.h"
 #include "widgets/elided_label.h"
 #include "widgets/latent_colouring.h"
 #include "widgets/latent_models.h"
@@ -150,11 +151,17 @@ LatentPanel::LatentPanel(QWidget* parent)
   pendingTimer_ = new QTimer(this);
   pendingTimer_->setSingleShot(true);
   connect(pendingTimer_, &QTimer::timeout, this, &LatentPanel::flushPendingSnapshot);
+  // The model, axis and colouring rows scroll sideways rather than widen the panel: two
+  // panels side by side must fit a 910-pixel-wide screen (1366x768 at 150%).
+  auto* rows = new QWidget;
+  auto* rowsLayout = new QVBoxLayout(rows);
+  rowsLayout->setContentsMargins(0, 0, 0, 0);
+  rowsLayout->addWidget(modelRow_);
+  rowsLayout->addLayout(controls);
+  rowsLayout->addLayout(colours);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);
-  layout->addWidget(modelRow_);
-  layout->addLayout(controls);
-  layout->addLayout(colours);
+  layout->addWidget(new ControlStrip(rows));
   layout->addWidget(view_, 1);
   layout->addLayout(bottom);
   updateLegend();
@@ -209,6 +216,10 @@ void LatentPanel::showChosenModel() {
   for (int e = 0; e < models_->count(); ++e)
     if (QVariant::fromValue(reinterpret_cast<quintptr>(models_->entry(e).snapshot.get())) == chosen)
       showSnapshot(*models_->entry(e).snapshot);
+}
+
+std::shared_ptr<const TrainingData> LatentPanel::shownData() const {
+  return shown_ ? shown_->data : nullptr;
 }
 
 std::shared_ptr<const Dataset> LatentPanel::currentDataset() const {

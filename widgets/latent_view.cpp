@@ -421,12 +421,45 @@ void LatentView::rebuildGeometry() {
   s.pointActor->SetVisibility(n > 0);
   s.lineActor->SetVisibility(n > 0);
 
-  const std::string text = captionText().toStdString();
+  updateCaption();
+  renderer()->ResetCameraClippingRange();
+}
+
+void LatentView::updateCaption() {
+  Scene& s = *scene_;
+  // The caption's font is 14 device pixels; its characters average under 8 pixels wide.
+  const double devicePixels = width() * devicePixelRatioF() - 16.0;
+  const int maxChars = std::max(16, static_cast<int>(devicePixels / 8.0));
+  const std::string text = wrapLines(captionText(), maxChars).toStdString();
   if (text != s.captionText) {  // a new caption is a new texture: only when it changes
     s.captionText = text;
     s.caption->SetInput(text.c_str());
   }
-  renderer()->ResetCameraClippingRange();
+}
+
+void LatentView::resizeGL(int width, int height) {
+  VtkViewWidget::resizeGL(width, height);
+  updateCaption();
+}
+
+QString LatentView::wrapLines(const QString& text, int maxChars) {
+  QStringList out;
+  for (const QString& line : text.split(QLatin1Char('\n'))) {
+    QString current;
+    // Runs of spaces (the axes line's separators) stay inside a line, not at a break.
+    for (const QString& word : line.split(QLatin1Char(' '))) {
+      const QString candidate = current.isNull() ? word : current + QLatin1Char(' ') + word;
+      if (!current.isNull() && !current.trimmed().isEmpty() && candidate.size() > maxChars &&
+          !word.isEmpty()) {
+        out << current.trimmed();
+        current = word;
+      } else {
+        current = candidate;
+      }
+    }
+    out << current.trimmed();
+  }
+  return out.join(QLatin1Char('\n'));
 }
 
 void LatentView::setTitle(const QString& title) {

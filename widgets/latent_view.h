@@ -95,12 +95,17 @@ class LatentView : public VtkViewWidget {
   // (constant during a run: a new caption is a new texture). The second line names the axes.
   void setTitle(const QString& title);
   QString title() const { return title_; }
-  // The caption as drawn (both lines).
+  // The caption (both lines), before it is wrapped to the view's width to be drawn.
   QString captionText() const;
+  // `text` with each line broken at spaces into lines of at most `maxChars` characters (a
+  // word longer than that keeps a line of its own).
+  static QString wrapLines(const QString& text, int maxChars);
 
   // Marks one frame (a larger dark sphere); sequence < 0 removes the mark. Moves only the
   // mark: cheap enough for every frame of playback.
   void setSelected(int sequence, int frame);
+  int selectedSequence() const { return selectedSequence_; }
+  int selectedFrame() const { return selectedFrame_; }
   // Frames all points, looking down the third axis.
   void resetCamera();
   // Where a frame's point appears, in widget coordinates (for tests and tool tips).
@@ -115,8 +120,10 @@ class LatentView : public VtkViewWidget {
   void paintGL() override;
   void mousePressEvent(QMouseEvent* event) override;
   void mouseReleaseEvent(QMouseEvent* event) override;
+  void resizeGL(int width, int height) override;
 
  private:
+  void updateCaption();    // the caption wrapped to the view's current width
   void rebuildTopology();  // polylines and colours
   void rebuildGeometry();  // positions, radii, caption
   void updateMarker();
@@ -194,6 +201,9 @@ class LatentPanel : public QWidget {
   static QStringList colourByNames();
   // The data-set channel shown under ColourBy::Channel.
   void setColourChannel(int channel);
+  // The training data of the model shown (null before one is shown): what a picked point's
+  // (sequence, row) refer to.
+  std::shared_ptr<const TrainingData> shownData() const;
   // "VGPDS Q 9 on cmu35": which model and data set the view shows (its caption's first line).
   QString caption() const;
   // "iteration 40 of 300, noise precision 12.5": the fit's state, under the view.

@@ -206,6 +206,8 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   latentDock_->setWidget(latentSplit_);
   addDockWidget(Qt::BottomDockWidgetArea, latentDock_);
   connect(latentPanel_->view(), &LatentView::pointPicked, this, &MainWindow::onLatentPicked);
+  connect(secondLatentPanel_->view(), &LatentView::pointPicked, this,
+          &MainWindow::onSecondLatentPicked);
   for (LatentPanel* panel : {latentPanel_, secondLatentPanel_})  // channels, speed, gait phase
     panel->setDatasetLookup([this](const TrainingData& data) -> std::shared_ptr<const Dataset> {
       const int index = datasetIndexNamed(QString::fromStdString(data.datasetName));
@@ -583,13 +585,27 @@ void MainWindow::showFrame(int frame) {
     view_->setSegments({});
     reportError(tr("Cannot show %1").arg(name), QString::fromUtf8(error.what()));
   }
-  // The same frame in the latent space, when the latest GP model was trained on it.
+  markFrameInLatentViews(currentDataset_, currentSequence_, frame);
+}
+
+void MainWindow::markFrameInLatentViews(int datasetIndex, int sequenceIndex, int frame) {
+  // The first view follows the latest GP model; the second shows the model chosen in it.
   const TrainingData* trained = gp_.data.get();
-  const int t = trainingSequenceOf(trained, gpDataset_, currentDataset_, currentSequence_);
+  int t = trainingSequenceOf(trained, gpDataset_, datasetIndex, sequenceIndex);
   if (t >= 0)
     latentPanel_->view()->setSelected(t, frame - trained->rawFrameOffset);
   else
     latentPanel_->view()->setSelected(-1, -1);
+  if (!secondLatentPanel_->isVisible()) return;
+  const std::shared_ptr<const TrainingData> second = secondLatentPanel_->shownData();
+  t = second ? trainingSequenceOf(second.get(),
+                                  datasetIndexNamed(QString::fromStdString(second->datasetName)),
+                                  datasetIndex, sequenceIndex)
+             : -1;
+  if (t >= 0)
+    secondLatentPanel_->view()->setSelected(t, frame - second->rawFrameOffset);
+  else
+    secondLatentPanel_->view()->setSelected(-1, -1);
 }
 
 int MainWindow::trainingSequenceOf(const TrainingData* data, int modelDataset, int datasetIndex,
@@ -638,6 +654,20 @@ void MainWindow::onLatentPicked(int trainingSequence, int row) {
   const int sequence = data->datasetSequence[static_cast<std::size_t>(trainingSequence)];
   if (gpDataset_ < 0 || sequence < 0) return;  // a model whose data are not open
   selectFrame(gpDataset_, sequence, rawFrameOfRow(*data, row));
+}
+
+void MainWindow::onSecondLatentPicked(int trainingSequence, int row) {
+  const std::shared_ptr<const TrainingData> data = secondLatentPanel_->shownData();
+  if (!data || trainingSequence < 0 || trainingSequence >= data->sequenceCount()) return;
+  const int dataset = datasetIndexNamed(QString::fromStdString(data->datasetName));
+  const int sequence = data->datasetSequence[static_cast<std::size_t>(trainingSequence)];
+  if (dataset < 0 || sequence < 0) {
+    statusBar()->showMessage(tr("The data set this model was trained on (%1) is not open")
+                                 .arg(QString::fromStdString(data->datasetName)),
+                             4000);
+    return;
+  }
+  selectFrame(dataset, sequence, rawFrameOfRow(*data, row));
 }
 
 void MainWindow::updateOverlayChoices() {

@@ -161,6 +161,11 @@ class MainWindow : public QMainWindow {
   void onGpSnapshot(const GpSnapshot& snapshot);
   void onCrbmEpoch(const CrbmEpochUpdate& update);
   void onLatentPicked(int trainingSequence, int row);
+  // A point picked in the second latent view: its own model's data, not necessarily gp_'s.
+  void onSecondLatentPicked(int trainingSequence, int row);
+  // Marks frame `frame` of the open data set's sequence in both latent views, where the model
+  // each shows was trained on it (else clears the mark).
+  void markFrameInLatentViews(int datasetIndex, int sequenceIndex, int frame);
   void updateOverlayChoices();
   void recomputeOverlay();
   // The training sequence of a model's data (trained on data set modelDataset) that shows

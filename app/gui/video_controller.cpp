@@ -270,13 +270,7 @@ bool VideoController::showFrame(int frame) {
                                          .arg(frame + 1)
                                          .arg(frames.size())
                                          .arg(frames[static_cast<std::size_t>(frame)] + 1));
-  // The same frame in the latent space, when the latest GP model was trained on it.
-  const TrainingData* trained = window_.gp_.data.get();
-  const int t = window_.trainingSequenceOf(trained, window_.gpDataset_, datasetIndex, sequence);
-  if (t >= 0)
-    window_.latentPanel_->view()->setSelected(t, frame - trained->rawFrameOffset);
-  else
-    window_.latentPanel_->view()->setSelected(-1, -1);
+  window_.markFrameInLatentViews(datasetIndex, sequence, frame);
   return true;
 }
 

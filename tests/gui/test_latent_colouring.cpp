@@ -3,7 +3,8 @@
 // colour, as drawn on screen too), the colour bar spans the data's range with the quantity's
 // name and unit, speed and gait phase (CMU 35_01) and the support legend, the predictive
 // variance of a small trained model; a second panel shows its own model, caption and
-// dimensions; the window's View > Split latent view; the previous-run curves name their data.
+// dimensions; the window's View > Split latent view, whose second view picks frames and marks
+// the frame shown; the previous-run curves name their data.
 #include <QAction>
 #include <QApplication>
 #include <QComboBox>
@@ -22,10 +23,12 @@
 #include "core/motion/dataset.h"
 #include "core/motion/motion_speed.h"
 #include "io/asf_amc.h"
+#include "io/datasets.h"
 #include "widgets/colour_bar.h"
 #include "widgets/latent_colouring.h"
 #include "widgets/latent_models.h"
 #include "widgets/latent_view.h"
+#include "widgets/playback_controls.h"
 #include "widgets/training_dashboard.h"
 #include "widgets/training_data.h"
 #include "widgets/training_types.h"
@@ -124,6 +127,7 @@ class TestLatentColouring : public QObject {
   void predictiveVarianceOfATrainedModel();
   void secondPanelShowsItsOwnModelAndDimensions();
   void windowSplitsTheLatentView();
+  void secondViewPicksAndMarksFrames();
   void previousRunNamesItsDataSet();
 };
 
@@ -385,6 +389,44 @@ void TestLatentColouring::windowSplitsTheLatentView() {
   QVERIFY(window.secondLatentPanel()->findChild<QComboBox*>("latentModelCombo")->isVisible());
   split->trigger();
   QTRY_VERIFY(!window.secondLatentPanel()->isVisible());
+}
+
+// The second view's own model: a click on one of its points shows that frame (sequence and
+// playback position), and the frame shown is marked in it.
+void TestLatentColouring::secondViewPicksAndMarksFrames() {
+  QSettings().clear();
+  motionlab::MainWindow window;
+  window.setInteractive(false);
+  window.resize(1280, 800);
+  window.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&window));
+  QSignalSpy loaded(&window, &motionlab::MainWindow::datasetLoadFinished);
+  window.openDatasetInBackground(QStringLiteral("cmu35"));
+  QVERIFY(loaded.wait(20000));
+  QVERIFY(loaded.first().at(0).toBool());
+  const int datasetIndex = window.datasetIndexNamed(QStringLiteral("cmu35"));
+  QVERIFY(datasetIndex >= 0);
+  // A model of the same data, offered to the second view only (the first follows gp_).
+  const Dataset cmu = motionlab::openDataset("cmu35", "");
+  const GpSnapshot snapshot = snapshotOf(cmu, 3);
+  window.findChild<QAction*>("splitLatentViewAction")->trigger();
+  LatentPanel& second = *window.secondLatentPanel();
+  QTRY_VERIFY(second.isVisible());
+  window.latentModels()->offer(snapshot);
+  QTRY_COMPARE(second.view()->pointCount(), snapshot.data->ranges.back().end);
+
+  const int trainingSequence = 4;
+  const int sequence = snapshot.data->datasetSequence[trainingSequence];
+  emit second.view()->pointPicked(trainingSequence, 17);
+  QCOMPARE(window.currentDatasetIndex(), datasetIndex);
+  QCOMPARE(window.currentSequenceIndex(), sequence);
+  QCOMPARE(window.playback()->currentFrame(), motionlab::rawFrameOfRow(*snapshot.data, 17));
+  QCOMPARE(second.view()->selectedSequence(), trainingSequence);
+  QCOMPARE(second.view()->selectedFrame(), 17);
+  // Stepping the playback moves the mark with it.
+  window.selectFrame(datasetIndex, sequence, motionlab::rawFrameOfRow(*snapshot.data, 30));
+  QCOMPARE(second.view()->selectedSequence(), trainingSequence);
+  QCOMPARE(second.view()->selectedFrame(), 30);
 }
 
 void TestLatentColouring::previousRunNamesItsDataSet() {

@@ -98,6 +98,7 @@ class TestLatentView : public QObject {
   void dimensionsAndColouringChangeThePicture();
   void colouringByTimeRunsAlongEachSequence();
   void panelFollowsArdWeights();
+  void captionWrapsToANarrowView();
 };
 
 void TestLatentView::initTestCase() {
@@ -299,6 +300,22 @@ void TestLatentView::panelFollowsArdWeights() {
   QCOMPARE(panel.view()->dimensions()[2], 2);
   QCOMPARE(panel.findChild<QComboBox*>("latentAxisx")->currentIndex(), 1);
   QCOMPARE(panel.view()->pointCount(), 60);
+}
+
+// The caption drawn in a narrow view (a split view on a small screen) breaks at spaces
+// instead of running off the view's edge.
+void TestLatentView::captionWrapsToANarrowView() {
+  const QString caption =
+      QStringLiteral("VGPDS Q 9 on cmu35\nx: latent 1   y: latent 2   z: latent 3   (2613 frames)");
+  QCOMPARE(LatentView::wrapLines(caption, 80), caption);
+  const QString wrapped = LatentView::wrapLines(caption, 27);
+  QCOMPARE(wrapped,
+           QStringLiteral("VGPDS Q 9 on cmu35\nx: latent 1   y: latent 2\nz: latent 3   (2613 "
+                          "frames)"));
+  for (const QString& line : wrapped.split('\n')) QVERIFY(line.size() <= 27);
+  // A word longer than the width keeps a line of its own.
+  QCOMPARE(LatentView::wrapLines(QStringLiteral("a verylongword b"), 5),
+           QStringLiteral("a\nverylongword\nb"));
 }
 
 int main(int argc, char* argv[]) {

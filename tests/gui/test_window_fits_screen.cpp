@@ -4,6 +4,7 @@
 // is on screen, for the GP and the CRBM forms, and the window does not widen by itself when
 // a channel or another sequence is picked.
 #include <QAbstractButton>
+#include <QAction>
 #include <QComboBox>
 #include <QDockWidget>
 #include <QPushButton>
@@ -18,9 +19,11 @@
 
 #include "app/gui/main_window.h"
 #include "widgets/channel_plot.h"
+#include "widgets/latent_view.h"
 #include "widgets/training_dashboard.h"
 #include "widgets/vtk_view_widget.h"
 
+using motionlab::LatentPanel;
 using motionlab::MainWindow;
 
 class TestWindowFitsScreen : public QObject {
@@ -33,16 +36,27 @@ class TestWindowFitsScreen : public QObject {
     return false;
   }
 
+  // The part of `widget` that its ancestors do not clip, in window coordinates. (Not
+  // visibleRegion(): that also leaves out what the widget's own opaque children cover, so a
+  // scroll area's viewport filled by its content would count as cut.)
+  static QRect unclipped(const QWidget* widget) {
+    const QWidget* top = widget->window();
+    QRect shown(widget->mapTo(top, QPoint(0, 0)), widget->size());
+    for (const QWidget* up = widget->parentWidget(); up != nullptr && up != top;
+         up = up->parentWidget())
+      shown &= QRect(up->mapTo(top, QPoint(0, 0)), up->size());
+    return shown;
+  }
+
   // Every visible button: inside the screen and drawn whole (not cut by its parent).
-  static void checkButtons(MainWindow& window, const QString& when) {
+  static void checkButtons(MainWindow& window, const QString& when, int atLeast = 10) {
     const QRect screen = window.screen()->geometry();
     int checked = 0;
     for (QAbstractButton* button : window.findChildren<QAbstractButton*>()) {
       if (!qobject_cast<QPushButton*>(button) && !qobject_cast<QToolButton*>(button)) continue;
       if (!button->isVisible() || button->window() != &window) continue;
       // A dock behind another in a tab group is not shown (Qt moves it off-screen rather than
-      // hiding it). Not checked yet: the Authoring tab when raised (its controls' scroll area
-      // is cut at 1280x720; issue 18 stays open on it).
+      // hiding it); checkEveryTab raises each tab in turn.
       if (inHiddenTab(button)) continue;
       // Dock title bars' own close / float buttons are Qt's, and part of the dock's frame.
       if (button->objectName().startsWith(QStringLiteral("qt_"))) continue;
@@ -65,11 +79,12 @@ class TestWindowFitsScreen : public QObject {
                               .arg(global.height())
                               .arg(screen.width())
                               .arg(screen.height())));
-      QVERIFY2(shown->visibleRegion().boundingRect().size() == shown->size(),
+      const QSize drawn = unclipped(shown).size();
+      QVERIFY2(drawn == shown->size(),
                qPrintable(QStringLiteral("%1: %2 is cut off (%3x%4 of %5x%6 drawn)")
                               .arg(when, name)
-                              .arg(shown->visibleRegion().boundingRect().width())
-                              .arg(shown->visibleRegion().boundingRect().height())
+                              .arg(drawn.width())
+                              .arg(drawn.height())
                               .arg(shown->width())
                               .arg(shown->height())));
       QVERIFY2(button->width() >= button->minimumSizeHint().width() - 1,
@@ -77,10 +92,30 @@ class TestWindowFitsScreen : public QObject {
       ++checked;
     }
     // Start, Pause, Resume, Step, Cancel, Save, PNG, CSV, the playback and latent buttons.
-    QVERIFY2(checked >= 10, qPrintable(QStringLiteral("only %1 buttons found").arg(checked)));
+    QVERIFY2(checked >= atLeast,
+             qPrintable(QStringLiteral("%1: only %2 buttons found").arg(when).arg(checked)));
     const QRect status(window.statusBar()->mapToGlobal(QPoint(0, 0)), window.statusBar()->size());
     QVERIFY2(window.statusBar()->isVisible() && screen.contains(status),
              qPrintable(when + QStringLiteral(": the status bar is off the screen")));
+  }
+
+  // Each dock of a tab group raised in turn (Latent space / Authoring, and any other group):
+  // its buttons must fit too, then the first tab is raised again.
+  static void checkEveryTab(MainWindow& window, const QString& when) {
+    for (QDockWidget* dock : window.findChildren<QDockWidget*>()) {
+      const QList<QDockWidget*> group = window.tabifiedDockWidgets(dock);
+      if (group.isEmpty() || !dock->isVisible()) continue;
+      dock->raise();
+      QTest::qWait(150);
+      if (qEnvironmentVariableIsSet("FITS_SHOTS"))
+        window.grab().save(QStringLiteral("/tmp/fits_%1_%2.png")
+                               .arg(dock->objectName())
+                               .arg(window.screen()->geometry().width()));
+      checkButtons(
+          window, when + QStringLiteral(", ") + dock->windowTitle() + QStringLiteral(" tab raised"),
+          3);
+      if (QTest::currentTestFailed()) return;
+    }
   }
 
  private slots:
@@ -136,6 +171,24 @@ class TestWindowFitsScreen : public QObject {
     QTest::qWait(200);
     QCOMPARE(window.size(), before);
     checkButtons(window, QStringLiteral("after picking a channel"));
+    checkEveryTab(window, QStringLiteral("CRBM form"));
+    if (QTest::currentTestFailed()) return;
+
+    // View > Split latent view: two latent panels side by side in the same dock still fit.
+    window.findChild<QDockWidget*>(QStringLiteral("latentDock"))->raise();
+    window.findChild<QAction*>(QStringLiteral("splitLatentViewAction"))->trigger();
+    QTRY_VERIFY(window.secondLatentPanel()->isVisible());
+    QTest::qWait(200);
+    if (qEnvironmentVariableIsSet("FITS_SHOTS"))
+      window.grab().save(
+          QStringLiteral("/tmp/fits_split_%1.png").arg(window.screen()->geometry().width()));
+    QCOMPARE(window.size(), before);
+    checkButtons(window, QStringLiteral("split latent view"));
+    for (LatentPanel* panel : {window.latentPanel(), window.secondLatentPanel()})
+      QVERIFY2(panel->view()->width() >= 120 && panel->view()->height() >= 80,
+               qPrintable(QStringLiteral("a latent view of %1x%2 pixels")
+                              .arg(panel->view()->width())
+                              .arg(panel->view()->height())));
   }
 };
 
