@@ -15,6 +15,7 @@
 #include <limits>
 
 #include "widgets/elided_label.h"
+#include "widgets/plot_fitting.h"
 
 namespace motionlab {
 
@@ -43,6 +44,8 @@ ChannelPlot::ChannelPlot(QWidget* parent) : QWidget(parent) {
   plot_->setObjectName("channelPlot");
   plot_->setPlottingHint(QCP::phImmediateRefresh, false);  // repaint with the window
   plot_->setMinimumHeight(110);
+  // As many ticks as the axes hold at the plot's size; its hover shows the channel names.
+  fitPlotToSize(plot_, false);
   plot_->xAxis->setLabel(tr("frame"));
   plot_->yAxis->setLabel(tr("value"));
   plot_->xAxis2->setLabel(tr("time (s)"));

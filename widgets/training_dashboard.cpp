@@ -13,9 +13,6 @@
 #include <QGridLayout>
 #include <QHBoxLayout>
 #include <QLabel>
-#include <QPageSize>
-#include <QPdfWriter>
-#include <QPixmap>
 #include <QProgressBar>
 #include <QPushButton>
 #include <QResizeEvent>
@@ -41,6 +38,8 @@
 #include "io/crbm_file.h"
 #include "io/gp_model_file.h"
 #include "widgets/background_priority.h"
+#include "widgets/figure_export.h"
+#include "widgets/plot_fitting.h"
 #include "widgets/training_worker.h"
 
 namespace motionlab {
@@ -59,11 +58,14 @@ void stylePlot(QCustomPlot* plot, const QString& title) {
   // replot() then repaints through update(), with the rest of the window's changes; with the
   // default immediate refresh every plot would recomposite the whole window on its own.
   plot->setPlottingHint(QCP::phImmediateRefresh, false);
-  // Small enough for a 720-pixel screen: the plots share what the dock has left.
-  plot->setMinimumHeight(110);
+  // No fixed minimum height: the plot's own (its heading, axes and legend) holds, and the
+  // plots scroll in their dock when it is shorter. The axes keep room for their labels.
+  plot->axisRect()->setMinimumSize(0, 80);
   plot->plotLayout()->insertRow(0);
   auto* heading = new QCPTextElement(plot, title, QFont(plot->font().family(), 9, QFont::Bold));
   plot->plotLayout()->addElement(0, 0, heading);
+  setPlotHeading(plot, title);
+  fitPlotToSize(plot);  // heading, ticks and legend follow the plot's size
   plot->legend->setFont(QFont(plot->font().family(), 8));
   // Compact and translucent: the plots are small and the legend sits on the curves.
   plot->legend->setIconSize(16, 8);
@@ -159,9 +161,6 @@ void TrainingDashboard::buildPlots() {
   stylePlot(objectivePlot_, tr("Objective"));
   stylePlot(detailPlot_, tr("Details"));
   stylePlot(ratePlot_, tr("Speed"));
-  // The speed plot is the smallest (about 60 pixels of axis at 768 rows): five tick labels
-  // overlap there, three read.
-  ratePlot_->yAxis->ticker()->setTickCount(3);
 }
 
 // Empties the plots and sets them up for this model family.
@@ -175,10 +174,7 @@ void TrainingDashboard::preparePlots(ModelFamily family) {
   }
   lastIteration_ = 0;
   ardBars_ = nullptr;
-  auto setTitle = [](QCustomPlot* plot, const QString& title) {
-    if (auto* heading = qobject_cast<QCPTextElement*>(plot->plotLayout()->element(0, 0)))
-      heading->setText(title);
-  };
+  auto setTitle = [](QCustomPlot* plot, const QString& title) { setPlotHeading(plot, title); };
   if (isGpFamily(family)) {
     setTitle(objectivePlot_, tr("Variational lower bound"));
     objectivePlot_->xAxis->setLabel(tr("iteration"));
@@ -689,36 +685,14 @@ bool TrainingDashboard::exportPng(const QString& path) {
   return plotArea_->grab().save(path, "PNG");
 }
 
-bool TrainingDashboard::exportFigure(const QString& path, double scale) {
-  const QList<QCustomPlot*> plots{objectivePlot_, detailPlot_, ratePlot_};
-  if (path.endsWith(QStringLiteral(".pdf"), Qt::CaseInsensitive)) {
-    // Vectors: each plot paints itself into the page, stacked as on screen.
-    QPdfWriter writer(path);
-    writer.setCreator(QStringLiteral("MotionLab"));
-    writer.setResolution(96);
-    writer.setPageSize(QPageSize(plotArea_->size(), QPageSize::Point));
-    writer.setPageMargins(QMarginsF(0, 0, 0, 0));
-    QCPPainter painter(&writer);
-    if (!painter.isActive()) return false;
-    painter.setMode(QCPPainter::pmVectorized);
-    painter.setMode(QCPPainter::pmNoCaching);
-    const double toPage = writer.width() / std::max(1.0, static_cast<double>(plotArea_->width()));
-    for (QCustomPlot* plot : plots) {
-      painter.save();
-      painter.scale(toPage, toPage);
-      painter.translate(plot->mapTo(plotArea_, QPoint(0, 0)));
-      plot->toPainter(&painter, plot->width(), plot->height());
-      painter.restore();
-    }
-    return painter.end();
+bool TrainingDashboard::exportFigure(const QString& path, double scale, QString* error) {
+  try {
+    writePlotFigure({objectivePlot_, detailPlot_, ratePlot_}, path, scale);
+    return true;
+  } catch (const std::exception& failure) {
+    if (error) *error = QString::fromUtf8(failure.what());
+    return false;
   }
-  // A raster at `scale` times the screen's pixels: sharp in a paper or on a slide.
-  scale = std::clamp(scale, 0.5, 4.0);
-  QPixmap image(plotArea_->size() * scale);
-  image.setDevicePixelRatio(scale);
-  image.fill(Qt::white);
-  plotArea_->render(&image);
-  return image.save(path, "PNG");
 }
 
 bool TrainingDashboard::exportCsv(const QString& path) const {
@@ -804,18 +778,30 @@ void TrainingDashboard::saveModelInteractive() {
   if (!path.isEmpty()) saveModel(path);
 }
 
-void TrainingDashboard::exportPngInteractive() {
+void TrainingDashboard::exportFigureInteractive() {
+  const QString svg = tr("SVG, vector (*.svg)");
+  const QString pdf = tr("PDF, vector (*.pdf)");
   const QString png1 = tr("PNG image, screen size (*.png)");
   const QString png2 = tr("PNG image, 2x (*.png)");
   const QString png3 = tr("PNG image, 3x (*.png)");
-  const QString pdf = tr("PDF, vector (*.pdf)");
   QString filter = png2;
-  const QString path = QFileDialog::getSaveFileName(
+  QString path = QFileDialog::getSaveFileName(
       this, tr("Export plots"), QStringLiteral("training.png"),
-      QStringList{png1, png2, png3, pdf}.join(QStringLiteral(";;")), &filter);
+      QStringList{svg, pdf, png1, png2, png3}.join(QStringLiteral(";;")), &filter);
   if (path.isEmpty()) return;
+  // A name typed without an extension takes the chosen format's.
+  const QString suffix = QFileInfo(path).suffix().toLower();
+  if (suffix != QStringLiteral("svg") && suffix != QStringLiteral("pdf") &&
+      suffix != QStringLiteral("png"))
+    path += filter == svg   ? QStringLiteral(".svg")
+            : filter == pdf ? QStringLiteral(".pdf")
+                            : QStringLiteral(".png");
   const double scale = filter == png3 ? 3.0 : filter == png2 ? 2.0 : 1.0;
-  if (!exportFigure(path, scale)) status_->setText(tr("Cannot write %1").arg(path));
+  QString error;
+  if (!exportFigure(path, scale, &error))
+    status_->setText(tr("Cannot export the plots: %1").arg(error));
+  else
+    status_->setText(tr("Plots exported to %1").arg(path));
 }
 
 void TrainingDashboard::exportCsvInteractive() {

@@ -68,9 +68,10 @@ class TrainingDashboard : public QWidget {
   // included under their legend names ("previous PCD-1: reconstruction error").
   // False when writing fails.
   bool exportPng(const QString& path);
-  // The plots as a figure: "*.pdf" as vectors, else a PNG at `scale` times the screen's
-  // pixels (2 or 3 for print). False when writing fails.
-  bool exportFigure(const QString& path, double scale = 2.0);
+  // The plots as a figure (widgets/figure_export.h): "*.svg" and "*.pdf" as vectors, "*.png"
+  // at `scale` times the screen's pixels (2 or 3 for print). False, with the reason in
+  // `error`, when the format is unknown or writing fails.
+  bool exportFigure(const QString& path, double scale = 2.0, QString* error = nullptr);
   bool exportCsv(const QString& path) const;
 
   // The model of the latest run, once it has finished or was cancelled (GP: the model at the
@@ -121,7 +122,7 @@ class TrainingDashboard : public QWidget {
   void startNextAis();
   void rescaleObjective();
   void onFinished(bool cancelled, const QString& error);
-  void exportPngInteractive();
+  void exportFigureInteractive();
   void exportCsvInteractive();
   void saveModelInteractive();
 
@@ -173,7 +174,7 @@ class TrainingDashboard : public QWidget {
   QCheckBox* showPrevious_ = nullptr;
   QCheckBox* recentOnly_ = nullptr;
   QScrollArea* settingsScroll_ = nullptr;
-  QPushButton* pngButton_ = nullptr;
+  QPushButton* exportButton_ = nullptr;
   QPushButton* csvButton_ = nullptr;
   QPushButton* saveButton_ = nullptr;
   QProgressBar* progress_ = nullptr;

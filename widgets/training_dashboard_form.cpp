@@ -14,9 +14,6 @@
 #include <QGridLayout>
 #include <QHBoxLayout>
 #include <QLabel>
-#include <QPageSize>
-#include <QPdfWriter>
-#include <QPixmap>
 #include <QProgressBar>
 #include <QPushButton>
 #include <QResizeEvent>
@@ -213,15 +210,15 @@ void TrainingDashboard::buildForm() {
   connect(resumeButton_, &QPushButton::clicked, this, &TrainingDashboard::resume);
   connect(stepButton_, &QPushButton::clicked, this, &TrainingDashboard::step);
   connect(cancelButton_, &QPushButton::clicked, this, &TrainingDashboard::cancel);
-  pngButton_ = new QPushButton(tr("PNG…"));
-  pngButton_->setObjectName("pngButton");
-  pngButton_->setToolTip(
-      tr("Export the plots as one PNG image (screen size, 2x or 3x) or as a "
-         "vector PDF"));
+  exportButton_ = new QPushButton(tr("Export…"));
+  exportButton_->setObjectName("exportPlotsButton");
+  exportButton_->setToolTip(
+      tr("Export the plots as one figure: SVG or PDF (vectors), or a PNG image at "
+         "screen size, 2x or 3x"));
   csvButton_ = new QPushButton(tr("CSV…"));
   csvButton_->setObjectName("csvButton");
   csvButton_->setToolTip(tr("Export the plotted curves as CSV (series, x, y)"));
-  connect(pngButton_, &QPushButton::clicked, this, &TrainingDashboard::exportPngInteractive);
+  connect(exportButton_, &QPushButton::clicked, this, &TrainingDashboard::exportFigureInteractive);
   connect(csvButton_, &QPushButton::clicked, this, &TrainingDashboard::exportCsvInteractive);
   saveButton_ = new QPushButton(tr("Save model…"));
   saveButton_->setObjectName("saveModelButton");
@@ -252,7 +249,7 @@ void TrainingDashboard::buildForm() {
   buttons->addWidget(cancelButton_, 1, 1);
   auto* exports = new QHBoxLayout;
   exports->addWidget(saveButton_);
-  exports->addWidget(pngButton_);
+  exports->addWidget(exportButton_);
   exports->addWidget(csvButton_);
 
   // The settings scroll when the dock is short; the buttons, the progress and the status

@@ -667,7 +667,8 @@ void TestTrainingDashboard::axesResetWithTheModel() {
   QCOMPARE(objective->xAxis->range().upper, 60.0);
   QVERIFY(objective->xAxis->range().lower < 2.0);
   dashboard.setRecentOnly(true);
-  QCOMPARE(objective->xAxis->range().lower, static_cast<double>(last - TrainingDashboard::kRecentSpan));
+  QCOMPARE(objective->xAxis->range().lower,
+           static_cast<double>(last - TrainingDashboard::kRecentSpan));
   QCPGraph* error = graphNamed(objective, "reconstruction error");
   bool found = false;
   const QCPRange recent = error->getValueRange(
@@ -704,7 +705,8 @@ void TestTrainingDashboard::everyFormControlExplainsItself() {
   QVERIFY(controls >= 20);
 }
 
-// Figures for print: a PNG at 2x the plots' pixels, and a PDF.
+// Figures for print: a PNG at 2x the plots' pixels, a PDF and an SVG; an unknown format is
+// refused with a reason.
 void TestTrainingDashboard::figuresExportAtScaleAndAsPdf() {
   TrainingDashboard dashboard;
   dashboard.resize(420, 700);
@@ -721,6 +723,19 @@ void TestTrainingDashboard::figuresExportAtScaleAndAsPdf() {
   QVERIFY(file.open(QIODevice::ReadOnly));
   QVERIFY(file.read(5) == "%PDF-");
   QVERIFY(file.size() > 2000);
+  const QString svg = dir.filePath("plots.svg");
+  QVERIFY(dashboard.exportFigure(svg));
+  QFile svgFile(svg);
+  QVERIFY(svgFile.open(QIODevice::ReadOnly | QIODevice::Text));
+  const QByteArray svgText = svgFile.readAll();
+  QVERIFY(svgText.contains("<svg"));
+  QVERIFY(svgText.contains("<path") || svgText.contains("<polyline"));
+  QString error;
+  QVERIFY(!dashboard.exportFigure(dir.filePath("plots.bmp"), 2.0, &error));
+  QVERIFY2(error.contains("plots.bmp"), qPrintable(error));
+  QVERIFY(!QFile::exists(dir.filePath("plots.bmp")));
+  // The Export… button is the one that offers these.
+  QVERIFY(dashboard.findChild<QPushButton*>("exportPlotsButton"));
 }
 
 int main(int argc, char* argv[]) {

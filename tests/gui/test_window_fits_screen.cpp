@@ -183,6 +183,11 @@ class TestWindowFitsScreen : public QObject {
       window.grab().save(
           QStringLiteral("/tmp/fits_split_%1.png").arg(window.screen()->geometry().width()));
     QCOMPARE(window.size(), before);
+    if (qEnvironmentVariableIsSet("FITS_SHOTS"))
+      for (QWidget* plot : window.dashboard()->findChildren<QWidget*>())
+        if (plot->inherits("QCustomPlot"))
+          qInfo("%s %dx%d min %dx%d", qPrintable(plot->objectName()), plot->width(), plot->height(),
+                plot->minimumSizeHint().width(), plot->minimumSizeHint().height());
     checkButtons(window, QStringLiteral("split latent view"));
     for (LatentPanel* panel : {window.latentPanel(), window.secondLatentPanel()})
       QVERIFY2(panel->view()->width() >= 120 && panel->view()->height() >= 80,
