@@ -11,8 +11,8 @@ if [ ! -x "$app" ]; then
   exit 1
 fi
 mkdir -p docs/screenshots
-# A virtual X server of a common laptop's size (the window takes 1280 x 768 of it): GLX
-# through Mesa llvmpipe, no desktop needed.
+# A virtual X server of a common laptop's size (the window fills it, as it starts maximised
+# on a small screen): GLX through Mesa llvmpipe, no desktop needed.
 shoot() {
   QT_QPA_PLATFORM=xcb xvfb-run -a -s "-screen 0 1366x768x24" "$app" "$@"
 }
@@ -28,6 +28,13 @@ echo "screenshots: wrote docs/screenshots/training_dashboard.png"
 shoot --train vgpds --sequences 8 --iterations 40 \
   --screenshot docs/screenshots/latent_view.png
 echo "screenshots: wrote docs/screenshots/latent_view.png"
+# View > Split latent view: the same fit twice, coloured by sequence and by gait phase.
+shoot --train vgpds --sequences 8 --iterations 40 --split-latent \
+  --latent-colour "sequence,gait phase" --screenshot docs/screenshots/latent_split_view.png
+echo "screenshots: wrote docs/screenshots/latent_split_view.png"
+# The same laptop at 150% scaling (910 x 512 logical pixels): everything still on screen.
+QT_SCALE_FACTOR=1.5 shoot --frame 45 --screenshot docs/screenshots/main_window_150.png
+echo "screenshots: wrote docs/screenshots/main_window_150.png"
 # The Video dock: Missa at 32 x 32 after a short VGPDS from the dashboard, a test frame shown
 # (the window test's end-to-end case saves it).
 QT_QPA_PLATFORM=xcb MOTIONLAB_VIDEO_SCREENSHOT="$root/docs/screenshots/video_dock.png" \

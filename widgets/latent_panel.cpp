@@ -156,7 +156,9 @@ LatentPanel::LatentPanel(QWidget* parent)
   auto* rows = new QWidget;
   auto* rowsLayout = new QVBoxLayout(rows);
   rowsLayout->setContentsMargins(0, 0, 0, 0);
-  rowsLayout->addWidget(modelRow_);
+  // The model picker (the second view's) leads the axes' row: one row less of height on a
+  // short screen, where the strip scrolls sideways anyway.
+  controls->insertWidget(0, modelRow_, 2);
   rowsLayout->addLayout(controls);
   rowsLayout->addLayout(colours);
   auto* layout = new QVBoxLayout(this);

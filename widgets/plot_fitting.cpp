@@ -16,6 +16,7 @@ constexpr char kFittedProperty[] = "motionlabFitted";
 constexpr char kShownProperty[] = "motionlabShownText";
 constexpr char kTipProperty[] = "motionlabElidedTip";
 constexpr char kTipsProperty[] = "motionlabTipsOfElided";
+constexpr char kMinimumProperty[] = "motionlabLayoutMinimum";
 
 QCPTextElement* headingOf(const QCustomPlot* plot) {
   QCPLayoutGrid* grid = plot->plotLayout();
@@ -94,6 +95,7 @@ void fitNow(QCustomPlot* plot, bool toolTipOfElided) {
     const int columns = 2 * entry <= width ? 2 : 1;
     if (plot->legend->wrap() != columns) {
       plot->legend->setWrap(columns);
+      plot->legend->setFillOrder(plot->legend->fillOrder(), true);  // re-places the entries
       plot->updateGeometry();
     }
   }
@@ -123,6 +125,16 @@ void fitPlotToSize(QCustomPlot* plot, bool toolTipOfElided) {
   plot->setProperty(kTipsProperty, toolTipOfElided);
   QObject::connect(plot, &QCustomPlot::beforeReplot, plot,
                    [plot, toolTipOfElided] { fitNow(plot, toolTipOfElided); });
+  // The plot's minimum size (QCustomPlot::minimumSizeHint) is its layout's, which depends on
+  // tick labels known only once laid out: tell the widget layout when it changes, so that a
+  // scroll area scrolls rather than squeezes the plot below it.
+  QObject::connect(plot, &QCustomPlot::afterLayout, plot, [plot] {
+    const QSize minimum = plot->plotLayout()->minimumOuterSizeHint();
+    if (plot->property(kMinimumProperty).toSize() != minimum) {
+      plot->setProperty(kMinimumProperty, minimum);
+      plot->updateGeometry();
+    }
+  });
 }
 
 void setPlotHeading(QCustomPlot* plot, const QString& text) {

@@ -28,6 +28,7 @@
 #include "io/gp_model_file.h"
 #include "io/number_format.h"
 #include "io/parse_error.h"
+#include "physics_summary.h"
 #include "verbs.h"
 
 namespace fs = std::filesystem;
@@ -44,6 +45,7 @@ const char* const kAuthorUsage =
     "       motionlab-cli author --model VGPDS_MODEL --prior SECONDS [--seed S] --out FILE\n"
     "                            [--latent LATENT.csv] [--crbm CRBM_MODEL --continue N [--seed "
     "S]]\n"
+    "                            [--physics]\n"
     "\n"
     "Makes motion in the latent space of a GP model (gplvm, bgplvm or vgpds) trained on cmu35:\n"
     "every frame is a latent point decoded to the posterior mean pose, written on the\n"
@@ -74,9 +76,10 @@ const char* const kAuthorUsage =
     "  --latent F        also write the latent path as CSV (frame, time, x0.., variance)\n"
     "  --crbm M --continue N  a CRBM (59 inputs) continues the motion N frames from its last\n"
     "  --seed S          the CRBM's (and the prior draw's) seed (default 1)\n"
+    "  --physics         clean the written motion up (foot skate, ground, joint limits: `physics\n"
+    "                    fix`) and show the physics and gait reports before and after\n"
     "Prints the frames, the predictive variance along the path and how it compares with the\n"
-    "variance at the training frames (their 95th percentile).\n"
-    "(Physics cleanup of authored motion, --physics, is not available yet.)\n";
+    "variance at the training frames (their 95th percentile); with --physics the reports.\n";
 
 struct Cmu35Context {
   Cmu35Benchmark benchmark;
@@ -256,7 +259,7 @@ void writeLatentCsv(const std::string& path, const Eigen::VectorXd& times,
 int author(const std::vector<std::string>& args) {
   const Arguments arguments(
       args, {"model", "path", "transition", "prior", "out", "latent", "crbm", "continue", "seed"},
-      {});
+      {"physics"});
   arguments.expectPositional(0, "");
   const std::string modelPath = arguments.required("model");
   const std::string out = arguments.required("out");
@@ -411,6 +414,8 @@ int author(const std::vector<std::string>& args) {
     std::cout << "continued      " << continueFrames << " frames with the CRBM "
               << arguments.required("crbm") << "\n";
   std::cout << "wrote          " << out << "\n";
+  // The same cleanup and reports as `generate --physics` (the file is rewritten atomically).
+  if (arguments.has("physics")) motionlab::cli::reportGeneratedMotion(out, true, std::cout);
   return 0;
 }
 

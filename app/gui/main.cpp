@@ -262,9 +262,14 @@ int main(int argc, char* argv[]) {
   }
 
   motionlab::MainWindow window;
-  // 1280 x 800 where there is room, else the screen's free area (a laptop, 150% scaling).
+  // 1280 x 800 where there is room; on a laptop's screen (1366 x 768, or any screen at 150%)
+  // the whole screen, maximised, as users of small screens expect.
   const QRect screen = window.screen()->availableGeometry();
-  window.resize(std::min(1280, screen.width()), std::min(800, screen.height()));
+  const bool smallScreen = screen.width() < 1440 || screen.height() < 860;
+  if (smallScreen)
+    window.resize(screen.size());  // also where no window manager maximises (xvfb)
+  else
+    window.resize(1280, 800);
   const bool scripted = !screenshot.isEmpty() || latencySeconds > 0;
   window.setInteractive(!scripted);
   motionlab::TrainingDashboard* dashboard = window.dashboard();
@@ -359,7 +364,10 @@ int main(int argc, char* argv[]) {
       });
     });
   });
-  window.show();
+  if (smallScreen)
+    window.showMaximized();
+  else
+    window.show();
   window.openStartupFile(startFile);
   // Authoring work autosaved by a session that did not end cleanly: offered once the window is up.
   if (!scripted) QTimer::singleShot(0, &window, [&window] { window.authoring()->offerRecovery(); });

@@ -8,6 +8,7 @@
 #include <QDropEvent>
 #include <QMimeData>
 #include <QSettings>
+#include <QShowEvent>
 #include <QUrl>
 
 #include <QAction>
@@ -225,7 +226,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   setAcceptDrops(true);
   QSettings settings;
   restoreGeometry(settings.value(QStringLiteral("window/geometry")).toByteArray());
-  restoreState(settings.value(QStringLiteral("window/state")).toByteArray());
+  layoutRestored_ = restoreState(settings.value(QStringLiteral("window/state")).toByteArray());
   statusBar()->showMessage(tr("Ready"));
   updateTitle();
 }
@@ -306,6 +307,24 @@ void MainWindow::finishPendingClose() {
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
+  // Authored work first: saving a project is synchronous, the model's save may have to wait
+  // for training to stop.
+  if (!closeConfirmed_ && pendingClose_ == PendingClose::None && authoring_->hasUnsavedWork()) {
+    const UnsavedAnswer answer = askAboutUnsaved(
+        tr("The authored motion (its path, pins and edited point) is not saved in a project. "
+           "Save the project before closing?"));
+    if (answer == UnsavedAnswer::Cancel) {
+      event->ignore();
+      return;
+    }
+    if (answer == UnsavedAnswer::Save) {
+      const QString path = authoring_->askProjectSavePath();
+      if (path.isEmpty() || !authoring_->saveProject(path)) {  // cancelled or failed: stay open
+        event->ignore();
+        return;
+      }
+    }
+  }
   const bool running = dashboard_->isRunning();
   if (!closeConfirmed_ && (running || hasUnsavedModel())) {
     event->ignore();
@@ -339,6 +358,17 @@ void MainWindow::closeEvent(QCloseEvent* event) {
   settings.setValue(QStringLiteral("window/geometry"), saveGeometry());
   settings.setValue(QStringLiteral("window/state"), saveState());
   QMainWindow::closeEvent(event);
+}
+
+void MainWindow::showEvent(QShowEvent* event) {
+  QMainWindow::showEvent(event);
+  if (shownOnce_ || layoutRestored_) return;
+  shownOnce_ = true;
+  // 360 pixels of latent dock under the skeleton where there is room; on a short screen (768
+  // rows at 150%: 512 logical) at most 45% of the height, so that the skeleton view keeps
+  // about as much.
+  const int latent = std::min(360, static_cast<int>(0.45 * height()));
+  resizeDocks({latentDock_}, {latent}, Qt::Vertical);
 }
 
 void MainWindow::dragEnterEvent(QDragEnterEvent* event) {

@@ -131,6 +131,9 @@ class MainWindow : public QMainWindow {
  protected:
   // The dock layout and window geometry are saved here and restored by the constructor.
   void closeEvent(QCloseEvent* event) override;
+  // The first show without a saved layout shares the height between the skeleton view and
+  // the latent dock by the window's size (a short laptop screen keeps the skeleton visible).
+  void showEvent(QShowEvent* event) override;
   // Files dropped on the window open as data sets (an .amc finds its .asf beside it).
   void dragEnterEvent(QDragEnterEvent* event) override;
   void dropEvent(QDropEvent* event) override;
@@ -217,6 +220,8 @@ class MainWindow : public QMainWindow {
   PendingClose pendingClose_ = PendingClose::None;
   QString pendingSavePath_;  // Save chosen while training: written once training has ended
   bool closeConfirmed_ = false;
+  bool layoutRestored_ = false;  // a saved dock layout was restored: keep it as the user left it
+  bool shownOnce_ = false;
 };
 
 }  // namespace motionlab

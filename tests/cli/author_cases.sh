@@ -56,6 +56,15 @@ JSON
     run 0 author --model "$work/v.model" --path "$work/ends.json" --out "$work/e.csv" --latent "$work/e.csv.latent.csv"
     [ "$(sed -n 2p "$work/t.csv" | cut -d, -f3-5)" = "$(sed -n 2p "$work/e.csv.latent.csv" | cut -d, -f3-5)" ] || fail "the transition does not start at 35_01:40"
     [ "$(tail -1 "$work/t.csv" | cut -d, -f3-5)" = "$(tail -1 "$work/e.csv.latent.csv" | cut -d, -f3-5)" ] || fail "the transition does not end at 35_17:10"
+    # --physics: the authored motion cleaned up (as generate --physics), reports before / after,
+    # and the file written is the cleaned one (no DOF outside the ASF limits).
+    run 0 author --model "$work/v.model" --path "$work/p.json" --out "$work/clean.bvh" --physics
+    contains "$out" "^authored +61 frames"
+    contains "$out" "^Physics +generated +cleaned"
+    contains "$out" "cleaned motion written to $work/clean.bvh"
+    cmp -s "$work/a.bvh" "$work/clean.bvh" && fail "--physics wrote the uncleaned motion"
+    run 0 physics report "$work/clean.bvh"
+    contains "$out" "^outside ASF limits \(deg\) +0.00%"
     ;;
   author-crbm)
     run 0 train --model bgplvm --data cmu35 --latent 3 --inducing 15 --iters 3 --out "$work/b.model"

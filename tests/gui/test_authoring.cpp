@@ -467,6 +467,58 @@ class AuthoringTest : public QObject {
     QVERIFY(!QFileInfo::exists(recovery));
     QVERIFY(!authoring->offerRecovery([](const QString&) { return true; }));  // none left
   }
+
+  // Closing the window with authored work not saved in a project asks first: Cancel keeps the
+  // window open, Save writes the project (the path prompt answered) and closes, Discard closes.
+  void closingWithUnsavedAuthoringAsks() {
+    MainWindow window;
+    QVERIFY(openWindow(window));
+    AuthoringController* authoring = window.authoring();
+    AuthoringPanel* panel = authoring->panel();
+    QVERIFY(!authoring->hasUnsavedWork());
+    drawPath(*panel);
+    QVERIFY(authoring->hasUnsavedWork());
+    QStringList asked;
+    MainWindow::UnsavedAnswer answer = MainWindow::UnsavedAnswer::Cancel;
+    window.setUnsavedPrompt([&](const QString& question) {
+      asked << question;
+      return answer;
+    });
+    QVERIFY(!window.close());
+    QVERIFY(window.isVisible());
+    QCOMPARE(asked.size(), 1);
+    QVERIFY2(asked[0].contains(QStringLiteral("project")), qPrintable(asked[0]));
+
+    // Save, with the path prompt cancelled: still open, nothing written.
+    const QString project = folder_.filePath(QStringLiteral("on_close.mlproject"));
+    QString path;
+    authoring->setProjectPathPrompt([&path](const QString&) { return path; });
+    answer = MainWindow::UnsavedAnswer::Save;
+    QVERIFY(!window.close());
+    QVERIFY(!QFileInfo::exists(project));
+    // Save to a file: written, and the window closes.
+    path = project;
+    const AuthoringState state = panel->state();
+    QVERIFY(window.close());
+    QVERIFY(QFileInfo::exists(project));
+    QVERIFY(!authoring->hasUnsavedWork());
+
+    // Discard: another window with work closes without writing anything.
+    MainWindow other;
+    QVERIFY(openWindow(other));
+    drawPath(*other.authoring()->panel());
+    other.setUnsavedPrompt([](const QString&) { return MainWindow::UnsavedAnswer::Discard; });
+    other.authoring()->setProjectPathPrompt([](const QString&) -> QString {
+      qFatal("Discard must not ask for a path");
+      return {};
+    });
+    QVERIFY(other.close());
+    // The saved project holds the state that was closed.
+    QSignalSpy opened(other.authoring(), &AuthoringController::projectOpened);
+    QVERIFY(other.authoring()->openProject(project));
+    QVERIFY(opened.count() == 1 || opened.wait(20000));
+    QVERIFY(other.authoring()->panel()->state() == state);
+  }
 };
 
 int main(int argc, char** argv) {

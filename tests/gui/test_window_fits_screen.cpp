@@ -178,7 +178,7 @@ class TestWindowFitsScreen : public QObject {
     window.findChild<QDockWidget*>(QStringLiteral("latentDock"))->raise();
     window.findChild<QAction*>(QStringLiteral("splitLatentViewAction"))->trigger();
     QTRY_VERIFY(window.secondLatentPanel()->isVisible());
-    QTest::qWait(200);
+    QTest::qWait(300);
     if (qEnvironmentVariableIsSet("FITS_SHOTS"))
       window.grab().save(
           QStringLiteral("/tmp/fits_split_%1.png").arg(window.screen()->geometry().width()));

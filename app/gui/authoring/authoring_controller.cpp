@@ -6,6 +6,7 @@
 #include <QDir>
 #include <QDockWidget>
 #include <QFile>
+#include <QFileDialog>
 #include <QFileInfo>
 #include <QKeySequence>
 #include <QMenu>
@@ -120,6 +121,19 @@ void AuthoringController::addAuthoredMotion(const AuthoredMotion& motion) {
   emit authoredMotionAdded(QString::fromStdString(motion.dataset->name));
 }
 
+bool AuthoringController::hasUnsavedWork() const {
+  return panel_->hasModel() && panel_->hasWork() && panel_->isModified();
+}
+
+QString AuthoringController::askProjectSavePath() {
+  const QString suggestion = lastProjectPath_.isEmpty()
+                                 ? QDir::home().filePath(QStringLiteral("authoring.mlproject"))
+                                 : lastProjectPath_;
+  if (projectPathPrompt_) return projectPathPrompt_(suggestion);
+  return QFileDialog::getSaveFileName(&window_, tr("Save project"), suggestion,
+                                      tr("MotionLab project (*.mlproject);;All files (*)"));
+}
+
 bool AuthoringController::saveProject(const QString& path) {
   const QString title = tr("Could not save the project %1").arg(path);
   if (!panel_->hasModel()) {
@@ -140,6 +154,7 @@ bool AuthoringController::saveProject(const QString& path) {
     return false;
   }
   panel_->markSaved();
+  lastProjectPath_ = path;
   window_.statusBar()->showMessage(tr("Saved the project to %1").arg(path));
   return true;
 }

@@ -43,6 +43,14 @@ class AuthoringController : public QObject {
 
   // Writes the project (atomically); false, with the reason reported, when it cannot.
   bool saveProject(const QString& path);
+  // Authored work (a path, pins, a moved point) edited since the project was last saved or
+  // opened: closing the window asks about it first.
+  bool hasUnsavedWork() const;
+  // The file a project is saved to when the window closes with unsaved work (empty:
+  // cancelled). The default shows a file dialog; tests set a prompt.
+  using PathPrompt = std::function<QString(const QString& suggestion)>;
+  void setProjectPathPrompt(PathPrompt prompt) { projectPathPrompt_ = std::move(prompt); }
+  QString askProjectSavePath();
   // Reads the project; a damaged file is reported and changes nothing. Opens the model it
   // names when that is not the bound one, then restores the work; projectOpened tells the end.
   bool openProject(const QString& path);
@@ -69,6 +77,8 @@ class AuthoringController : public QObject {
   bool boundToDashboard_ = false;  // the bound model is the dashboard's (its path comes later)
   std::shared_ptr<Project> pendingProject_;  // waits for its model to be opened and bound
   QString pendingPath_;
+  PathPrompt projectPathPrompt_;
+  QString lastProjectPath_;  // where the project was last saved or opened from
 };
 
 }  // namespace motionlab
