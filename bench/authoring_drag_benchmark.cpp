@@ -19,6 +19,7 @@
 #include "app/gui/authoring/authoring_controller.h"
 #include "app/gui/authoring/authoring_panel.h"
 #include "app/gui/main_window.h"
+#include "core/numerics/parallel.h"
 #include "widgets/latent_editor.h"
 #include "widgets/skeleton_view.h"
 #include "widgets/vtk_view_widget.h"
@@ -45,6 +46,9 @@ void report(const char* what, const std::vector<double>& ms) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // As the app's main() does: without it every 18 MB temporary of the confidence field is a
+  // fresh mmap, page-faulted in again (measured: 287 ms instead of 21 ms per background).
+  motionlab::keepFreedMemoryForReuse();
   motionlab::VtkViewWidget::prepareApplication();
   QApplication app(argc, argv);
   if (argc < 2) {
