@@ -17,6 +17,7 @@
 #include "core/motion/skeleton_conversion.h"
 #include "core/physics/gait_phase.h"
 #include "widgets/channel_plot.h"
+#include "widgets/physics_display.h"
 #include "widgets/training_types.h"
 
 namespace motionlab {
@@ -90,42 +91,6 @@ PointQuantity guarded(const QString& name, const std::function<void(PointQuantit
     quantity.problem = QString::fromUtf8(error.what());
   }
   return quantity;
-}
-
-// The data set's motion on an Acclaim skeleton, for the physics code, and its metres per unit.
-struct AcclaimMotion {
-  AsfSkeleton skeleton;
-  double metresPerUnit = 0.0;
-  bool fromBvh = false;
-};
-
-bool acclaimMotion(const Dataset& dataset, AcclaimMotion& motion, QString& problem) {
-  if (!dataset.skeleton) {
-    problem = tr("%1 has no skeleton").arg(QString::fromStdString(dataset.name));
-    return false;
-  }
-  if (const auto* asf = std::get_if<AsfSkeleton>(dataset.skeleton.get())) {
-    motion.skeleton = *asf;
-    motion.metresPerUnit = asfLengthToMetres(*asf);
-    return true;
-  }
-  if (const auto* bvh = std::get_if<BvhSkeleton>(dataset.skeleton.get())) {
-    if (dataset.sequences.empty() || dataset.sequences.front().frames.rows() == 0) {
-      problem = tr("no frames");
-      return false;
-    }
-    motion.skeleton = bvhToAsf(*bvh, dataset.sequences.front().frames.topRows(1)).skeleton;
-    motion.metresPerUnit = inferMetresPerUnit(motion.skeleton, nullptr);
-    motion.fromBvh = true;
-    return true;
-  }
-  problem = tr("%1 has no skeleton").arg(QString::fromStdString(dataset.name));
-  return false;
-}
-
-Eigen::MatrixXd acclaimFrames(const Dataset& dataset, const Sequence& sequence, bool fromBvh) {
-  if (!fromBvh) return sequence.frames;
-  return bvhToAsf(std::get<BvhSkeleton>(*dataset.skeleton), sequence.frames).frames;
 }
 
 }  // namespace

@@ -100,7 +100,7 @@ struct SkeletonActors {
 
   // Bones share end points exactly (FK hands the parent's end to every child): merge them
   // so that each joint gets one sphere. `size` sets the tube and sphere radii.
-  void show(const BoneSegments& segments, double size) {
+  void show(const BoneSegments& segments, double size, double thickness = 1.0) {
     auto points = vtkSmartPointer<vtkPoints>::New();
     auto lines = vtkSmartPointer<vtkCellArray>::New();
     std::map<std::array<double, 3>, vtkIdType> ids;
@@ -125,8 +125,8 @@ struct SkeletonActors {
     skeleton->SetLines(lines);
     skeleton->Modified();
     // Sizes relative to the skeleton, whatever its length unit.
-    tubes->SetRadius(0.009 * size);
-    sphere->SetRadius(0.016 * size);
+    tubes->SetRadius(0.009 * size * thickness);
+    sphere->SetRadius(0.016 * size * thickness);
     bones->SetVisibility(!segments.empty());
     joints->SetVisibility(!segments.empty());
   }
@@ -137,6 +137,9 @@ struct SkeletonActors {
 struct SkeletonView::Scene {
   SkeletonActors primary{{0.20, 0.42, 0.72}, {0.93, 0.52, 0.16}, 1.0};
   SkeletonActors overlay{{0.80, 0.15, 0.45}, {0.45, 0.75, 0.20}, 0.75};
+  SkeletonActors planted{{kPlantedColour[0], kPlantedColour[1], kPlantedColour[2]},
+                         {kPlantedColour[0], kPlantedColour[1], kPlantedColour[2]},
+                         1.0};
   vtkSmartPointer<vtkPolyData> grid = vtkSmartPointer<vtkPolyData>::New();
   vtkSmartPointer<vtkActor> gridActor = vtkSmartPointer<vtkActor>::New();
   std::array<double, 6> bounds{};
@@ -159,12 +162,15 @@ SkeletonView::SkeletonView(QWidget* parent)
   view->AddActor(s.primary.joints);
   view->AddActor(s.overlay.bones);
   view->AddActor(s.overlay.joints);
+  view->AddActor(s.planted.bones);
+  view->AddActor(s.planted.joints);
   // A light gradient: dark bones read well on it and a failed render (black) stands out.
   view->GradientBackgroundOn();
   view->SetBackground(0.80, 0.83, 0.87);   // bottom
   view->SetBackground2(0.98, 0.98, 0.99);  // top
 
   setSegments({});
+  s.planted.show({}, 1.0);
 }
 
 SkeletonView::~SkeletonView() = default;
@@ -172,9 +178,11 @@ SkeletonView::~SkeletonView() = default;
 void SkeletonView::setSegments(const BoneSegments& segments) { setPose(segments, {}, false); }
 
 void SkeletonView::setPose(const BoneSegments& segments, const BoneSegments& overlay,
-                           bool followCamera) {
+                           bool followCamera, const PhysicsMarks& marks) {
   segments_ = segments;
   overlay_ = overlay;
+  planted_ = marks.planted;
+  floorHeight_ = marks.floorHeight;
   Scene& s = *scene_;
 
   Eigen::Vector3d lower = Eigen::Vector3d::Constant(1e300);
@@ -188,8 +196,11 @@ void SkeletonView::setPose(const BoneSegments& segments, const BoneSegments& ove
   const double size = empty ? 1.0 : std::max((upper - lower).norm(), 1e-6);
   s.primary.show(segments, size);
   s.overlay.show(overlay, size);
+  // A little thicker than the bones they cover, so that they show on every side.
+  s.planted.show(planted_, size, 1.35);
 
-  // The ground: a square grid under the lowest point, centred below the skeleton.
+  // The ground: a square grid centred below the skeleton, at the floor when one is known,
+  // else under the lowest point.
   auto gridPoints = vtkSmartPointer<vtkPoints>::New();
   auto gridLines = vtkSmartPointer<vtkCellArray>::New();
   if (!empty) {
@@ -197,7 +208,7 @@ void SkeletonView::setPose(const BoneSegments& segments, const BoneSegments& ove
     const int half = 8;
     const double cx = std::round(0.5 * (lower.x() + upper.x()) / step) * step;
     const double cz = std::round(0.5 * (lower.z() + upper.z()) / step) * step;
-    const double y = lower.y();
+    const double y = floorHeight_ ? *floorHeight_ : lower.y();
     for (int i = -half; i <= half; ++i) {
       const double offset = i * step;
       const vtkIdType alongX[2] = {gridPoints->InsertNextPoint(cx - half * step, y, cz + offset),

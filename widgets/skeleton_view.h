@@ -2,6 +2,7 @@
 // A 3-D view of one skeleton pose: bones as tubes, joints as spheres, on a ground grid.
 #include <Eigen/Core>
 #include <memory>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -36,16 +37,32 @@ class SkeletonView : public VtkViewWidget {
   // Shows a pose and, unless `overlay` is empty, a second skeleton in another colour (a
   // model's reconstruction or generation). With followCamera the camera keeps its angle and
   // zoom and moves with the skeleton (playback); otherwise it frames the pose.
-  void setPose(const BoneSegments& segments, const BoneSegments& overlay, bool followCamera);
+  // The physics display drawn with a pose (issue 16): the bones of the planted feet, drawn over
+  // it in the planted colour and a little thicker, and the floor's height (Y, skeleton units)
+  // where the grid goes instead of under the pose's lowest point. A pose shown without marks
+  // has neither, so no mark outlives the pose it belongs to.
+  struct PhysicsMarks {
+    BoneSegments planted;
+    std::optional<double> floorHeight;
+  };
+  void setPose(const BoneSegments& segments, const BoneSegments& overlay, bool followCamera,
+               const PhysicsMarks& marks = {});
   const BoneSegments& overlaySegments() const { return overlay_; }
   // Looks at the skeleton from the front-right, slightly above, Y up.
   void resetCamera();
+  // The planted colour (Okabe-Ito bluish green), for legends and tests.
+  static constexpr double kPlantedColour[3] = {0.0, 158.0 / 255.0, 115.0 / 255.0};
+  // The planted bones drawn with the last pose and the floor it stood on.
+  const BoneSegments& plantedFeet() const { return planted_; }
+  std::optional<double> floorHeight() const { return floorHeight_; }
 
  private:
   struct Scene;
   std::unique_ptr<Scene> scene_;
   BoneSegments segments_;
   BoneSegments overlay_;
+  BoneSegments planted_;
+  std::optional<double> floorHeight_;
 };
 
 }  // namespace motionlab

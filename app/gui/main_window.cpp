@@ -41,6 +41,7 @@
 #include <variant>
 
 #include "app/gui/authoring/authoring_controller.h"
+#include "app/gui/foot_contacts.h"
 #include "app/gui/reactions/analysis_reactions.h"
 #include "app/gui/reactions/demo_tour.h"
 #include "app/gui/reactions/file_reactions.h"
@@ -220,6 +221,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   resizeDocks({datasetsDock_, trainingDock_}, {280, 430}, Qt::Horizontal);
   resizeDocks({latentDock_}, {360}, Qt::Vertical);
 
+  contacts_ = new FootContacts(this);
   video_ = new VideoController(*this);          // its dock, and its entries in the menus
   authoring_ = new AuthoringController(*this);  // the Authoring dock, projects, undo
   createMenus();
@@ -430,6 +432,7 @@ void MainWindow::createMenus() {
   viewMenu->addAction(latentDock_->toggleViewAction());
   viewMenu->addAction(authoring_->dockWidget()->toggleViewAction());
   viewMenu->addAction(video_->dockWidget()->toggleViewAction());
+  viewMenu->addAction(contacts_->action());
   QAction* split = viewMenu->addAction(tr("&Split latent view"));
   split->setObjectName("splitLatentViewAction");
   split->setCheckable(true);
@@ -574,6 +577,8 @@ void MainWindow::showSequence(int datasetIndex, int sequenceIndex) {
                               data.frameRate);
   }
   playback_->setSequence(static_cast<int>(sequence.frames.rows()), data.frameRate);
+  contacts_->setSequence(datasets_[static_cast<std::size_t>(datasetIndex)], sequenceIndex,
+                         [this] { showFrame(playback_->currentFrame()); });
   recomputeOverlay();
   showFrame(0);
 }
@@ -603,14 +608,17 @@ void MainWindow::showFrame(int frame) {
     const int row = frame - overlayStart_;
     if (row >= 0 && row < overlayFrames_.rows())
       overlay = segmentsOf(data, overlayFrames_.row(row).transpose());
-    view_->setPose(segments, overlay, !reframe_);
+    view_->setPose(segments, overlay, !reframe_, contacts_->marksFor(frame));
     reframe_ = false;
-    if (!playback_->isPlaying())
+    if (!playback_->isPlaying()) {
+      const QString feet = contacts_->describe(frame);
       statusBar()->showMessage(tr("%1: frame %2 of %3 (%4 s)")
                                    .arg(name)
                                    .arg(frame + 1)
                                    .arg(frames)
-                                   .arg(frame / std::max(1e-9, data.frameRate), 0, 'f', 2));
+                                   .arg(frame / std::max(1e-9, data.frameRate), 0, 'f', 2) +
+                               (feet.isEmpty() ? QString() : QStringLiteral(", ") + feet));
+    }
   } catch (const std::exception& error) {
     view_->setSegments({});
     reportError(tr("Cannot show %1").arg(name), QString::fromUtf8(error.what()));

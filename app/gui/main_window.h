@@ -26,6 +26,7 @@ class PlaybackControls;
 class RecentFilesReaction;
 class SkeletonView;
 class TrainingDashboard;
+class FootContacts;
 class VideoController;
 
 class MainWindow : public QMainWindow {
@@ -70,6 +71,8 @@ class MainWindow : public QMainWindow {
   VideoController* video() const { return video_; }
   // The Authoring dock, its undo stack and projects (app/gui/authoring/).
   AuthoringController* authoring() const { return authoring_; }
+  // View > Foot Contacts: the planted feet and the floor of the sequence shown (foot_contacts.h).
+  FootContacts* footContacts() const { return contacts_; }
   // Selects a frame everywhere: the browser's sequence, the playback position, the latent mark.
   void selectFrame(int datasetIndex, int sequenceIndex, int frame);
   int currentDatasetIndex() const { return currentDataset_; }
@@ -149,6 +152,7 @@ class MainWindow : public QMainWindow {
   VideoController* video_ = nullptr;
   friend class AuthoringController;  // binds models, shows poses, adds authored motions
   AuthoringController* authoring_ = nullptr;
+  FootContacts* contacts_ = nullptr;  // View > Foot Contacts on the skeleton view
   // The menus: each action's work is done by its reaction (app/gui/reactions/).
   void createMenus();
   RecentFilesReaction* recent_ = nullptr;

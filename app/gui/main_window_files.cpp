@@ -43,6 +43,7 @@
 #include <variant>
 
 #include "app/gui/authoring/authoring_controller.h"
+#include "app/gui/foot_contacts.h"
 #include "app/gui/reactions/demo_tour.h"
 #include "app/gui/reactions/file_reactions.h"
 #include "app/gui/reactions/help_reactions.h"
@@ -399,6 +400,7 @@ bool MainWindow::closeDataset(int datasetIndex) {
   if (wasShown) {
     currentSequence_ = -1;
     overlayFrames_.resize(0, 0);
+    contacts_->clear();
     tree_->setCurrentItem(nullptr);
     if (datasets_.empty()) {
       view_->setSegments({});

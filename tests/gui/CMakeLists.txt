@@ -27,6 +27,8 @@ target_link_libraries(test_window_fits_screen PRIVATE motionlab_window)
 motionlab_gui_test(test_latent_colouring test_latent_colouring.cpp)
 target_link_libraries(test_latent_colouring PRIVATE motionlab_window)
 target_compile_definitions(test_latent_colouring PRIVATE MOTIONLAB_SOURCE_DATA_DIR="${MOTIONLAB_SOURCE_DATA_DIR}")
+motionlab_gui_test(test_foot_contacts test_foot_contacts.cpp)
+target_link_libraries(test_foot_contacts PRIVATE motionlab_window)
 motionlab_gui_test(test_window_behaviour test_window_behaviour.cpp)
 target_link_libraries(test_window_behaviour PRIVATE motionlab_window)
 target_compile_definitions(test_window_behaviour PRIVATE MOTIONLAB_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
@@ -56,7 +58,8 @@ foreach(name training_dashboard channel_plot playback_clock plot_fitting)
 endforeach()
 
 if(XVFB_RUN)
-  foreach(name vtk_view latent_view latent_colouring app_smoke main_window_state analyst_tools)
+  foreach(name vtk_view latent_view latent_colouring app_smoke main_window_state analyst_tools
+          foot_contacts)
     add_test(NAME gui.${name}
       COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:test_${name}>)
     # Debian's GLEW is GLX-only: QOpenGLWidget must run on xcb, never on offscreen.

@@ -1,0 +1,93 @@
+// The skeleton view's physics display (physics_display.h): Acclaim motion of a data set,
+// per-sequence foot contacts and floor, planted bones of a frame.
+#include "widgets/physics_display.h"
+
+#include <QCoreApplication>
+
+#include <stdexcept>
+#include <variant>
+
+#include "core/motion/dataset.h"
+#include "core/motion/skeleton_conversion.h"
+
+namespace motionlab {
+
+namespace {
+QString tr(const char* text) { return QCoreApplication::translate("PhysicsDisplay", text); }
+}  // namespace
+
+bool acclaimMotion(const Dataset& dataset, AcclaimMotion& motion, QString& problem) {
+  if (!dataset.skeleton) {
+    problem = tr("%1 has no skeleton").arg(QString::fromStdString(dataset.name));
+    return false;
+  }
+  if (const auto* asf = std::get_if<AsfSkeleton>(dataset.skeleton.get())) {
+    motion.skeleton = *asf;
+    motion.metresPerUnit = asfLengthToMetres(*asf);
+    return true;
+  }
+  if (const auto* bvh = std::get_if<BvhSkeleton>(dataset.skeleton.get())) {
+    if (dataset.sequences.empty() || dataset.sequences.front().frames.rows() == 0) {
+      problem = tr("no frames");
+      return false;
+    }
+    motion.skeleton = bvhToAsf(*bvh, dataset.sequences.front().frames.topRows(1)).skeleton;
+    motion.metresPerUnit = inferMetresPerUnit(motion.skeleton, nullptr);
+    motion.fromBvh = true;
+    return true;
+  }
+  problem = tr("%1 has no skeleton").arg(QString::fromStdString(dataset.name));
+  return false;
+}
+
+Eigen::MatrixXd acclaimFrames(const Dataset& dataset, const Sequence& sequence, bool fromBvh) {
+  if (!fromBvh) return sequence.frames;
+  return bvhToAsf(std::get<BvhSkeleton>(*dataset.skeleton), sequence.frames).frames;
+}
+
+FootContactDisplay footContactDisplay(const Dataset& dataset, const Sequence& sequence,
+                                      const ContactOptions& options) {
+  AcclaimMotion acclaim;
+  QString problem;
+  if (!acclaimMotion(dataset, acclaim, problem)) throw std::invalid_argument(problem.toStdString());
+  if (!(dataset.frameRate > 0.0)) throw std::invalid_argument(dataset.name + " has no frame rate");
+  PhysicsMotion motion;
+  motion.skeleton = acclaim.skeleton;
+  motion.frames = acclaimFrames(dataset, sequence, acclaim.fromBvh);
+  motion.frameRate = dataset.frameRate;
+  motion.metresPerUnit = acclaim.metresPerUnit;
+  motion.validate();
+  FootContactDisplay display;
+  display.feet = findFeet(motion.skeleton);  // throws, naming the bones, without feet
+  const MotionPositions positions = computePositions(motion);
+  const GroundModel ground = fitGround(positions, display.feet);
+  const std::array<FootTrack, 2> tracks =
+      detectContacts(motion, positions, display.feet, ground, options);
+  for (std::size_t side = 0; side < 2; ++side) display.planted[side] = tracks[side].planted;
+  display.floorUnits = ground.floorHeight / motion.metresPerUnit;
+  display.skeleton = std::move(motion.skeleton);
+  display.frames = std::move(motion.frames);
+  return display;
+}
+
+bool FootContactDisplay::anyPlanted(int frame) const {
+  if (frame < 0 || frame >= frameCount()) return false;
+  const auto f = static_cast<std::size_t>(frame);
+  return (f < planted[0].size() && planted[0][f]) || (f < planted[1].size() && planted[1][f]);
+}
+
+BoneSegments FootContactDisplay::plantedSegments(int frame) const {
+  if (!anyPlanted(frame)) return {};
+  const BoneSegments bones = skeletonSegments(skeleton, frames.row(frame).transpose());
+  BoneSegments out;
+  for (std::size_t side = 0; side < 2; ++side) {
+    const auto f = static_cast<std::size_t>(frame);
+    if (f >= planted[side].size() || !planted[side][f]) continue;
+    for (int bone : {feet[side].foot, feet[side].toes})
+      if (bone >= 0 && bone < static_cast<int>(bones.size()))
+        out.push_back(bones[static_cast<std::size_t>(bone)]);
+  }
+  return out;
+}
+
+}  // namespace motionlab

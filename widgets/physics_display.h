@@ -1,0 +1,52 @@
+#pragma once
+// What the skeleton view shows of a motion's physics (issue 16's display): the data set's
+// motion on an Acclaim skeleton (a BVH converted with bvhToAsf, joint positions unchanged),
+// and for one sequence the core's foot contacts (core/physics/physics_motion.h, the same
+// detection `physics report` uses) and its fitted floor, so that the view can colour the
+// planted feet frame by frame and draw the floor where the feet stand rather than under the
+// lowest point of each pose. The computation lives in core; this keeps its result per
+// sequence and turns a frame into the bones to highlight.
+#include <QString>
+#include <array>
+#include <vector>
+
+#include "core/motion/skeleton.h"
+#include "core/physics/physics_motion.h"
+#include "widgets/skeleton_view.h"
+
+namespace motionlab {
+
+struct Dataset;
+struct Sequence;
+
+// The data set's motion on an Acclaim skeleton and the length of its unit in metres.
+struct AcclaimMotion {
+  AsfSkeleton skeleton;
+  double metresPerUnit = 0.0;
+  bool fromBvh = false;
+};
+// False, with the reason in `problem`, when the data set has no skeleton (or a BVH no frame).
+bool acclaimMotion(const Dataset& dataset, AcclaimMotion& motion, QString& problem);
+// The sequence's frames on that skeleton (a BVH's converted, an ASF's as they are).
+Eigen::MatrixXd acclaimFrames(const Dataset& dataset, const Sequence& sequence, bool fromBvh);
+
+// One sequence's contacts, ready to draw.
+struct FootContactDisplay {
+  AsfSkeleton skeleton;
+  Eigen::MatrixXd frames;  // the sequence on `skeleton`
+  std::array<FootChain, 2> feet;
+  std::array<std::vector<bool>, 2> planted;  // per foot (left, right), per frame
+  double floorUnits = 0.0;                   // the fitted floor's height, skeleton units
+  int frameCount() const { return static_cast<int>(frames.rows()); }
+  // The bones of the feet planted in `frame` (foot and toes of each), posed as that frame:
+  // drawn over the skeleton, they coincide with its own foot bones. Empty outside the frames.
+  BoneSegments plantedSegments(int frame) const;
+  bool anyPlanted(int frame) const;
+};
+
+// The contacts of `sequence` of `dataset` with the given thresholds. Throws
+// std::invalid_argument naming what is missing: no skeleton, no feet on it, no frame rate.
+FootContactDisplay footContactDisplay(const Dataset& dataset, const Sequence& sequence,
+                                      const ContactOptions& options = {});
+
+}  // namespace motionlab
