@@ -9,6 +9,8 @@
 
 #include "core/motion/dataset.h"
 #include "core/motion/skeleton_conversion.h"
+#include "core/physics/foot_cleanup.h"
+#include "core/physics/physics_report.h"
 
 namespace motionlab {
 
@@ -68,6 +70,56 @@ FootContactDisplay footContactDisplay(const Dataset& dataset, const Sequence& se
   display.skeleton = std::move(motion.skeleton);
   display.frames = std::move(motion.frames);
   return display;
+}
+
+OverlayPhysics overlayPhysics(const Dataset& dataset, const Sequence& sequence,
+                              const Eigen::MatrixXd& overlay, const QString& overlayName,
+                              bool cleanup) {
+  OverlayPhysics result;
+  AcclaimMotion acclaim;
+  if (!acclaimMotion(dataset, acclaim, result.problem)) return result;
+  if (!(dataset.frameRate > 0.0)) {
+    result.problem = tr("%1 has no frame rate").arg(QString::fromStdString(dataset.name));
+    return result;
+  }
+  auto motionOf = [&](const Eigen::MatrixXd& frames) {
+    PhysicsMotion motion;
+    motion.skeleton = acclaim.skeleton;
+    motion.frames = frames;
+    motion.frameRate = dataset.frameRate;
+    motion.metresPerUnit = acclaim.metresPerUnit;
+    return motion;
+  };
+  try {
+    std::vector<std::string> names{sequence.name};
+    std::vector<PhysicsReport> reports{
+        physicsReport(motionOf(acclaimFrames(dataset, sequence, acclaim.fromBvh)))};
+    if (overlay.rows() > 0) {
+      Sequence shown;
+      shown.frames = overlay;
+      const PhysicsMotion overlayMotion = motionOf(acclaimFrames(dataset, shown, acclaim.fromBvh));
+      names.push_back(overlayName.toStdString());
+      reports.push_back(physicsReport(overlayMotion));
+      if (cleanup && acclaim.fromBvh) {
+        result.problem =
+            tr("the cleanup of an overlay on a BVH skeleton is not available in the "
+               "window (motionlab-cli physics fix cleans BVH files)");
+      } else if (cleanup) {
+        CleanupResult cleaned = cleanupMotion(overlayMotion);
+        PhysicsReportOptions options;
+        options.ground = &cleaned.ground;  // the same floor as before the cleanup
+        PhysicsMotion cleanedMotion = overlayMotion;
+        cleanedMotion.frames = cleaned.frames;
+        names.push_back(overlayName.toStdString() + " cleaned");
+        reports.push_back(physicsReport(cleanedMotion, options));
+        result.cleanedFrames = std::move(cleaned.frames);
+      }
+    }
+    result.table = QString::fromStdString(formatPhysicsReports(names, reports));
+  } catch (const std::exception& error) {  // no feet, a bad frame: said, not fatal
+    result.problem = QString::fromUtf8(error.what());
+  }
+  return result;
 }
 
 bool FootContactDisplay::anyPlanted(int frame) const {

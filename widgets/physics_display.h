@@ -44,6 +44,21 @@ struct FootContactDisplay {
   bool anyPlanted(int frame) const;
 };
 
+// The Physics dock's content: the report (core/physics/physics_report.h, as `motionlab-cli
+// physics report` prints it) of the sequence shown and, when a model's overlay (a
+// reconstruction or generation of it) is shown, of the overlay beside it; with `cleanup`, the
+// overlay cleaned up (foot skate, ground, joint limits: core/physics/foot_cleanup.h) and its
+// report on the uncleaned overlay's floor, so that the gain shows.
+struct OverlayPhysics {
+  Eigen::MatrixXd cleanedFrames;  // the overlay cleaned, raw channels; empty when not cleaned
+  QString table;                  // the reports side by side (fixed-width text)
+  QString problem;                // why a part is missing (no skeleton, a BVH overlay's cleanup)
+};
+// `overlay` holds raw channels of the data set (empty: none), named `overlayName`.
+OverlayPhysics overlayPhysics(const Dataset& dataset, const Sequence& sequence,
+                              const Eigen::MatrixXd& overlay, const QString& overlayName,
+                              bool cleanup);
+
 // The contacts of `sequence` of `dataset` with the given thresholds. Throws
 // std::invalid_argument naming what is missing: no skeleton, no feet on it, no frame rate.
 FootContactDisplay footContactDisplay(const Dataset& dataset, const Sequence& sequence,

@@ -11,6 +11,7 @@ file(GLOB MOTIONLAB_AUTHORING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_D
      ${CMAKE_CURRENT_SOURCE_DIR}/authoring/*.h)
 add_library(motionlab_window STATIC main_window.cpp main_window_files.cpp main_window.h
             video_controller.cpp video_controller.h foot_contacts.cpp foot_contacts.h
+            overlay_job.cpp overlay_job.h
             ${MOTIONLAB_REACTION_SOURCES} ${MOTIONLAB_AUTHORING_SOURCES})
 set_target_properties(motionlab_window PROPERTIES AUTOMOC ON)
 target_link_libraries(motionlab_window PUBLIC motionlab_widgets Qt6::Concurrent PRIVATE motionlab_warnings)

@@ -42,6 +42,7 @@
 
 #include "app/gui/authoring/authoring_controller.h"
 #include "app/gui/foot_contacts.h"
+#include "app/gui/overlay_job.h"
 #include "app/gui/reactions/analysis_reactions.h"
 #include "app/gui/reactions/demo_tour.h"
 #include "app/gui/reactions/file_reactions.h"
@@ -62,6 +63,7 @@
 #include "widgets/channel_plot.h"
 #include "widgets/latent_models.h"
 #include "widgets/latent_view.h"
+#include "widgets/physics_panel.h"
 #include "widgets/playback_controls.h"
 #include "widgets/skeleton_view.h"
 #include "widgets/training_dashboard.h"
@@ -72,11 +74,6 @@ namespace motionlab {
 namespace {
 
 // A model's version of the shown sequence, decoded to raw frames on the thread pool.
-struct OverlayResult {
-  Eigen::MatrixXd frames;  // raw channels
-  int start = 0;           // raw frame of row 0
-  QString error;
-};
 
 // The bones of one raw frame, whatever the skeleton kind (none: no bones).
 BoneSegments segmentsOf(const Dataset& data, const Eigen::VectorXd& frame) {
@@ -224,6 +221,18 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   contacts_ = new FootContacts(this);
   video_ = new VideoController(*this);          // its dock, and its entries in the menus
   authoring_ = new AuthoringController(*this);  // the Authoring dock, projects, undo
+  // The Physics dock: the report of the motion shown, tabbed with the latent space.
+  physicsPanel_ = new PhysicsPanel;
+  physicsDock_ = new QDockWidget(tr("Physics"), this);
+  physicsDock_->setObjectName("physicsDock");
+  physicsDock_->setWidget(physicsPanel_);
+  addDockWidget(Qt::BottomDockWidgetArea, physicsDock_);
+  tabifyDockWidget(authoring_->dockWidget(), physicsDock_);
+  latentDock_->raise();
+  connect(physicsPanel_, &PhysicsPanel::cleanupToggled, this, [this] { recomputeOverlay(); });
+  connect(physicsDock_, &QDockWidget::visibilityChanged, this, [this](bool visible) {
+    if (visible) recomputeOverlay();  // raised: its report of what is shown now
+  });
   createMenus();
   setAcceptDrops(true);
   QSettings settings;
@@ -432,6 +441,7 @@ void MainWindow::createMenus() {
   viewMenu->addAction(latentDock_->toggleViewAction());
   viewMenu->addAction(authoring_->dockWidget()->toggleViewAction());
   viewMenu->addAction(video_->dockWidget()->toggleViewAction());
+  viewMenu->addAction(physicsDock_->toggleViewAction());
   viewMenu->addAction(contacts_->action());
   QAction* split = viewMenu->addAction(tr("&Split latent view"));
   split->setObjectName("splitLatentViewAction");
@@ -723,28 +733,40 @@ void MainWindow::recomputeOverlay() {
     return;
   }
   overlayDirty_ = false;
+  if (currentDataset_ < 0 || currentSequence_ < 0) return;
   const QString choice = playback_->overlayBox()->currentText();
   const bool gp = choice == tr("GP reconstruction") && gp_.model;
   const bool crbm = choice == tr("CRBM generation") && crbm_.model;
-  const std::shared_ptr<const TrainingData> data = gp ? gp_.data : crbm ? crbm_.data : nullptr;
-  const int t = trainingSequenceOf(data.get(), gp ? gpDataset_ : crbmDataset_, currentDataset_,
-                                   currentSequence_);
-  if (t < 0) {
+  OverlayRequest request;
+  request.dataset = datasets_[static_cast<std::size_t>(currentDataset_)];
+  request.sequence = currentSequence_;
+  request.data = gp ? gp_.data : crbm ? crbm_.data : nullptr;
+  const int t = trainingSequenceOf(request.data.get(), gp ? gpDataset_ : crbmDataset_,
+                                   currentDataset_, currentSequence_);
+  if (t >= 0) {
+    request.range = request.data->ranges[static_cast<std::size_t>(t)];
+    if (gp) request.gp = gp_;
+    if (crbm) request.crbm = crbm_.model;
+    request.overlayName = choice;
+  } else {
+    request.data.reset();  // no overlay for this sequence
+  }
+  // The Physics dock's reports only while it can be seen (they cost a cleanup).
+  request.physics = !physicsDock_->visibleRegion().isEmpty() && physicsDock_->isVisible();
+  request.cleanup = request.physics && physicsPanel_->cleanupOverlay();
+  if (!request.data && !request.physics) {
     if (overlayFrames_.size() > 0) {
       overlayFrames_.resize(0, 0);
       showFrame(playback_->currentFrame());
     }
     return;
   }
-  const Eigen::MatrixXd raw = datasets_[static_cast<std::size_t>(currentDataset_)]
-                                  ->sequences[static_cast<std::size_t>(currentSequence_)]
-                                  .frames;
-  const RowRange range = data->ranges[static_cast<std::size_t>(t)];
-  const GpSnapshot gpSnapshot = gp ? gp_ : GpSnapshot{};
-  const std::shared_ptr<const Crbm> crbmModel = crbm ? crbm_.model : nullptr;
+  if (request.physics)
+    physicsPanel_->showComputing(
+        QString::fromStdString(request.dataset->sequences[currentSequence_].name));
   overlayBusy_ = true;
   auto* watcher = new QFutureWatcher<OverlayResult>(this);
-  connect(watcher, &QFutureWatcher<OverlayResult>::finished, this, [this, watcher] {
+  connect(watcher, &QFutureWatcher<OverlayResult>::finished, this, [this, watcher, request] {
     const OverlayResult result = watcher->result();
     watcher->deleteLater();
     overlayBusy_ = false;
@@ -753,43 +775,12 @@ void MainWindow::recomputeOverlay() {
       return;
     }
     if (!result.error.isEmpty()) statusBar()->showMessage(result.error);
+    if (request.physics) physicsPanel_->showReport(result.physicsTable, result.physicsProblem);
     overlayFrames_ = result.frames;
     overlayStart_ = result.start;
     showFrame(playback_->currentFrame());
   });
-  watcher->setFuture(
-      QtConcurrent::run([data, raw, range, gpSnapshot, crbmModel]() -> OverlayResult {
-        const BackgroundPriority priority;
-        OverlayResult result;
-        try {
-          if (gpSnapshot.model) {
-            // predict(mu, S) row by row: each latent point decodes to one pose.
-            const Eigen::MatrixXd mu = gpSnapshot.means.middleRows(range.start, range.size());
-            Eigen::MatrixXd S = Eigen::MatrixXd::Zero(mu.rows(), mu.cols());
-            if (gpSnapshot.variances.rows() == gpSnapshot.means.rows())
-              S = gpSnapshot.variances.middleRows(range.start, range.size());
-            Eigen::MatrixXd mean;
-            gpSnapshot.model->predict(mu, S, mean);
-            const int previous = std::max(0, data->rawFrameOffset - 1);
-            result.frames = decodeToRaw(*data, mean, raw.row(previous).transpose());
-            result.start = data->rawFrameOffset;
-          } else if (crbmModel) {
-            const int order = crbmModel->order;
-            const int count = range.size() - order;
-            if (count > 0) {
-              const Eigen::MatrixXd seed = data->rows.middleRows(range.start, order);
-              const Eigen::MatrixXd generated = generateCrbm(*crbmModel, seed, count, {});
-              const int previous = std::max(0, order + data->rawFrameOffset - 1);
-              result.frames = decodeToRaw(*data, generated, raw.row(previous).transpose());
-              result.start = order + data->rawFrameOffset;
-            }
-          }
-        } catch (const std::exception& error) {
-          result.frames.resize(0, 0);
-          result.error = QString::fromUtf8(error.what());
-        }
-        return result;
-      }));
+  watcher->setFuture(QtConcurrent::run([request] { return computeOverlay(request); }));
 }
 
 // The status bar while playing says so (the frame number would go stale at once).

@@ -27,6 +27,7 @@ class RecentFilesReaction;
 class SkeletonView;
 class TrainingDashboard;
 class FootContacts;
+class PhysicsPanel;
 class VideoController;
 
 class MainWindow : public QMainWindow {
@@ -73,6 +74,8 @@ class MainWindow : public QMainWindow {
   AuthoringController* authoring() const { return authoring_; }
   // View > Foot Contacts: the planted feet and the floor of the sequence shown (foot_contacts.h).
   FootContacts* footContacts() const { return contacts_; }
+  // The Physics dock's panel (the report of the motion shown, the overlay cleanup switch).
+  PhysicsPanel* physicsPanel() const { return physicsPanel_; }
   // Selects a frame everywhere: the browser's sequence, the playback position, the latent mark.
   void selectFrame(int datasetIndex, int sequenceIndex, int frame);
   int currentDatasetIndex() const { return currentDataset_; }
@@ -152,7 +155,9 @@ class MainWindow : public QMainWindow {
   VideoController* video_ = nullptr;
   friend class AuthoringController;  // binds models, shows poses, adds authored motions
   AuthoringController* authoring_ = nullptr;
-  FootContacts* contacts_ = nullptr;  // View > Foot Contacts on the skeleton view
+  FootContacts* contacts_ = nullptr;      // View > Foot Contacts on the skeleton view
+  PhysicsPanel* physicsPanel_ = nullptr;  // the Physics dock: reports, overlay cleanup
+  QDockWidget* physicsDock_ = nullptr;
   // The menus: each action's work is done by its reaction (app/gui/reactions/).
   void createMenus();
   RecentFilesReaction* recent_ = nullptr;

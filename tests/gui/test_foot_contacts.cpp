@@ -2,9 +2,14 @@
 // foot bones as the view draws them (on CMU 35_01 as ASF, and the same walk converted to BVH),
 // the contacts are the core's (physics report's) per frame, and the window draws them: the
 // planted colour on screen, the grid at the fitted floor, the status bar naming the planted
-// foot; turned off, neither marks nor colour remain.
+// foot; turned off, neither marks nor colour remain. The Physics dock reports the sequence
+// and a CRBM's generation of it side by side, and its cleanup switch puts the cleaned
+// generation (no DOF outside the ASF limits, less skating) on the skeleton.
 #include <QAction>
 #include <QApplication>
+#include <QComboBox>
+#include <QDockWidget>
+#include <QRegularExpression>
 #include <QSettings>
 #include <QSignalSpy>
 #include <QStatusBar>
@@ -16,10 +21,13 @@
 #include "app/gui/main_window.h"
 #include "core/motion/dataset.h"
 #include "core/motion/skeleton_conversion.h"
+#include "core/physics/physics_report.h"
 #include "io/datasets.h"
 #include "widgets/physics_display.h"
+#include "widgets/physics_panel.h"
 #include "widgets/playback_controls.h"
 #include "widgets/skeleton_view.h"
+#include "widgets/training_dashboard.h"
 
 using motionlab::BoneSegments;
 using motionlab::Dataset;
@@ -186,6 +194,68 @@ class TestFootContacts : public QObject {
     QVERIFY(plantedPixels(view) < green / 4);
     window.footContacts()->action()->setChecked(true);
     QVERIFY(!view.plantedFeet().empty());  // toggling redraws the frame shown
+  }
+
+  void physicsDockReportsAndCleansTheOverlay() {
+    MainWindow window;
+    window.setInteractive(false);
+    window.resize(1366, 768);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QSignalSpy loaded(&window, &MainWindow::datasetLoadFinished);
+    window.openDatasetInBackground(QStringLiteral("cmu35"));
+    QVERIFY(loaded.wait(30000));
+    // A tiny CRBM on three walks: its generation of 35_01 is the overlay.
+    motionlab::TrainingSettings s;
+    s.family = motionlab::ModelFamily::Crbm;
+    s.maxSequences = 3;
+    s.hidden = 20;
+    s.epochs = 2;
+    s.aisEveryEpochs = 0;
+    QSignalSpy finished(window.dashboard(), &motionlab::TrainingDashboard::trainingFinished);
+    window.dashboard()->setSettings(s);
+    window.dashboard()->start();
+    QVERIFY(finished.wait(60000));
+    window.selectFrame(window.datasetIndexNamed("cmu35"), 0, 10);
+    const int choice = window.playback()->overlayBox()->findText(QStringLiteral("CRBM generation"));
+    QVERIFY(choice > 0);
+    window.playback()->overlayBox()->setCurrentIndex(choice);
+    QTRY_VERIFY_WITH_TIMEOUT(!window.skeletonView()->overlaySegments().empty(), 20000);
+
+    auto* dock = window.findChild<QDockWidget*>(QStringLiteral("physicsDock"));
+    QVERIFY(dock);
+    motionlab::PhysicsPanel* panel = window.physicsPanel();
+    dock->raise();
+    QTRY_VERIFY_WITH_TIMEOUT(panel->reportText().contains(QStringLiteral("CRBM generation")),
+                             20000);
+    const QString before = panel->reportText();
+    QVERIFY2(before.contains(QStringLiteral("35_01")), qPrintable(before));
+    QVERIFY2(before.contains(QStringLiteral("skating")), qPrintable(before));
+    const motionlab::BoneSegments uncleaned = window.skeletonView()->overlaySegments();
+
+    panel->setCleanupOverlay(true);
+    QTRY_VERIFY_WITH_TIMEOUT(
+        panel->reportText().contains(QStringLiteral("CRBM generation cleaned")), 30000);
+    QTRY_VERIFY_WITH_TIMEOUT(window.skeletonView()->overlaySegments() != uncleaned, 10000);
+    QVERIFY2(panel->statusText() == QStringLiteral("Report up to date"),
+             qPrintable(panel->statusText()));
+    // The cleaned column: no frame-DOF outside the ASF limits.
+    const QStringList lines = panel->reportText().split('\n');
+    bool limitsRow = false;
+    for (const QString& line : lines)
+      if (line.startsWith(QStringLiteral("outside ASF limits"))) {
+        limitsRow = true;
+        // Three columns (35_01, the generation, cleaned): the last share is 0.
+        QStringList shares;
+        QRegularExpressionMatchIterator it =
+            QRegularExpression(QStringLiteral("([0-9.]+)%")).globalMatch(line);
+        while (it.hasNext()) shares << it.next().captured(1);
+        QCOMPARE(shares.size(), 3);
+        QVERIFY2(shares.last() == QStringLiteral("0.00"), qPrintable(line));
+      }
+    QVERIFY(limitsRow);
+    panel->setCleanupOverlay(false);
+    QTRY_VERIFY_WITH_TIMEOUT(window.skeletonView()->overlaySegments() == uncleaned, 20000);
   }
 };
 
