@@ -3,6 +3,7 @@
 # and folders (which are only read), failing on any crash, sanitizer report, timeout or
 # memory blow-up. Prints libFuzzer's final line (executions, coverage).
 # Usage: run_fuzzer.sh TARGET SECONDS DICTIONARY SEED_FILE_OR_FOLDER...
+# FUZZ_RUNS=N also stops it after N executions (the longer campaign, scripts/fuzz_campaign.sh).
 set -uo pipefail
 # Paths may be relative to where it is called from: the fuzzer runs in a scratch folder.
 target="$(realpath "$1")"; seconds="$2"; dictionary="$(realpath "$3")"; shift 3
@@ -18,7 +19,9 @@ done
 cd "$work" || exit 1
 # -max_len covers the seeds (the hand-made files are small); -timeout: one input taking 10 s
 # is a hang; -rss_limit_mb: a parser that allocates from a number in the file shows here.
-"$target" -max_total_time="$seconds" -dict="$dictionary" -timeout=10 -rss_limit_mb=2048 \
+runs=()
+[ -n "${FUZZ_RUNS:-}" ] && runs=(-runs="$FUZZ_RUNS")
+"$target" -max_total_time="$seconds" "${runs[@]}" -dict="$dictionary" -timeout=10 -rss_limit_mb=2048 \
   -malloc_limit_mb=1024 -max_len=16384 -print_final_stats=1 -artifact_prefix="$work/findings/" \
   corpus seeds >"$work/log" 2>&1
 code=$?

@@ -94,7 +94,7 @@ TEST(PhysicsReport, RefusesBadOptionsAndSkeletonsWithoutFeet) {
 
 TEST(PhysicsCleanup, ClampingRespectsTheAsfLimits) {
   PhysicsMotion motion = walk01();
-  motion.frames = motion.frames.topRows(40);
+  motion.frames = motion.frames.topRows(40).eval();  // eval: a block of itself (ASan)
   Eigen::MatrixXd frames = motion.frames;
   const int knee = motion.skeleton.firstChannelOfBone(motion.skeleton.findBone("ltibia"));
   frames.col(knee).array() += 200.0;  // past the knee's 170 degrees
