@@ -9,7 +9,8 @@ file(GLOB MOTIONLAB_REACTION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DI
 # Authoring (issue 17): the dock, its undo stack, projects and autosave.
 file(GLOB MOTIONLAB_AUTHORING_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/authoring/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/authoring/*.h)
-add_library(motionlab_window STATIC main_window.cpp main_window_files.cpp main_window.h
+add_library(motionlab_window STATIC main_window.cpp main_window_files.cpp main_window_latent.cpp
+            main_window.h
             video_controller.cpp video_controller.h foot_contacts.cpp foot_contacts.h
             overlay_job.cpp overlay_job.h
             ${MOTIONLAB_REACTION_SOURCES} ${MOTIONLAB_AUTHORING_SOURCES})
