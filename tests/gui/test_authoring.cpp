@@ -29,6 +29,7 @@
 #include "app/gui/authoring/authoring_controller.h"
 #include "app/gui/authoring/authoring_panel.h"
 #include "app/gui/authoring/project_reactions.h"
+#include "app/gui/authoring/transition_box.h"
 #include "app/gui/main_window.h"
 #include "core/authoring/latent_decoder.h"
 #include "core/authoring/latent_ik.h"
@@ -466,6 +467,43 @@ class AuthoringTest : public QObject {
     QVERIFY(!authoring->offerRecovery([](const QString&) { return false; }));
     QVERIFY(!QFileInfo::exists(recovery));
     QVERIFY(!authoring->offerRecovery([](const QString&) { return true; }));  // none left
+  }
+
+  // The Transition box: a path from a frame of one training sequence to a frame of the other,
+  // through the confident region, as one undoable edit that decodes like a drawn path.
+  void transitionBecomesAnUndoablePath() {
+    MainWindow window;
+    QVERIFY(openWindow(window));
+    AuthoringController* authoring = window.authoring();
+    AuthoringPanel* panel = authoring->panel();
+    TransitionBox* box = panel->transitionBox();
+    QVERIFY(box->isEnabled());
+    QVERIFY(!box->choose(0, 100000, 1, 0));  // a row past the sequence's end is refused
+    QVERIFY(box->choose(0, 10, 1, 20));
+    const AuthoringState before = panel->state();
+    QSignalSpy ready(panel, &AuthoringPanel::transitionReady);
+    box->findChild<QPushButton*>(QStringLiteral("makeTransitionButton"))->click();
+    QVERIFY(ready.wait(20000));
+    QVERIFY2(ready.first().at(0).toBool(), qPrintable(ready.first().at(1).toString()));
+    const AuthoringState& after = panel->state();
+    QVERIFY(after.controls.size() >= 2);
+    const Eigen::MatrixXd& latents = panel->model()->decoder().trainingLatents();
+    const auto& ranges = panel->model()->data().ranges;
+    // It starts and ends exactly on the two frames' latent points, at time 0 and later.
+    QVERIFY(after.controls.front().point == latents.row(ranges[0].start + 10));
+    QVERIFY(after.controls.back().point == latents.row(ranges[1].start + 20));
+    QCOMPARE(after.controls.front().time, 0.0);
+    for (std::size_t c = 1; c < after.controls.size(); ++c)
+      QVERIFY(after.controls[c].time > after.controls[c - 1].time);
+    QCOMPARE(panel->undoStack()->undoText(), QStringLiteral("Make Transition"));
+    panel->undoStack()->undo();
+    QVERIFY(panel->state() == before);
+    panel->undoStack()->redo();
+    QVERIFY(panel->state().controls.size() == after.controls.size());
+    // Decoded, it enters the browser as an authored motion.
+    QSignalSpy added(authoring, &AuthoringController::authoredMotionAdded);
+    panel->findChild<QPushButton*>(QStringLiteral("decodePathButton"))->click();
+    QVERIFY(added.wait(20000));
   }
 
   // Closing the window with authored work not saved in a project asks first: Cancel keeps the

@@ -4,12 +4,14 @@
 #include <QCoreApplication>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 #include <type_traits>
 #include <utility>
 #include <variant>
 
+#include "core/authoring/transitions.h"
 #include "core/motion/skeleton_conversion.h"
 #include "core/physics/foot_cleanup.h"
 #include "widgets/training_data.h"
@@ -159,6 +161,31 @@ Eigen::MatrixXd AuthoringModel::pathLatents(const AuthoringState& state) const {
   if (state.controls.empty()) return {};
   const LatentPath path(state.controls, state.interpolation);
   return path.sample(path.frameTimes(frameRate()));
+}
+
+std::vector<LatentControlPoint> AuthoringModel::transitionControls(int fromSequence, int fromRow,
+                                                                   int toSequence, int toRow,
+                                                                   double spacing) const {
+  const std::vector<RowRange>& ranges = data().ranges;
+  auto rowOf = [&ranges](int sequence, int row) {
+    if (sequence < 0 || sequence >= static_cast<int>(ranges.size()))
+      throw std::invalid_argument("no training sequence " + std::to_string(sequence + 1));
+    const RowRange& range = ranges[static_cast<std::size_t>(sequence)];
+    if (row < 0 || row >= range.size())
+      throw std::invalid_argument("row " + std::to_string(row) + " is outside the sequence's " +
+                                  std::to_string(range.size()) + " rows");
+    return range.start + row;
+  };
+  const LatentTransition transition =
+      latentTransition(decoder_, ranges, rowOf(fromSequence, fromRow), rowOf(toSequence, toRow));
+  const double rate = frameRate();
+  const int every = std::max(1, static_cast<int>(std::lround(spacing * rate)));
+  std::vector<LatentControlPoint> controls;
+  const int frames = static_cast<int>(transition.path.rows());
+  for (int f = 0; f < frames; f += every) controls.push_back({f / rate, transition.path.row(f)});
+  if ((frames - 1) % every != 0)
+    controls.push_back({(frames - 1) / rate, transition.path.row(frames - 1)});
+  return controls;
 }
 
 AuthoredMotion AuthoringModel::author(const AuthoringState& state, bool cleanup,

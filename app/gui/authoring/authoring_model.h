@@ -87,6 +87,13 @@ class AuthoringModel {
   // points; one control point: one frame.
   Eigen::MatrixXd pathLatents(const AuthoringState& state) const;
   double frameRate() const;
+  // A transition from row `fromRow` of training sequence `fromSequence` to row `toRow` of
+  // `toSequence` through the confident region (core/authoring/transitions.h), as the path's
+  // control points: the route's latent path sampled every `spacing` seconds and at its last
+  // frame, timed at the data's frame rate, so that it can be edited like any drawn path.
+  // Throws std::invalid_argument for a sequence or row out of range.
+  std::vector<LatentControlPoint> transitionControls(int fromSequence, int fromRow, int toSequence,
+                                                     int toRow, double spacing = 0.25) const;
   // Decodes the path into a motion (cleanup: core/physics foot skate, ground and limits, for
   // ASF skeletons). Throws std::invalid_argument on an empty path or a cleanup that cannot run.
   AuthoredMotion author(const AuthoringState& state, bool cleanup, const std::string& name) const;

@@ -24,6 +24,7 @@
 #include <exception>
 #include <utility>
 
+#include "app/gui/authoring/transition_box.h"
 #include "io/project_file.h"
 #include "widgets/latent_editor.h"
 #include "widgets/latent_view.h"
@@ -254,6 +255,9 @@ AuthoringPanel::AuthoringPanel(QWidget* parent) : QWidget(parent) {
   decodeRow->addWidget(decode_);
   column->addLayout(decodeRow);
   column->addWidget(pinBox);
+  transition_ = new TransitionBox;
+  connect(transition_, &TransitionBox::transitionRequested, this, &AuthoringPanel::makeTransition);
+  column->addWidget(transition_);
   column->addWidget(status_);
   auto* scroll = new QScrollArea;
   scroll->setWidget(controls);
@@ -310,6 +314,11 @@ void AuthoringPanel::setModel(const GpSnapshot& snapshot, std::shared_ptr<const 
           joint_->addItem(effector.label, QString::fromStdString(effector.bone));
         updating_ = false;
         pinButton_->setEnabled(model_->canPin());
+        {
+          std::vector<int> rows;
+          for (const RowRange& range : model_->data().ranges) rows.push_back(range.size());
+          transition_->setSequences(model_->data().names, rows);
+        }
         setEnabled(true);
         refreshEditor();
         refreshTable();
@@ -631,6 +640,46 @@ void AuthoringPanel::pin(const std::string& bone, const Eigen::Vector3d& target)
 AuthoredMotion AuthoringPanel::authorNow() const {
   if (!model_) throw std::invalid_argument("no GP model to author with");
   return model_->author(state_, physicsCleanup(), "authored");
+}
+
+void AuthoringPanel::makeTransition(int fromSequence, int fromRow, int toSequence, int toRow) {
+  if (!model_) return;
+  const std::shared_ptr<const AuthoringModel> model = model_;
+  transition_->setBusy(true);
+  emit message(tr("Finding a transition through the confident region…"));
+  struct Route {
+    std::vector<LatentControlPoint> controls;
+    QString error;
+  };
+  runInBackground<Route>(
+      this,
+      [model, fromSequence, fromRow, toSequence, toRow]() -> Route {
+        try {
+          return {model->transitionControls(fromSequence, fromRow, toSequence, toRow), {}};
+        } catch (const std::exception& error) {
+          return {{}, QString::fromUtf8(error.what())};
+        }
+      },
+      [this, model](const Route& route) {
+        transition_->setBusy(false);
+        if (model != model_) return;  // another model was bound meanwhile
+        if (!route.error.isEmpty() || route.controls.size() < 2) {
+          const QString why =
+              route.error.isEmpty() ? tr("the two frames are the same") : route.error;
+          emit message(tr("Cannot make the transition: %1").arg(why));
+          emit transitionReady(false, why);
+          return;
+        }
+        AuthoringState next = state_;
+        next.controls = route.controls;
+        next.point = route.controls.front().point;
+        edit(tr("Make Transition"), next);
+        emit message(tr("Transition of %1 s through %2 control points: Decode path makes it a "
+                        "motion")
+                         .arg(route.controls.back().time, 0, 'f', 2)
+                         .arg(route.controls.size()));
+        emit transitionReady(true, {});
+      });
 }
 
 void AuthoringPanel::decodePath() {

@@ -29,6 +29,7 @@ namespace motionlab {
 
 struct Project;
 class LatentEditor;
+class TransitionBox;
 
 class AuthoringPanel : public QWidget {
   Q_OBJECT
@@ -60,6 +61,10 @@ class AuthoringPanel : public QWidget {
   // An edit that would leave the work invalid (times out of order) is refused with a
   // message(), changing nothing; they return whether the edit was made.
   bool edit(const QString& name, const AuthoringState& next);
+  // Makes the path a transition between two training frames (TransitionBox), computed on the
+  // pool; the edit ("Make Transition") lands when it is done, transitionReady tells.
+  void makeTransition(int fromSequence, int fromRow, int toSequence, int toRow);
+  TransitionBox* transitionBox() const { return transition_; }
   bool addControlPoint(const Eigen::RowVectorXd& point, double time);
   bool setControlPointTime(int index, double time);
   // Pins `bone` at `target` (body frame, skeleton units) and solves latent IK on the thread
@@ -87,6 +92,7 @@ class AuthoringPanel : public QWidget {
 
  signals:
   void modelReady(bool ok, const QString& error);
+  void transitionReady(bool ok, const QString& error);
   // The pose of the point being edited, for the skeleton view.
   void posePreview(const motionlab::BoneSegments& segments);
   void authoredMotionReady(const motionlab::AuthoredMotion& motion);
@@ -137,6 +143,7 @@ class AuthoringPanel : public QWidget {
   QComboBox* joint_ = nullptr;
   std::array<QDoubleSpinBox*, 3> target_{};
   QPushButton* pinButton_ = nullptr;
+  TransitionBox* transition_ = nullptr;
   QLabel* pins_ = nullptr;
   QCheckBox* cleanup_ = nullptr;
   QPushButton* decode_ = nullptr;
