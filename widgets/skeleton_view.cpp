@@ -12,6 +12,7 @@
 #include <vtkSmartPointer.h>
 #include <vtkSphereSource.h>
 #include <vtkTubeFilter.h>
+#include <QMouseEvent>
 
 #include <algorithm>
 #include <array>
@@ -181,6 +182,8 @@ void SkeletonView::setPose(const BoneSegments& segments, const BoneSegments& ove
                            bool followCamera, const PhysicsMarks& marks) {
   segments_ = segments;
   overlay_ = overlay;
+  draggable_.clear();
+  if (dragging_ >= static_cast<int>(segments.size())) dragging_ = -1;
   planted_ = marks.planted;
   floorHeight_ = marks.floorHeight;
   Scene& s = *scene_;
@@ -194,6 +197,7 @@ void SkeletonView::setPose(const BoneSegments& segments, const BoneSegments& ove
     }
   const bool empty = segments.empty() && overlay.empty();
   const double size = empty ? 1.0 : std::max((upper - lower).norm(), 1e-6);
+  poseSize_ = size;
   s.primary.show(segments, size);
   s.overlay.show(overlay, size);
   // A little thicker than the bones they cover, so that they show on every side.
@@ -245,6 +249,84 @@ void SkeletonView::setPose(const BoneSegments& segments, const BoneSegments& ove
     s.hasBounds = true;
   }
   requestRender();
+}
+
+void SkeletonView::setDraggableJoints(std::vector<int> segments) {
+  draggable_ = std::move(segments);
+}
+
+QPointF SkeletonView::displayPosition(const Eigen::Vector3d& world) const {
+  vtkRenderer* view = renderer();
+  view->SetWorldPoint(world.x(), world.y(), world.z(), 1.0);
+  view->WorldToDisplay();
+  double display[3];
+  view->GetDisplayPoint(display);
+  const qreal ratio = devicePixelRatioF();
+  // VTK's display origin is the bottom-left corner, in device pixels.
+  return {display[0] / ratio, height() - display[1] / ratio};
+}
+
+Eigen::Vector3d SkeletonView::worldPosition(const QPointF& at,
+                                            const Eigen::Vector3d& onPlaneOf) const {
+  vtkRenderer* view = renderer();
+  view->SetWorldPoint(onPlaneOf.x(), onPlaneOf.y(), onPlaneOf.z(), 1.0);
+  view->WorldToDisplay();
+  double display[3];
+  view->GetDisplayPoint(display);  // its depth is the plane's
+  const qreal ratio = devicePixelRatioF();
+  view->SetDisplayPoint(at.x() * ratio, (height() - at.y()) * ratio, display[2]);
+  view->DisplayToWorld();
+  double world[4];
+  view->GetWorldPoint(world);
+  const double w = std::abs(world[3]) > 1e-300 ? world[3] : 1.0;
+  return {world[0] / w, world[1] / w, world[2] / w};
+}
+
+void SkeletonView::mousePressEvent(QMouseEvent* event) {
+  if (event->button() == Qt::LeftButton && !draggable_.empty()) {
+    double nearest = kGrabPixels;
+    for (int segment : draggable_) {
+      if (segment < 0 || segment >= static_cast<int>(segments_.size())) continue;
+      const QPointF shown = displayPosition(segments_[static_cast<std::size_t>(segment)].second);
+      const double distance =
+          std::hypot(shown.x() - event->position().x(), shown.y() - event->position().y());
+      if (distance <= nearest) {
+        nearest = distance;
+        dragging_ = segment;
+      }
+    }
+    if (dragging_ >= 0) {
+      event->accept();
+      return;  // a joint, not the camera
+    }
+  }
+  VtkViewWidget::mousePressEvent(event);
+}
+
+void SkeletonView::mouseMoveEvent(QMouseEvent* event) {
+  if (dragging_ < 0) {
+    VtkViewWidget::mouseMoveEvent(event);
+    return;
+  }
+  // The joint drawn where the mouse is: its bone's end moves, the rest waits for the pin.
+  BoneSegment& bone = segments_[static_cast<std::size_t>(dragging_)];
+  bone.second = worldPosition(event->position(), bone.second);
+  scene_->primary.show(segments_, poseSize_);
+  requestRender();
+  event->accept();
+}
+
+void SkeletonView::mouseReleaseEvent(QMouseEvent* event) {
+  if (dragging_ < 0 || event->button() != Qt::LeftButton) {
+    VtkViewWidget::mouseReleaseEvent(event);
+    return;
+  }
+  const int segment = dragging_;
+  dragging_ = -1;
+  const Eigen::Vector3d world =
+      worldPosition(event->position(), segments_[static_cast<std::size_t>(segment)].second);
+  event->accept();
+  emit jointReleased(segment, world);
 }
 
 void SkeletonView::resetCamera() {

@@ -1,6 +1,7 @@
 #pragma once
 // A 3-D view of one skeleton pose: bones as tubes, joints as spheres, on a ground grid.
 #include <Eigen/Core>
+#include <QPointF>
 #include <memory>
 #include <optional>
 #include <utility>
@@ -50,11 +51,32 @@ class SkeletonView : public VtkViewWidget {
   const BoneSegments& overlaySegments() const { return overlay_; }
   // Looks at the skeleton from the front-right, slightly above, Y up.
   void resetCamera();
+  // Joint dragging (authoring's pins on the skeleton): the ends of these segments can be
+  // grabbed. A left press within kGrabPixels of one starts a drag instead of turning the
+  // camera; the joint follows the mouse on the plane through it that faces the camera, and
+  // the release emits jointReleased with where it was left. setPose clears the list (it
+  // belongs to the pose it was set for).
+  void setDraggableJoints(std::vector<int> segments);
+  const std::vector<int>& draggableJoints() const { return draggable_; }
+  static constexpr double kGrabPixels = 12.0;
+  // Where a world point is drawn, in widget coordinates; and the world point under a widget
+  // position on the plane facing the camera through `onPlaneOf` (for dragging and tests).
+  QPointF displayPosition(const Eigen::Vector3d& world) const;
+  Eigen::Vector3d worldPosition(const QPointF& at, const Eigen::Vector3d& onPlaneOf) const;
+
   // The planted colour (Okabe-Ito bluish green), for legends and tests.
   static constexpr double kPlantedColour[3] = {0.0, 158.0 / 255.0, 115.0 / 255.0};
   // The planted bones drawn with the last pose and the floor it stood on.
   const BoneSegments& plantedFeet() const { return planted_; }
   std::optional<double> floorHeight() const { return floorHeight_; }
+
+ signals:
+  void jointReleased(int segment, const Eigen::Vector3d& world);
+
+ protected:
+  void mousePressEvent(QMouseEvent* event) override;
+  void mouseMoveEvent(QMouseEvent* event) override;
+  void mouseReleaseEvent(QMouseEvent* event) override;
 
  private:
   struct Scene;
@@ -63,6 +85,9 @@ class SkeletonView : public VtkViewWidget {
   BoneSegments overlay_;
   BoneSegments planted_;
   std::optional<double> floorHeight_;
+  std::vector<int> draggable_;
+  int dragging_ = -1;      // the segment whose end is being dragged, -1 when none
+  double poseSize_ = 1.0;  // the shown pose's extent (bone and joint radii follow it)
 };
 
 }  // namespace motionlab

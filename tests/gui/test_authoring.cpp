@@ -469,6 +469,48 @@ class AuthoringTest : public QObject {
     QVERIFY(!authoring->offerRecovery([](const QString&) { return true; }));  // none left
   }
 
+  // A foot dragged on the skeleton view is pinned where it is left: the pin's target is the
+  // point under the mouse on the plane through the foot facing the camera, and latent IK moves
+  // the edited point. A press away from every foot and hand turns the camera instead.
+  void draggingAFootOnTheSkeletonPinsIt() {
+    MainWindow window;
+    QVERIFY(openWindow(window));
+    AuthoringPanel* panel = window.authoring()->panel();
+    LatentEditor* editor = panel->editor();
+    drag(editor, at(editor, 0.5, 0.5), at(editor, 0.45, 0.55));  // the skeleton shows the pose
+    SkeletonView* view = window.skeletonView();
+    QTRY_VERIFY(!view->draggableJoints().empty());
+    QTest::qWait(100);  // drawn: the camera is where the user sees it
+    const int foot = panel->model()->asfSkeleton()->findBone("lfoot");
+    QVERIFY(foot >= 0);
+    const Eigen::Vector3d joint = view->segments()[static_cast<std::size_t>(foot)].second;
+    const QPointF shown = view->displayPosition(joint);
+    QVERIFY(view->rect().contains(shown.toPoint()));
+    QVERIFY((view->worldPosition(shown, joint) - joint).norm() < 1e-6 * (1.0 + joint.norm()));
+    const QPointF left = shown + QPointF(25.0, -10.0);
+    const Eigen::Vector3d expected = view->worldPosition(left, joint);
+    const Eigen::RowVectorXd before = panel->state().point;
+    QVERIFY(panel->state().pins.empty());
+    drag(view, shown, left);
+    QTRY_VERIFY_WITH_TIMEOUT(!panel->state().pins.empty(), 20000);
+    QCOMPARE(panel->state().pins.front().bone, std::string("lfoot"));
+    QVERIFY((panel->state().pins.front().target - expected).norm() < 1e-9);
+    QVERIFY(panel->state().point != before);  // latent IK moved the point
+    // ... towards the target: the foot (in the pins' body frame, as drawn) came closer to it.
+    const double was = (panel->model()->jointPosition("lfoot", before) - expected).norm();
+    const double now =
+        (panel->model()->jointPosition("lfoot", panel->state().point) - expected).norm();
+    QVERIFY2(now < 0.5 * was, qPrintable(QString("%1 -> %2 units").arg(was).arg(now)));
+    QCOMPARE(panel->undoStack()->undoText().contains(QStringLiteral("Pin")), true);
+
+    // Far from any foot or hand: no new pin.
+    const std::size_t pins = panel->state().pins.size();
+    QTRY_VERIFY(!view->draggableJoints().empty());
+    drag(view, QPointF(5, 5), QPointF(40, 20));
+    QTest::qWait(300);
+    QCOMPARE(panel->state().pins.size(), pins);
+  }
+
   // The Transition box: a path from a frame of one training sequence to a frame of the other,
   // through the confident region, as one undoable edit that decodes like a drawn path.
   void transitionBecomesAnUndoablePath() {

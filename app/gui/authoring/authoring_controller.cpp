@@ -42,7 +42,25 @@ AuthoringController::AuthoringController(MainWindow& window) : QObject(&window),
     if (segments.empty()) return;
     window_.playback_->pause();
     window_.view_->setPose(segments, {}, true);
+    // Its feet and hands can be dragged: released, the joint is pinned there (latent IK).
+    const std::shared_ptr<const AuthoringModel> model = panel_->model();
+    if (model && model->canPin() && model->asfSkeleton()) {
+      std::vector<int> joints;
+      for (const AuthoringModel::Effector& effector : model->effectors())
+        joints.push_back(model->asfSkeleton()->findBone(effector.bone));
+      window_.view_->setDraggableJoints(std::move(joints));
+    }
   });
+  connect(window_.view_, &SkeletonView::jointReleased, this,
+          [this](int segment, const Eigen::Vector3d& world) {
+            const std::shared_ptr<const AuthoringModel> model = panel_->model();
+            const AsfSkeleton* skeleton = model ? model->asfSkeleton() : nullptr;
+            if (!skeleton || segment < 0 || segment >= static_cast<int>(skeleton->bones.size()))
+              return;
+            // The authored pose is drawn in the body frame, the pins' frame: the point under
+            // the mouse is the target as it is.
+            panel_->pin(skeleton->bones[static_cast<std::size_t>(segment)].name, world);
+          });
   connect(panel_, &AuthoringPanel::authoredMotionReady, this,
           &AuthoringController::addAuthoredMotion);
   connect(panel_, &AuthoringPanel::message, this,
