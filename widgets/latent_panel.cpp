@@ -2,17 +2,21 @@
 // with its channel box, the colour bar or legend, and the coalescing of live snapshots.
 #include <QCheckBox>
 #include <QComboBox>
+#include <QFutureWatcher>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QPushButton>
 #include <QTimer>
 #include <QVBoxLayout>
+#include <QtConcurrent/QtConcurrentRun>
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 
 #include "core/motion/dataset.h"
 #include "widgets/colour_bar.h"
+#include "widgets/confidence_image.h"
 #include "widgets/control_strip.h"
 #include "widgets/elided_label.h"
 #include "widgets/latent_colouring.h"
@@ -118,6 +122,12 @@ LatentPanel::LatentPanel(QWidget* parent)
   connect(channel_, &QComboBox::currentIndexChanged, this, [this] {
     if (colourBy() == ColourBy::Channel) applyColouring();
   });
+  slice_ = new QCheckBox(tr("confidence"));
+  slice_->setObjectName("confidenceSliceCheck");
+  slice_->setToolTip(
+      tr("Show the model's confidence on the plane of the x and y axes through the points' "
+         "centre: light where it is as sure as at its training frames, dark where it guesses"));
+  connect(slice_, &QCheckBox::toggled, this, [this] { updateConfidenceSlice(); });
   auto* frame = new QPushButton(tr("Frame"));
   frame->setObjectName("latentFrameButton");
   frame->setToolTip(tr("Frame all latent points again, looking down the third axis"));
@@ -129,6 +139,7 @@ LatentPanel::LatentPanel(QWidget* parent)
   colours->addWidget(followArd_);
   colours->addWidget(new QLabel(tr("colour by")));
   colours->addWidget(colouring_);
+  colours->addWidget(slice_);
   colours->addWidget(frame);
   colours->addStretch(1);
   // Under the view: the colour bar (ramps) or the legend (categories), then the fit's state.
@@ -249,6 +260,7 @@ void LatentPanel::showSnapshot(const GpSnapshot& snapshot) {
   updateChannelChoices();
   applyColouring();
   view_->setTitle(LatentModelList::describe(snapshot));
+  if (snapshot.final) updateConfidenceSlice();  // not for every live snapshot of a run
   info_->setFullText(snapshot.final || snapshot.iteration >= snapshot.totalIterations
                          ? tr("%1 iterations, noise precision %2")
                                .arg(snapshot.iteration)
@@ -423,6 +435,42 @@ void LatentPanel::applyDimensions() {
   view_->setDimensions({std::max(0, axes_[0]->currentIndex()),
                         std::max(0, axes_[1]->currentIndex()),
                         std::max(0, axes_[2]->currentIndex())});
+  updateConfidenceSlice();
+}
+
+void LatentPanel::updateConfidenceSlice() {
+  const int generation = ++sliceGeneration_;
+  if (!slice_->isChecked() || !shown_ || !shown_->model || view_->pointCount() == 0) {
+    view_->setConfidenceSlice({}, 0, 0, 0, 0, 0);
+    return;
+  }
+  const std::array<int, 3> dims = view_->dimensions();
+  const std::shared_ptr<const GpSnapshot> shown = shown_;
+  struct Slice {
+    QImage image;
+    GridAxis x, y;
+    double height = 0.0;
+  };
+  auto* watcher = new QFutureWatcher<Slice>(this);
+  connect(watcher, &QFutureWatcher<Slice>::finished, this, [this, watcher, generation] {
+    const Slice slice = watcher->result();
+    watcher->deleteLater();
+    if (generation != sliceGeneration_) return;  // the model or the axes changed meanwhile
+    view_->setConfidenceSlice(slice.image, slice.x.low, slice.x.high, slice.y.low, slice.y.high,
+                              slice.height);
+  });
+  watcher->setFuture(QtConcurrent::run([shown, dims]() -> Slice {
+    Slice slice;
+    try {
+      const LatentDecoder decoder(*shown->model);
+      const Eigen::RowVectorXd centre = shown->means.colwise().mean();
+      slice.image = confidenceImage(decoder, dims[0], dims[1], centre, 120, &slice.x, &slice.y);
+      slice.height = dims[2] < centre.size() ? centre(dims[2]) : 0.0;
+    } catch (const std::exception&) {
+      slice.image = QImage();  // a model the decoder cannot take: no slice
+    }
+    return slice;
+  }));
 }
 
 }  // namespace motionlab

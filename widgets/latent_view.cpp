@@ -9,6 +9,8 @@
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkDoubleArray.h>
+#include <vtkImageData.h>
+#include <vtkPlaneSource.h>
 #include <vtkPointData.h>
 #include <vtkPointGaussianMapper.h>
 #include <vtkPointPicker.h>
@@ -20,6 +22,7 @@
 #include <vtkSphereSource.h>
 #include <vtkTextActor.h>
 #include <vtkTextProperty.h>
+#include <vtkTexture.h>
 #include <vtkUnsignedCharArray.h>
 
 #include <algorithm>
@@ -69,6 +72,9 @@ struct LatentView::Scene {
   vtkSmartPointer<vtkActor> markerActor = vtkSmartPointer<vtkActor>::New();
   vtkSmartPointer<vtkTextActor> caption = vtkSmartPointer<vtkTextActor>::New();
   vtkSmartPointer<vtkPointPicker> picker = vtkSmartPointer<vtkPointPicker>::New();
+  vtkSmartPointer<vtkPlaneSource> slicePlane = vtkSmartPointer<vtkPlaneSource>::New();
+  vtkSmartPointer<vtkTexture> sliceTexture = vtkSmartPointer<vtkTexture>::New();
+  vtkSmartPointer<vtkActor> sliceActor = vtkSmartPointer<vtkActor>::New();
   std::string captionText;
   double extent = 1.0;
 };
@@ -134,7 +140,18 @@ LatentView::LatentView(QWidget* parent) : VtkViewWidget(parent), scene_(std::mak
   s.picker->PickFromListOn();
   s.picker->AddPickList(s.lineActor);
 
+  auto sliceMapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+  sliceMapper->SetInputConnection(s.slicePlane->GetOutputPort());
+  s.sliceTexture->InterpolateOn();
+  s.sliceActor->SetMapper(sliceMapper);
+  s.sliceActor->SetTexture(s.sliceTexture);
+  s.sliceActor->GetProperty()->LightingOff();
+  s.sliceActor->GetProperty()->SetOpacity(0.55);
+  s.sliceActor->PickableOff();
+  s.sliceActor->VisibilityOff();
+
   vtkRenderer* view = renderer();
+  view->AddActor(s.sliceActor);
   view->AddActor(s.lineActor);
   view->AddActor(s.pointActor);
   view->AddActor(s.markerActor);
@@ -154,6 +171,7 @@ void LatentView::clear() {
   labels_.clear();
   selectedSequence_ = selectedFrame_ = -1;
   framed_ = false;
+  scene_->sliceActor->VisibilityOff();
   rebuildTopology();
   rebuildGeometry();
   updateMarker();
@@ -478,6 +496,35 @@ QString LatentView::captionText() const {
                            .arg(pointCount());
   return title_.isEmpty() ? axes : title_ + QLatin1Char('\n') + axes;
 }
+
+void LatentView::setConfidenceSlice(const QImage& image, double x0, double x1, double y0, double y1,
+                                    double height) {
+  Scene& s = *scene_;
+  if (image.isNull()) {
+    s.sliceActor->VisibilityOff();
+    requestRender();
+    return;
+  }
+  const QImage rgba = image.convertToFormat(QImage::Format_RGBA8888);
+  auto pixels = vtkSmartPointer<vtkImageData>::New();
+  pixels->SetDimensions(rgba.width(), rgba.height(), 1);
+  pixels->AllocateScalars(VTK_UNSIGNED_CHAR, 4);
+  for (int r = 0; r < rgba.height(); ++r) {  // VTK's row 0 is the bottom, QImage's the top
+    const uchar* from = rgba.constScanLine(rgba.height() - 1 - r);
+    auto* to = static_cast<unsigned char*>(pixels->GetScalarPointer(0, r, 0));
+    std::copy(from, from + 4 * rgba.width(), to);
+  }
+  s.sliceTexture->SetInputData(pixels);
+  // The plane in the view's (x, y, z) = the first, second and third shown dimensions.
+  s.slicePlane->SetOrigin(x0, y0, height);
+  s.slicePlane->SetPoint1(x1, y0, height);
+  s.slicePlane->SetPoint2(x0, y1, height);
+  s.sliceActor->VisibilityOn();
+  sliceExtent_ = {x0, x1, y0, y1, height};
+  requestRender();
+}
+
+bool LatentView::hasConfidenceSlice() const { return scene_->sliceActor->GetVisibility() != 0; }
 
 void LatentView::updateMarker() {
   Scene& s = *scene_;

@@ -10,6 +10,7 @@
 // caption saying which model and data set it shows, the colour bar or legend, and coalesces
 // live snapshots (only the newest pending one is drawn).
 #include <Eigen/Core>
+#include <QImage>
 #include <QStringList>
 #include <QWidget>
 #include <array>
@@ -108,6 +109,15 @@ class LatentView : public VtkViewWidget {
   int selectedFrame() const { return selectedFrame_; }
   // Frames all points, looking down the third axis.
   void resetCamera();
+  // The model's confidence (confidence_image.h) on the plane of the first two axes at
+  // `height` on the third, over [x0, x1] x [y0, y1]: `image` (row 0 at y1) drawn half
+  // translucent among the points. A null image removes it. (Translucency costs VTK's
+  // translucent pass on every frame, so the slice is off unless asked for.)
+  void setConfidenceSlice(const QImage& image, double x0, double x1, double y0, double y1,
+                          double height);
+  bool hasConfidenceSlice() const;
+  // The slice's corners (x0, x1, y0, y1, height) as last set.
+  std::array<double, 5> confidenceSliceExtent() const { return sliceExtent_; }
   // Where a frame's point appears, in widget coordinates (for tests and tool tips).
   QPointF displayPosition(int sequence, int frame) const;
 
@@ -145,6 +155,7 @@ class LatentView : public VtkViewWidget {
   std::vector<int> categories_;
   std::vector<QString> categoryNames_;
   int selectedSequence_ = -1, selectedFrame_ = -1;
+  std::array<double, 5> sliceExtent_{};
   bool framed_ = false;
   bool warmedUp_ = false;
   QPointF pressPosition_;
@@ -216,6 +227,9 @@ class LatentPanel : public QWidget {
   // The axes to show: the largest ARD weights when following them, else the boxes' choice.
   std::array<int, 3> updateDimensionBoxes(int latentDimensions, const Eigen::VectorXd& weights);
   void applyDimensions();
+  // The confidence slice of the model shown, on its first two shown dimensions at the
+  // latent points' centre; computed on the thread pool when asked for, removed when not.
+  void updateConfidenceSlice();
   void applyColouring();
   void updateLegend();
   void updateChannelChoices();
@@ -226,6 +240,8 @@ class LatentPanel : public QWidget {
   LatentView* view_ = nullptr;
   std::array<QComboBox*, 3> axes_{};
   QCheckBox* followArd_ = nullptr;
+  QCheckBox* slice_ = nullptr;  // the confidence slice in the view (confidence_image.h)
+  int sliceGeneration_ = 0;     // a newer request makes an older one's result stale
   QComboBox* colouring_ = nullptr;
   QComboBox* channel_ = nullptr;
   QComboBox* modelBox_ = nullptr;

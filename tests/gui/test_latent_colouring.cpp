@@ -7,6 +7,7 @@
 // the frame shown; the previous-run curves name their data.
 #include <QAction>
 #include <QApplication>
+#include <QCheckBox>
 #include <QComboBox>
 #include <QLabel>
 #include <QSettings>
@@ -125,6 +126,7 @@ class TestLatentColouring : public QObject {
   void speedOfDataWithoutARoot();
   void gaitPhaseAndSupportOfARealWalk();
   void predictiveVarianceOfATrainedModel();
+  void confidenceSliceOfATrainedModel();
   void secondPanelShowsItsOwnModelAndDimensions();
   void windowSplitsTheLatentView();
   void secondViewPicksAndMarksFrames();
@@ -302,6 +304,57 @@ void TestLatentColouring::predictiveVarianceOfATrainedModel() {
   const auto [s, f] = frameOfRow(*snapshot.data, static_cast<int>(most));
   QCOMPARE(panel.view()->pointColour(s, f), LatentView::timeColour(1.0));
   QVERIFY(panel.caption().startsWith("Bayesian GP-LVM Q 2 on three"));
+}
+
+// "confidence": the model's confidence slice in the 3-D view, on the shown x and y dimensions
+// over the latent points' extent, at the points' centre on the third; it changes the picture
+// where it lies, and goes away when unticked.
+void TestLatentColouring::confidenceSliceOfATrainedModel() {
+  const auto dataset = threeChannels();
+  GpSnapshot snapshot = snapshotOf(*dataset, 3);
+  motionlab::GpTrainingOptions options;
+  options.kind = motionlab::LatentModelKind::BayesianGplvm;
+  options.latentDim = 3;
+  options.inducing = 10;
+  options.iterations = 15;
+  auto model = std::make_shared<motionlab::GpLatentModel>(
+      snapshot.data->rows, snapshot.data->ranges, snapshot.data->times, options);
+  model->fit();
+  snapshot.model = model;
+  snapshot.means = model->latentMeans();
+  snapshot.variances = model->latentVariances();
+  LatentPanel panel;
+  panel.resize(500, 420);
+  panel.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&panel));
+  panel.showSnapshot(snapshot);
+  LatentView& view = *panel.view();
+  QTest::qWait(100);
+  const QImage without = view.grabFramebuffer();
+  QVERIFY(!view.hasConfidenceSlice());
+  auto* slice = panel.findChild<QCheckBox*>("confidenceSliceCheck");
+  QVERIFY(slice);
+  slice->setChecked(true);
+  QTRY_VERIFY_WITH_TIMEOUT(view.hasConfidenceSlice(), 10000);
+  const std::array<int, 3> dims = view.dimensions();
+  const motionlab::LatentDecoder decoder(*model);
+  const motionlab::GridAxis x = motionlab::latentAxis(decoder, dims[0], 120);
+  const motionlab::GridAxis y = motionlab::latentAxis(decoder, dims[1], 120);
+  const std::array<double, 5> extent = view.confidenceSliceExtent();
+  QCOMPARE(extent[0], x.low);
+  QCOMPARE(extent[1], x.high);
+  QCOMPARE(extent[2], y.low);
+  QCOMPARE(extent[3], y.high);
+  QVERIFY(std::abs(extent[4] - snapshot.means.col(dims[2]).mean()) < 1e-12);
+  QTest::qWait(100);
+  const QImage with = view.grabFramebuffer();
+  int changed = 0;
+  for (int py = 0; py < with.height(); py += 3)
+    for (int px = 0; px < with.width(); px += 3)
+      changed += colourDistance(with.pixelColor(px, py), without.pixelColor(px, py)) > 30;
+  QVERIFY2(changed > 200, qPrintable(QString("%1 pixels changed").arg(changed)));
+  slice->setChecked(false);
+  QVERIFY(!view.hasConfidenceSlice());
 }
 
 void TestLatentColouring::secondPanelShowsItsOwnModelAndDimensions() {
