@@ -73,8 +73,6 @@ namespace motionlab {
 
 namespace {
 
-// A model's version of the shown sequence, decoded to raw frames on the thread pool.
-
 // The bones of one raw frame, whatever the skeleton kind (none: no bones).
 BoneSegments segmentsOf(const Dataset& data, const Eigen::VectorXd& frame) {
   if (!data.skeleton) return {};

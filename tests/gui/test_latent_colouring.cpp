@@ -81,6 +81,23 @@ GpSnapshot snapshotOf(const Dataset& dataset, int latentDims = 3) {
   return s;
 }
 
+// A snapshot of a small Bayesian GP-LVM with `latentDims` dimensions trained on `dataset`.
+GpSnapshot trainedSnapshotOf(const Dataset& dataset, int latentDims) {
+  GpSnapshot snapshot = snapshotOf(dataset, latentDims);
+  motionlab::GpTrainingOptions options;
+  options.kind = motionlab::LatentModelKind::BayesianGplvm;
+  options.latentDim = latentDims;
+  options.inducing = 10;
+  options.iterations = 15;
+  auto model = std::make_shared<motionlab::GpLatentModel>(
+      snapshot.data->rows, snapshot.data->ranges, snapshot.data->times, options);
+  model->fit();
+  snapshot.model = model;
+  snapshot.means = model->latentMeans();
+  snapshot.variances = model->latentVariances();
+  return snapshot;
+}
+
 int colourDistance(const QColor& a, const QColor& b) {
   return std::abs(a.red() - b.red()) + std::abs(a.green() - b.green()) +
          std::abs(a.blue() - b.blue());
@@ -276,18 +293,8 @@ void TestLatentColouring::gaitPhaseAndSupportOfARealWalk() {
 
 void TestLatentColouring::predictiveVarianceOfATrainedModel() {
   const auto dataset = threeChannels();
-  GpSnapshot snapshot = snapshotOf(*dataset, 2);
-  motionlab::GpTrainingOptions options;
-  options.kind = motionlab::LatentModelKind::BayesianGplvm;
-  options.latentDim = 2;
-  options.inducing = 10;
-  options.iterations = 15;
-  auto model = std::make_shared<motionlab::GpLatentModel>(
-      snapshot.data->rows, snapshot.data->ranges, snapshot.data->times, options);
-  model->fit();
-  snapshot.model = model;
-  snapshot.means = model->latentMeans();
-  snapshot.variances = model->latentVariances();
+  const GpSnapshot snapshot = trainedSnapshotOf(*dataset, 2);
+  const auto& model = snapshot.model;
   LatentPanel panel;
   panel.showSnapshot(snapshot);
   panel.setColourBy(LatentPanel::ColourBy::PredictiveVariance);
@@ -311,18 +318,8 @@ void TestLatentColouring::predictiveVarianceOfATrainedModel() {
 // where it lies, and goes away when unticked.
 void TestLatentColouring::confidenceSliceOfATrainedModel() {
   const auto dataset = threeChannels();
-  GpSnapshot snapshot = snapshotOf(*dataset, 3);
-  motionlab::GpTrainingOptions options;
-  options.kind = motionlab::LatentModelKind::BayesianGplvm;
-  options.latentDim = 3;
-  options.inducing = 10;
-  options.iterations = 15;
-  auto model = std::make_shared<motionlab::GpLatentModel>(
-      snapshot.data->rows, snapshot.data->ranges, snapshot.data->times, options);
-  model->fit();
-  snapshot.model = model;
-  snapshot.means = model->latentMeans();
-  snapshot.variances = model->latentVariances();
+  const GpSnapshot snapshot = trainedSnapshotOf(*dataset, 3);
+  const auto& model = snapshot.model;
   LatentPanel panel;
   panel.resize(500, 420);
   panel.show();
