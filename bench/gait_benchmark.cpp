@@ -7,6 +7,7 @@
 //                        [--method cd|pcd|fpcd]
 //                        [--gibbs G] [--noise S] [--frames N] [--seeds 1,2,3]
 //                        [--train-seeds same|1] [--model-file F] [--select-every K]
+//                        [--planted-root 0|1]
 //
 // Trains a CRBM (or a two-layer conditional DBN, both layers with the same settings) on the
 // CMU-35 training walks (or all 31 training trials) in the 59-dim representation, generates
@@ -21,6 +22,8 @@
 // --select-every K (CRBM): train in chunks of K epochs (momentum restarts each chunk) up to E
 // and keep the checkpoint whose 20 s rollout from 35_01 has per-channel standard deviations
 // (second half) closest to the training walks' within-trial ones (mean |log ratio|).
+// --planted-root 1: generate with core/physics/planted_root.h (the root steps with the planted
+// foot, inside generation).
 #include <Eigen/Core>
 #include <algorithm>
 #include <array>
@@ -28,6 +31,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -36,6 +40,7 @@
 #include "core/motion/cmu35_representation.h"
 #include "core/motion/skeleton_conversion.h"
 #include "core/physics/physics_report.h"
+#include "core/physics/planted_root.h"
 #include "core/physics/walk_gait.h"
 #include "core/rbm/conditional_dbn.h"
 #include "core/rbm/crbm.h"
@@ -49,6 +54,7 @@ namespace {
 struct Settings {
   std::string model = "crbm", data = "walks", trainSeeds = "same", modelFile;
   int order = 6, hidden = 150, frames = 600, selectEvery = 0;  // `train`'s defaults
+  int plantedRoot = 0;  // 1: inside generation, 2: after it (the model never sees it)
   CdTrainingOptions training;
   CrbmGenerationOptions generation;
   std::vector<int> seeds{1, 2, 3};
@@ -95,6 +101,8 @@ Settings parse(int argc, char** argv) {
       s.frames = std::stoi(value);
     else if (name == "--train-seeds")
       s.trainSeeds = value;
+    else if (name == "--planted-root")
+      s.plantedRoot = std::stoi(value);
     else if (name == "--select-every")
       s.selectEvery = std::stoi(value);
     else if (name == "--model-file")
@@ -212,7 +220,15 @@ int main(int argc, char** argv) {
 
     {
       // The pipeline on real rows: 35_01 through the 59-dim round trip, measured the same way.
-      const Eigen::MatrixXd raw = fromGplvm59(seedRows, rows.train.constantChannelValues, initial);
+      Eigen::MatrixXd realRows = seedRows;
+      if (settings.plantedRoot != 0) {
+        PlantedRoot planted(benchmark.skeleton, unit, rows.train.constantChannelValues, initial,
+                            seedRows, 1);
+        for (Eigen::Index t = 1; t < realRows.rows(); ++t) planted.correct(realRows.row(t));
+        std::printf("35_01 with the planted root: mean shift %.1f mm per frame\n",
+                    1000 * planted.meanShiftMetres());
+      }
+      const Eigen::MatrixXd raw = fromGplvm59(realRows, rows.train.constantChannelValues, initial);
       const PhysicsMotion motion{benchmark.skeleton, raw, 30.0, unit, ""};
       std::array<FootTrack, 2> tracks;
       const PhysicsReport physics = physicsReport(motion, PhysicsReportOptions{}, &tracks);
@@ -272,10 +288,24 @@ int main(int argc, char** argv) {
       generation.seed = static_cast<std::uint64_t>(seed);
       const int seedLength = settings.model == "crbm" ? crbm.order : dbn.seedLength();
       const Eigen::MatrixXd seedFrames = seedRows.topRows(seedLength);
-      const Eigen::MatrixXd generated =
+      std::unique_ptr<PlantedRoot> planted;
+      if (settings.plantedRoot) {
+        planted = std::make_unique<PlantedRoot>(benchmark.skeleton, unit,
+                                                rows.train.constantChannelValues, initial, seedRows,
+                                                seedLength);
+        if (settings.plantedRoot == 1)
+          generation.correctFrame = [&planted](FrameRef row) { planted->correct(row); };
+      }
+      Eigen::MatrixXd generated =
           settings.model == "crbm"
               ? generateCrbm(crbm, seedFrames, settings.frames, generation)
               : generateConditionalDbn(dbn, seedFrames, settings.frames, generation);
+      if (settings.plantedRoot == 2)
+        for (Eigen::Index t = 0; t < generated.rows(); ++t) planted->correct(generated.row(t));
+      if (planted)
+        std::printf("planted root: %d of %d frames follow a foot, mean shift %.1f mm\n",
+                    planted->framesFollowingAFoot(), planted->framesSeen(),
+                    1000 * planted->meanShiftMetres());
       Eigen::MatrixXd all(seedLength + generated.rows(), generated.cols());
       all << seedFrames, generated;
       const Eigen::MatrixXd raw =
@@ -299,6 +329,8 @@ int main(int argc, char** argv) {
       for (const GaitMeasures& w : gait.windows) std::printf(" %.2f", w.rootSpeed);
       std::printf(" | knee");
       for (const GaitMeasures& w : gait.windows) std::printf(" %.0f", w.kneeRange);
+      std::printf(" | hip");
+      for (const GaitMeasures& w : gait.windows) std::printf(" %.0f", w.hipRange);
       std::printf(
           " | last 10 s strikes L/R %d/%d, hip %.1f, feet %s | whole clip: skating ratio "
           "%.2f, float %.1f mm, penetration %.1f mm\n",

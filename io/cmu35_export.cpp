@@ -35,6 +35,22 @@ Cmu35Trial findCmu35Trial(const Cmu35Benchmark& benchmark, const Cmu35Gplvm59Spl
   return trial;
 }
 
+Cmu35RootState cmu35RootBefore(const Cmu35Trial& trial) {
+  const std::vector<std::string>& names = cmu35RawChannelNames();
+  auto channel = [&](const std::string& name) {
+    for (size_t i = 0; i < names.size(); ++i)
+      if (names[i] == name) return static_cast<Eigen::Index>(i);
+    throw std::logic_error("no raw channel " + name);
+  };
+  if (trial.raw == nullptr || trial.raw->frames.rows() == 0)
+    throw std::invalid_argument("trial '" + trial.name + "' has no raw frames");
+  Cmu35RootState initial;
+  initial.x = trial.raw->frames(0, channel("root.TX"));
+  initial.z = trial.raw->frames(0, channel("root.TZ"));
+  initial.ryDegrees = trial.raw->frames(0, channel("root.RY"));
+  return initial;
+}
+
 void writeCmu35Motion(const std::string& path, const Cmu35Benchmark& benchmark,
                       const Cmu35Trial& trial, const Eigen::MatrixXd& precedingRows,
                       const Eigen::MatrixXd& newRows) {
@@ -49,17 +65,9 @@ void writeCmu35Motion(const std::string& path, const Cmu35Benchmark& benchmark,
   if (precedingRows.rows() > 0) all.topRows(precedingRows.rows()) = precedingRows;
   all.bottomRows(newRows.rows()) = newRows;
   const std::vector<std::string>& names = cmu35RawChannelNames();
-  auto channel = [&](const std::string& name) {
-    for (size_t i = 0; i < names.size(); ++i)
-      if (names[i] == name) return static_cast<Eigen::Index>(i);
-    throw std::logic_error("no raw channel " + name);
-  };
-  Cmu35RootState initial;
-  initial.x = trial.raw->frames(0, channel("root.TX"));
-  initial.z = trial.raw->frames(0, channel("root.TZ"));
-  initial.ryDegrees = trial.raw->frames(0, channel("root.RY"));
   const Eigen::MatrixXd raw62 =
-      fromGplvm59(all, trial.split->constantChannelValues, initial).bottomRows(newRows.rows());
+      fromGplvm59(all, trial.split->constantChannelValues, cmu35RootBefore(trial))
+          .bottomRows(newRows.rows());
   if (type == ".csv") {
     writeCsvFile(path, names, raw62);
   } else if (type == ".amc") {

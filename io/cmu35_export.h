@@ -23,6 +23,9 @@ struct Cmu35Trial {
 Cmu35Trial findCmu35Trial(const Cmu35Benchmark& benchmark, const Cmu35Gplvm59Split& split,
                           const std::string& name);
 
+// The root of the trial's first raw frame (what its 59-dim rows are integrated from).
+Cmu35RootState cmu35RootBefore(const Cmu35Trial& trial);
+
 // Writes `newRows` (m x 59, original units) as motion continuing `trial`: the root position
 // and heading are integrated from the trial's first raw frame through `precedingRows` (the
 // real rows shown before the new ones; may be empty) and only the new frames are written.

@@ -1,7 +1,11 @@
 #pragma once
-// The physics and gait report of a motion file, shared by `physics report` and `generate`.
+// The physics and gait report of a motion file, shared by `physics report`, `generate` and
+// `sample`, and their --plant-feet.
+#include <Eigen/Core>
 #include <ostream>
 #include <string>
+
+#include "io/cmu35_export.h"
 
 namespace motionlab::cli {
 
@@ -9,5 +13,11 @@ namespace motionlab::cli {
 // .csv on the CMU-35 skeleton, 30 fps). With `fix`, the motion is cleaned up first (foot skate,
 // ground, joint limits), the file rewritten atomically and both reports (before / after) shown.
 void reportGeneratedMotion(const std::string& path, bool fix, std::ostream& out);
+
+// --plant-feet: the root of `rows` (new 59-dim rows continuing `trial` after its first
+// `precedingRows` rows) follows the planted foot (core/physics/planted_root.h), after the
+// model made them; prints one line on what moved.
+void plantFeet(const Cmu35Benchmark& benchmark, const Cmu35Trial& trial, int precedingRows,
+               Eigen::MatrixXd& rows, std::ostream& out);
 
 }  // namespace motionlab::cli

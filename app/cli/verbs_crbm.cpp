@@ -193,7 +193,7 @@ int train(const std::vector<std::string>& args) {
   const Cmu35Gplvm59Split rows = cmu35Gplvm59Split(benchmark.train, benchmark.test);
   const std::vector<Sequence> training =
       trials == "walks" ? sequencesLabelled(rows.train, benchmark.train, "walk")
-                         : sequencesOf(rows.train);
+                        : sequencesOf(rows.train);
   const Eigen::MatrixXd trainingFrames = stackedFrames(training);
   const std::vector<Sequence> heldOut = sequencesOf(rows.test);
 
@@ -415,7 +415,7 @@ int ais(const std::vector<std::string>& args) {
 const char* const kGenerateUsage =
     "usage: motionlab-cli generate --model MODEL --seed-from cmu35:TRIAL --frames N\n"
     "                              --out FILE.bvh|FILE.amc|FILE.csv [--seed S] [--gibbs G]\n"
-    "                              [--report FILE] [--physics]\n"
+    "                              [--report FILE] [--physics] [--plant-feet]\n"
     "\n"
     "Generates N frames from a crbm, rbm or cdbn model file. The model is seeded with the\n"
     "first frames of a CMU-35 trial (59-dim representation; a CRBM needs `order` frames, a\n"
@@ -430,6 +430,10 @@ const char* const kGenerateUsage =
     "  --report F write the range table to F instead of stdout\n"
     "  --physics  clean the motion up before it is written (foot skate, ground, joint\n"
     "             limits: `physics fix`) and show the physics report before and after\n"
+    "  --plant-feet  the root's ground-plane step follows the foot on the floor (the one\n"
+    "             that slides least), so feet do not glide and the legs set the pace; the\n"
+    "             model's own steps stay its history (fed back, the corrected steps are\n"
+    "             several standard deviations off the training data and the walk diverges)\n"
     "Prints, for each of the 59 channels of the representation (50 joint angles in radians,\n"
     "the root's ground-plane steps, height and rotation sines/cosines), the training range\n"
     "(31 training trials) beside the generated range and the generated standard deviation over\n"
@@ -441,7 +445,7 @@ const char* const kGenerateUsage =
 int generate(const std::vector<std::string>& args) {
   const Arguments arguments(args,
                             {"model", "seed-from", "frames", "out", "seed", "gibbs", "report"},
-                            {"physics"});
+                            {"physics", "plant-feet"});
   arguments.expectPositional(0, "");
   const std::string path = arguments.required("model");
   const std::string seedFrom = arguments.required("seed-from");
@@ -500,10 +504,12 @@ int generate(const std::vector<std::string>& args) {
   const Eigen::MatrixXd seed = found.split->values.middleRows(range.start, seedLength);
 
   ProgressBar bar("generate");
-  const Eigen::MatrixXd generated = kind == ModelKind::Crbm
-                                        ? generateCrbm(crbm, seed, count, options, &bar)
-                                        : generateConditionalDbn(dbn, seed, count, options, &bar);
+  Eigen::MatrixXd generated = kind == ModelKind::Crbm
+                                  ? generateCrbm(crbm, seed, count, options, &bar)
+                                  : generateConditionalDbn(dbn, seed, count, options, &bar);
   bar.finish();
+  if (arguments.has("plant-feet"))
+    motionlab::cli::plantFeet(benchmark, found, seedLength, generated, std::cout);
   // The root is integrated through the seed; only the generated frames are written.
   writeCmu35Motion(out, benchmark, found, seed, generated);
   std::cerr << "wrote " << count << " generated frames (seeded with " << seedLength << " frames of "

@@ -22,14 +22,17 @@
 #include "io/csv.h"
 #include "io/gp_model_file.h"
 #include "io/number_format.h"
+#include "physics_summary.h"
 #include "progress_bar.h"
 #include "verbs.h"
 
 namespace fs = std::filesystem;
 using namespace motionlab;
 using motionlab::cli::Arguments;
+using motionlab::cli::plantFeet;
 using motionlab::cli::ProgressBar;
 using motionlab::cli::registerVerbs;
+using motionlab::cli::reportGeneratedMotion;
 using motionlab::cli::UsageError;
 
 namespace {
@@ -231,6 +234,7 @@ const char* const kSampleUsage =
     "usage: motionlab-cli sample --model VGPDS_MODEL --data cmu35 --sequence TRIAL --out "
     "FILE.bvh|.amc|.csv\n"
     "                            [--frames N] [--from continue|start] [--seed S]\n"
+    "                            [--white-noise] [--plant-feet] [--physics]\n"
     "\n"
     "Draws a new sequence from a VGPDS model trained on cmu35: one joint sample of the latent\n"
     "trajectories from the temporal posterior of training trial TRIAL (e.g. 35_01), mapped\n"
@@ -239,11 +243,16 @@ const char* const kSampleUsage =
     "  --from continue   time stamps after the trial's last frame: the sequence continues it\n"
     "                    (default; far beyond the data the draw follows the temporal prior)\n"
     "  --from start      time stamps from the trial's first frame: a variation of the trial\n"
-    "  --seed S          random seed (default 1); the same seed gives the same file\n";
+    "  --seed S          random seed (default 1); the same seed gives the same file\n"
+    "  --white-noise     draw the latent paths with the time kernel's white term (independent\n"
+    "                    noise on every frame: jitter); by default only their smooth part\n"
+    "  --plant-feet      the root's ground-plane step follows the foot on the floor\n"
+    "  --physics         clean the motion up before it is written (as `physics fix`)\n"
+    "Then prints the physics and gait reports of the written motion (`physics report`).\n";
 
 int sample(const std::vector<std::string>& args) {
   const Arguments arguments(args, {"model", "data", "sequence", "frames", "from", "seed", "out"},
-                            {});
+                            {"white-noise", "plant-feet", "physics"});
   arguments.expectPositional(0, "");
   const std::string path = arguments.required("model");
   if (arguments.required("data") != "cmu35")
@@ -288,11 +297,15 @@ int sample(const std::vector<std::string>& args) {
       from == "continue" ? trialTimes(trialTimes.size() - 1) + step : trialTimes(0);
   const Eigen::VectorXd times =
       Eigen::VectorXd::LinSpaced(frames, first, first + step * (frames - 1));
-  const GpLatentModel::SampledSequence drawn =
-      model.sampleSequence(trial.index, times, static_cast<std::uint64_t>(seed));
+  GpLatentModel::SampledSequence drawn =
+      model.sampleSequence(trial.index, times, static_cast<std::uint64_t>(seed),
+                           arguments.has("white-noise") ? TemporalPrior::Draw::WithWhiteNoise
+                                                        : TemporalPrior::Draw::Smooth);
   const Eigen::MatrixXd preceding =
       from == "continue" ? Eigen::MatrixXd(split.train.values.middleRows(range.start, range.size()))
                          : Eigen::MatrixXd();
+  if (arguments.has("plant-feet"))
+    plantFeet(benchmark, trial, static_cast<int>(preceding.rows()), drawn.frames, std::cout);
   writeCmu35Motion(out, benchmark, trial, preceding, drawn.frames);
   std::cout << "sampled        " << frames << " frames of " << trialName << " ("
             << (from == "continue" ? "continuing after its last frame" : "from its first frame")
@@ -302,6 +315,7 @@ int sample(const std::vector<std::string>& args) {
     std::cout << " x" << q << " [" << std::setprecision(3) << drawn.latent.col(q).minCoeff() << ", "
               << drawn.latent.col(q).maxCoeff() << "]";
   std::cout << "\nwrote          " << out << "\n";
+  reportGeneratedMotion(out, arguments.has("physics"), std::cout);
   return 0;
 }
 

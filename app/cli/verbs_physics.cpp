@@ -17,6 +17,7 @@
 #include "core/physics/bvh_channels.h"
 #include "core/physics/foot_cleanup.h"
 #include "core/physics/physics_report.h"
+#include "core/physics/planted_root.h"
 #include "core/physics/walk_gait.h"
 #include "io/asf_amc.h"
 #include "io/atomic_file.h"
@@ -454,6 +455,20 @@ void reportGeneratedMotion(const std::string& path, bool fix, std::ostream& out)
   printCleanup(out, outcome, static_cast<int>(loaded.motion.frames.rows()));
   out << formatGaitReport(outcome.gaitAfter, &cmu35References(contact).walks)
       << "Physics          cleaned motion written to " << path << "\n";
+}
+
+void plantFeet(const Cmu35Benchmark& benchmark, const Cmu35Trial& trial, int precedingRows,
+               Eigen::MatrixXd& rows, std::ostream& out) {
+  PlantedRoot planted(benchmark.skeleton, asfLengthToMetres(benchmark.skeleton),
+                      trial.split->constantChannelValues, cmu35RootBefore(trial),
+                      trial.split->values.middleRows(trial.range.start, trial.range.size()),
+                      precedingRows);
+  for (Eigen::Index t = 0; t < rows.rows(); ++t) planted.correct(rows.row(t));
+  out << "Planted feet     the root followed a planted foot in " << planted.framesFollowingAFoot()
+      << " of " << planted.framesSeen() << " frames, moved " << std::fixed << std::setprecision(1)
+      << 1000 * planted.meanShiftMetres() << " mm per frame on average\n";
+  out.unsetf(std::ios::fixed);
+  out << std::setprecision(6);
 }
 
 }  // namespace motionlab::cli

@@ -204,8 +204,9 @@ class GpLatentModel {
     Eigen::MatrixXd latent;  // times x Q
     Eigen::MatrixXd frames;  // times x D, original units
   };
-  SampledSequence sampleSequence(size_t sequence, const Eigen::VectorXd& times,
-                                 std::uint64_t seed) const;
+  // `draw`: the latent paths' smooth part (default) or with the time kernel's white noise.
+  SampledSequence sampleSequence(size_t sequence, const Eigen::VectorXd& times, std::uint64_t seed,
+                                 TemporalPrior::Draw draw = TemporalPrior::Draw::Smooth) const;
 
   // Fills the NaN entries of a new sequence `test` (rows x D, original units) by optimising
   // the test block's variational parameters on the joint bound with training held fixed

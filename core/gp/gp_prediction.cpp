@@ -59,7 +59,8 @@ void GpLatentModel::predictFromTimes(size_t sequence, const Eigen::VectorXd& tim
 
 GpLatentModel::SampledSequence GpLatentModel::sampleSequence(size_t sequence,
                                                              const Eigen::VectorXd& times,
-                                                             std::uint64_t seed) const {
+                                                             std::uint64_t seed,
+                                                             TemporalPrior::Draw draw) const {
   if (!prior_) throw std::invalid_argument("sampling a sequence needs a VGPDS model");
   if (sequence >= sequences_.size())
     throw std::invalid_argument("no training sequence " + std::to_string(sequence));
@@ -70,8 +71,8 @@ GpLatentModel::SampledSequence GpLatentModel::sampleSequence(size_t sequence,
   Eigen::MatrixXd normals(times.size(), latentDim());
   for (Eigen::Index i = 0; i < normals.size(); ++i) normals.data()[i] = normal(generator);
   SampledSequence result;
-  result.latent =
-      prior_->sample(sequence, times, variationalA_, variationalB_.array().exp().matrix(), normals);
+  result.latent = prior_->sample(sequence, times, variationalA_,
+                                 variationalB_.array().exp().matrix(), normals, draw);
   predict(result.latent, Eigen::MatrixXd::Zero(times.size(), latentDim()), result.frames);
   if (offsets_.size()) result.frames.rowwise() += offsets_.row(static_cast<Eigen::Index>(sequence));
   return result;

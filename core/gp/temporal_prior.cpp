@@ -252,7 +252,7 @@ void TemporalPrior::predict(size_t block, const Eigen::VectorXd& newTimes,
 
 Eigen::MatrixXd TemporalPrior::sample(size_t block, const Eigen::VectorXd& newTimes,
                                       const Eigen::MatrixXd& mubar, const Eigen::MatrixXd& lambda,
-                                      const Eigen::MatrixXd& normals) const {
+                                      const Eigen::MatrixXd& normals, Draw kind) const {
   const RowRange& range = blocks_.at(block);
   const Eigen::Index q = mubar.cols(), m = newTimes.size();
   if (normals.rows() != m || normals.cols() != q)
@@ -260,7 +260,8 @@ Eigen::MatrixXd TemporalPrior::sample(size_t block, const Eigen::VectorXd& newTi
   const Eigen::MatrixXd t = times_.segment(range.start, range.size());
   const Eigen::MatrixXd ts = newTimes;
   const Eigen::MatrixXd kStar = kernel_->K(ts, t);
-  const Eigen::MatrixXd kStarStar = kernel_->K(ts);  // with the white term: x(t) includes it
+  // K(ts) has the white term on its diagonal; the cross form K(ts, ts) leaves it out.
+  const Eigen::MatrixXd kStarStar = kind == Draw::Smooth ? kernel_->K(ts, ts) : kernel_->K(ts);
   Eigen::MatrixXd draw(m, q);
   for (Eigen::Index j = 0; j < q; ++j) {
     const Eigen::MatrixXd W = crossSolve(block, lambda.col(j), kStar);

@@ -72,9 +72,14 @@ class TemporalPrior {
   // One joint draw of the latent trajectories at `newTimes` (newTimes x Q) from the same
   // posterior as predict(), with its full covariance K_** - K_*N (K_t + Lambda^-1)^-1 K_N*
   // per dimension. `normals` holds newTimes x Q standard normal numbers (the caller's RNG).
+  // Smooth: the draw of the time kernel's smooth part (K_** without its white term, which
+  // has no cross-covariance, so K_*N is the same): a white term adds independent noise to
+  // every frame, which shows as jitter (the CMU-35 model's white variance 0.135 made sampled
+  // walks 9x as jerky as real ones). WithWhiteNoise: x(t) as the prior defines it.
+  enum class Draw { Smooth, WithWhiteNoise };
   Eigen::MatrixXd sample(size_t block, const Eigen::VectorXd& newTimes,
                          const Eigen::MatrixXd& mubar, const Eigen::MatrixXd& lambda,
-                         const Eigen::MatrixXd& normals) const;
+                         const Eigen::MatrixXd& normals, Draw draw = Draw::Smooth) const;
 
  private:
   // W = LB^-1 L^1/2 K_N* for one dimension (lambda: its N-vector), so that

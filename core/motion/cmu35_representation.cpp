@@ -186,42 +186,58 @@ Cmu35Gplvm59Split cmu35Gplvm59Split(const std::vector<Sequence>& train,
   return split;
 }
 
+namespace {
+void checkConstantChannelValues(const Eigen::VectorXd& values) {
+  const std::size_t expected = cmu35Gplvm59ConstantChannels().size();
+  if (values.size() != static_cast<Eigen::Index>(expected))
+    throw std::invalid_argument("fromGplvm59: expected " + std::to_string(expected) +
+                                " constant channel values, got " + std::to_string(values.size()));
+}
+}  // namespace
+
+Cmu35RootIntegral::Cmu35RootIntegral(const Cmu35RootState& state)
+    : x(state.x),
+      z(state.z),
+      sinRy(std::sin(state.ryDegrees * kDegreesToRadians)),
+      cosRy(std::cos(state.ryDegrees * kDegreesToRadians)) {}
+
+void fromGplvm59Row(const Eigen::Ref<const Eigen::RowVectorXd, 0, Eigen::InnerStride<>>& row,
+                    const Eigen::VectorXd& constantChannelValues, Cmu35RootIntegral& root,
+                    Eigen::Ref<Eigen::RowVectorXd, 0, Eigen::InnerStride<>> raw) {
+  const std::vector<int>& angles = cmu35Gplvm59AngleChannels();
+  const std::vector<int>& constants = cmu35Gplvm59ConstantChannels();
+  if (row.size() != kCmu35Gplvm59Columns || raw.size() != kCmu35RawChannels)
+    throw std::invalid_argument("fromGplvm59Row: a row of " + std::to_string(row.size()) +
+                                " values into " + std::to_string(raw.size()) +
+                                " channels, expected 59 into 62");
+  checkConstantChannelValues(constantChannelValues);
+  root.x -= row(kDx);
+  root.z -= row(kDz);
+  root.sinRy -= row(kDsinRy);
+  root.cosRy -= row(kDcosRy);
+  raw(kTx) = root.x;
+  raw(kTy) = row(kY);
+  raw(kTz) = root.z;
+  raw(kRx) = std::atan2(row(kSinRx), row(kCosRx)) * kRadiansToDegrees;
+  raw(kRy) = std::atan2(root.sinRy, root.cosRy) * kRadiansToDegrees;
+  raw(kRz) = std::atan2(row(kSinRz), row(kCosRz)) * kRadiansToDegrees;
+  for (size_t j = 0; j < angles.size(); ++j)
+    raw(angles[j]) = row(static_cast<Eigen::Index>(j)) * kRadiansToDegrees;
+  for (size_t k = 0; k < constants.size(); ++k)
+    raw(constants[k]) = constantChannelValues(static_cast<Eigen::Index>(k));
+}
+
 Eigen::MatrixXd fromGplvm59(const Eigen::MatrixXd& rows,
                             const Eigen::VectorXd& constantChannelValues,
                             const Cmu35RootState& initial) {
   if (rows.cols() != kCmu35Gplvm59Columns)
     throw std::invalid_argument("fromGplvm59: rows have " + std::to_string(rows.cols()) +
                                 " columns, expected 59");
-  const std::vector<int>& angles = cmu35Gplvm59AngleChannels();
-  const std::vector<int>& constants = cmu35Gplvm59ConstantChannels();
-  if (constantChannelValues.size() != static_cast<Eigen::Index>(constants.size()))
-    throw std::invalid_argument("fromGplvm59: expected " + std::to_string(constants.size()) +
-                                " constant channel values, got " +
-                                std::to_string(constantChannelValues.size()));
-
+  checkConstantChannelValues(constantChannelValues);
   Eigen::MatrixXd raw(rows.rows(), kCmu35RawChannels);
-  double x = initial.x;
-  double z = initial.z;
-  double sinRy = std::sin(initial.ryDegrees * kDegreesToRadians);
-  double cosRy = std::cos(initial.ryDegrees * kDegreesToRadians);
-  for (Eigen::Index t = 0; t < rows.rows(); ++t) {
-    const auto in = rows.row(t);
-    auto out = raw.row(t);
-    x -= in(kDx);
-    z -= in(kDz);
-    sinRy -= in(kDsinRy);
-    cosRy -= in(kDcosRy);
-    out(kTx) = x;
-    out(kTy) = in(kY);
-    out(kTz) = z;
-    out(kRx) = std::atan2(in(kSinRx), in(kCosRx)) * kRadiansToDegrees;
-    out(kRy) = std::atan2(sinRy, cosRy) * kRadiansToDegrees;
-    out(kRz) = std::atan2(in(kSinRz), in(kCosRz)) * kRadiansToDegrees;
-    for (size_t j = 0; j < angles.size(); ++j)
-      out(angles[j]) = in(static_cast<Eigen::Index>(j)) * kRadiansToDegrees;
-    for (size_t k = 0; k < constants.size(); ++k)
-      out(constants[k]) = constantChannelValues(static_cast<Eigen::Index>(k));
-  }
+  Cmu35RootIntegral root(initial);
+  for (Eigen::Index t = 0; t < rows.rows(); ++t)
+    fromGplvm59Row(rows.row(t), constantChannelValues, root, raw.row(t));
   return raw;
 }
 

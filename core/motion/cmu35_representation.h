@@ -26,6 +26,8 @@ namespace motionlab {
 constexpr int kCmu35RawChannels = 62;
 constexpr int kCmu35Gplvm59Columns = 59;
 constexpr int kCmu35Gplvm59Angles = 50;
+constexpr int kCmu35Gplvm59DxColumn = 50;  // the root's ground-plane step, previous - current
+constexpr int kCmu35Gplvm59DzColumn = 51;
 constexpr double kCmu35Gplvm59TimeStep = 0.05;  // the VGPDS demo's time stamps
 
 // The 62 raw channel names of subject 35 ("root.TX", ..., "rthumb.rz"), i.e. what
@@ -100,6 +102,19 @@ struct Cmu35RootState {
 Eigen::MatrixXd fromGplvm59(const Eigen::MatrixXd& rows,
                             const Eigen::VectorXd& constantChannelValues,
                             const Cmu35RootState& initial = {});
+
+// The root as the inverse integrates it: X, Z and RY's sine and cosine, kept unnormalised
+// (as fromGplvm59 sums them), so stepping row by row gives the same frames as the whole.
+struct Cmu35RootIntegral {
+  double x = 0.0, z = 0.0, sinRy = 0.0, cosRy = 1.0;
+  Cmu35RootIntegral() = default;
+  explicit Cmu35RootIntegral(const Cmu35RootState& state);
+};
+// One row of the inverse: writes the 62 raw channels of `row` into `raw` and advances `root`
+// past it. fromGplvm59 is this over every row. Throws std::invalid_argument on wrong sizes.
+void fromGplvm59Row(const Eigen::Ref<const Eigen::RowVectorXd, 0, Eigen::InnerStride<>>& row,
+                    const Eigen::VectorXd& constantChannelValues, Cmu35RootIntegral& root,
+                    Eigen::Ref<Eigen::RowVectorXd, 0, Eigen::InnerStride<>> raw);
 
 // Column normalisation used for scoring (origBias / origScale of the demos):
 // bias = column means, scale = 1 / column standard deviation with the N-1 denominator.

@@ -106,10 +106,12 @@ Eigen::MatrixXd generateConditionalDbn(const ConditionalDbn& dbn, const Eigen::M
   Eigen::MatrixXd z(n1 + hidden.rows(), D);
   z.topRows(n1) = seed.bottomRows(n1);
   Eigen::MatrixXd p(1, l1.historyLength()), vb, hb;
+  const auto correct = inputUnitsCorrection(l1.normalisation, options.correctFrame);
   for (Eigen::Index t = 0; t < hidden.rows(); ++t) {
     for (int k = 0; k < n1; ++k) p.block(0, k * D, 1, D) = z.row(n1 + t - 1 - k);
     crbmDynamicBiases(l1, p, vb, hb);
     z.row(n1 + t) = hidden.row(t) * l1.W.transpose() + vb;
+    if (correct) correct(z.row(n1 + t));
   }
   return l1.normalisation.denormalise(z.bottomRows(hidden.rows()));
 }

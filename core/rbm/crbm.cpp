@@ -481,9 +481,13 @@ void CrbmGenerationOptions::validate() const {
                                 formatNumber(initialNoise));
 }
 
-Eigen::MatrixXd generateCrbmModelSpace(const Crbm& crbm, const Eigen::MatrixXd& seedModelFrames,
+namespace {
+
+// generateCrbmModelSpace with a hook on each new model-space frame before it joins the history.
+Eigen::MatrixXd generateWithCorrection(const Crbm& crbm, const Eigen::MatrixXd& seedModelFrames,
                                        int count, const CrbmGenerationOptions& options,
-                                       ProgressObserver* observer) {
+                                       ProgressObserver* observer,
+                                       const FrameCorrection& correctModelFrame) {
   crbm.validate();
   options.validate();
   if (count < 0)
@@ -528,9 +532,28 @@ Eigen::MatrixXd generateCrbmModelSpace(const Crbm& crbm, const Eigen::MatrixXd& 
       sampleBernoulli(v, vs, rng);
       v = vs;
     }
+    if (correctModelFrame) correctModelFrame(v.row(0));
     z.row(t) = v;
   }
   return z.bottomRows(count);
+}
+
+}  // namespace
+
+Eigen::MatrixXd generateCrbmModelSpace(const Crbm& crbm, const Eigen::MatrixXd& seedModelFrames,
+                                       int count, const CrbmGenerationOptions& options,
+                                       ProgressObserver* observer) {
+  return generateWithCorrection(crbm, seedModelFrames, count, options, observer, {});
+}
+
+FrameCorrection inputUnitsCorrection(const CrbmNormalisation& normalisation,
+                                     const FrameCorrection& correctFrame) {
+  if (!correctFrame) return {};
+  return [&normalisation, &correctFrame](FrameRef modelFrame) {
+    Eigen::MatrixXd input = normalisation.denormalise(modelFrame);
+    correctFrame(input.row(0));
+    modelFrame = normalisation.normalise(input).row(0);
+  };
 }
 
 Eigen::MatrixXd generateCrbm(const Crbm& crbm, const Eigen::MatrixXd& seedFrames, int count,
@@ -540,8 +563,9 @@ Eigen::MatrixXd generateCrbm(const Crbm& crbm, const Eigen::MatrixXd& seedFrames
     throw std::invalid_argument("seed frames have " + std::to_string(seedFrames.cols()) +
                                 " channels, the model expects " +
                                 std::to_string(crbm.inputDimension()));
-  const Eigen::MatrixXd z = generateCrbmModelSpace(crbm, crbm.normalisation.normalise(seedFrames),
-                                                   count, options, observer);
+  const Eigen::MatrixXd z = generateWithCorrection(
+      crbm, crbm.normalisation.normalise(seedFrames), count, options, observer,
+      inputUnitsCorrection(crbm.normalisation, options.correctFrame));
   return crbm.normalisation.denormalise(z);
 }
 

@@ -7,6 +7,7 @@
 // binary-visible models (layer 2 of the conditional DBN) see their inputs as they are.
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <istream>
 #include <ostream>
 #include <string>
@@ -110,10 +111,19 @@ TrainingReport trainCrbmModelSpace(Crbm& crbm, const std::vector<Eigen::MatrixXd
                                    ProgressObserver* observer = nullptr,
                                    const std::vector<Eigen::MatrixXd>* heldOut = nullptr);
 
+// One frame (a row of a matrix, any stride) that a FrameCorrection may change in place.
+using FrameRef = Eigen::Ref<Eigen::RowVectorXd, 0, Eigen::InnerStride<>>;
+using FrameCorrection = std::function<void(FrameRef)>;
+
 struct CrbmGenerationOptions {
   int gibbsSteps = 30;         // alternating Gibbs steps per frame
   double initialNoise = 0.01;  // std of the noise added to the previous frame to start a frame
   std::uint64_t seed = 1;
+  // Called on each new frame, in input units, before it joins the history, so the model is
+  // conditioned on the corrected frame (core/physics/planted_root.h moves the root so a
+  // planted foot stays put). Used by generateCrbm and generateConditionalDbn (layer 1's
+  // frames); empty: the model's frames as they are.
+  FrameCorrection correctFrame;
   void validate() const;
 };
 // Seeds with the last `order` rows of seedFrames (input units, at least `order` rows) and
@@ -122,10 +132,16 @@ Eigen::MatrixXd generateCrbm(const Crbm& crbm, const Eigen::MatrixXd& seedFrames
                              const CrbmGenerationOptions& options,
                              ProgressObserver* observer = nullptr);
 // The same in model space: each frame is the final mean-field visible; binary visibles (layer
-// 2 of a conditional DBN) are drawn from it, in the Gibbs steps as well.
+// 2 of a conditional DBN) are drawn from it, in the Gibbs steps as well. correctFrame is not
+// called (model-space frames are not in input units).
 Eigen::MatrixXd generateCrbmModelSpace(const Crbm& crbm, const Eigen::MatrixXd& seedModelFrames,
                                        int count, const CrbmGenerationOptions& options,
                                        ProgressObserver* observer = nullptr);
+
+// A model-space hook that runs `correctFrame` on the frame in input units (empty when it is):
+// for generators that step in model space (the conditional DBN's layer 1). Keeps references.
+FrameCorrection inputUnitsCorrection(const CrbmNormalisation& normalisation,
+                                     const FrameCorrection& correctFrame);
 
 struct CrbmReconstructionOptions {
   int iterations = 30;

@@ -84,6 +84,17 @@ case "$case" in
     run 0 sample --model "$work/v.model" --data cmu35 --sequence 35_01 --frames 90 --seed 3 --out "$work/a.bvh"
     contains "$out" "^sampled +90 frames of 35_01"; contains "$out" "^wrote +"
     grep -q "^Frames: 90$" "$work/a.bvh" || fail "the BVH does not hold 90 frames"
+    contains "$out" "^Gait verdict +last 10 s vs the real walks' mean: "
+    jerk() { grep -oE '^mean jerk \(m/s\^3\) +[0-9.]+' <<<"$out" | grep -oE '[0-9.]+$'; }
+    smooth="$(jerk)" || fail "no jerk in: $out"
+    # With the time kernel's white term every frame gets its own latent noise: jitter.
+    run 0 sample --model "$work/v.model" --data cmu35 --sequence 35_01 --frames 90 --seed 3 --white-noise --out "$work/w.bvh"
+    white="$(jerk)" || fail "no jerk in: $out"
+    awk -v w="$white" -v s="$smooth" 'BEGIN { exit !(w > 3 * s) }' ||
+      fail "jerk $white m/s^3 with --white-noise, $smooth without"
+    run 0 sample --model "$work/v.model" --data cmu35 --sequence 35_01 --frames 90 --seed 3 --plant-feet --physics --out "$work/p.bvh"
+    contains "$out" "^Planted feet +the root followed a planted foot in [0-9]+ of 90 frames"
+    contains "$out" "^Physics +cleaned motion written to $work/p.bvh$"
     run 0 sample --model "$work/v.model" --data cmu35 --sequence 35_01 --frames 90 --seed 3 --out "$work/b.bvh"
     cmp -s "$work/a.bvh" "$work/b.bvh" || fail "the same seed gave a different file"
     run 0 sample --model "$work/v.model" --data cmu35 --sequence 35_01 --frames 90 --seed 4 --out "$work/c.bvh"

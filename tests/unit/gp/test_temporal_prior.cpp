@@ -217,6 +217,8 @@ TEST(TemporalPrior, TimeKernelGradientMatchesFiniteDifferences) {
   }
 }
 
+// Draws with the white term have predict()'s mean and variance; smooth draws (the default)
+// the same mean and that variance less the white variance (0.135) at every time.
 TEST(TemporalPrior, SamplesHaveThePredictiveMeanAndVariance) {
   const PriorSetup s = randomSetup(6);
   const TemporalPrior prior(*timeKernel(), s.times, s.blocks);
@@ -224,24 +226,33 @@ TEST(TemporalPrior, SamplesHaveThePredictiveMeanAndVariance) {
   newTimes << 0.3, 0.7, 2.5;  // inside block 1's span, just past it, far past it
   Eigen::MatrixXd mean, variance;
   prior.predict(1, newTimes, s.mubar, s.lambda, mean, variance);
-  std::mt19937_64 generator(11);
-  std::normal_distribution<double> normal;
-  const int draws = 4000;
-  Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(3, 2), sumSquares = Eigen::MatrixXd::Zero(3, 2);
-  for (int k = 0; k < draws; ++k) {
-    const Eigen::MatrixXd normals =
-        Eigen::MatrixXd::NullaryExpr(3, 2, [&] { return normal(generator); });
-    const Eigen::MatrixXd x = prior.sample(1, newTimes, s.mubar, s.lambda, normals);
-    sum += x;
-    sumSquares += x.cwiseProduct(x);
-  }
-  const Eigen::MatrixXd sampleMean = sum / draws;
-  const Eigen::MatrixXd sampleVariance = sumSquares / draws - sampleMean.cwiseProduct(sampleMean);
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 2; ++j) {
-      EXPECT_NEAR(sampleMean(i, j), mean(i, j), 4.0 * std::sqrt(variance(i, j) / draws));
-      EXPECT_NEAR(sampleVariance(i, j), variance(i, j), 0.1 * variance(i, j));
+  const double white = 0.135;
+  for (const TemporalPrior::Draw draw :
+       {TemporalPrior::Draw::WithWhiteNoise, TemporalPrior::Draw::Smooth}) {
+    const bool smooth = draw == TemporalPrior::Draw::Smooth;
+    std::mt19937_64 generator(11);
+    std::normal_distribution<double> normal;
+    const int draws = 4000;
+    Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(3, 2), sumSquares = Eigen::MatrixXd::Zero(3, 2);
+    for (int k = 0; k < draws; ++k) {
+      const Eigen::MatrixXd normals =
+          Eigen::MatrixXd::NullaryExpr(3, 2, [&] { return normal(generator); });
+      const Eigen::MatrixXd x = prior.sample(1, newTimes, s.mubar, s.lambda, normals, draw);
+      sum += x;
+      sumSquares += x.cwiseProduct(x);
     }
+    const Eigen::MatrixXd sampleMean = sum / draws;
+    const Eigen::MatrixXd sampleVariance = sumSquares / draws - sampleMean.cwiseProduct(sampleMean);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 2; ++j) {
+        const double expected = variance(i, j) - (smooth ? white : 0.0);
+        ASSERT_GT(expected, 0.0);
+        EXPECT_NEAR(sampleMean(i, j), mean(i, j), 4.0 * std::sqrt(variance(i, j) / draws))
+            << (smooth ? "smooth" : "with white noise");
+        EXPECT_NEAR(sampleVariance(i, j), expected, 0.1 * expected)
+            << (smooth ? "smooth" : "with white noise");
+      }
+  }
   // Far from the data the posterior is the prior: rbf 1 + bias 0.135 + white 0.135.
   EXPECT_NEAR(variance(2, 0), 1.27, 0.05);
   EXPECT_THROW(prior.sample(1, newTimes, s.mubar, s.lambda, Eigen::MatrixXd::Zero(2, 2)),

@@ -242,6 +242,28 @@ TEST(Crbm, GenerationIsReproducibleWithASeed) {
   expectInvalid([&] { generateCrbm(crbm, seed[0].frames, 5, o); }, "got 0");
 }
 
+// The correction hook (e.g. the planted-foot root) sees every new frame in input units, and
+// what it changes is the frame written and the history the next frames are conditioned on.
+TEST(Crbm, GenerationCorrectsEachFrameBeforeItJoinsTheHistory) {
+  const Crbm& crbm = trainedArModel();
+  const std::vector<Sequence> seed = arSequences(1, 10, 4);
+  CrbmGenerationOptions o;
+  o.seed = 11;
+  const Eigen::MatrixXd free = generateCrbm(crbm, seed[0].frames, 50, o);
+  int calls = 0;
+  o.correctFrame = [&calls](FrameRef frame) {
+    ASSERT_EQ(frame.size(), 4);
+    EXPECT_EQ(frame(3), 5.0);  // input units: the constant channel as in the data
+    frame(0) = 0.5;
+    ++calls;
+  };
+  const Eigen::MatrixXd corrected = generateCrbm(crbm, seed[0].frames, 50, o);
+  EXPECT_EQ(calls, 50);
+  EXPECT_LT((corrected.col(0).array() - 0.5).abs().maxCoeff(), 1e-12);
+  // The other channels follow the corrected history, so they differ from the free run.
+  EXPECT_GT((corrected.middleCols(1, 2) - free.middleCols(1, 2)).cwiseAbs().maxCoeff(), 1e-3);
+}
+
 TEST(Crbm, MissingDataReconstructionBeatsTheMeanAndClampsObservedValues) {
   const Crbm& crbm = trainedArModel();
   const Sequence truth = arSequences(1, 150, 77)[0];
@@ -371,6 +393,17 @@ TEST(Crbm, ConditionalDbnTrainsGeneratesReproduciblyAndRoundTrips) {
   EXPECT_EQ((a - b).cwiseAbs().maxCoeff(), 0.0);
   expectInvalid([&] { generateConditionalDbn(dbn, train[0].frames.topRows(3), 5, g); },
                 "at least 4 frames");
+  // Layer 1's frames pass through the correction hook (layer 2's hidden states do not).
+  int calls = 0;
+  g.correctFrame = [&calls](FrameRef frame) {
+    frame(1) = -0.25;
+    ++calls;
+  };
+  const Eigen::MatrixXd corrected = generateConditionalDbn(dbn, train[0].frames.topRows(4), 30, g);
+  EXPECT_EQ(calls, 30);
+  EXPECT_LT((corrected.col(1).array() + 0.25).abs().maxCoeff(), 1e-12);
+  EXPECT_GT((corrected.col(0) - a.col(0)).cwiseAbs().maxCoeff(), 1e-6);
+  g.correctFrame = nullptr;
 
   std::stringstream out;
   saveConditionalDbn(dbn, out);
