@@ -11,6 +11,15 @@
 namespace motionlab {
 namespace {
 
+// Rounds of pinning the spans the cleaned motion itself shows (cleanupMotion).
+constexpr int kSpanRounds = 4;
+
+struct SkateOutcome {
+  Eigen::MatrixXd frames;
+  double maxRootShift = 0.0, maxResidual = 0.0;
+  int clampedValues = 0, legValuesOutsideLimits = 0;
+};
+
 // 1 at distance 0, falling smoothly to 0 at blend + 1 frames.
 double blendWeight(int distance, int blend) {
   if (distance <= 0) return 1.0;
@@ -40,6 +49,166 @@ int clampBone(const AsfSkeleton& skeleton, int bone, Eigen::VectorXd& frame) {
     }
   }
   return moved;
+}
+
+// The skate pass on `current` (the motion after the limit and ground passes) with one target
+// per span: the ball's mean position over it.
+SkateOutcome skatePass(const PhysicsMotion& current, const std::array<FootChain, 2>& feet,
+                       const std::array<std::vector<ContactSpan>, 2>& spans,
+                       const CleanupOptions& options) {
+  const AsfSkeleton& skeleton = current.skeleton;
+  const double unit = current.metresPerUnit;
+  const int frames = static_cast<int>(current.frames.rows());
+  SkateOutcome out;
+  out.frames = current.frames;
+  const MotionPositions positions = computePositions(current);
+  // Per foot and frame: the ball's wanted displacement (metres) and its weight.
+  std::array<Eigen::Matrix3Xd, 2> delta;
+  std::array<Eigen::VectorXd, 2> weight;
+  for (size_t side = 0; side < 2; ++side) {
+    delta[side] = Eigen::Matrix3Xd::Zero(3, frames);
+    weight[side] = Eigen::VectorXd::Zero(frames);
+    const int ball = feet[side].ballSlot();
+    for (const ContactSpan& span : spans[side]) {
+      Eigen::Vector3d target = Eigen::Vector3d::Zero();
+      for (int f = span.start; f < span.end; ++f)
+        target += positions.positions[static_cast<size_t>(f)].col(ball);
+      target /= span.length();
+      for (int f = std::max(0, span.start - options.blendFrames);
+           f < std::min(frames, span.end + options.blendFrames); ++f) {
+        const int distance = f < span.start ? span.start - f : f >= span.end ? f - span.end + 1 : 0;
+        const double w = blendWeight(distance, options.blendFrames);
+        if (w <= weight[side][f]) continue;
+        const int anchor = std::clamp(f, span.start, span.end - 1);
+        weight[side][f] = w;
+        // Skating is horizontal: the ball keeps its own height (the ground pass has
+        // already lifted it where it was below the floor).
+        Eigen::Vector3d step = target - positions.positions[static_cast<size_t>(anchor)].col(ball);
+        step[1] = 0.0;
+        delta[side].col(f) = w * step;
+      }
+    }
+  }
+  for (int f = 0; f < frames; ++f) {
+    bool active = false;
+    for (size_t side = 0; side < 2; ++side)
+      active = active || (weight[side][f] > 0.0 && delta[side].col(f).norm() > 1e-12);
+    if (!active) continue;
+    Eigen::VectorXd frame = out.frames.row(f).transpose();
+    const auto& before = positions.positions[static_cast<size_t>(f)];
+    const auto& rotations = positions.rotations[static_cast<size_t>(f)];
+    std::array<Eigen::Vector3d, 2> ballTarget;
+    for (size_t side = 0; side < 2; ++side)
+      ballTarget[side] = (before.col(feet[side].ballSlot()) + delta[side].col(f)) / unit;
+    // The root moves only as far as an out-of-reach target needs; a leg without a target
+    // then keeps its ankle where it was.
+    std::array<Eigen::Vector3d, 2> ankleBefore;
+    for (size_t side = 0; side < 2; ++side)
+      ankleBefore[side] = before.col(feet[side].ankleSlot()) / unit;
+    Eigen::Vector3d shift = Eigen::Vector3d::Zero();
+    for (size_t side = 0; side < 2; ++side) {
+      if (weight[side][f] <= 0.0) continue;
+      const Pose pose = forwardKinematics(skeleton, frame);
+      const FootChain& leg = feet[side];
+      const AsfBone& femur = skeleton.bones[static_cast<size_t>(leg.femur)];
+      const Eigen::Vector3d hip =
+          pose.positions[femur.parent < 0 ? 0 : static_cast<size_t>(femur.parent) + 1];
+      const Eigen::Vector3d ankleTarget =
+          ballTarget[side] - (before.col(leg.ballSlot()) - before.col(leg.ankleSlot())) / unit;
+      const double reach = 0.999 * legReach(skeleton, leg, frame);
+      const Eigen::Vector3d toTarget = ankleTarget - hip;
+      if (toTarget.norm() > reach) {
+        const Eigen::Vector3d move = (toTarget.norm() - reach) * toTarget.normalized();
+        for (int axis = 0; axis < 3; ++axis) {
+          const int channel = rootChannel(skeleton, static_cast<Dof>(axis));
+          if (channel >= 0) frame[channel] += move[axis];
+        }
+        shift += move;
+      }
+    }
+    out.maxRootShift = std::max(out.maxRootShift, shift.norm() * unit);
+    if (shift.norm() > 0.0)
+      for (size_t side = 0; side < 2; ++side)
+        if (weight[side][f] <= 0.0) solveLegIk(skeleton, feet[side], frame, ankleBefore[side]);
+    for (int pass = 0; pass < options.ikIterations; ++pass) {
+      for (size_t side = 0; side < 2; ++side) {
+        if (weight[side][f] <= 0.0) continue;
+        const FootChain& leg = feet[side];
+        Pose pose = forwardKinematics(skeleton, frame);
+        // Where the ankle must go for the ball to reach its target with the foot as it is now.
+        const Eigen::Vector3d ankleTarget = pose.positions[static_cast<size_t>(leg.tibia) + 1] +
+                                            ballTarget[side] -
+                                            pose.positions[static_cast<size_t>(leg.ballSlot())];
+        solveLegIk(skeleton, leg, frame, ankleTarget);
+        // Keep the foot's global orientation (blended with its own by the weight).
+        pose = forwardKinematics(skeleton, frame);
+        const Eigen::Matrix3d tibiaGlobal = pose.rotations[static_cast<size_t>(leg.tibia) + 1];
+        const Eigen::Matrix3d wanted =
+            tibiaGlobal.transpose() * rotations[static_cast<size_t>(leg.foot) + 1];
+        const Eigen::Matrix3d own = boneLocalRotation(skeleton, leg.foot, frame);
+        const Eigen::Quaterniond blended =
+            Eigen::Quaterniond(own).slerp(weight[side][f], Eigen::Quaterniond(wanted));
+        setBoneRotation(skeleton, leg.foot, frame, blended.toRotationMatrix());
+        // A clamp of the foot moves the ball; the next pass re-solves the leg for it.
+        if (options.limits) clampBone(skeleton, leg.foot, frame);
+      }
+    }
+    const Pose solved = forwardKinematics(skeleton, frame);
+    for (size_t side = 0; side < 2; ++side)
+      if (weight[side][f] >= 1.0)
+        out.maxResidual = std::max(
+            out.maxResidual,
+            (solved.positions[static_cast<size_t>(feet[side].ballSlot())] - ballTarget[side])
+                    .norm() *
+                unit);
+    out.frames.row(f) = frame.transpose();
+  }
+  // The IK may carry a femur or tibia past its limit: those are left as solved (a clamp
+  // would move the planted foot again) and counted; everything else is clamped again.
+  if (options.limits) {
+    Eigen::MatrixXd clamped = out.frames;
+    out.clampedValues += clampToLimits(skeleton, clamped);
+    for (int f = 0; f < frames; ++f)
+      for (size_t side = 0; side < 2; ++side) {
+        if (weight[side][f] <= 0.0) continue;
+        for (int bone : {feet[side].femur, feet[side].tibia}) {
+          const int first = skeleton.firstChannelOfBone(bone);
+          for (size_t d = 0; d < skeleton.bones[static_cast<size_t>(bone)].dofs.size(); ++d) {
+            const int c = first + static_cast<int>(d);
+            if (clamped(f, c) != out.frames(f, c)) {
+              clamped(f, c) = out.frames(f, c);
+              ++out.legValuesOutsideLimits;
+            }
+          }
+        }
+      }
+    out.frames = clamped;
+  }
+  return out;
+}
+
+// Spans of `a` and `b` (each sorted and disjoint) joined where they overlap or touch.
+std::vector<ContactSpan> unionOfSpans(const std::vector<ContactSpan>& a,
+                                      const std::vector<ContactSpan>& b) {
+  std::vector<ContactSpan> all(a);
+  all.insert(all.end(), b.begin(), b.end());
+  std::sort(all.begin(), all.end(),
+            [](const ContactSpan& x, const ContactSpan& y) { return x.start < y.start; });
+  std::vector<ContactSpan> joined;
+  for (const ContactSpan& span : all) {
+    if (!joined.empty() && span.start <= joined.back().end)
+      joined.back().end = std::max(joined.back().end, span.end);
+    else
+      joined.push_back(span);
+  }
+  return joined;
+}
+
+bool sameSpans(const std::vector<ContactSpan>& a, const std::vector<ContactSpan>& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(),
+                    [](const ContactSpan& x, const ContactSpan& y) {
+                      return x.start == y.start && x.end == y.end;
+                    });
 }
 
 }  // namespace
@@ -122,133 +291,34 @@ CleanupResult cleanupMotion(const PhysicsMotion& motion, const CleanupOptions& o
   }
 
   if (options.skate) {
-    PhysicsMotion current{skeleton, result.frames, motion.frameRate, unit, motion.unitsSource};
-    const MotionPositions positions = computePositions(current);
-    // Per foot and frame: the ball's wanted displacement (metres) and its weight.
-    std::array<Eigen::Matrix3Xd, 2> delta;
-    std::array<Eigen::VectorXd, 2> weight;
-    for (size_t side = 0; side < 2; ++side) {
-      delta[side] = Eigen::Matrix3Xd::Zero(3, frames);
-      weight[side] = Eigen::VectorXd::Zero(frames);
-      const int ball = feet[side].ballSlot();
-      for (const ContactSpan& span : tracks[side].spans) {
-        Eigen::Vector3d target = Eigen::Vector3d::Zero();
-        for (int f = span.start; f < span.end; ++f)
-          target += positions.positions[static_cast<size_t>(f)].col(ball);
-        target /= span.length();
-        for (int f = std::max(0, span.start - options.blendFrames);
-             f < std::min(frames, span.end + options.blendFrames); ++f) {
-          const int distance = f < span.start  ? span.start - f
-                               : f >= span.end ? f - span.end + 1
-                                               : 0;
-          const double w = blendWeight(distance, options.blendFrames);
-          if (w <= weight[side][f]) continue;
-          const int anchor = std::clamp(f, span.start, span.end - 1);
-          weight[side][f] = w;
-          // Skating is horizontal: the ball keeps its own height (the ground pass has
-          // already lifted it where it was below the floor).
-          Eigen::Vector3d step =
-              target - positions.positions[static_cast<size_t>(anchor)].col(ball);
-          step[1] = 0.0;
-          delta[side].col(f) = w * step;
-        }
-      }
-    }
-    for (int f = 0; f < frames; ++f) {
-      bool active = false;
-      for (size_t side = 0; side < 2; ++side)
-        active = active || (weight[side][f] > 0.0 && delta[side].col(f).norm() > 1e-12);
-      if (!active) continue;
-      Eigen::VectorXd frame = result.frames.row(f).transpose();
-      const auto& before = positions.positions[static_cast<size_t>(f)];
-      const auto& rotations = positions.rotations[static_cast<size_t>(f)];
-      std::array<Eigen::Vector3d, 2> ballTarget;
-      for (size_t side = 0; side < 2; ++side)
-        ballTarget[side] = (before.col(feet[side].ballSlot()) + delta[side].col(f)) / unit;
-      // The root moves only as far as an out-of-reach target needs; a leg without a target
-      // then keeps its ankle where it was.
-      std::array<Eigen::Vector3d, 2> ankleBefore;
-      for (size_t side = 0; side < 2; ++side)
-        ankleBefore[side] = before.col(feet[side].ankleSlot()) / unit;
-      Eigen::Vector3d shift = Eigen::Vector3d::Zero();
+    const PhysicsMotion current{skeleton, result.frames, motion.frameRate, unit,
+                                motion.unitsSource};
+    std::array<std::vector<ContactSpan>, 2> spans{tracks[0].spans, tracks[1].spans};
+    SkateOutcome skated;
+    // The blend slows the foot next to a pinned span, so the cleaned motion's own contacts
+    // can reach a frame or two past it, where the foot still moves: pin those frames too
+    // (the measurement on the result is what a planted foot must satisfy), until no span grows.
+    for (int round = 0; round < kSpanRounds; ++round) {
+      skated = skatePass(current, feet, spans, options);
+      PhysicsMotion cleaned = current;
+      cleaned.frames = skated.frames;
+      const std::array<FootTrack, 2> again =
+          detectContacts(cleaned, computePositions(cleaned), feet, result.ground, options.contact);
+      bool grown = false;
       for (size_t side = 0; side < 2; ++side) {
-        if (weight[side][f] <= 0.0) continue;
-        const Pose pose = forwardKinematics(skeleton, frame);
-        const FootChain& leg = feet[side];
-        const AsfBone& femur = skeleton.bones[static_cast<size_t>(leg.femur)];
-        const Eigen::Vector3d hip =
-            pose.positions[femur.parent < 0 ? 0 : static_cast<size_t>(femur.parent) + 1];
-        const Eigen::Vector3d ankleTarget =
-            ballTarget[side] - (before.col(leg.ballSlot()) - before.col(leg.ankleSlot())) / unit;
-        const double reach = 0.999 * legReach(skeleton, leg, frame);
-        const Eigen::Vector3d toTarget = ankleTarget - hip;
-        if (toTarget.norm() > reach) {
-          const Eigen::Vector3d move = (toTarget.norm() - reach) * toTarget.normalized();
-          for (int axis = 0; axis < 3; ++axis) {
-            const int channel = rootChannel(skeleton, static_cast<Dof>(axis));
-            if (channel >= 0) frame[channel] += move[axis];
-          }
-          shift += move;
+        std::vector<ContactSpan> joined = unionOfSpans(spans[side], again[side].spans);
+        if (!sameSpans(joined, spans[side])) {
+          spans[side] = std::move(joined);
+          grown = true;
         }
       }
-      result.maxRootShift = std::max(result.maxRootShift, shift.norm() * unit);
-      if (shift.norm() > 0.0)
-        for (size_t side = 0; side < 2; ++side)
-          if (weight[side][f] <= 0.0) solveLegIk(skeleton, feet[side], frame, ankleBefore[side]);
-      for (int pass = 0; pass < options.ikIterations; ++pass) {
-        for (size_t side = 0; side < 2; ++side) {
-          if (weight[side][f] <= 0.0) continue;
-          const FootChain& leg = feet[side];
-          Pose pose = forwardKinematics(skeleton, frame);
-          // Where the ankle must go for the ball to reach its target with the foot as it is now.
-          const Eigen::Vector3d ankleTarget = pose.positions[static_cast<size_t>(leg.tibia) + 1] +
-                                              ballTarget[side] -
-                                              pose.positions[static_cast<size_t>(leg.ballSlot())];
-          solveLegIk(skeleton, leg, frame, ankleTarget);
-          // Keep the foot's global orientation (blended with its own by the weight).
-          pose = forwardKinematics(skeleton, frame);
-          const Eigen::Matrix3d tibiaGlobal = pose.rotations[static_cast<size_t>(leg.tibia) + 1];
-          const Eigen::Matrix3d wanted =
-              tibiaGlobal.transpose() * rotations[static_cast<size_t>(leg.foot) + 1];
-          const Eigen::Matrix3d own = boneLocalRotation(skeleton, leg.foot, frame);
-          const Eigen::Quaterniond blended =
-              Eigen::Quaterniond(own).slerp(weight[side][f], Eigen::Quaterniond(wanted));
-          setBoneRotation(skeleton, leg.foot, frame, blended.toRotationMatrix());
-          // A clamp of the foot moves the ball; the next pass re-solves the leg for it.
-          if (options.limits) clampBone(skeleton, leg.foot, frame);
-        }
-      }
-      const Pose solved = forwardKinematics(skeleton, frame);
-      for (size_t side = 0; side < 2; ++side)
-        if (weight[side][f] >= 1.0)
-          result.maxResidual = std::max(
-              result.maxResidual,
-              (solved.positions[static_cast<size_t>(feet[side].ballSlot())] - ballTarget[side])
-                      .norm() *
-                  unit);
-      result.frames.row(f) = frame.transpose();
+      if (!grown) break;
     }
-    // The IK may carry a femur or tibia past its limit: those are left as solved (a clamp
-    // would move the planted foot again) and counted; everything else is clamped again.
-    if (options.limits) {
-      Eigen::MatrixXd clamped = result.frames;
-      result.clampedValues += clampToLimits(skeleton, clamped);
-      for (int f = 0; f < frames; ++f)
-        for (size_t side = 0; side < 2; ++side) {
-          if (weight[side][f] <= 0.0) continue;
-          for (int bone : {feet[side].femur, feet[side].tibia}) {
-            const int first = skeleton.firstChannelOfBone(bone);
-            for (size_t d = 0; d < skeleton.bones[static_cast<size_t>(bone)].dofs.size(); ++d) {
-              const int c = first + static_cast<int>(d);
-              if (clamped(f, c) != result.frames(f, c)) {
-                clamped(f, c) = result.frames(f, c);
-                ++result.legValuesOutsideLimits;
-              }
-            }
-          }
-        }
-      result.frames = clamped;
-    }
+    result.frames = skated.frames;
+    result.maxRootShift = skated.maxRootShift;
+    result.maxResidual = skated.maxResidual;
+    result.clampedValues += skated.clampedValues;
+    result.legValuesOutsideLimits = skated.legValuesOutsideLimits;
   }
   for (int f = 0; f < frames; ++f)
     if ((result.frames.row(f) - motion.frames.row(f)).cwiseAbs().maxCoeff() > 0.0)

@@ -182,6 +182,34 @@ TEST(PhysicsCleanup, SyntheticSlideIsDetectedAndFixed) {
   EXPECT_LE(report.penetrationMean, 0.0 + 1e-12);
 }
 
+// What the cleanup pins is what the measurement of its result calls planted: the blend next to
+// a span slows the foot, so the result's own contacts can reach past the pinned frames; those
+// are pinned too. At 30 fps with the feet sliding (as generated walks' do) before this, spans
+// of the cleaned motion kept up to 70 mm of drift in their last frames.
+TEST(PhysicsCleanup, TheCleanedMotionsOwnContactsDoNotSlide) {
+  PhysicsMotion at30 = walk01();
+  at30.frames.resize(walk01().frames.rows() / 4, walk01().frames.cols());
+  for (Eigen::Index f = 0; f < at30.frames.rows(); ++f)
+    at30.frames.row(f) = walk01().frames.row(4 * f);
+  at30.frameRate = 30.0;
+  // m/s taken off the root's advance (it walks along +Z, channel root.TZ): the planted feet
+  // slide forward, as a generated walk's do when its legs lag the root. Without the extra
+  // pinning these kept 8-27 mm of drift.
+  for (const double slide : {0.1, 0.2, 0.3, 0.4}) {
+    PhysicsMotion slid = at30;
+    const double perFrame = slide / slid.frameRate / slid.metresPerUnit;
+    for (Eigen::Index f = 0; f < slid.frames.rows(); ++f) slid.frames(f, 2) -= perFrame * f;
+    const CleanupResult fixed = cleanupMotion(slid);
+    PhysicsMotion after = slid;
+    after.frames = fixed.frames;
+    PhysicsReportOptions same;
+    same.ground = &fixed.ground;
+    const PhysicsReport report = physicsReport(after, same);
+    for (const FootSummary& foot : report.feet)
+      EXPECT_LE(foot.maxDrift, 2.0) << "slide " << slide << " m/s";
+  }
+}
+
 TEST(GaitReport, RealWalkAtThirtyFramesPerSecond) {
   PhysicsMotion motion = walk01();
   Eigen::MatrixXd every4(motion.frames.rows() / 4, motion.frames.cols());
