@@ -44,6 +44,7 @@
 #include "core/physics/walk_gait.h"
 #include "core/rbm/conditional_dbn.h"
 #include "core/rbm/crbm.h"
+#include "core/rbm/crbm_selection.h"
 #include "io/cmu35.h"
 #include "io/crbm_file.h"
 
@@ -140,34 +141,6 @@ std::string lowFootSummary(const std::array<FootTrack, 2>& tracks, int frames) {
   return out.str();
 }
 
-// Within-sequence standard deviation of each model dimension, averaged over the sequences.
-Eigen::VectorXd withinSequenceSd(const std::vector<Eigen::MatrixXd>& sequences) {
-  Eigen::VectorXd sum = Eigen::VectorXd::Zero(sequences.front().cols());
-  for (const Eigen::MatrixXd& z : sequences) {
-    const Eigen::RowVectorXd mean = z.colwise().mean();
-    sum += ((z.rowwise() - mean).colwise().squaredNorm() / static_cast<double>(z.rows()))
-               .cwiseSqrt()
-               .transpose();
-  }
-  return sum / static_cast<double>(sequences.size());
-}
-
-// Mean over dimensions of |log(sd of the rollout's second half / target sd)|.
-double rolloutError(const Crbm& crbm, const Eigen::MatrixXd& seedModel,
-                    const Eigen::VectorXd& target, int frames, std::uint64_t seed) {
-  CrbmGenerationOptions g;
-  g.seed = seed;
-  const Eigen::MatrixXd z = generateCrbmModelSpace(crbm, seedModel, frames, g);
-  if (!z.allFinite() || z.cwiseAbs().maxCoeff() > 50.0) return 1e9;
-  const Eigen::MatrixXd half = z.bottomRows(frames / 2);
-  const Eigen::RowVectorXd mean = half.colwise().mean();
-  const Eigen::VectorXd sd =
-      ((half.rowwise() - mean).colwise().squaredNorm() / static_cast<double>(half.rows()))
-          .cwiseSqrt()
-          .transpose();
-  return ((sd.array() + 1e-6) / target.array()).log().abs().mean();
-}
-
 double secondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -254,25 +227,14 @@ int main(int argc, char** argv) {
           crbm = loadCrbmFile(settings.modelFile);
         } else if (settings.model == "crbm" && settings.selectEvery > 0) {
           crbm = initCrbm(training, settings.order, settings.hidden, options);
-          const std::vector<Eigen::MatrixXd> z = normaliseSequences(crbm, training);
-          const Eigen::VectorXd target = withinSequenceSd(z);
-          CdTrainingOptions chunk = options;
-          chunk.epochs = settings.selectEvery;
-          Crbm best = crbm;
-          double bestError = 1e300;
+          RolloutSelectionOptions selection;
+          selection.every = settings.selectEvery;
+          const RolloutSelectionReport chosen =
+              trainCrbmSelectingByRollout(crbm, training, options, selection);
           std::printf("rollout error:");
-          while (crbm.trainedEpochs < options.epochs) {
-            trainCrbm(crbm, training, chunk);
-            const double e =
-                rolloutError(crbm, z.front().topRows(crbm.order), target, 600, options.seed);
-            std::printf(" %d:%.3f", crbm.trainedEpochs, e);
-            if (e < bestError) {
-              bestError = e;
-              best = crbm;
-            }
-          }
-          crbm = best;
-          std::printf(" -> epoch %d\n", crbm.trainedEpochs);
+          for (const RolloutCheckpoint& c : chosen.checkpoints)
+            std::printf(" %d:%.3f", c.epoch, c.error);
+          std::printf(" -> epoch %d\n", chosen.chosenEpoch);
         } else if (settings.model == "crbm") {
           crbm = initCrbm(training, settings.order, settings.hidden, options);
           trainCrbm(crbm, training, options);

@@ -25,6 +25,7 @@
 #include "core/rbm/conditional_dbn.h"
 #include "core/rbm/crbm.h"
 #include "core/rbm/crbm_quality.h"
+#include "core/rbm/crbm_selection.h"
 #include "core/rbm/rbm.h"
 #include "io/asf_amc.h"
 #include "io/atomic_file.h"
@@ -117,6 +118,7 @@ const char* const kTrainUsage =
     "                           [--order n] [--hidden H] [--cd k] [--persistent]\n"
     "                           [--fast-weights] [--epochs E] [--batch B] [--learning-rate LR]\n"
     "                           [--ar-scale F] [--trials walks|all] [--seed S]\n"
+    "                           [--select-every K]\n"
     "\n"
     "Trains a model of human motion with contrastive divergence (docs/MODELS.md section 1) on\n"
     "the training walks of CMU subject 35 (or all 31 training trials) and saves it to MODEL\n"
@@ -138,7 +140,12 @@ const char* const kTrainUsage =
     "  --cd k         Gibbs steps per update (default 1)\n"
     "  --persistent   persistent CD (one chain per training frame)\n"
     "  --fast-weights fast-weights persistent CD (implies --persistent)\n"
-    "  --epochs E     passes over the data (default 200)\n"
+    "  --epochs E     passes over the data (default 400 for crbm, 200 for rbm and cdbn)\n"
+    "  --select-every K  crbm: train in chunks of K epochs and keep the checkpoint whose 20 s\n"
+    "                 rollout from 35_01 swings like the data (per-dimension standard\n"
+    "                 deviations over its second half closest to the training walks'; default\n"
+    "                 25, 0 = keep the last epoch). Without it the generated swing decays or\n"
+    "                 grows, differently for every seed (docs/BENCHMARKS.md, gait)\n"
     "  --batch B      mini-batch size (default 100)\n"
     "  --learning-rate LR (default 1e-3)\n"
     "  --ar-scale F   the autoregressive (history) weights learn at F x LR (default 1; the\n"
@@ -153,7 +160,7 @@ const char* const kTrainUsage =
 int train(const std::vector<std::string>& args) {
   const Arguments arguments(args,
                             {"model", "data", "order", "hidden", "cd", "epochs", "batch",
-                             "learning-rate", "ar-scale", "trials", "seed", "out"},
+                             "learning-rate", "ar-scale", "trials", "seed", "out", "select-every"},
                             {"persistent", "fast-weights"});
   arguments.expectPositional(0, "");
   const std::string model = arguments.choice("model", {"rbm", "crbm", "cdbn"}, "crbm");
@@ -165,7 +172,11 @@ int train(const std::vector<std::string>& args) {
   const int hidden = intOption(arguments, "hidden", 150, 1, 100000);
   CdTrainingOptions options;
   options.cdSteps = intOption(arguments, "cd", 1, 1, 10000);
-  options.epochs = intOption(arguments, "epochs", 200, 1, 10000000);
+  options.epochs = intOption(arguments, "epochs", model == "crbm" ? 400 : 200, 1, 10000000);
+  if (model != "crbm" && arguments.has("select-every"))
+    throw UsageError("--select-every applies to crbm models");
+  RolloutSelectionOptions selection;
+  selection.every = intOption(arguments, "select-every", 25, 0, 10000000);
   options.batchSize = intOption(arguments, "batch", 100, 1, 1000000);
   options.seed = static_cast<std::uint64_t>(intOption(arguments, "seed", 1, 0, 2147483647));
   options.learningRate = arguments.number("learning-rate", 1e-3);
@@ -201,9 +212,26 @@ int train(const std::vector<std::string>& args) {
   TrainingReport report;
   bool cancelled = false;
   ProgressBar bar("train " + model);
+  std::string checkpointLine;
+  size_t savedEpoch = 0;  // 1-based, when a checkpoint other than the last was kept
   if (model == "crbm") {
     Crbm crbm = initCrbm(training, order, hidden, options);
-    report = trainCrbm(crbm, training, options, &bar, &heldOut);
+    if (selection.every > 0) {
+      const RolloutSelectionReport chosen =
+          trainCrbmSelectingByRollout(crbm, training, options, selection, &bar, &heldOut);
+      report = chosen.training;
+      savedEpoch = static_cast<size_t>(chosen.chosenEpoch);
+      std::ostringstream line;
+      line << "Checkpoint       epoch " << chosen.chosenEpoch << " of " << report.epochs.size()
+           << ", rollout error " << number(chosen.chosenError, 3) << " (every " << selection.every
+           << " epochs:";
+      for (const RolloutCheckpoint& c : chosen.checkpoints)
+        line << " " << c.epoch << ":" << number(c.error, 3);
+      line << ")\n";
+      checkpointLine = line.str();
+    } else {
+      report = trainCrbm(crbm, training, options, &bar, &heldOut);
+    }
     bar.finish();
     saveCrbmFile(out, crbm);
   } else if (model == "rbm") {
@@ -254,7 +282,10 @@ int train(const std::vector<std::string>& args) {
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const TrainingEpoch last = report.epochs.empty() ? TrainingEpoch{} : report.epochs.back();
+  // The epoch the saved model ended: the chosen checkpoint's, or the last.
+  const TrainingEpoch last = report.epochs.empty() ? TrainingEpoch{}
+                             : savedEpoch > 0      ? report.epochs[savedEpoch - 1]
+                                                   : report.epochs.back();
   std::cout << "Model            " << model;
   if (model == "crbm")
     std::cout << " (order " << order;
@@ -264,7 +295,7 @@ int train(const std::vector<std::string>& args) {
             << ", data cmu35 gplvm59: " << trainingFrames.rows() << " frames in " << training.size()
             << (trials == "walks" ? " walks)\n" : " trials)\n") << "Epochs           "
             << report.epochs.size() << "\n"
-            << "Reconstruction   " << number(last.reconstructionError)
+            << checkpointLine << "Reconstruction   " << number(last.reconstructionError)
             << " (mean squared one-step error per frame, z-scored units)\n"
             << "Free-energy gap  " << number(last.freeEnergyGap)
             << " (held-out 35_29 minus training; growing = overfitting)\n"
@@ -415,7 +446,7 @@ int ais(const std::vector<std::string>& args) {
 const char* const kGenerateUsage =
     "usage: motionlab-cli generate --model MODEL --seed-from cmu35:TRIAL --frames N\n"
     "                              --out FILE.bvh|FILE.amc|FILE.csv [--seed S] [--gibbs G]\n"
-    "                              [--report FILE] [--physics] [--plant-feet]\n"
+    "                              [--report FILE] [--physics] [--free-root]\n"
     "\n"
     "Generates N frames from a crbm, rbm or cdbn model file. The model is seeded with the\n"
     "first frames of a CMU-35 trial (59-dim representation; a CRBM needs `order` frames, a\n"
@@ -430,10 +461,11 @@ const char* const kGenerateUsage =
     "  --report F write the range table to F instead of stdout\n"
     "  --physics  clean the motion up before it is written (foot skate, ground, joint\n"
     "             limits: `physics fix`) and show the physics report before and after\n"
-    "  --plant-feet  the root's ground-plane step follows the foot on the floor (the one\n"
-    "             that slides least), so feet do not glide and the legs set the pace; the\n"
-    "             model's own steps stay its history (fed back, the corrected steps are\n"
-    "             several standard deviations off the training data and the walk diverges)\n"
+    "  --free-root   keep the model's own root steps. By default the root's ground-plane\n"
+    "             step follows the foot on the floor (the one that slides least), so the feet\n"
+    "             do not glide and the legs set the pace, after the model made the frames (its\n"
+    "             history keeps its own steps: fed back, the corrected steps are several\n"
+    "             standard deviations off the training data and the walk diverges)\n"
     "Prints, for each of the 59 channels of the representation (50 joint angles in radians,\n"
     "the root's ground-plane steps, height and rotation sines/cosines), the training range\n"
     "(31 training trials) beside the generated range and the generated standard deviation over\n"
@@ -445,7 +477,7 @@ const char* const kGenerateUsage =
 int generate(const std::vector<std::string>& args) {
   const Arguments arguments(args,
                             {"model", "seed-from", "frames", "out", "seed", "gibbs", "report"},
-                            {"physics", "plant-feet"});
+                            {"physics", "free-root"});
   arguments.expectPositional(0, "");
   const std::string path = arguments.required("model");
   const std::string seedFrom = arguments.required("seed-from");
@@ -508,7 +540,7 @@ int generate(const std::vector<std::string>& args) {
                                   ? generateCrbm(crbm, seed, count, options, &bar)
                                   : generateConditionalDbn(dbn, seed, count, options, &bar);
   bar.finish();
-  if (arguments.has("plant-feet"))
+  if (!arguments.has("free-root"))
     motionlab::cli::plantFeet(benchmark, found, seedLength, generated, std::cout);
   // The root is integrated through the seed; only the generated frames are written.
   writeCmu35Motion(out, benchmark, found, seed, generated);

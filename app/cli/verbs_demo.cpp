@@ -17,6 +17,7 @@
 #include "core/experiments/cmu35_experiment.h"
 #include "core/motion/cmu35_representation.h"
 #include "core/rbm/crbm.h"
+#include "core/rbm/crbm_selection.h"
 #include "io/cmu35.h"
 #include "io/cmu35_export.h"
 #include "io/datasets.h"
@@ -48,20 +49,21 @@ const char* const kDemoUsage =
     "  --skip-gp    leave out the VGPDS row (the quickest tour, for tests)\n";
 
 // The walk generator: a CRBM with `motionlab-cli train`'s defaults (the 22 training walks,
-// order 6, 150 hidden units, CD-1, 200 epochs): the table's CRBM row (all 31 trials, order 3)
-// generates walks that slow to a shuffle (docs/BENCHMARKS.md, gait).
+// order 6, 150 hidden units, CD-1, 400 epochs, the checkpoint every 25 epochs whose rollout
+// swings like the data): the table's CRBM row (all 31 trials, order 3) generates walks that
+// slow to a shuffle (docs/BENCHMARKS.md, gait).
 Crbm trainWalkGenerator(const Cmu35Benchmark& benchmark, const Cmu35Gplvm59& train,
                         ProgressObserver* observer) {
   const std::vector<Sequence> walks = sequencesLabelled(train, benchmark.train, "walk");
   CdTrainingOptions options;
   options.method = CdMethod::Cd;
   options.cdSteps = 1;
-  options.epochs = 200;
+  options.epochs = 400;
   options.batchSize = 100;
   options.learningRate = 1e-3;
   options.seed = 1;
   Crbm crbm = initCrbm(walks, 6, 150, options);
-  trainCrbm(crbm, walks, options, observer);
+  trainCrbmSelectingByRollout(crbm, walks, options, RolloutSelectionOptions{}, observer);
   return crbm;
 }
 
@@ -165,8 +167,9 @@ int demo(const std::vector<std::string>& args) {
   CrbmGenerationOptions generation;
   generation.seed = 1;
   ProgressBar generateBar("generate");
-  const Eigen::MatrixXd generated = generateCrbm(generator, seed, frames, generation, &generateBar);
+  Eigen::MatrixXd generated = generateCrbm(generator, seed, frames, generation, &generateBar);
   generateBar.finish();
+  cli::plantFeet(benchmark, seedTrial, generator.order, generated, std::cout);
   const std::string walkPath = (fs::path(outDir) / "generated_walk.bvh").string();
   writeCmu35Motion(walkPath, benchmark, seedTrial, seed, generated);
   std::cout << "Generated " << frames << " frames (" << fixed(frames / 30.0, 1)

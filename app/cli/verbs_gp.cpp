@@ -234,7 +234,7 @@ const char* const kSampleUsage =
     "usage: motionlab-cli sample --model VGPDS_MODEL --data cmu35 --sequence TRIAL --out "
     "FILE.bvh|.amc|.csv\n"
     "                            [--frames N] [--from continue|start] [--seed S]\n"
-    "                            [--white-noise] [--plant-feet] [--physics]\n"
+    "                            [--white-noise] [--free-root] [--physics]\n"
     "\n"
     "Draws a new sequence from a VGPDS model trained on cmu35: one joint sample of the latent\n"
     "trajectories from the temporal posterior of training trial TRIAL (e.g. 35_01), mapped\n"
@@ -246,13 +246,14 @@ const char* const kSampleUsage =
     "  --seed S          random seed (default 1); the same seed gives the same file\n"
     "  --white-noise     draw the latent paths with the time kernel's white term (independent\n"
     "                    noise on every frame: jitter); by default only their smooth part\n"
-    "  --plant-feet      the root's ground-plane step follows the foot on the floor\n"
+    "  --free-root       keep the model's root steps (by default the root's ground-plane\n"
+    "                    step follows the foot on the floor, as `generate` does)\n"
     "  --physics         clean the motion up before it is written (as `physics fix`)\n"
     "Then prints the physics and gait reports of the written motion (`physics report`).\n";
 
 int sample(const std::vector<std::string>& args) {
   const Arguments arguments(args, {"model", "data", "sequence", "frames", "from", "seed", "out"},
-                            {"white-noise", "plant-feet", "physics"});
+                            {"white-noise", "free-root", "physics"});
   arguments.expectPositional(0, "");
   const std::string path = arguments.required("model");
   if (arguments.required("data") != "cmu35")
@@ -304,7 +305,7 @@ int sample(const std::vector<std::string>& args) {
   const Eigen::MatrixXd preceding =
       from == "continue" ? Eigen::MatrixXd(split.train.values.middleRows(range.start, range.size()))
                          : Eigen::MatrixXd();
-  if (arguments.has("plant-feet"))
+  if (!arguments.has("free-root"))
     plantFeet(benchmark, trial, static_cast<int>(preceding.rows()), drawn.frames, std::cout);
   writeCmu35Motion(out, benchmark, trial, preceding, drawn.frames);
   std::cout << "sampled        " << frames << " frames of " << trialName << " ("

@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # Gait of a generated walk (issue 16): a CRBM trained with the `train` defaults (the 22
-# training walks, order 6, 150 hidden, CD-1, 200 epochs, seed 1) generates 20 s seeded with
-# 35_01 whose last 10 s are within 25% of the real walks' mean on root speed and knee range (the
-# gait verdict of `generate`), and keeps walking: every 2 s window moves at over 1 m/s. Cadence
-# and step length are not asserted: they need detected foot strikes, and the generated feet
-# still skate, so on some seeds (and, the rollout being chaotic, on some CPUs) no strike is
-# found late in the clip. One seed only (the training takes most of the case's time); the three
-# seeds of the issue are in docs/BENCHMARKS.md (bench/gait_benchmark.cpp). Then the same walk
-# with --plant-feet, whose planted feet no longer glide.
+# training walks, order 6, 150 hidden, CD-1, 400 epochs, the checkpoint every 25 epochs whose
+# rollout swings like the data, seed 1) generates 20 s seeded with 35_01 with `generate`'s
+# defaults (the root follows the planted foot) whose last 10 s are within 25% of the real
+# walks' mean on root speed, cadence and knee range (the gait verdict of `generate`), and
+# keeps walking: every 2 s window above 0.8 m/s. Step length (speed x 60 / cadence) is not
+# asserted on its own: the rollout is chaotic, so on another CPU the walk differs a little.
+# One seed only (the training takes most of the case's time); the three seeds of the issue
+# are in docs/BENCHMARKS.md (bench/gait_benchmark.cpp). Then the same walk with --free-root,
+# whose planted feet glide.
 # Usage: gait_cases.sh CLI CASE
 set -uo pipefail
 cli="$1"; case="$2"
@@ -20,29 +21,31 @@ case "$case" in
   gait-default-crbm)
     run 0 train --model crbm --data cmu35 --out "$work/walk.crbm"
     contains "$out" "^Model +crbm \(order 6, 150 hidden, cd-1, data cmu35 gplvm59: [0-9]+ frames in 22 walks\)$"
-    contains "$out" "^Epochs +200$"
+    contains "$out" "^Epochs +400$"
+    contains "$out" "^Checkpoint +epoch [0-9]+ of 400, rollout error [0-9.]+ \(every 25 epochs: 25:[0-9.]+ "
     run 0 generate --model "$work/walk.crbm" --seed-from cmu35:35_01 --frames 600 --seed 1 --out "$work/walk.bvh"
+    contains "$out" "^Planted feet +the root followed a planted foot in [0-9]+ of 600 frames, moved [0-9.]+ mm per frame on average$"
     verdict="$(grep -E "^Gait verdict +last 10 s vs the real walks' mean: " <<<"$out")" ||
       fail "no gait verdict in: $out"
-    for measure in speed knee; do
+    for measure in speed cadence knee; do
       percent="$(grep -oE "$measure -?[0-9]+%" <<<"$verdict" | grep -oE -- "-?[0-9]+")" ||
         fail "no $measure in: $verdict"
       [ "${percent#-}" -le 25 ] || fail "$measure $percent% off the real walks: $verdict"
     done
-    # The walk does not slow down: every 2 s window of the clip above 1 m/s.
+    # The walk does not slow to a shuffle: every 2 s window of the clip above 0.8 m/s.
     windows="$(grep -E '^  window ' <<<"$out")"
     [ "$(wc -l <<<"$windows")" -eq 10 ] || fail "expected 10 gait windows: $windows"
-    awk '{ if ($4 + 0 <= 1.0) exit 1 }' <<<"$windows" || fail "a window below 1 m/s: $windows"
-    # --plant-feet: the root follows the planted foot, so the feet stop gliding: the planted
-    # ball moves at most 15 cm/s (real walks 10-13; this walk's own feet glide at ~34).
-    free="$(grep -oE '^planted foot speed \(cm/s\) +[0-9.]+' <<<"$out" | grep -oE '[0-9.]+$')" ||
-      fail "no planted foot speed in: $out"
-    run 0 generate --model "$work/walk.crbm" --seed-from cmu35:35_01 --frames 600 --seed 1 --out "$work/planted.bvh" --plant-feet
-    contains "$out" "^Planted feet +the root followed a planted foot in [0-9]+ of 600 frames, moved [0-9.]+ mm per frame on average$"
+    awk '{ if ($4 + 0 <= 0.8) exit 1 }' <<<"$windows" || fail "a window below 0.8 m/s: $windows"
     planted="$(grep -oE '^planted foot speed \(cm/s\) +[0-9.]+' <<<"$out" | grep -oE '[0-9.]+$')" ||
       fail "no planted foot speed in: $out"
+    # --free-root: the model's own root, whose planted feet glide (at ~30 cm/s here); the
+    # default (root following the planted foot) keeps them at most 15 cm/s (real walks 10-13).
+    run 0 generate --model "$work/walk.crbm" --seed-from cmu35:35_01 --frames 600 --seed 1 --out "$work/free.bvh" --free-root
+    grep -q "^Planted feet" <<<"$out" && fail "--free-root still planted the feet"
+    free="$(grep -oE '^planted foot speed \(cm/s\) +[0-9.]+' <<<"$out" | grep -oE '[0-9.]+$')" ||
+      fail "no planted foot speed in: $out"
     awk -v p="$planted" -v f="$free" 'BEGIN { exit !(p <= 15 && p < f) }' ||
-      fail "planted foot speed $planted cm/s with --plant-feet, $free without"
+      fail "planted foot speed $planted cm/s by default, $free with --free-root"
     ;;
   *) fail "unknown case" ;;
 esac

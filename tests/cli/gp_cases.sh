@@ -92,8 +92,9 @@ case "$case" in
     white="$(jerk)" || fail "no jerk in: $out"
     awk -v w="$white" -v s="$smooth" 'BEGIN { exit !(w > 3 * s) }' ||
       fail "jerk $white m/s^3 with --white-noise, $smooth without"
-    run 0 sample --model "$work/v.model" --data cmu35 --sequence 35_01 --frames 90 --seed 3 --plant-feet --physics --out "$work/p.bvh"
     contains "$out" "^Planted feet +the root followed a planted foot in [0-9]+ of 90 frames"
+    run 0 sample --model "$work/v.model" --data cmu35 --sequence 35_01 --frames 90 --seed 3 --free-root --physics --out "$work/p.bvh"
+    grep -q "^Planted feet" <<<"$out" && fail "--free-root still planted the feet"
     contains "$out" "^Physics +cleaned motion written to $work/p.bvh$"
     run 0 sample --model "$work/v.model" --data cmu35 --sequence 35_01 --frames 90 --seed 3 --out "$work/b.bvh"
     cmp -s "$work/a.bvh" "$work/b.bvh" || fail "the same seed gave a different file"

@@ -1,0 +1,131 @@
+// Checkpoint selection of CRBM training by a rollout (crbm_selection.h).
+#include "core/rbm/crbm_selection.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace motionlab {
+
+namespace {
+
+// Passes a chunk's epoch progress on as progress over the whole run.
+class ChunkProgress : public ProgressObserver {
+ public:
+  ChunkProgress(ProgressObserver* outer, int done, int chunk, int total)
+      : outer_(outer), done_(done), chunk_(chunk), total_(total) {}
+  void progress(double fraction, const std::string& message) override {
+    if (outer_ == nullptr) return;
+    const double within = std::clamp(fraction, 0.0, 1.0);
+    // The chunk counts its own epochs ("epoch 3/25"): say where the chunk lies in the run.
+    outer_->progress((done_ + within * chunk_) / total_,
+                     "epochs " + std::to_string(static_cast<int>(done_) + 1) + "-" +
+                         std::to_string(static_cast<int>(done_ + chunk_)) + " of " +
+                         std::to_string(static_cast<int>(total_)) + ", " + message);
+  }
+  bool cancelRequested() const override { return outer_ != nullptr && outer_->cancelRequested(); }
+
+ private:
+  ProgressObserver* outer_;
+  double done_, chunk_, total_;
+};
+
+}  // namespace
+
+void RolloutSelectionOptions::validate() const {
+  if (every < 1)
+    throw std::invalid_argument("checkpoint interval must be >= 1 epoch, got " +
+                                std::to_string(every));
+  if (rolloutFrames < 4)
+    throw std::invalid_argument("rollout must have >= 4 frames, got " +
+                                std::to_string(rolloutFrames));
+}
+
+Eigen::VectorXd withinSequenceSd(const std::vector<Eigen::MatrixXd>& sequences) {
+  if (sequences.empty()) throw std::invalid_argument("withinSequenceSd: no sequences");
+  Eigen::VectorXd sum = Eigen::VectorXd::Zero(sequences.front().cols());
+  for (const Eigen::MatrixXd& z : sequences) {
+    if (z.cols() != sum.size() || z.rows() < 1)
+      throw std::invalid_argument("withinSequenceSd: sequences of different widths or empty");
+    const Eigen::RowVectorXd mean = z.colwise().mean();
+    sum += ((z.rowwise() - mean).colwise().squaredNorm() / static_cast<double>(z.rows()))
+               .cwiseSqrt()
+               .transpose();
+  }
+  return sum / static_cast<double>(sequences.size());
+}
+
+double rolloutSdError(const Crbm& crbm, const Eigen::MatrixXd& seedModelFrames,
+                      const Eigen::VectorXd& targetSd, int frames, std::uint64_t seed) {
+  CrbmGenerationOptions generation;
+  generation.seed = seed;
+  const Eigen::MatrixXd z = generateCrbmModelSpace(crbm, seedModelFrames, frames, generation);
+  if (!z.allFinite() || z.cwiseAbs().maxCoeff() > 50.0)
+    return std::numeric_limits<double>::infinity();
+  const Eigen::MatrixXd half = z.bottomRows(frames / 2);
+  const Eigen::RowVectorXd mean = half.colwise().mean();
+  const Eigen::VectorXd sd =
+      ((half.rowwise() - mean).colwise().squaredNorm() / static_cast<double>(half.rows()))
+          .cwiseSqrt()
+          .transpose();
+  // The normalisation drops constant dimensions, so targetSd > 0; 1e-6 keeps a frozen
+  // dimension's log finite.
+  return ((sd.array() + 1e-6) / targetSd.array()).log().abs().mean();
+}
+
+RolloutSelectionReport trainCrbmSelectingByRollout(Crbm& crbm,
+                                                   const std::vector<Sequence>& training,
+                                                   const CdTrainingOptions& options,
+                                                   const RolloutSelectionOptions& selection,
+                                                   ProgressObserver* observer,
+                                                   const std::vector<Sequence>* heldOut) {
+  options.validate();
+  selection.validate();
+  crbm.validate();
+  std::vector<Eigen::MatrixXd> model;
+  for (const Sequence& s : training)
+    if (s.frames.rows() > crbm.order) model.push_back(crbm.normalisation.normalise(s.frames));
+  if (model.empty())
+    throw std::invalid_argument("rollout selection needs a sequence longer than the order (" +
+                                std::to_string(crbm.order) + " frames)");
+  const Eigen::VectorXd target = withinSequenceSd(model);
+  if (!(target.array() > 0.0).all())
+    throw std::invalid_argument(
+        "rollout selection: a model dimension is constant in every sequence");
+  const Eigen::MatrixXd seed = model.front().topRows(crbm.order);
+
+  RolloutSelectionReport report;
+  Crbm best = crbm;
+  double bestError = std::numeric_limits<double>::infinity();
+  const int start = crbm.trainedEpochs;
+  while (crbm.trainedEpochs - start < options.epochs) {
+    CdTrainingOptions chunk = options;
+    chunk.epochs = std::min(selection.every, options.epochs - (crbm.trainedEpochs - start));
+    ChunkProgress progress(observer, crbm.trainedEpochs - start, chunk.epochs, options.epochs);
+    const TrainingReport part = trainCrbm(crbm, training, chunk, &progress, heldOut);
+    report.training.epochs.insert(report.training.epochs.end(), part.epochs.begin(),
+                                  part.epochs.end());
+    if (part.cancelled) {
+      report.cancelled = report.training.cancelled = true;
+      break;
+    }
+    const double error = rolloutSdError(crbm, seed, target, selection.rolloutFrames, options.seed);
+    report.checkpoints.push_back({crbm.trainedEpochs, error});
+    if (observer != nullptr)
+      observer->progress(static_cast<double>(crbm.trainedEpochs - start) / options.epochs,
+                         "checkpoint " + std::to_string(crbm.trainedEpochs) + ": rollout error " +
+                             std::to_string(error));
+    if (error < bestError || report.checkpoints.size() == 1) {
+      bestError = error;
+      best = crbm;
+    }
+  }
+  if (!report.checkpoints.empty()) crbm = best;
+  report.chosenEpoch = crbm.trainedEpochs;
+  report.chosenError = bestError;
+  return report;
+}
+
+}  // namespace motionlab
