@@ -147,6 +147,8 @@ case "$case" in
     run 0 predict --help; contains "$out" "^usage: motionlab-cli predict"
     run 2 train --model crbm --data cmu35 --ar-scale -1 --out "$work/m.crbm"; contains "$err" "--ar-scale must be >= 0"
     run 2 train --model rbm --data cmu35 --ar-scale 0.1 --out "$work/m.crbm"; contains "$err" "--ar-scale applies to crbm"
+    run 2 train --model rbm --data cmu35 --select-every 5 --out "$work/m.crbm"; contains "$err" "--select-every applies to crbm models"
+    run 2 train --model crbm --data cmu35 --select-every -1 --out "$work/m.crbm"; contains "$err" "select-every"
     ;;
   crbm-bad-model)
     small_crbm

@@ -1,0 +1,149 @@
+// Checkpoint selection by a rollout (core/rbm/crbm_selection.h): the checkpoints are scored
+// as documented, the best one is the model returned, progress covers the whole run, a cancel
+// keeps the best checkpoint so far, and bad options are refused.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "core/rbm/crbm_selection.h"
+#include "test_support.h"
+
+namespace motionlab {
+namespace {
+
+using test_support::expectInvalid;
+
+// Two noisy damped oscillators (AR(2), roots 0.97 e^{+-i theta}).
+std::vector<Sequence> oscillators(int count, int length, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> noise(0.0, 0.1);
+  const double r = 0.97, theta[2] = {0.3, 0.5};
+  std::vector<Sequence> out;
+  for (int s = 0; s < count; ++s) {
+    Sequence seq{"osc" + std::to_string(s), Eigen::MatrixXd(length, 2), {}};
+    Eigen::Vector2d x1 = Eigen::Vector2d::Zero(), x2 = Eigen::Vector2d::Zero();
+    for (int t = -50; t < length; ++t) {
+      Eigen::Vector2d x;
+      for (int d = 0; d < 2; ++d)
+        x(d) = 2 * r * std::cos(theta[d]) * x1(d) - r * r * x2(d) + noise(rng);
+      x2 = x1;
+      x1 = x;
+      if (t >= 0) seq.frames.row(t) = x.transpose();
+    }
+    out.push_back(seq);
+  }
+  return out;
+}
+
+CdTrainingOptions quick() {
+  CdTrainingOptions o;
+  o.epochs = 20;
+  o.batchSize = 50;
+  o.learningRate = 0.01;
+  o.seed = 3;
+  return o;
+}
+
+class Recorder : public ProgressObserver {
+ public:
+  explicit Recorder(int cancelAfter = 1 << 30) : cancelAfter_(cancelAfter) {}
+  void progress(double fraction, const std::string& message) override {
+    fractions.push_back(fraction);
+    messages.push_back(message);
+  }
+  bool cancelRequested() const override {
+    return static_cast<int>(messages.size()) >= cancelAfter_;
+  }
+  std::vector<double> fractions;
+  std::vector<std::string> messages;
+
+ private:
+  int cancelAfter_;
+};
+
+TEST(CrbmSelection, WithinSequenceSdAveragesEachSequencesOwnSpread) {
+  Eigen::MatrixXd a(3, 2), b(2, 2);
+  a << 1, 0, 2, 0, 3, 0;
+  b << 10, 4, 10, 6;
+  const Eigen::VectorXd sd = withinSequenceSd({a, b});
+  EXPECT_NEAR(sd(0), (std::sqrt(2.0 / 3.0) + 0.0) / 2.0, 1e-12);
+  EXPECT_NEAR(sd(1), (0.0 + 1.0) / 2.0, 1e-12);
+}
+
+TEST(CrbmSelection, KeepsTheCheckpointWithTheBestRollout) {
+  const std::vector<Sequence> train = oscillators(6, 200, 1);
+  Crbm crbm = initCrbm(train, 2, 8, quick());
+  RolloutSelectionOptions selection;
+  selection.every = 5;
+  selection.rolloutFrames = 200;
+  Recorder progress;
+  const RolloutSelectionReport report =
+      trainCrbmSelectingByRollout(crbm, train, quick(), selection, &progress);
+  ASSERT_EQ(report.checkpoints.size(), 4u);
+  for (size_t i = 0; i < 4; ++i)
+    EXPECT_EQ(report.checkpoints[i].epoch, 5 * (static_cast<int>(i) + 1));
+  EXPECT_EQ(report.training.epochs.size(), 20u);
+  EXPECT_FALSE(report.cancelled);
+  double best = report.checkpoints.front().error;
+  int bestEpoch = report.checkpoints.front().epoch;
+  for (const RolloutCheckpoint& c : report.checkpoints)
+    if (c.error < best) {
+      best = c.error;
+      bestEpoch = c.epoch;
+    }
+  EXPECT_EQ(report.chosenEpoch, bestEpoch);
+  EXPECT_EQ(report.chosenError, best);
+  EXPECT_EQ(crbm.trainedEpochs, bestEpoch);
+  // The returned model is that checkpoint: its score, recomputed, is the chosen one.
+  std::vector<Eigen::MatrixXd> model;
+  for (const Sequence& s : train) model.push_back(crbm.normalisation.normalise(s.frames));
+  EXPECT_EQ(rolloutSdError(crbm, model.front().topRows(2), withinSequenceSd(model), 200, 3), best);
+  // Progress over the whole run: non-decreasing, ending at 1, with one line per checkpoint.
+  for (size_t i = 1; i < progress.fractions.size(); ++i)
+    EXPECT_GE(progress.fractions[i], progress.fractions[i - 1] - 1e-12);
+  EXPECT_DOUBLE_EQ(progress.fractions.back(), 1.0);
+  int lines = 0;
+  for (const std::string& m : progress.messages) lines += m.rfind("checkpoint ", 0) == 0 ? 1 : 0;
+  EXPECT_EQ(lines, 4);
+  EXPECT_NE(progress.messages.front().find("epochs 1-5 of 20"), std::string::npos)
+      << progress.messages.front();
+}
+
+TEST(CrbmSelection, AnExplodingRolloutScoresInfinityAndACancelKeepsTheBestSoFar) {
+  const std::vector<Sequence> train = oscillators(6, 200, 1);
+  Crbm crbm = initCrbm(train, 2, 8, quick());
+  std::vector<Eigen::MatrixXd> model;
+  for (const Sequence& s : train) model.push_back(crbm.normalisation.normalise(s.frames));
+  Crbm wild = crbm;
+  wild.A.setZero();
+  wild.A.topRows(wild.visibleCount()).diagonal().setConstant(3.0);  // gain 3 per frame: diverges
+  EXPECT_TRUE(
+      std::isinf(rolloutSdError(wild, model.front().topRows(2), withinSequenceSd(model), 200, 1)));
+
+  RolloutSelectionOptions selection;
+  selection.every = 5;
+  selection.rolloutFrames = 100;
+  Recorder cancel(8);  // stops during the second chunk (5 epoch lines + 1 checkpoint line first)
+  const RolloutSelectionReport report =
+      trainCrbmSelectingByRollout(crbm, train, quick(), selection, &cancel);
+  EXPECT_TRUE(report.cancelled);
+  ASSERT_EQ(report.checkpoints.size(), 1u);
+  EXPECT_EQ(crbm.trainedEpochs, 5);
+}
+
+TEST(CrbmSelection, RefusesBadOptions) {
+  const std::vector<Sequence> train = oscillators(2, 50, 1);
+  Crbm crbm = initCrbm(train, 2, 4, quick());
+  RolloutSelectionOptions selection;
+  selection.every = 0;
+  expectInvalid([&] { trainCrbmSelectingByRollout(crbm, train, quick(), selection); },
+                "checkpoint interval must be >= 1 epoch, got 0");
+  selection.every = 5;
+  selection.rolloutFrames = 3;
+  expectInvalid([&] { trainCrbmSelectingByRollout(crbm, train, quick(), selection); },
+                "rollout must have >= 4 frames, got 3");
+}
+
+}  // namespace
+}  // namespace motionlab
