@@ -55,7 +55,9 @@ namespace {
 struct Settings {
   std::string model = "crbm", data = "walks", trainSeeds = "same", modelFile;
   int order = 6, hidden = 150, frames = 600, selectEvery = 0;  // `train`'s defaults
-  int plantedRoot = 0;  // 1: inside generation, 2: after it (the model never sees it)
+  int plantedRoot = 0;
+  int epochs2 = 0, select2 = 1;  // conditional DBN layer 2: epochs (0: as layer 1), selection  //
+                                 // 1: inside generation, 2: after it (the model never sees it)
   CdTrainingOptions training;
   CrbmGenerationOptions generation;
   std::vector<int> seeds{1, 2, 3};
@@ -104,6 +106,10 @@ Settings parse(int argc, char** argv) {
       s.trainSeeds = value;
     else if (name == "--planted-root")
       s.plantedRoot = std::stoi(value);
+    else if (name == "--epochs2")
+      s.epochs2 = std::stoi(value);
+    else if (name == "--select2")
+      s.select2 = std::stoi(value);
     else if (name == "--select-every")
       s.selectEvery = std::stoi(value);
     else if (name == "--model-file")
@@ -240,8 +246,17 @@ int main(int argc, char** argv) {
           trainCrbm(crbm, training, options);
           if (cached) saveCrbmFile(settings.modelFile, crbm);
         } else {
-          trainConditionalDbn(dbn, training, settings.order, settings.hidden, settings.order,
-                              settings.hidden, options, options);
+          RolloutSelectionOptions selection;
+          selection.every = settings.selectEvery;
+          CdTrainingOptions options2 = options;
+          if (settings.epochs2 > 0) options2.epochs = settings.epochs2;
+          const ConditionalDbnTrainingReport r = trainConditionalDbn(
+              dbn, training, settings.order, settings.hidden, settings.order, settings.hidden,
+              options, options2, nullptr, settings.selectEvery > 0 ? &selection : nullptr,
+              settings.selectEvery > 0 && settings.select2 != 0 ? &selection : nullptr);
+          if (settings.selectEvery > 0)
+            std::printf("checkpoints: layer 1 epoch %d, layer 2 epoch %d\n", r.layer1Epoch,
+                        r.layer2Epoch);
         }
         std::printf("trained (seed %llu) in %.1f s\n",
                     static_cast<unsigned long long>(options.seed), secondsSince(start));

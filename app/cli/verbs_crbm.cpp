@@ -118,7 +118,7 @@ const char* const kTrainUsage =
     "                           [--order n] [--hidden H] [--cd k] [--persistent]\n"
     "                           [--fast-weights] [--epochs E] [--batch B] [--learning-rate LR]\n"
     "                           [--ar-scale F] [--trials walks|all] [--seed S]\n"
-    "                           [--select-every K]\n"
+    "                           [--select-every K] [--layer2-epochs E]\n"
     "\n"
     "Trains a model of human motion with contrastive divergence (docs/MODELS.md section 1) on\n"
     "the training walks of CMU subject 35 (or all 31 training trials) and saves it to MODEL\n"
@@ -140,12 +140,15 @@ const char* const kTrainUsage =
     "  --cd k         Gibbs steps per update (default 1)\n"
     "  --persistent   persistent CD (one chain per training frame)\n"
     "  --fast-weights fast-weights persistent CD (implies --persistent)\n"
-    "  --epochs E     passes over the data (default 400 for crbm, 200 for rbm and cdbn)\n"
-    "  --select-every K  crbm: train in chunks of K epochs and keep the checkpoint whose 20 s\n"
-    "                 rollout from 35_01 swings like the data (per-dimension standard\n"
-    "                 deviations over its second half closest to the training walks'; default\n"
-    "                 25, 0 = keep the last epoch). Without it the generated swing decays or\n"
-    "                 grows, differently for every seed (docs/BENCHMARKS.md, gait)\n"
+    "  --epochs E     passes over the data (default 400 for crbm and the cdbn's layer 1; 200\n"
+    "                 for rbm)\n"
+    "  --select-every K  crbm, cdbn: train in chunks of K epochs and keep the checkpoint whose\n"
+    "                 20 s rollout from 35_01 swings like the data (per-dimension standard\n"
+    "                 deviations over its second half closest to the training walks'; the\n"
+    "                 DBN: its layer 1; default 25, 0 = keep the last epoch). Without it the\n"
+    "                 generated swing decays or grows, differently for every seed\n"
+    "                 (docs/BENCHMARKS.md, gait)\n"
+    "  --layer2-epochs E  cdbn: layer 2's epochs (default 50)\n"
     "  --batch B      mini-batch size (default 100)\n"
     "  --learning-rate LR (default 1e-3)\n"
     "  --ar-scale F   the autoregressive (history) weights learn at F x LR (default 1; the\n"
@@ -158,10 +161,11 @@ const char* const kTrainUsage =
     "between the held-out trial 35_29 and the training frames, seconds) to stdout.\n";
 
 int train(const std::vector<std::string>& args) {
-  const Arguments arguments(args,
-                            {"model", "data", "order", "hidden", "cd", "epochs", "batch",
-                             "learning-rate", "ar-scale", "trials", "seed", "out", "select-every"},
-                            {"persistent", "fast-weights"});
+  const Arguments arguments(
+      args,
+      {"model", "data", "order", "hidden", "cd", "epochs", "batch", "learning-rate", "ar-scale",
+       "trials", "seed", "out", "select-every", "layer2-epochs"},
+      {"persistent", "fast-weights"});
   arguments.expectPositional(0, "");
   const std::string model = arguments.choice("model", {"rbm", "crbm", "cdbn"}, "crbm");
   if (!arguments.has("data")) throw UsageError("missing required option --data");
@@ -172,11 +176,14 @@ int train(const std::vector<std::string>& args) {
   const int hidden = intOption(arguments, "hidden", 150, 1, 100000);
   CdTrainingOptions options;
   options.cdSteps = intOption(arguments, "cd", 1, 1, 10000);
-  options.epochs = intOption(arguments, "epochs", model == "crbm" ? 400 : 200, 1, 10000000);
-  if (model != "crbm" && arguments.has("select-every"))
-    throw UsageError("--select-every applies to crbm models");
+  options.epochs = intOption(arguments, "epochs", model == "rbm" ? 200 : 400, 1, 10000000);
+  if (model == "rbm" && arguments.has("select-every"))
+    throw UsageError("--select-every applies to crbm and cdbn models");
   RolloutSelectionOptions selection;
   selection.every = intOption(arguments, "select-every", 25, 0, 10000000);
+  if (model != "cdbn" && arguments.has("layer2-epochs"))
+    throw UsageError("--layer2-epochs applies to cdbn models");
+  const int layer2Epochs = intOption(arguments, "layer2-epochs", 50, 1, 10000000);
   options.batchSize = intOption(arguments, "batch", 100, 1, 1000000);
   options.seed = static_cast<std::uint64_t>(intOption(arguments, "seed", 1, 0, 2147483647));
   options.learningRate = arguments.number("learning-rate", 1e-3);
@@ -254,8 +261,14 @@ int train(const std::vector<std::string>& args) {
     saveCrbmFile(out, crbm);
   } else {
     ConditionalDbn dbn;
+    // Layer 2 trains for its own (short) count without a checkpoint choice: chosen by the
+    // DBN's rollout it ran to 175-400 epochs and the walks slowed to 0.7-1.0 m/s; 50 epochs
+    // keep them at 1.0-1.1 for two training seeds of three (docs/BENCHMARKS.md, gait).
+    CdTrainingOptions options2 = options;
+    options2.epochs = layer2Epochs;
     const ConditionalDbnTrainingReport two =
-        trainConditionalDbn(dbn, training, order, hidden, order, hidden, options, options, &bar);
+        trainConditionalDbn(dbn, training, order, hidden, order, hidden, options, options2, &bar,
+                            selection.every > 0 ? &selection : nullptr);
     bar.finish();
     cancelled = two.cancelled;
     report = two.layer1;
@@ -274,8 +287,11 @@ int train(const std::vector<std::string>& args) {
               << ", layer 2 "
               << number(two.layer2.epochs.empty() ? std::nan("")
                                                   : two.layer2.epochs.back().reconstructionError)
-              << "\n"
-              << "Free-energy gap  n/a (held-out frames are not monitored for the DBN)\n"
+              << "\n";
+    if (selection.every > 0)
+      std::cout << "Checkpoint       layer 1 epoch " << two.layer1Epoch << " (every "
+                << selection.every << " epochs, by the rollout)\n";
+    std::cout << "Free-energy gap  n/a (held-out frames are not monitored for the DBN)\n"
               << "Seconds          " << number(seconds, 2) << "\n"
               << "Saved            " << out << "\n";
     return cancelled ? 1 : 0;

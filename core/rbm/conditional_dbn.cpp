@@ -51,12 +51,11 @@ Eigen::MatrixXd crbmHiddenSequence(const Crbm& crbm, const Eigen::MatrixXd& mode
   return h;
 }
 
-ConditionalDbnTrainingReport trainConditionalDbn(ConditionalDbn& dbn,
-                                                 const std::vector<Sequence>& training, int order1,
-                                                 int hidden1, int order2, int hidden2,
-                                                 const CdTrainingOptions& options1,
-                                                 const CdTrainingOptions& options2,
-                                                 ProgressObserver* observer) {
+ConditionalDbnTrainingReport trainConditionalDbn(
+    ConditionalDbn& dbn, const std::vector<Sequence>& training, int order1, int hidden1, int order2,
+    int hidden2, const CdTrainingOptions& options1, const CdTrainingOptions& options2,
+    ProgressObserver* observer, const RolloutSelectionOptions* selection1,
+    const RolloutSelectionOptions* selection2) {
   options1.validate();
   options2.validate();
   ConditionalDbnTrainingReport report;
@@ -70,7 +69,15 @@ ConditionalDbnTrainingReport trainConditionalDbn(ConditionalDbn& dbn,
     throw std::invalid_argument("no training sequence is longer than order1 + order2 = " +
                                 std::to_string(order1 + order2) + " frames");
   ScaledObserver first(observer, 0.0, 0.5, "layer 1: "), second(observer, 0.5, 0.5, "layer 2: ");
-  report.layer1 = trainCrbm(dbn.layer1, training, options1, observer ? &first : nullptr);
+  if (selection1 != nullptr) {
+    const RolloutSelectionReport chosen = trainCrbmSelectingByRollout(
+        dbn.layer1, training, options1, *selection1, observer ? &first : nullptr);
+    report.layer1 = chosen.training;
+    report.layer1Checkpoints = chosen.checkpoints;
+    report.layer1Epoch = chosen.chosenEpoch;
+  } else {
+    report.layer1 = trainCrbm(dbn.layer1, training, options1, observer ? &first : nullptr);
+  }
   if (report.layer1.cancelled) {
     report.cancelled = true;
     return report;
@@ -80,8 +87,38 @@ ConditionalDbnTrainingReport trainConditionalDbn(ConditionalDbn& dbn,
     if (s.frames.rows() <= order1) continue;
     hidden.push_back(crbmHiddenSequence(dbn.layer1, dbn.layer1.normalisation.normalise(s.frames)));
   }
-  report.layer2 = trainCrbmModelSpace(dbn.layer2, hidden, options2, observer ? &second : nullptr);
-  report.cancelled = report.layer2.cancelled;
+  if (selection2 == nullptr) {
+    report.layer2 = trainCrbmModelSpace(dbn.layer2, hidden, options2, observer ? &second : nullptr);
+    report.cancelled = report.layer2.cancelled;
+    return report;
+  }
+  // The DBN's rollout from the first sequence long enough, scored on layer 1's z-scores.
+  std::vector<Eigen::MatrixXd> model;
+  const Sequence* seedSequence = nullptr;
+  for (const Sequence& s : training)
+    if (s.frames.rows() > order1 + order2) {
+      model.push_back(dbn.layer1.normalisation.normalise(s.frames));
+      if (seedSequence == nullptr) seedSequence = &s;
+    }
+  const Eigen::VectorXd target = withinSequenceSd(model);
+  const Eigen::MatrixXd seedFrames = seedSequence->frames.topRows(order1 + order2);
+  CrbmGenerationOptions generation;
+  generation.seed = options2.seed;
+  const RolloutSelectionReport chosen = trainKeepingBestCheckpoint(
+      dbn.layer2, options2, *selection2, observer ? &second : nullptr,
+      [&](Crbm& layer2, const CdTrainingOptions& chunk, ProgressObserver* o) {
+        return trainCrbmModelSpace(layer2, hidden, chunk, o);
+      },
+      [&](const Crbm& layer2) {
+        const ConditionalDbn candidate{dbn.layer1, layer2};
+        const Eigen::MatrixXd frames =
+            generateConditionalDbn(candidate, seedFrames, selection2->rolloutFrames, generation);
+        return rolloutSdErrorOf(dbn.layer1.normalisation.normalise(frames), target);
+      });
+  report.layer2 = chosen.training;
+  report.layer2Checkpoints = chosen.checkpoints;
+  report.layer2Epoch = chosen.chosenEpoch;
+  report.cancelled = chosen.cancelled;
   return report;
 }
 
@@ -101,8 +138,12 @@ Eigen::MatrixXd generateConditionalDbn(const ConditionalDbn& dbn, const Eigen::M
   // Layer 2 runs on the hidden sequence of the seed, then each new hidden vector drives one
   // mean-field down pass through layer 1 conditioned on the generated visible history.
   const Eigen::MatrixXd hiddenSeed = crbmHiddenSequence(l1, seed);  // layer2.order rows
-  const Eigen::MatrixXd hidden =
-      generateCrbmModelSpace(dbn.layer2, hiddenSeed, count, options, observer);
+  // Layer 2 draws binary states (its own history: as means they settle on a fixed point and
+  // the walk freezes), and layer 1's down pass takes the probabilities they were drawn from
+  // (the drawn states themselves make every frame jitter: 7x the real walks' jerk).
+  Eigen::MatrixXd probabilities;
+  generateCrbmModelSpace(dbn.layer2, hiddenSeed, count, options, observer, &probabilities);
+  const Eigen::MatrixXd& hidden = probabilities;
   Eigen::MatrixXd z(n1 + hidden.rows(), D);
   z.topRows(n1) = seed.bottomRows(n1);
   Eigen::MatrixXd p(1, l1.historyLength()), vb, hb;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/rbm/crbm.h"
+#include "core/rbm/crbm_selection.h"
 
 namespace motionlab {
 
@@ -31,17 +32,22 @@ struct ConditionalDbnTrainingReport {
   TrainingReport layer1;
   TrainingReport layer2;
   bool cancelled = false;
+  // With checkpoint selection: each layer's scored checkpoints and the epochs kept.
+  std::vector<RolloutCheckpoint> layer1Checkpoints, layer2Checkpoints;
+  int layer1Epoch = 0, layer2Epoch = 0;
 };
 // Trains layer 1 (initCrbm + trainCrbm) and then layer 2 on its hidden probabilities. The
-// observer sees layer 1's epochs as fractions 0..0.5 and layer 2's as 0.5..1. Throws
-// std::invalid_argument on bad options or data, including no sequence longer than
-// order1 + order2.
-ConditionalDbnTrainingReport trainConditionalDbn(ConditionalDbn& dbn,
-                                                 const std::vector<Sequence>& training, int order1,
-                                                 int hidden1, int order2, int hidden2,
-                                                 const CdTrainingOptions& options1,
-                                                 const CdTrainingOptions& options2,
-                                                 ProgressObserver* observer = nullptr);
+// observer sees layer 1's epochs as fractions 0..0.5 and layer 2's as 0.5..1. With
+// `selection1` (crbm_selection.h), layer 1 keeps the checkpoint whose CRBM rollout swings
+// like the data; with `selection2`, layer 2, trained in chunks on that layer 1, the
+// checkpoint whose DBN rollout (from the first training sequence, generation seed
+// options2.seed) does, by the same score on layer 1's z-scores. Throws std::invalid_argument
+// on bad options or data, including no sequence longer than order1 + order2.
+ConditionalDbnTrainingReport trainConditionalDbn(
+    ConditionalDbn& dbn, const std::vector<Sequence>& training, int order1, int hidden1, int order2,
+    int hidden2, const CdTrainingOptions& options1, const CdTrainingOptions& options2,
+    ProgressObserver* observer = nullptr, const RolloutSelectionOptions* selection1 = nullptr,
+    const RolloutSelectionOptions* selection2 = nullptr);
 
 // Seeds with the last seedLength() rows of seedFrames (input units) and returns `count` new
 // frames (input units); reproducible for a given seed.

@@ -487,7 +487,8 @@ namespace {
 Eigen::MatrixXd generateWithCorrection(const Crbm& crbm, const Eigen::MatrixXd& seedModelFrames,
                                        int count, const CrbmGenerationOptions& options,
                                        ProgressObserver* observer,
-                                       const FrameCorrection& correctModelFrame) {
+                                       const FrameCorrection& correctModelFrame,
+                                       Eigen::MatrixXd* means = nullptr) {
   crbm.validate();
   options.validate();
   if (count < 0)
@@ -508,6 +509,7 @@ Eigen::MatrixXd generateWithCorrection(const Crbm& crbm, const Eigen::MatrixXd& 
   // Binary visibles (layer 2 of a conditional DBN: layer 1's hidden units) are drawn, as the
   // states they were trained on: their means drift to a fixed point within a second.
   const bool binary = crbm.visible == VisibleUnits::Binary;
+  if (means != nullptr) means->resize(count, D);
   for (int t = n; t < n + count; ++t) {
     if (observer != nullptr && (t - n) % 64 == 0) {
       if (observer->cancelRequested()) return z.middleRows(n, t - n);
@@ -528,6 +530,7 @@ Eigen::MatrixXd generateWithCorrection(const Crbm& crbm, const Eigen::MatrixXd& 
     }
     hiddenFromVisible(crbm, v, hb, h);
     visibleFromHidden(crbm, h, vb, v);  // final mean-field visible
+    if (means != nullptr) means->row(t - n) = v.row(0);
     if (binary) {
       sampleBernoulli(v, vs, rng);
       v = vs;
@@ -542,8 +545,8 @@ Eigen::MatrixXd generateWithCorrection(const Crbm& crbm, const Eigen::MatrixXd& 
 
 Eigen::MatrixXd generateCrbmModelSpace(const Crbm& crbm, const Eigen::MatrixXd& seedModelFrames,
                                        int count, const CrbmGenerationOptions& options,
-                                       ProgressObserver* observer) {
-  return generateWithCorrection(crbm, seedModelFrames, count, options, observer, {});
+                                       ProgressObserver* observer, Eigen::MatrixXd* means) {
+  return generateWithCorrection(crbm, seedModelFrames, count, options, observer, {}, means);
 }
 
 FrameCorrection inputUnitsCorrection(const CrbmNormalisation& normalisation,

@@ -133,10 +133,13 @@ Eigen::MatrixXd generateCrbm(const Crbm& crbm, const Eigen::MatrixXd& seedFrames
                              ProgressObserver* observer = nullptr);
 // The same in model space: each frame is the final mean-field visible; binary visibles (layer
 // 2 of a conditional DBN) are drawn from it, in the Gibbs steps as well. correctFrame is not
-// called (model-space frames are not in input units).
+// called (model-space frames are not in input units). `means`, when given, receives each
+// frame's final mean-field visible (for binary visibles, the probabilities the frame was
+// drawn from; count x visibles).
 Eigen::MatrixXd generateCrbmModelSpace(const Crbm& crbm, const Eigen::MatrixXd& seedModelFrames,
                                        int count, const CrbmGenerationOptions& options,
-                                       ProgressObserver* observer = nullptr);
+                                       ProgressObserver* observer = nullptr,
+                                       Eigen::MatrixXd* means = nullptr);
 
 // A model-space hook that runs `correctFrame` on the frame in input units (empty when it is):
 // for generators that step in model space (the conditional DBN's layer 1). Keeps references.

@@ -57,14 +57,14 @@ Eigen::VectorXd withinSequenceSd(const std::vector<Eigen::MatrixXd>& sequences) 
   return sum / static_cast<double>(sequences.size());
 }
 
-double rolloutSdError(const Crbm& crbm, const Eigen::MatrixXd& seedModelFrames,
-                      const Eigen::VectorXd& targetSd, int frames, std::uint64_t seed) {
-  CrbmGenerationOptions generation;
-  generation.seed = seed;
-  const Eigen::MatrixXd z = generateCrbmModelSpace(crbm, seedModelFrames, frames, generation);
+double rolloutSdErrorOf(const Eigen::MatrixXd& z, const Eigen::VectorXd& targetSd) {
+  if (z.rows() < 4 || z.cols() != targetSd.size())
+    throw std::invalid_argument("rollout score: " + std::to_string(z.rows()) + " x " +
+                                std::to_string(z.cols()) + " rollout for " +
+                                std::to_string(targetSd.size()) + " target dimensions");
   if (!z.allFinite() || z.cwiseAbs().maxCoeff() > 50.0)
     return std::numeric_limits<double>::infinity();
-  const Eigen::MatrixXd half = z.bottomRows(frames / 2);
+  const Eigen::MatrixXd half = z.bottomRows(z.rows() / 2);
   const Eigen::RowVectorXd mean = half.colwise().mean();
   const Eigen::VectorXd sd =
       ((half.rowwise() - mean).colwise().squaredNorm() / static_cast<double>(half.rows()))
@@ -73,6 +73,53 @@ double rolloutSdError(const Crbm& crbm, const Eigen::MatrixXd& seedModelFrames,
   // The normalisation drops constant dimensions, so targetSd > 0; 1e-6 keeps a frozen
   // dimension's log finite.
   return ((sd.array() + 1e-6) / targetSd.array()).log().abs().mean();
+}
+
+double rolloutSdError(const Crbm& crbm, const Eigen::MatrixXd& seedModelFrames,
+                      const Eigen::VectorXd& targetSd, int frames, std::uint64_t seed) {
+  CrbmGenerationOptions generation;
+  generation.seed = seed;
+  return rolloutSdErrorOf(generateCrbmModelSpace(crbm, seedModelFrames, frames, generation),
+                          targetSd);
+}
+
+RolloutSelectionReport trainKeepingBestCheckpoint(Crbm& crbm, const CdTrainingOptions& options,
+                                                  const RolloutSelectionOptions& selection,
+                                                  ProgressObserver* observer,
+                                                  const ChunkTrainer& trainChunk,
+                                                  const std::function<double(const Crbm&)>& score) {
+  options.validate();
+  selection.validate();
+  RolloutSelectionReport report;
+  Crbm best = crbm;
+  double bestError = std::numeric_limits<double>::infinity();
+  const int start = crbm.trainedEpochs;
+  while (crbm.trainedEpochs - start < options.epochs) {
+    CdTrainingOptions chunk = options;
+    chunk.epochs = std::min(selection.every, options.epochs - (crbm.trainedEpochs - start));
+    ChunkProgress progress(observer, crbm.trainedEpochs - start, chunk.epochs, options.epochs);
+    const TrainingReport part = trainChunk(crbm, chunk, &progress);
+    report.training.epochs.insert(report.training.epochs.end(), part.epochs.begin(),
+                                  part.epochs.end());
+    if (part.cancelled) {
+      report.cancelled = report.training.cancelled = true;
+      break;
+    }
+    const double error = score(crbm);
+    report.checkpoints.push_back({crbm.trainedEpochs, error});
+    if (observer != nullptr)
+      observer->progress(static_cast<double>(crbm.trainedEpochs - start) / options.epochs,
+                         "checkpoint " + std::to_string(crbm.trainedEpochs) + ": rollout error " +
+                             std::to_string(error));
+    if (error < bestError || report.checkpoints.size() == 1) {
+      bestError = error;
+      best = crbm;
+    }
+  }
+  if (!report.checkpoints.empty()) crbm = best;
+  report.chosenEpoch = crbm.trainedEpochs;
+  report.chosenError = bestError;
+  return report;
 }
 
 RolloutSelectionReport trainCrbmSelectingByRollout(Crbm& crbm,
@@ -95,37 +142,14 @@ RolloutSelectionReport trainCrbmSelectingByRollout(Crbm& crbm,
     throw std::invalid_argument(
         "rollout selection: a model dimension is constant in every sequence");
   const Eigen::MatrixXd seed = model.front().topRows(crbm.order);
-
-  RolloutSelectionReport report;
-  Crbm best = crbm;
-  double bestError = std::numeric_limits<double>::infinity();
-  const int start = crbm.trainedEpochs;
-  while (crbm.trainedEpochs - start < options.epochs) {
-    CdTrainingOptions chunk = options;
-    chunk.epochs = std::min(selection.every, options.epochs - (crbm.trainedEpochs - start));
-    ChunkProgress progress(observer, crbm.trainedEpochs - start, chunk.epochs, options.epochs);
-    const TrainingReport part = trainCrbm(crbm, training, chunk, &progress, heldOut);
-    report.training.epochs.insert(report.training.epochs.end(), part.epochs.begin(),
-                                  part.epochs.end());
-    if (part.cancelled) {
-      report.cancelled = report.training.cancelled = true;
-      break;
-    }
-    const double error = rolloutSdError(crbm, seed, target, selection.rolloutFrames, options.seed);
-    report.checkpoints.push_back({crbm.trainedEpochs, error});
-    if (observer != nullptr)
-      observer->progress(static_cast<double>(crbm.trainedEpochs - start) / options.epochs,
-                         "checkpoint " + std::to_string(crbm.trainedEpochs) + ": rollout error " +
-                             std::to_string(error));
-    if (error < bestError || report.checkpoints.size() == 1) {
-      bestError = error;
-      best = crbm;
-    }
-  }
-  if (!report.checkpoints.empty()) crbm = best;
-  report.chosenEpoch = crbm.trainedEpochs;
-  report.chosenError = bestError;
-  return report;
+  return trainKeepingBestCheckpoint(
+      crbm, options, selection, observer,
+      [&](Crbm& c, const CdTrainingOptions& chunk, ProgressObserver* o) {
+        return trainCrbm(c, training, chunk, o, heldOut);
+      },
+      [&](const Crbm& c) {
+        return rolloutSdError(c, seed, target, selection.rolloutFrames, options.seed);
+      });
 }
 
 }  // namespace motionlab

@@ -7,6 +7,7 @@
 // over its second half, per-dimension standard deviations closest to the training sequences'
 // own within-sequence ones: the mean over model dimensions of |log(rollout sd / data sd)|.
 #include <Eigen/Core>
+#include <functional>
 #include <vector>
 
 #include "core/motion/dataset.h"
@@ -42,6 +43,21 @@ Eigen::VectorXd withinSequenceSd(const std::vector<Eigen::MatrixXd>& sequences);
 // generation seed `seed`, against `targetSd`. +inf when it is not finite or leaves |z| <= 50.
 double rolloutSdError(const Crbm& crbm, const Eigen::MatrixXd& seedModelFrames,
                       const Eigen::VectorXd& targetSd, int frames, std::uint64_t seed);
+
+// The score of a rollout already made (model-space rows): the mean over dimensions of
+// |log(sd of its second half / targetSd)|; +inf when it is not finite or leaves |z| <= 50.
+double rolloutSdErrorOf(const Eigen::MatrixXd& rolloutModelFrames, const Eigen::VectorXd& targetSd);
+
+// The chunked loop itself, for any model with a CRBM inside (the conditional DBN's layer 2):
+// `trainChunk` trains `crbm` for the chunk's options.epochs epochs with the observer it is
+// given (returning its report); `score` rates a checkpoint (lower is better).
+using ChunkTrainer =
+    std::function<TrainingReport(Crbm&, const CdTrainingOptions&, ProgressObserver*)>;
+RolloutSelectionReport trainKeepingBestCheckpoint(Crbm& crbm, const CdTrainingOptions& options,
+                                                  const RolloutSelectionOptions& selection,
+                                                  ProgressObserver* observer,
+                                                  const ChunkTrainer& trainChunk,
+                                                  const std::function<double(const Crbm&)>& score);
 
 // Trains `crbm` (initialised, e.g. by initCrbm) for options.epochs epochs in chunks of
 // selection.every, scoring each checkpoint with generation seed options.seed, and leaves the

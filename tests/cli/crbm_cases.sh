@@ -26,8 +26,9 @@ case "$case" in
     contains "$out" "fpcd-2"
     run 0 train --model rbm --data cmu35 --hidden 10 --epochs 2 --persistent --out "$work/r.crbm"
     contains "$out" "^Model +rbm"
-    run 0 train --model cdbn --data cmu35 --order 1 --hidden 10 --epochs 2 --out "$work/d.cdbn"
-    contains "$out" "^Epochs +2 \+ 2$"
+    run 0 train --model cdbn --data cmu35 --order 1 --hidden 10 --epochs 2 --layer2-epochs 3 --out "$work/d.cdbn"
+    contains "$out" "^Epochs +2 \+ 3$"
+    contains "$out" "^Checkpoint +layer 1 epoch 2 \(every 25 epochs, by the rollout\)$"
     head -1 "$work/d.cdbn" | grep -q "^motionlab-cdbn" || fail "cdbn header"
     ;;
   crbm-ais)
@@ -147,8 +148,9 @@ case "$case" in
     run 0 predict --help; contains "$out" "^usage: motionlab-cli predict"
     run 2 train --model crbm --data cmu35 --ar-scale -1 --out "$work/m.crbm"; contains "$err" "--ar-scale must be >= 0"
     run 2 train --model rbm --data cmu35 --ar-scale 0.1 --out "$work/m.crbm"; contains "$err" "--ar-scale applies to crbm"
-    run 2 train --model rbm --data cmu35 --select-every 5 --out "$work/m.crbm"; contains "$err" "--select-every applies to crbm models"
+    run 2 train --model rbm --data cmu35 --select-every 5 --out "$work/m.crbm"; contains "$err" "--select-every applies to crbm and cdbn models"
     run 2 train --model crbm --data cmu35 --select-every -1 --out "$work/m.crbm"; contains "$err" "select-every"
+    run 2 train --model crbm --data cmu35 --layer2-epochs 5 --out "$work/m.crbm"; contains "$err" "--layer2-epochs applies to cdbn models"
     ;;
   crbm-bad-model)
     small_crbm

@@ -438,6 +438,16 @@ TEST(Crbm, BinaryVisibleGenerationDrawsStates) {
     EXPECT_LT(z.col(d).mean(), 0.95) << "unit " << d << " stuck at 1";
   }
   EXPECT_EQ((generateCrbmModelSpace(crbm, seed, 200, g) - z).cwiseAbs().maxCoeff(), 0.0);
+  // `means`: the probabilities each frame was drawn from (the same run: the same draws), what
+  // the conditional DBN's layer 1 takes for its down pass.
+  Eigen::MatrixXd means;
+  EXPECT_EQ((generateCrbmModelSpace(crbm, seed, 200, g, nullptr, &means) - z).cwiseAbs().maxCoeff(),
+            0.0);
+  ASSERT_EQ(means.rows(), 200);
+  ASSERT_EQ(means.cols(), 6);
+  EXPECT_TRUE((means.array() > 0.0 && means.array() < 1.0).all());
+  for (Eigen::Index d = 0; d < z.cols(); ++d)
+    EXPECT_NEAR(z.col(d).mean(), means.col(d).mean(), 0.12) << "unit " << d;
 }
 
 TEST(Crbm, ModelFilesRoundTripAndDamagedFilesNameThePath) {

@@ -3,9 +3,11 @@
 // keeps the best checkpoint so far, and bad options are refused.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
+#include "core/rbm/conditional_dbn.h"
 #include "core/rbm/crbm_selection.h"
 #include "test_support.h"
 
@@ -130,6 +132,36 @@ TEST(CrbmSelection, AnExplodingRolloutScoresInfinityAndACancelKeepsTheBestSoFar)
   EXPECT_TRUE(report.cancelled);
   ASSERT_EQ(report.checkpoints.size(), 1u);
   EXPECT_EQ(crbm.trainedEpochs, 5);
+}
+
+// The conditional DBN: layer 1 chosen by its own rollout, layer 2 (in chunks, on that layer
+// 1) by the DBN's; each layer ends at its chosen checkpoint.
+TEST(CrbmSelection, ConditionalDbnKeepsEachLayersBestCheckpoint) {
+  const std::vector<Sequence> train = oscillators(6, 200, 2);
+  RolloutSelectionOptions selection;
+  selection.every = 4;
+  selection.rolloutFrames = 100;
+  CdTrainingOptions options = quick();
+  options.epochs = 12;
+  ConditionalDbn dbn;
+  const ConditionalDbnTrainingReport report = trainConditionalDbn(
+      dbn, train, 2, 8, 2, 6, options, options, nullptr, &selection, &selection);
+  ASSERT_EQ(report.layer1Checkpoints.size(), 3u);
+  ASSERT_EQ(report.layer2Checkpoints.size(), 3u);
+  EXPECT_EQ(report.layer1.epochs.size(), 12u);
+  EXPECT_EQ(report.layer2.epochs.size(), 12u);
+  EXPECT_EQ(dbn.layer1.trainedEpochs, report.layer1Epoch);
+  EXPECT_EQ(dbn.layer2.trainedEpochs, report.layer2Epoch);
+  for (const auto* checkpoints : {&report.layer1Checkpoints, &report.layer2Checkpoints}) {
+    double best = checkpoints->front().error;
+    for (const RolloutCheckpoint& c : *checkpoints) best = std::min(best, c.error);
+    int kept = 0;
+    for (const RolloutCheckpoint& c : *checkpoints)
+      if (c.error == best) kept = kept == 0 ? c.epoch : kept;
+    EXPECT_EQ(kept,
+              checkpoints == &report.layer1Checkpoints ? report.layer1Epoch : report.layer2Epoch);
+  }
+  EXPECT_TRUE(generateConditionalDbn(dbn, train[0].frames.topRows(4), 20, {}).allFinite());
 }
 
 TEST(CrbmSelection, RefusesBadOptions) {
