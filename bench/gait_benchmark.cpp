@@ -277,8 +277,7 @@ int main(int argc, char** argv) {
           settings.model == "crbm"
               ? generateCrbm(crbm, seedFrames, settings.frames, generation)
               : generateConditionalDbn(dbn, seedFrames, settings.frames, generation);
-      if (settings.plantedRoot == 2)
-        for (Eigen::Index t = 0; t < generated.rows(); ++t) planted->correct(generated.row(t));
+      if (settings.plantedRoot == 2) applyPlantedRoot(*planted, generated);
       if (planted)
         std::printf("planted root: %d of %d frames follow a foot, mean shift %.1f mm\n",
                     planted->framesFollowingAFoot(), planted->framesSeen(),

@@ -34,6 +34,7 @@
 namespace fs = std::filesystem;
 using namespace motionlab;
 using motionlab::cli::Arguments;
+using motionlab::cli::plantFeet;
 using motionlab::cli::registerVerbs;
 using motionlab::cli::UsageError;
 
@@ -45,7 +46,7 @@ const char* const kAuthorUsage =
     "       motionlab-cli author --model VGPDS_MODEL --prior SECONDS [--seed S] --out FILE\n"
     "                            [--latent LATENT.csv] [--crbm CRBM_MODEL --continue N [--seed "
     "S]]\n"
-    "                            [--physics]\n"
+    "                            [--physics] [--plant-feet]\n"
     "\n"
     "Makes motion in the latent space of a GP model (gplvm, bgplvm or vgpds) trained on cmu35:\n"
     "every frame is a latent point decoded to the posterior mean pose, written on the\n"
@@ -76,6 +77,8 @@ const char* const kAuthorUsage =
     "  --latent F        also write the latent path as CSV (frame, time, x0.., variance)\n"
     "  --crbm M --continue N  a CRBM (59 inputs) continues the motion N frames from its last\n"
     "  --seed S          the CRBM's (and the prior draw's) seed (default 1)\n"
+    "  --plant-feet      the root's ground-plane step follows the foot on the floor, as\n"
+    "                    `generate` does by default (off here: an authored path need not walk)\n"
     "  --physics         clean the written motion up (foot skate, ground, joint limits: `physics\n"
     "                    fix`) and show the physics and gait reports before and after\n"
     "Prints the frames, the predictive variance along the path and how it compares with the\n"
@@ -259,7 +262,7 @@ void writeLatentCsv(const std::string& path, const Eigen::VectorXd& times,
 int author(const std::vector<std::string>& args) {
   const Arguments arguments(
       args, {"model", "path", "transition", "prior", "out", "latent", "crbm", "continue", "seed"},
-      {"physics"});
+      {"physics", "plant-feet"});
   arguments.expectPositional(0, "");
   const std::string modelPath = arguments.required("model");
   const std::string out = arguments.required("out");
@@ -398,6 +401,8 @@ int author(const std::vector<std::string>& args) {
     all << rows, more;
     rows = std::move(all);
   }
+  if (arguments.has("plant-feet"))
+    plantFeet(data.benchmark, rootTrial, static_cast<int>(precedingRows.rows()), rows, std::cout);
   writeCmu35Motion(out, data.benchmark, rootTrial, precedingRows, rows);
   if (arguments.has("latent"))
     writeLatentCsv(arguments.required("latent"), times, latent, decoded.variance);

@@ -463,7 +463,7 @@ void plantFeet(const Cmu35Benchmark& benchmark, const Cmu35Trial& trial, int pre
                       trial.split->constantChannelValues, cmu35RootBefore(trial),
                       trial.split->values.middleRows(trial.range.start, trial.range.size()),
                       precedingRows);
-  for (Eigen::Index t = 0; t < rows.rows(); ++t) planted.correct(rows.row(t));
+  applyPlantedRoot(planted, rows);
   out << "Planted feet     the root followed a planted foot in " << planted.framesFollowingAFoot()
       << " of " << planted.framesSeen() << " frames, moved " << std::fixed << std::setprecision(1)
       << 1000 * planted.meanShiftMetres() << " mm per frame on average\n";

@@ -121,6 +121,43 @@ void PlantedRoot::correct(Eigen::Ref<Eigen::RowVectorXd, 0, Eigen::InnerStride<>
   hasPrevious_ = true;
 }
 
+void smoothRootSteps(Eigen::MatrixXd& rows, double sigmaFrames) {
+  if (rows.cols() != kCmu35Gplvm59Columns)
+    throw std::invalid_argument("smoothRootSteps: rows of " + std::to_string(rows.cols()) +
+                                " columns, expected 59");
+  if (!(sigmaFrames > 0.0) || !std::isfinite(sigmaFrames))
+    throw std::invalid_argument("smoothRootSteps: sigma must be positive, got " +
+                                std::to_string(sigmaFrames));
+  const int reach = static_cast<int>(std::ceil(3.0 * sigmaFrames));
+  const Eigen::Index n = rows.rows();
+  const Eigen::MatrixXd steps = rows.middleCols(kCmu35Gplvm59DxColumn, 2);
+  for (Eigen::Index t = 0; t < n; ++t) {
+    Eigen::RowVector2d sum(0.0, 0.0);
+    double weights = 0.0;
+    for (Eigen::Index k = std::max<Eigen::Index>(0, t - reach);
+         k <= std::min<Eigen::Index>(n - 1, t + reach); ++k) {
+      const double d = static_cast<double>(k - t) / sigmaFrames;
+      const double w = std::exp(-0.5 * d * d);
+      sum += w * steps.row(k);
+      weights += w;
+    }
+    rows.block(t, kCmu35Gplvm59DxColumn, 1, 2) = sum / weights;
+  }
+}
+
+void applyPlantedRoot(PlantedRoot& root, Eigen::MatrixXd& rows, double smoothingFrames) {
+  if (!(smoothingFrames >= 0.0) || !std::isfinite(smoothingFrames))
+    throw std::invalid_argument("planted root: smoothing must be >= 0 frames, got " +
+                                std::to_string(smoothingFrames));
+  const Eigen::MatrixXd model = rows;
+  for (Eigen::Index t = 0; t < rows.rows(); ++t) root.correct(rows.row(t));
+  if (smoothingFrames == 0.0 || rows.rows() == 0) return;
+  Eigen::MatrixXd change = rows - model;
+  smoothRootSteps(change, smoothingFrames);
+  rows.middleCols(kCmu35Gplvm59DxColumn, 2) =
+      model.middleCols(kCmu35Gplvm59DxColumn, 2) + change.middleCols(kCmu35Gplvm59DxColumn, 2);
+}
+
 double PlantedRoot::meanShiftMetres() const {
   return framesSeen_ == 0 ? 0.0 : shiftSum_ / framesSeen_;
 }

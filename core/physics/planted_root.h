@@ -65,4 +65,19 @@ class PlantedRoot {
   double shiftSum_ = 0.0;
 };
 
+// Smooths the ground-plane root steps (dX, dZ) of 59-dim rows with a centred Gaussian of
+// `sigmaFrames` (truncated at 3 sigma, renormalised at the ends). Throws
+// std::invalid_argument on a width other than 59 or a sigma that is not positive.
+void smoothRootSteps(Eigen::MatrixXd& rows, double sigmaFrames);
+
+// The pass `generate`, `sample` and `author` make over the rows a model made: each row through
+// `root`, then the change to the root's steps smoothed over `smoothingFrames` (0: none). The
+// root switches the foot it follows at every step, a jolt of the whole body: unsmoothed, the
+// default CRBM's walks came out 28-48% jerkier than real walks; sigma 0.6 frame (a body's
+// inertia spreads a push over a frame or two) brings them within 20% (docs/BENCHMARKS.md).
+// The planted foot then slides a few millimetres, which the cleanup pins.
+constexpr double kPlantedRootSmoothingFrames = 0.6;
+void applyPlantedRoot(PlantedRoot& root, Eigen::MatrixXd& rows,
+                      double smoothingFrames = kPlantedRootSmoothingFrames);
+
 }  // namespace motionlab

@@ -23,6 +23,11 @@ JSON
     contains "$out" "^authored +61 frames \(3 control points, catmull-rom\)"
     contains "$out" "^variance +mean [0-9.e-]+, max [0-9.e-]+ \(training frames: median"
     grep -q "^Frames: 61$" "$work/a.bvh" || fail "the BVH does not hold 61 frames"
+    # --plant-feet: the root follows the planted foot (by default the decoded steps are kept).
+    grep -q "^Planted feet" <<<"$out" && fail "the feet were planted without --plant-feet"
+    run 0 author --model "$work/v.model" --path "$work/p.json" --out "$work/planted.bvh" --plant-feet
+    contains "$out" "^Planted feet +the root followed a planted foot in [0-9]+ of 61 frames"
+    cmp -s "$work/a.bvh" "$work/planted.bvh" && fail "--plant-feet wrote the same motion"
     head -1 "$work/a.csv" | grep -q "^frame,time,x0,x1,x2,variance$" || fail "latent CSV header"
     # The path hits its control point at its time: frame 15 (0.5 s at 30 fps).
     [ "$(column "$work/a.csv" 15 0)" = "0.5" ] && [ "$(column "$work/a.csv" 15 1)" = "-0.25" ] &&

@@ -101,6 +101,39 @@ TEST(PlantedRoot, WithoutPrecedingRowsTheFirstFrameIsKept) {
   EXPECT_NEAR(rootSpeed(walk, corrected), rootSpeed(walk, planted(walk, walk.rows.values)), 0.1);
 }
 
+// The pass over a whole clip: the change to the steps smoothed over 0.6 frame keeps the pace
+// and the total change, and its frame-to-frame jumps shrink; smoothing 0 is the plain pass.
+TEST(PlantedRoot, TheSmoothedPassKeepsThePaceAndSoftensTheJolts) {
+  const Walk walk = walk01();
+  Eigen::MatrixXd slid = walk.rows.values;
+  slid.col(kCmu35Gplvm59DzColumn).array() -= 0.3;
+  auto pass = [&](double smoothing) {
+    PlantedRoot root(walk.skeleton, walk.unit, walk.rows.constantChannelValues, walk.initial,
+                     walk.rows.values, 1);
+    Eigen::MatrixXd rows = slid.bottomRows(slid.rows() - 1);
+    applyPlantedRoot(root, rows, smoothing);
+    return rows;
+  };
+  const Eigen::MatrixXd plain = pass(0.0), smooth = pass(kPlantedRootSmoothingFrames);
+  EXPECT_EQ(plain, planted(walk, slid).bottomRows(slid.rows() - 1));
+  EXPECT_NEAR(rootSpeed(walk, smooth), rootSpeed(walk, plain), 0.01 * rootSpeed(walk, plain));
+  auto jolts = [](const Eigen::MatrixXd& rows) {
+    const Eigen::MatrixXd steps = rows.middleCols(kCmu35Gplvm59DxColumn, 2);
+    return (steps.bottomRows(steps.rows() - 1) - steps.topRows(steps.rows() - 1)).norm();
+  };
+  EXPECT_LT(jolts(smooth), 0.8 * jolts(plain));
+  // Only the steps change, as in the plain pass.
+  Eigen::MatrixXd others = smooth - plain;
+  others.middleCols(kCmu35Gplvm59DxColumn, 2).setZero();
+  EXPECT_EQ(others.cwiseAbs().maxCoeff(), 0.0);
+  Eigen::MatrixXd rows = slid;
+  PlantedRoot root(walk.skeleton, walk.unit, walk.rows.constantChannelValues, walk.initial,
+                   walk.rows.values, 1);
+  expectInvalid([&] { applyPlantedRoot(root, rows, -1.0); }, "smoothing must be >= 0 frames");
+  Eigen::MatrixXd narrow = Eigen::MatrixXd::Zero(3, 10);
+  expectInvalid([&] { smoothRootSteps(narrow, 1.0); }, "rows of 10 columns, expected 59");
+}
+
 TEST(PlantedRoot, RefusesBadOptionsAndSizes) {
   const Walk walk = walk01();
   const Eigen::VectorXd& constants = walk.rows.constantChannelValues;
