@@ -512,7 +512,10 @@ Eigen::MatrixXd generateWithCorrection(const Crbm& crbm, const Eigen::MatrixXd& 
   if (means != nullptr) means->resize(count, D);
   for (int t = n; t < n + count; ++t) {
     if (observer != nullptr && (t - n) % 64 == 0) {
-      if (observer->cancelRequested()) return z.middleRows(n, t - n);
+      if (observer->cancelRequested()) {
+        if (means != nullptr) means->conservativeResize(t - n, D);
+        return z.middleRows(n, t - n);
+      }
       observer->progress(static_cast<double>(t - n) / std::max(1, count), "generating frames");
     }
     historyRow(z, t, n, p.row(0).transpose());

@@ -448,6 +448,11 @@ TEST(Crbm, BinaryVisibleGenerationDrawsStates) {
   EXPECT_TRUE((means.array() > 0.0 && means.array() < 1.0).all());
   for (Eigen::Index d = 0; d < z.cols(); ++d)
     EXPECT_NEAR(z.col(d).mean(), means.col(d).mean(), 0.12) << "unit " << d;
+  // Cancelled after the first 64 frames: as many means as frames.
+  Recorder cancel(1);
+  const Eigen::MatrixXd part = generateCrbmModelSpace(crbm, seed, 200, g, &cancel, &means);
+  EXPECT_EQ(part.rows(), 64);
+  EXPECT_EQ(means.rows(), 64);
 }
 
 TEST(Crbm, ModelFilesRoundTripAndDamagedFilesNameThePath) {
