@@ -4,6 +4,8 @@
 #include <stdexcept>
 
 #include "core/motion/dataset.h"
+#include "core/motion/skeleton_conversion.h"
+#include "core/physics/planted_root.h"
 
 namespace motionlab {
 
@@ -130,6 +132,20 @@ TrainingData prepareTrainingData(const Dataset& dataset, int maxSequences) {
   }
   data.heldOut = test;
   return data;
+}
+
+bool plantGeneratedFeet(const TrainingData& data, const Dataset& dataset,
+                        const Eigen::MatrixXd& raw, RowRange range, int precedingRows,
+                        Eigen::MatrixXd& generatedRows) {
+  if (!data.cmu35 || !dataset.skeleton || raw.rows() == 0) return false;
+  const auto* asf = std::get_if<AsfSkeleton>(dataset.skeleton.get());
+  if (asf == nullptr) return false;
+  const int before = std::clamp(data.rawFrameOffset - 1, 0, static_cast<int>(raw.rows()) - 1);
+  PlantedRoot root(*asf, asfLengthToMetres(*asf), data.constantChannelValues,
+                   rootState(raw.row(before).transpose()),
+                   data.rows.middleRows(range.start, range.size()), precedingRows);
+  applyPlantedRoot(root, generatedRows);
+  return true;
 }
 
 Eigen::MatrixXd decodeToRaw(const TrainingData& data, const Eigen::MatrixXd& modelRows,

@@ -21,6 +21,14 @@ TrainingData prepareTrainingData(const Dataset& dataset, int maxSequences = 0);
 Eigen::MatrixXd decodeToRaw(const TrainingData& data, const Eigen::MatrixXd& modelRows,
                             const Eigen::VectorXd& previousRawFrame);
 
+// For CMU-35 data on an ASF skeleton: the root of `generatedRows` (model rows that follow
+// the first `precedingRows` rows of the training sequence at `range`, whose raw frames are
+// `raw`) follows the planted foot, as `motionlab-cli generate` does
+// (core/physics/planted_root.h). Returns false, changing nothing, for other data.
+bool plantGeneratedFeet(const TrainingData& data, const Dataset& dataset,
+                        const Eigen::MatrixXd& raw, RowRange range, int precedingRows,
+                        Eigen::MatrixXd& generatedRows);
+
 // The raw frame (index into the data set's sequence) that row `row` of a training sequence
 // was built from.
 inline int rawFrameOfRow(const TrainingData& data, int row) { return row + data.rawFrameOffset; }

@@ -40,7 +40,9 @@ OverlayResult computeOverlay(const OverlayRequest& request) {
       const int count = range.size() - order;
       if (count > 0) {
         const Eigen::MatrixXd seed = data->rows.middleRows(range.start, order);
-        const Eigen::MatrixXd generated = generateCrbm(*request.crbm, seed, count, {});
+        Eigen::MatrixXd generated = generateCrbm(*request.crbm, seed, count, {});
+        // The root follows the planted foot, as `motionlab-cli generate` writes walks.
+        plantGeneratedFeet(*data, *request.dataset, raw, range, order, generated);
         const int previous = std::max(0, order + data->rawFrameOffset - 1);
         result.frames = decodeToRaw(*data, generated, raw.row(previous).transpose());
         result.start = order + data->rawFrameOffset;

@@ -19,6 +19,7 @@
 
 #include "app/gui/foot_contacts.h"
 #include "app/gui/main_window.h"
+#include "core/motion/cmu35_representation.h"
 #include "core/motion/dataset.h"
 #include "core/motion/skeleton_conversion.h"
 #include "core/physics/physics_report.h"
@@ -28,6 +29,7 @@
 #include "widgets/playback_controls.h"
 #include "widgets/skeleton_view.h"
 #include "widgets/training_dashboard.h"
+#include "widgets/training_data.h"
 
 using motionlab::BoneSegments;
 using motionlab::Dataset;
@@ -194,6 +196,32 @@ class TestFootContacts : public QObject {
     QVERIFY(plantedPixels(view) < green / 4);
     window.footContacts()->action()->setChecked(true);
     QVERIFY(!view.plantedFeet().empty());  // toggling redraws the frame shown
+  }
+
+  // The overlay's CRBM generation goes through plantGeneratedFeet: on CMU-35 data, a root
+  // that runs ahead of the legs (0.3 units, +0.5 m/s of gliding feet, added to 35_01's own
+  // rows) is brought back to the legs' pace; data without the CMU-35 representation are left.
+  void generatedFeetFollowThePlantedFoot() {
+    const motionlab::Dataset dataset = motionlab::openDataset("cmu35");
+    const motionlab::TrainingData data = motionlab::prepareTrainingData(dataset);
+    QVERIFY(data.cmu35);
+    const motionlab::RowRange range = data.ranges.front();
+    const Eigen::MatrixXd& raw = dataset.sequences.front().frames;
+    const Eigen::MatrixXd real = data.rows.middleRows(range.start + 1, range.size() - 1);
+    auto speed = [](const Eigen::MatrixXd& rows) {  // mean ground-plane step, units per frame
+      return rows.middleCols(motionlab::kCmu35Gplvm59DxColumn, 2).rowwise().norm().mean();
+    };
+    Eigen::MatrixXd slid = real;
+    slid.col(motionlab::kCmu35Gplvm59DzColumn).array() -= 0.3;
+    QVERIFY(speed(slid) > speed(real) + 0.25);
+    QVERIFY(motionlab::plantGeneratedFeet(data, dataset, raw, range, 1, slid));
+    QVERIFY2(std::abs(speed(slid) - speed(real)) < 0.08 * speed(real),
+             qPrintable(QStringLiteral("%1 vs %2").arg(speed(slid)).arg(speed(real))));
+    motionlab::TrainingData other = data;
+    other.cmu35 = false;
+    Eigen::MatrixXd kept = real;
+    QVERIFY(!motionlab::plantGeneratedFeet(other, dataset, raw, range, 1, kept));
+    QCOMPARE(kept, real);
   }
 
   void physicsDockReportsAndCleansTheOverlay() {
