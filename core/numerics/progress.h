@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cstddef>
 #include <string>
+#include <utility>
 
 namespace motionlab {
 
@@ -31,6 +32,25 @@ class ProgressObserver {
     (void)bestValue;
     (void)improved;
   }
+};
+
+// Passes one stage's progress on as a part of a longer run: fractions f in [0, 1] become
+// offset + span * f (negative ones, "unknown", pass through), messages get `prefix`, and
+// cancellation is the outer observer's. A null outer observer makes it silent.
+class ScaledProgress : public ProgressObserver {
+ public:
+  ScaledProgress(ProgressObserver* outer, double offset, double span, std::string prefix)
+      : outer_(outer), offset_(offset), span_(span), prefix_(std::move(prefix)) {}
+  void progress(double fraction, const std::string& message) override {
+    if (outer_ != nullptr)
+      outer_->progress(fraction < 0 ? fraction : offset_ + span_ * fraction, prefix_ + message);
+  }
+  bool cancelRequested() const override { return outer_ != nullptr && outer_->cancelRequested(); }
+
+ private:
+  ProgressObserver* outer_;
+  double offset_, span_;
+  std::string prefix_;
 };
 
 // A thread-safe cancellation flag usable from any thread.

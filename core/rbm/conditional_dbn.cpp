@@ -8,27 +8,6 @@
 
 namespace motionlab {
 
-namespace {
-
-// Maps a layer's fractions into [offset, offset + span] of the caller's observer.
-class ScaledObserver : public ProgressObserver {
- public:
-  ScaledObserver(ProgressObserver* inner, double offset, double span, std::string prefix)
-      : inner_(inner), offset_(offset), span_(span), prefix_(std::move(prefix)) {}
-  void progress(double fraction, const std::string& message) override {
-    if (inner_ != nullptr)
-      inner_->progress(fraction < 0 ? fraction : offset_ + span_ * fraction, prefix_ + message);
-  }
-  bool cancelRequested() const override { return inner_ != nullptr && inner_->cancelRequested(); }
-
- private:
-  ProgressObserver* inner_;
-  double offset_, span_;
-  std::string prefix_;
-};
-
-}  // namespace
-
 void ConditionalDbn::validate() const {
   layer1.validate();
   layer2.validate();
@@ -68,7 +47,7 @@ ConditionalDbnTrainingReport trainConditionalDbn(
   if (!longEnough)
     throw std::invalid_argument("no training sequence is longer than order1 + order2 = " +
                                 std::to_string(order1 + order2) + " frames");
-  ScaledObserver first(observer, 0.0, 0.5, "layer 1: "), second(observer, 0.5, 0.5, "layer 2: ");
+  ScaledProgress first(observer, 0.0, 0.5, "layer 1: "), second(observer, 0.5, 0.5, "layer 2: ");
   if (selection1 != nullptr) {
     const RolloutSelectionReport chosen = trainCrbmSelectingByRollout(
         dbn.layer1, training, options1, *selection1, observer ? &first : nullptr);

@@ -9,31 +9,6 @@
 
 namespace motionlab {
 
-namespace {
-
-// Passes a chunk's epoch progress on as progress over the whole run.
-class ChunkProgress : public ProgressObserver {
- public:
-  ChunkProgress(ProgressObserver* outer, int done, int chunk, int total)
-      : outer_(outer), done_(done), chunk_(chunk), total_(total) {}
-  void progress(double fraction, const std::string& message) override {
-    if (outer_ == nullptr) return;
-    const double within = std::clamp(fraction, 0.0, 1.0);
-    // The chunk counts its own epochs ("epoch 3/25"): say where the chunk lies in the run.
-    outer_->progress((done_ + within * chunk_) / total_,
-                     "epochs " + std::to_string(static_cast<int>(done_) + 1) + "-" +
-                         std::to_string(static_cast<int>(done_ + chunk_)) + " of " +
-                         std::to_string(static_cast<int>(total_)) + ", " + message);
-  }
-  bool cancelRequested() const override { return outer_ != nullptr && outer_->cancelRequested(); }
-
- private:
-  ProgressObserver* outer_;
-  double done_, chunk_, total_;
-};
-
-}  // namespace
-
 void RolloutSelectionOptions::validate() const {
   if (every < 1)
     throw std::invalid_argument("checkpoint interval must be >= 1 epoch, got " +
@@ -97,7 +72,13 @@ RolloutSelectionReport trainKeepingBestCheckpoint(Crbm& crbm, const CdTrainingOp
   while (crbm.trainedEpochs - start < options.epochs) {
     CdTrainingOptions chunk = options;
     chunk.epochs = std::min(selection.every, options.epochs - (crbm.trainedEpochs - start));
-    ChunkProgress progress(observer, crbm.trainedEpochs - start, chunk.epochs, options.epochs);
+    // The chunk counts its own epochs ("epoch 3/25"): say where the chunk lies in the run.
+    const int done = crbm.trainedEpochs - start;
+    ScaledProgress progress(observer, static_cast<double>(done) / options.epochs,
+                            static_cast<double>(chunk.epochs) / options.epochs,
+                            "epochs " + std::to_string(done + 1) + "-" +
+                                std::to_string(done + chunk.epochs) + " of " +
+                                std::to_string(options.epochs) + ", ");
     const TrainingReport part = trainChunk(crbm, chunk, &progress);
     report.training.epochs.insert(report.training.epochs.end(), part.epochs.begin(),
                                   part.epochs.end());
