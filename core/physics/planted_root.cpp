@@ -78,12 +78,11 @@ void PlantedRoot::correct(Eigen::Ref<Eigen::RowVectorXd, 0, Eigen::InnerStride<>
   if (row.size() != kCmu35Gplvm59Columns)
     throw std::invalid_argument("planted root: a row of " + std::to_string(row.size()) +
                                 " values, expected 59");
-  const Cmu35RootIntegral before = root_;
   fromGplvm59Row(row, constants_, root_, raw_);
   std::array<FootState, 2> now = feetOf(raw_);
   // The foot the model meant to keep down: low in both frames, and the one whose ball slides
   // least.
-  int chosen = -1;
+  bool follow = false;
   double slowest = std::numeric_limits<double>::infinity(), weight = 0.0;
   Eigen::Vector2d slip(0.0, 0.0);
   for (size_t side = 0; side < 2 && hasPrevious_; ++side) {
@@ -95,7 +94,7 @@ void PlantedRoot::correct(Eigen::Ref<Eigen::RowVectorXd, 0, Eigen::InnerStride<>
     const Eigen::Vector2d moved = now[side].points[kBall] - previous_[side].points[kBall];
     if (moved.norm() < slowest) {
       slowest = moved.norm();
-      chosen = static_cast<int>(side);
+      follow = true;
       slip = moved;
       weight = options_.fadeHeight > options_.heightThreshold
                    ? std::clamp((options_.fadeHeight - height) /
@@ -105,13 +104,13 @@ void PlantedRoot::correct(Eigen::Ref<Eigen::RowVectorXd, 0, Eigen::InnerStride<>
     }
   }
   ++framesSeen_;
-  if (chosen >= 0 && weight > 0.0) {
+  if (follow && weight > 0.0) {
     const Eigen::Vector2d shift = -weight * slip;  // metres
     // dX = previous X - current X: moving the current root by +shift lowers the step by it.
-    root_ = before;
     row(kCmu35Gplvm59DxColumn) -= shift.x() / metresPerUnit_;
     row(kCmu35Gplvm59DzColumn) -= shift.y() / metresPerUnit_;
-    fromGplvm59Row(row, constants_, root_, raw_);
+    root_.x += shift.x() / metresPerUnit_;
+    root_.z += shift.y() / metresPerUnit_;
     for (FootState& foot : now)
       for (Eigen::Vector2d& point : foot.points) point += shift;
     ++framesFollowing_;
