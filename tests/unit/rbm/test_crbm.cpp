@@ -11,6 +11,7 @@
 #include "core/rbm/crbm.h"
 #include "io/crbm_file.h"
 #include "io/parse_error.h"
+#include "rbm_test_support.h"
 #include "test_support.h"
 
 using namespace motionlab;
@@ -19,39 +20,15 @@ using motionlab::test_support::expectInvalid;
 
 namespace {
 
-constexpr double kNoise = 0.1;
-
-// Three damped oscillators (AR(2) each, roots 0.97 e^{+-i theta}) with a cross-coupling, plus
-// one constant channel: a known linear-Gaussian process of order 2.
-std::vector<Sequence> arSequences(int count, int length, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> noise(0.0, kNoise);
-  const double r = 0.97, theta[3] = {0.3, 0.5, 0.2};
-  std::vector<Sequence> out;
-  for (int s = 0; s < count; ++s) {
-    Sequence seq;
-    seq.name = "ar" + std::to_string(s);
-    seq.frames.resize(length, 4);
-    Eigen::Vector3d x1 = Eigen::Vector3d::Zero(), x2 = Eigen::Vector3d::Zero();
-    for (int t = -50; t < length; ++t) {  // burn-in
-      Eigen::Vector3d x;
-      for (int d = 0; d < 3; ++d)
-        x(d) = 2 * r * std::cos(theta[d]) * x1(d) - r * r * x2(d) + noise(rng);
-      x(2) += 0.3 * x1(0);
-      x2 = x1;
-      x1 = x;
-      if (t >= 0) seq.frames.row(t) << x.transpose(), 5.0;
-    }
-    out.push_back(seq);
-  }
-  return out;
-}
+using test_support::arSequences;
+using test_support::kArNoise;
+using test_support::Recorder;
 
 // The best achievable one-step mean squared error per modelled dimension in z-units.
 double noiseFloor(const Crbm& crbm) {
   double sum = 0.0;
   for (int d : crbm.normalisation.kept)
-    sum += kNoise * kNoise / (crbm.normalisation.scale(d) * crbm.normalisation.scale(d));
+    sum += kArNoise * kArNoise / (crbm.normalisation.scale(d) * crbm.normalisation.scale(d));
   return sum / crbm.normalisation.modelDimension();
 }
 
@@ -73,23 +50,6 @@ const Crbm& trainedArModel() {
   }();
   return model;
 }
-
-class Recorder : public ProgressObserver {
- public:
-  explicit Recorder(int cancelAfter = 1 << 30) : cancelAfter_(cancelAfter) {}
-  void progress(double fraction, const std::string& message) override {
-    fractions.push_back(fraction);
-    messages.push_back(message);
-  }
-  bool cancelRequested() const override {
-    return static_cast<int>(messages.size()) >= cancelAfter_;
-  }
-  std::vector<double> fractions;
-  std::vector<std::string> messages;
-
- private:
-  int cancelAfter_;
-};
 
 }  // namespace
 

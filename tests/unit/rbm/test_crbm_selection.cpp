@@ -1,42 +1,22 @@
-// Checkpoint selection by a rollout (core/rbm/crbm_selection.h): the checkpoints are scored
-// as documented, the best one is the model returned, progress covers the whole run, a cancel
-// keeps the best checkpoint so far, and bad options are refused.
+// Checkpoint selection by a rollout (core/rbm/crbm_selection.h), on rbm_test_support.h's AR
+// process: the checkpoints are scored as documented, the best one is the model returned, progress
+// covers the whole run, a cancel keeps the best checkpoint so far, and bad options are refused.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 
 #include "core/rbm/conditional_dbn.h"
 #include "core/rbm/crbm_selection.h"
+#include "rbm_test_support.h"
 #include "test_support.h"
 
 namespace motionlab {
 namespace {
 
+using test_support::arSequences;
 using test_support::expectInvalid;
-
-// Two noisy damped oscillators (AR(2), roots 0.97 e^{+-i theta}).
-std::vector<Sequence> oscillators(int count, int length, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> noise(0.0, 0.1);
-  const double r = 0.97, theta[2] = {0.3, 0.5};
-  std::vector<Sequence> out;
-  for (int s = 0; s < count; ++s) {
-    Sequence seq{"osc" + std::to_string(s), Eigen::MatrixXd(length, 2), {}};
-    Eigen::Vector2d x1 = Eigen::Vector2d::Zero(), x2 = Eigen::Vector2d::Zero();
-    for (int t = -50; t < length; ++t) {
-      Eigen::Vector2d x;
-      for (int d = 0; d < 2; ++d)
-        x(d) = 2 * r * std::cos(theta[d]) * x1(d) - r * r * x2(d) + noise(rng);
-      x2 = x1;
-      x1 = x;
-      if (t >= 0) seq.frames.row(t) = x.transpose();
-    }
-    out.push_back(seq);
-  }
-  return out;
-}
+using test_support::Recorder;
 
 CdTrainingOptions quick() {
   CdTrainingOptions o;
@@ -46,23 +26,6 @@ CdTrainingOptions quick() {
   o.seed = 3;
   return o;
 }
-
-class Recorder : public ProgressObserver {
- public:
-  explicit Recorder(int cancelAfter = 1 << 30) : cancelAfter_(cancelAfter) {}
-  void progress(double fraction, const std::string& message) override {
-    fractions.push_back(fraction);
-    messages.push_back(message);
-  }
-  bool cancelRequested() const override {
-    return static_cast<int>(messages.size()) >= cancelAfter_;
-  }
-  std::vector<double> fractions;
-  std::vector<std::string> messages;
-
- private:
-  int cancelAfter_;
-};
 
 TEST(CrbmSelection, WithinSequenceSdAveragesEachSequencesOwnSpread) {
   Eigen::MatrixXd a(3, 2), b(2, 2);
@@ -74,7 +37,7 @@ TEST(CrbmSelection, WithinSequenceSdAveragesEachSequencesOwnSpread) {
 }
 
 TEST(CrbmSelection, KeepsTheCheckpointWithTheBestRollout) {
-  const std::vector<Sequence> train = oscillators(6, 200, 1);
+  const std::vector<Sequence> train = arSequences(6, 200, 1);
   Crbm crbm = initCrbm(train, 2, 8, quick());
   RolloutSelectionOptions selection;
   selection.every = 5;
@@ -113,7 +76,7 @@ TEST(CrbmSelection, KeepsTheCheckpointWithTheBestRollout) {
 }
 
 TEST(CrbmSelection, AnExplodingRolloutScoresInfinityAndACancelKeepsTheBestSoFar) {
-  const std::vector<Sequence> train = oscillators(6, 200, 1);
+  const std::vector<Sequence> train = arSequences(6, 200, 1);
   Crbm crbm = initCrbm(train, 2, 8, quick());
   std::vector<Eigen::MatrixXd> model;
   for (const Sequence& s : train) model.push_back(crbm.normalisation.normalise(s.frames));
@@ -137,7 +100,7 @@ TEST(CrbmSelection, AnExplodingRolloutScoresInfinityAndACancelKeepsTheBestSoFar)
 // The conditional DBN: layer 1 chosen by its own rollout, layer 2 (in chunks, on that layer
 // 1) by the DBN's; each layer ends at its chosen checkpoint.
 TEST(CrbmSelection, ConditionalDbnKeepsEachLayersBestCheckpoint) {
-  const std::vector<Sequence> train = oscillators(6, 200, 2);
+  const std::vector<Sequence> train = arSequences(6, 200, 2);
   RolloutSelectionOptions selection;
   selection.every = 4;
   selection.rolloutFrames = 100;
@@ -165,7 +128,7 @@ TEST(CrbmSelection, ConditionalDbnKeepsEachLayersBestCheckpoint) {
 }
 
 TEST(CrbmSelection, RefusesBadOptions) {
-  const std::vector<Sequence> train = oscillators(2, 50, 1);
+  const std::vector<Sequence> train = arSequences(2, 50, 1);
   Crbm crbm = initCrbm(train, 2, 4, quick());
   RolloutSelectionOptions selection;
   selection.every = 0;
