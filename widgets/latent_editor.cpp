@@ -1,6 +1,7 @@
 // The latent-space editor (latent_editor.h): drawing and mouse handling only.
 #include "widgets/latent_editor.h"
 
+#include <QFontMetricsF>
 #include <QMouseEvent>
 #include <QPainter>
 #include <QPainterPath>
@@ -28,15 +29,19 @@ LatentEditor::LatentEditor(QWidget* parent) : QWidget(parent) {
 }
 
 void LatentEditor::setExtent(double xLow, double xHigh, double yLow, double yHigh) {
+  xHigh = xHigh > xLow ? xHigh : xLow + 1.0;
+  yHigh = yHigh > yLow ? yHigh : yLow + 1.0;
+  if (xLow == xLow_ && xHigh == xHigh_ && yLow == yLow_ && yHigh == yHigh_) return;
   xLow_ = xLow;
-  xHigh_ = xHigh > xLow ? xHigh : xLow + 1.0;
+  xHigh_ = xHigh;
   yLow_ = yLow;
-  yHigh_ = yHigh > yLow ? yHigh : yLow + 1.0;
+  yHigh_ = yHigh;
   layerValid_ = false;
   update();
 }
 
 void LatentEditor::setAxisNames(const QString& x, const QString& y) {
+  if (x == xName_ && y == yName_) return;
   xName_ = x;
   yName_ = y;
   layerValid_ = false;
@@ -50,31 +55,90 @@ void LatentEditor::setBackground(const QImage& image) {
 }
 
 void LatentEditor::setTrainingPoints(std::vector<QPointF> points, std::vector<int> sequences) {
+  sequences.resize(points.size(), 0);
+  // The panel hands them over again with every refresh: the layer is redrawn only when they
+  // change (2,600 dots on every step of a drag cost more than the drag).
+  if (points == training_ && sequences == trainingSequence_) return;
   training_ = std::move(points);
   trainingSequence_ = std::move(sequences);
-  trainingSequence_.resize(training_.size(), 0);
   layerValid_ = false;
   update();
 }
 
+// A drag moves one point (and the stretch of curve around it): only the widget area that
+// changed is repainted, so the window composes a few hundred pixels of the editor per step
+// instead of all of it.
+
+QRectF LatentEditor::controlPointRect(const QPointF& latent, std::size_t index) const {
+  QFont small = font();
+  small.setPointSizeF(std::max(6.0, font().pointSizeF() * 0.8));
+  const QFontMetricsF metrics(small);
+  const QPointF p = toWidget(latent);
+  const QRectF label(
+      p + QPointF(7, -7 - metrics.ascent()),
+      QSizeF(metrics.horizontalAdvance(QString::number(index + 1)) + 2, metrics.height() + 2));
+  return QRectF(p - QPointF(8, 8), QSizeF(16, 16)).united(label);
+}
+
+QRectF LatentEditor::editedPointRect(const QPointF& latent) const {
+  const QPointF p = toWidget(latent);
+  return QRectF(p - QPointF(13, 13), QSizeF(26, 26));
+}
+
 void LatentEditor::setControlPoints(std::vector<QPointF> points) {
+  if (points.size() == controls_.size()) {
+    QRectF changed;
+    for (std::size_t i = 0; i < points.size(); ++i)
+      if (points[i] != controls_[i])
+        changed |= controlPointRect(controls_[i], i) | controlPointRect(points[i], i);
+    controls_ = std::move(points);
+    if (!changed.isNull()) update(changed.toAlignedRect());
+    return;
+  }
   controls_ = std::move(points);
   if (selected_ >= static_cast<int>(controls_.size())) selected_ = -1;
   update();
 }
 
 void LatentEditor::setPathCurve(std::vector<QPointF> curve) {
+  if (curve.size() == curve_.size() && !curve.empty()) {
+    std::size_t first = curve.size(), last = 0;
+    for (std::size_t i = 0; i < curve.size(); ++i)
+      if (curve[i] != curve_[i]) {
+        first = std::min(first, i);
+        last = i;
+      }
+    if (first == curve.size()) return;  // the same curve
+    // The segments on either side of a moved sample change with it.
+    const std::size_t from = first > 0 ? first - 1 : 0;
+    const std::size_t to = std::min(curve.size() - 1, last + 1);
+    QRectF changed;
+    for (std::size_t i = from; i <= to; ++i) {
+      const QPointF a = toWidget(curve_[i]), b = toWidget(curve[i]);
+      changed |= QRectF(a, QSizeF(0, 0)).normalized() | QRectF(b, QSizeF(0, 0)).normalized();
+      changed |= QRectF(a - QPointF(3, 3), QSizeF(6, 6)) | QRectF(b - QPointF(3, 3), QSizeF(6, 6));
+    }
+    curve_ = std::move(curve);
+    update(changed.toAlignedRect());
+    return;
+  }
   curve_ = std::move(curve);
   update();
 }
 
 void LatentEditor::setEditedPoint(const QPointF& point, bool visible) {
+  if (visible == editedVisible_ && point == edited_) return;
+  if (visible && editedVisible_) {
+    update((editedPointRect(edited_) | editedPointRect(point)).toAlignedRect());
+  } else {
+    update();
+  }
   edited_ = point;
   editedVisible_ = visible;
-  update();
 }
 
 void LatentEditor::setSelectedControlPoint(int index) {
+  if (index == selected_) return;
   selected_ = index;
   update();
 }
@@ -212,8 +276,7 @@ void LatentEditor::mousePressEvent(QMouseEvent* event) {
   if (hit >= 0) {
     drag_ = Drag::ControlPoint;
     dragIndex_ = hit;
-    selected_ = hit;
-    update();
+    setSelectedControlPoint(hit);
   } else if (mode_ == Mode::Explore) {
     drag_ = Drag::EditedPoint;
     emit editedPointMoved(toLatent(at), false);

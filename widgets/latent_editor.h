@@ -65,6 +65,9 @@ class LatentEditor : public QWidget {
 
  private:
   QRectF plotRect() const;
+  // The widget area a control point (with its number) or the edited point's ring covers.
+  QRectF controlPointRect(const QPointF& latent, std::size_t index) const;
+  QRectF editedPointRect(const QPointF& latent) const;
   // The background and the training points, drawn once per change of them or of the size:
   // a drag repaints only the path and the points on top.
   void paintLayer();

@@ -153,6 +153,9 @@ void PlaybackControls::play() {
 
 void PlaybackControls::pause() {
   const bool was = isPlaying();
+  // Already paused: nothing to redraw. (Authoring pauses on every step of a drag; a new icon
+  // each time relaid the controls and repainted half the window per step.)
+  if (!was && !playButton_->isChecked()) return;
   timer_->stop();
   {
     const QSignalBlocker block(playButton_);

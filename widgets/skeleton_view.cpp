@@ -88,8 +88,8 @@ struct SkeletonActors {
     bones->GetProperty()->SetSpecular(0.3);
     bones->GetProperty()->SetSpecularPower(20.0);
     bones->GetProperty()->SetOpacity(opacity);
-    sphere->SetThetaResolution(16);
-    sphere->SetPhiResolution(12);
+    sphere->SetThetaResolution(12);
+    sphere->SetPhiResolution(8);
     auto jointMapper = vtkSmartPointer<vtkGlyph3DMapper>::New();
     jointMapper->SetInputData(skeleton);
     jointMapper->SetSourceConnection(sphere->GetOutputPort());
@@ -196,7 +196,11 @@ void SkeletonView::setPose(const BoneSegments& segments, const BoneSegments& ove
       upper = upper.cwiseMax(segment.first).cwiseMax(segment.second);
     }
   const bool empty = segments.empty() && overlay.empty();
-  const double size = empty ? 1.0 : std::max((upper - lower).norm(), 1e-6);
+  double size = empty ? 1.0 : std::max((upper - lower).norm(), 1e-6);
+  // The bones' and joints' radii follow the pose's size, which changes a little with every
+  // pose: kept within 10%, the joint sphere is not rebuilt (and every glyph re-uploaded) on
+  // every frame of a drag or of playback.
+  if (!empty && poseSize_ > 0.0 && std::abs(size - poseSize_) < 0.1 * poseSize_) size = poseSize_;
   poseSize_ = size;
   s.primary.show(segments, size);
   s.overlay.show(overlay, size);

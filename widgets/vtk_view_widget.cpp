@@ -83,6 +83,10 @@ VtkViewWidget::VtkViewWidget(QWidget* parent)
   renderWindow_->SetFrameBlitModeToNoBlit();
   renderWindow_->SetMultiSamples(0);
   renderWindow_->AddRenderer(renderer_);
+  // Qt composites the widget with its alpha: an opaque background keeps every pixel opaque
+  // (VTK blends translucent geometry keeping the destination's alpha), so paintGL need not
+  // clear the alpha channel of the whole widget after the blit on every frame.
+  renderer_->SetBackgroundAlpha(1.0);
   windowObservers_.push_back(renderWindow_->AddObserver(vtkCommand::WindowMakeCurrentEvent, this,
                                                         &VtkViewWidget::onMakeCurrent));
   windowObservers_.push_back(renderWindow_->AddObserver(vtkCommand::WindowIsCurrentEvent, this,
@@ -101,6 +105,10 @@ VtkViewWidget::VtkViewWidget(QWidget* parent)
 
   setFocusPolicy(Qt::StrongFocus);
   setMouseTracking(true);
+  // VTK paints every pixel: the widgets behind need not be painted first. Without it every
+  // frame also repainted the parents' areas under the view (the main window's and the central
+  // widget's: 0.4 million pixels per frame of a drag at 1366 x 768).
+  setAttribute(Qt::WA_OpaquePaintEvent);
 }
 
 VtkViewWidget::~VtkViewWidget() {
@@ -194,14 +202,11 @@ void VtkViewWidget::paintGL() {
   const qreal ratio = devicePixelRatioF();
   const int w = static_cast<int>(std::lround(width() * ratio));
   const int h = static_cast<int>(std::lround(height() * ratio));
+  // Same size (the usual case): a plain copy. Measured under llvmpipe, the filtered blit and
+  // the alpha clear that used to follow it took 1.1 ms of a 16 ms drag step; this takes 0.1.
+  const bool sameSize = source[0] == w && source[1] == h;
   renderWindow_->BlitDisplayFramebuffer(0, 0, 0, source[0], source[1], 0, 0, w, h,
-                                        GL_COLOR_BUFFER_BIT, GL_LINEAR);
-  // Qt composites the widget with its alpha: VTK's may be partly transparent.
-  state->vtkglViewport(0, 0, w, h);
-  state->vtkglColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_TRUE);
-  state->vtkglClearColor(0.0f, 0.0f, 0.0f, 1.0f);
-  state->vtkglClear(GL_COLOR_BUFFER_BIT);
-  state->vtkglColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+                                        GL_COLOR_BUFFER_BIT, sameSize ? GL_NEAREST : GL_LINEAR);
   state->Pop();
   inPaint_ = false;
 }

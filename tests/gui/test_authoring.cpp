@@ -28,11 +28,13 @@
 
 #include "app/gui/authoring/authoring_controller.h"
 #include "app/gui/authoring/authoring_panel.h"
+#include "app/gui/authoring/blend_box.h"
 #include "app/gui/authoring/project_reactions.h"
 #include "app/gui/authoring/transition_box.h"
 #include "app/gui/main_window.h"
 #include "core/authoring/latent_decoder.h"
 #include "core/authoring/latent_ik.h"
+#include "core/authoring/latent_path.h"
 #include "core/gp/gp_latent_model.h"
 #include "io/bvh.h"
 #include "io/datasets.h"
@@ -66,6 +68,18 @@ void click(QWidget* widget, const QPointF& at, Qt::MouseButton button = Qt::Left
   mouse(widget, QEvent::MouseButtonPress, at, button, button);
   mouse(widget, QEvent::MouseButtonRelease, at, button, Qt::NoButton);
 }
+
+// Every paint event in the application while it is installed: the widget and its area.
+class PaintRecorder : public QObject {
+ public:
+  std::vector<std::pair<QWidget*, QRect>> painted;
+  bool eventFilter(QObject* object, QEvent* event) override {
+    if (event->type() == QEvent::Paint)
+      if (auto* widget = qobject_cast<QWidget*>(object))
+        painted.emplace_back(widget, static_cast<QPaintEvent*>(event)->rect());
+    return false;
+  }
+};
 
 bool sameBits(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
   return a.rows() == b.rows() && a.cols() == b.cols() &&
@@ -542,6 +556,113 @@ class AuthoringTest : public QObject {
     QVERIFY(panel->state() == before);
     panel->undoStack()->redo();
     QVERIFY(panel->state().controls.size() == after.controls.size());
+    // Decoded, it enters the browser as an authored motion.
+    QSignalSpy added(authoring, &AuthoringController::authoredMotionAdded);
+    panel->findChild<QPushButton*>(QStringLiteral("decodePathButton"))->click();
+    QVERIFY(added.wait(20000));
+  }
+
+  // A drag step repaints what changed and nothing else: in the editor the ring's old and new
+  // places (not the whole plot), then the skeleton view; no widget behind the view and no
+  // playback control. (Under a software renderer every repainted pixel is composed again.)
+  void aDragStepRepaintsOnlyWhatChanged() {
+    MainWindow window;
+    QVERIFY(openWindow(window));
+    AuthoringPanel* panel = window.authoring()->panel();
+    LatentEditor* editor = panel->editor();
+    QWidget* view = window.skeletonView();
+    mouse(editor, QEvent::MouseButtonPress, at(editor, 0.4, 0.5), Qt::LeftButton, Qt::LeftButton);
+    QTest::qWait(100);  // the first pose and the pause settle
+    PaintRecorder recorder;
+    qApp->installEventFilter(&recorder);
+    for (int i = 1; i <= 5; ++i) {
+      mouse(editor, QEvent::MouseMove, at(editor, 0.4 + 0.02 * i, 0.5), Qt::NoButton,
+            Qt::LeftButton);
+      QTest::qWait(30);
+    }
+    qApp->removeEventFilter(&recorder);
+    mouse(editor, QEvent::MouseButtonRelease, at(editor, 0.5, 0.5), Qt::LeftButton, Qt::NoButton);
+    int editorPaints = 0, viewPaints = 0;
+    for (const auto& [widget, rect] : recorder.painted) {
+      if (widget == editor) {
+        ++editorPaints;
+        QVERIFY2(rect.width() * rect.height() < editor->width() * editor->height() / 20,
+                 qPrintable(QString("%1 x %2 of the editor's %3 x %4")
+                                .arg(rect.width())
+                                .arg(rect.height())
+                                .arg(editor->width())
+                                .arg(editor->height())));
+      } else if (widget == view) {
+        ++viewPaints;
+      } else {
+        QFAIL(qPrintable(QString("a drag step repainted %1 '%2' (%3 x %4)")
+                             .arg(widget->metaObject()->className(), widget->objectName())
+                             .arg(rect.width())
+                             .arg(rect.height())));
+      }
+    }
+    QVERIFY(editorPaints >= 5);
+    QVERIFY(viewPaints >= 5);
+  }
+
+  // The Blend box: a stretch of one training walk fading into a stretch of the other, as one
+  // undoable edit whose path is the core's blend of the two latent stretches (it starts on A's
+  // first frame, ends on B's last, and follows the blend in between), refused with nothing
+  // changed when it does not fit.
+  void blendBecomesAnUndoablePath() {
+    MainWindow window;
+    QVERIFY(openWindow(window));
+    AuthoringController* authoring = window.authoring();
+    AuthoringPanel* panel = authoring->panel();
+    BlendBox* box = panel->blendBox();
+    QVERIFY(box->isEnabled());
+    const auto& ranges = panel->model()->data().ranges;
+    PathBlend blend;
+    blend.sequenceA = 0;
+    blend.firstA = 10;
+    blend.framesA = 60;
+    blend.sequenceB = 1;
+    blend.firstB = 20;
+    blend.framesB = 80;
+    blend.from = 0.25;
+    blend.to = 0.75;
+    PathBlend tooLong = blend;
+    tooLong.framesB = ranges[1].size();  // from row 20 it runs past the end
+    QVERIFY(!box->choose(tooLong));
+    PathBlend backwards = blend;
+    backwards.from = 0.8;
+    QVERIFY(!box->choose(backwards));
+    QVERIFY(box->choose(blend));
+    const AuthoringState before = panel->state();
+    QSignalSpy messages(panel, &AuthoringPanel::message);
+    QVERIFY(!panel->makeBlend(tooLong));  // asked for directly: a message, no edit
+    QVERIFY(panel->state() == before);
+    QVERIFY(messages.last().at(0).toString().contains(QStringLiteral("outside")));
+    box->findChild<QPushButton*>(QStringLiteral("makeBlendButton"))->click();
+    const AuthoringState after = panel->state();
+    QCOMPARE(panel->undoStack()->undoText(), QStringLiteral("Make Blend"));
+    QCOMPARE(after.controls.size(), std::size_t{70});  // one per frame
+    const Eigen::MatrixXd& latents = panel->model()->decoder().trainingLatents();
+    const Eigen::MatrixXd a = latents.middleRows(ranges[0].start + 10, 60);
+    const Eigen::MatrixXd b = latents.middleRows(ranges[1].start + 20, 80);
+    QVERIFY(after.controls.front().point == a.row(0));
+    QVERIFY(after.controls.back().point == b.row(79));
+    QVERIFY(after.point == a.row(0));
+    // Sampled at the frame rate, the path is the core's blend: 70 frames, the same points.
+    const Eigen::MatrixXd expected = blendPaths(a, b, 70, 0.25, 0.75);
+    const Eigen::MatrixXd path = panel->model()->pathLatents(after);
+    QCOMPARE(path.rows(), expected.rows());
+    const double off = (path - expected).cwiseAbs().maxCoeff();
+    QVERIFY2(off < 1e-9, qPrintable(QString::number(off)));
+    // In the middle of the fade it lies between the two stretches, away from both.
+    const Eigen::RowVectorXd mid = path.row(35);
+    const Eigen::MatrixXd ra = resamplePath(a, 70), rb = resamplePath(b, 70);
+    QVERIFY((mid - ra.row(35)).norm() > 0.2 * (ra.row(35) - rb.row(35)).norm());
+    QVERIFY((mid - rb.row(35)).norm() > 0.2 * (ra.row(35) - rb.row(35)).norm());
+    panel->undoStack()->undo();
+    QVERIFY(panel->state() == before);
+    panel->undoStack()->redo();
+    QVERIFY(panel->state() == after);
     // Decoded, it enters the browser as an authored motion.
     QSignalSpy added(authoring, &AuthoringController::authoredMotionAdded);
     panel->findChild<QPushButton*>(QStringLiteral("decodePathButton"))->click();

@@ -164,29 +164,52 @@ Eigen::MatrixXd AuthoringModel::pathLatents(const AuthoringState& state) const {
   return path.sample(path.frameTimes(frameRate()));
 }
 
-std::vector<LatentControlPoint> AuthoringModel::transitionControls(int fromSequence, int fromRow,
-                                                                   int toSequence, int toRow,
-                                                                   double spacing) const {
+int AuthoringModel::trainingRow(int sequence, int row) const {
   const std::vector<RowRange>& ranges = data().ranges;
-  auto rowOf = [&ranges](int sequence, int row) {
-    if (sequence < 0 || sequence >= static_cast<int>(ranges.size()))
-      throw std::invalid_argument("no training sequence " + std::to_string(sequence + 1));
-    const RowRange& range = ranges[static_cast<std::size_t>(sequence)];
-    if (row < 0 || row >= range.size())
-      throw std::invalid_argument("row " + std::to_string(row) + " is outside the sequence's " +
-                                  std::to_string(range.size()) + " rows");
-    return range.start + row;
-  };
-  const LatentTransition transition =
-      latentTransition(decoder_, ranges, rowOf(fromSequence, fromRow), rowOf(toSequence, toRow));
+  if (sequence < 0 || sequence >= static_cast<int>(ranges.size()))
+    throw std::invalid_argument("no training sequence " + std::to_string(sequence + 1));
+  const RowRange& range = ranges[static_cast<std::size_t>(sequence)];
+  if (row < 0 || row >= range.size())
+    throw std::invalid_argument("row " + std::to_string(row) + " is outside the sequence's " +
+                                std::to_string(range.size()) + " rows");
+  return range.start + row;
+}
+
+std::vector<LatentControlPoint> AuthoringModel::controlsAlong(const Eigen::MatrixXd& path,
+                                                              double spacing) const {
   const double rate = frameRate();
   const int every = std::max(1, static_cast<int>(std::lround(spacing * rate)));
   std::vector<LatentControlPoint> controls;
-  const int frames = static_cast<int>(transition.path.rows());
-  for (int f = 0; f < frames; f += every) controls.push_back({f / rate, transition.path.row(f)});
-  if ((frames - 1) % every != 0)
-    controls.push_back({(frames - 1) / rate, transition.path.row(frames - 1)});
+  const int frames = static_cast<int>(path.rows());
+  for (int f = 0; f < frames; f += every) controls.push_back({f / rate, path.row(f)});
+  if (frames > 0 && (frames - 1) % every != 0)
+    controls.push_back({(frames - 1) / rate, path.row(frames - 1)});
   return controls;
+}
+
+std::vector<LatentControlPoint> AuthoringModel::transitionControls(int fromSequence, int fromRow,
+                                                                   int toSequence, int toRow,
+                                                                   double spacing) const {
+  const LatentTransition transition = latentTransition(
+      decoder_, data().ranges, trainingRow(fromSequence, fromRow), trainingRow(toSequence, toRow));
+  return controlsAlong(transition.path, spacing);
+}
+
+std::vector<LatentControlPoint> AuthoringModel::blendControls(const PathBlend& blend) const {
+  auto segment = [this](int sequence, int first, int frames) -> Eigen::MatrixXd {
+    if (frames < 2)
+      throw std::invalid_argument("a blended stretch needs at least two frames (it has " +
+                                  std::to_string(frames) + ")");
+    const int start = trainingRow(sequence, first);
+    trainingRow(sequence, first + frames - 1);  // the stretch ends inside the sequence
+    return decoder_.trainingLatents().middleRows(start, frames);
+  };
+  const Eigen::MatrixXd a = segment(blend.sequenceA, blend.firstA, blend.framesA);
+  const Eigen::MatrixXd b = segment(blend.sequenceB, blend.firstB, blend.framesB);
+  // The blend lasts as long as the two stretches on average: a walk blended with a slower
+  // one comes out in between.
+  const int frames = static_cast<int>(std::lround(0.5 * (blend.framesA + blend.framesB)));
+  return controlsAlong(blendPaths(a, b, frames, blend.from, blend.to), 0.0);
 }
 
 AuthoredMotion AuthoringModel::author(const AuthoringState& state, bool cleanup,

@@ -45,6 +45,15 @@ struct AuthoringState {
 };
 
 // An authored motion: raw frames of the data set's channels, ready for the browser.
+// Two stretches of training sequences blended into one path (core blendPaths): stretch A
+// (`framesA` rows of sequence `sequenceA` from row `firstA`) fades into stretch B over the
+// normalised time from `from` to `to` (0 <= from < to <= 1).
+struct PathBlend {
+  int sequenceA = 0, firstA = 0, framesA = 0;
+  int sequenceB = 0, firstB = 0, framesB = 0;
+  double from = 0.0, to = 1.0;
+};
+
 struct AuthoredMotion {
   std::shared_ptr<const Dataset> dataset;  // one sequence
   Eigen::VectorXd variance;                // predictive variance per frame
@@ -94,6 +103,12 @@ class AuthoringModel {
   // Throws std::invalid_argument for a sequence or row out of range.
   std::vector<LatentControlPoint> transitionControls(int fromSequence, int fromRow, int toSequence,
                                                      int toRow, double spacing = 0.25) const;
+  // A blend of two training stretches (PathBlend) as the path's control points, one per frame:
+  // the stretches' latent points move from frame to frame (a non-dynamical model's do not
+  // even move smoothly), and a path through sparser points would smooth away what the blend
+  // keeps of each motion. Throws std::invalid_argument for a sequence or stretch out of range
+  // or a blend window outside 0 <= from < to <= 1.
+  std::vector<LatentControlPoint> blendControls(const PathBlend& blend) const;
   // Decodes the path into a motion (cleanup: core/physics foot skate, ground and limits, for
   // ASF skeletons). Throws std::invalid_argument on an empty path or a cleanup that cannot run.
   AuthoredMotion author(const AuthoringState& state, bool cleanup, const std::string& name) const;
@@ -104,6 +119,12 @@ class AuthoringModel {
                          GridAxis* xAxis, GridAxis* yAxis) const;
 
  private:
+  // The model's row of row `row` of training sequence `sequence` (throws when out of range).
+  int trainingRow(int sequence, int row) const;
+  // A sampled latent path (frames x Q at the data's rate) as control points every `spacing` s
+  // (at least every frame) and at its last frame.
+  std::vector<LatentControlPoint> controlsAlong(const Eigen::MatrixXd& path, double spacing) const;
+
   GpSnapshot snapshot_;
   std::shared_ptr<const Dataset> dataset_;
   LatentDecoder decoder_;

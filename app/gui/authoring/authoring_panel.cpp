@@ -24,8 +24,8 @@
 #include <exception>
 #include <utility>
 
+#include "app/gui/authoring/blend_box.h"
 #include "app/gui/authoring/transition_box.h"
-#include "io/project_file.h"
 #include "widgets/latent_editor.h"
 #include "widgets/latent_view.h"
 
@@ -258,6 +258,9 @@ AuthoringPanel::AuthoringPanel(QWidget* parent) : QWidget(parent) {
   transition_ = new TransitionBox;
   connect(transition_, &TransitionBox::transitionRequested, this, &AuthoringPanel::makeTransition);
   column->addWidget(transition_);
+  blend_ = new BlendBox;
+  connect(blend_, &BlendBox::blendRequested, this, &AuthoringPanel::makeBlend);
+  column->addWidget(blend_);
   column->addWidget(status_);
   auto* scroll = new QScrollArea;
   scroll->setWidget(controls);
@@ -318,6 +321,7 @@ void AuthoringPanel::setModel(const GpSnapshot& snapshot, std::shared_ptr<const 
           std::vector<int> rows;
           for (const RowRange& range : model_->data().ranges) rows.push_back(range.size());
           transition_->setSequences(model_->data().names, rows);
+          blend_->setSequences(model_->data().names, rows);
         }
         setEnabled(true);
         refreshEditor();
@@ -682,6 +686,25 @@ void AuthoringPanel::makeTransition(int fromSequence, int fromRow, int toSequenc
       });
 }
 
+bool AuthoringPanel::makeBlend(const PathBlend& blend) {
+  if (!model_) return false;
+  std::vector<LatentControlPoint> controls;
+  try {
+    controls = model_->blendControls(blend);  // resampling a few hundred rows: microseconds
+  } catch (const std::exception& error) {
+    emit message(tr("Cannot make the blend: %1").arg(QString::fromUtf8(error.what())));
+    return false;
+  }
+  AuthoringState next = state_;
+  next.controls = std::move(controls);
+  next.point = next.controls.front().point;
+  if (!edit(tr("Make Blend"), next)) return false;
+  emit message(tr("Blend of %1 s through %2 control points: Decode path makes it a motion")
+                   .arg(next.controls.back().time, 0, 'f', 2)
+                   .arg(next.controls.size()));
+  return true;
+}
+
 void AuthoringPanel::decodePath() {
   if (!model_) return;
   const std::shared_ptr<const AuthoringModel> model = model_;
@@ -715,69 +738,6 @@ void AuthoringPanel::decodePath() {
                          : QString()));
         emit authoredMotionReady(result.motion);
       });
-}
-
-Project AuthoringPanel::project() const {
-  if (!model_) throw std::invalid_argument("no GP model is open for authoring");
-  Project project;
-  project.modelPath = modelPath_.toStdString();
-  project.latentDim = model_->latentDim();
-  project.probe = state_.point;
-  ProjectPath path;
-  path.name = "path 1";
-  path.interpolation = pathInterpolationName(state_.interpolation);
-  path.frameRate = model_->frameRate();
-  for (const LatentControlPoint& c : state_.controls)
-    path.controlPoints.push_back({c.time, c.point});
-  project.paths.push_back(std::move(path));
-  for (const AuthoringPin& pin : state_.pins) project.pins.push_back({pin.bone, pin.target});
-  project.view.dimX = dimX();
-  project.view.dimY = dimY();
-  project.view.physicsCleanup = physicsCleanup();
-  project.view.gridSize = gridSize_;
-  return project;
-}
-
-void AuthoringPanel::applyProject(const Project& project) {
-  if (!model_) throw std::invalid_argument("no GP model is open for authoring");
-  const int q = model_->latentDim();
-  if (project.latentDim != q)
-    throw std::invalid_argument("its latent points have " + std::to_string(project.latentDim) +
-                                " dimensions, the model has " + std::to_string(q));
-  if (project.paths.size() > 1)
-    throw std::invalid_argument("it holds " + std::to_string(project.paths.size()) +
-                                " paths; this version edits one path per project");
-  AuthoringState next;
-  next.point = project.probe;
-  if (!project.paths.empty()) {
-    next.interpolation = parsePathInterpolation(project.paths.front().interpolation);
-    for (const ProjectControlPoint& c : project.paths.front().controlPoints)
-      next.controls.push_back({c.time, c.latent});
-  }
-  const std::vector<AuthoringModel::Effector> effectors = model_->effectors();
-  for (const ProjectPin& pin : project.pins) {
-    const bool known = std::any_of(effectors.begin(), effectors.end(),
-                                   [&pin](const auto& e) { return e.bone == pin.bone; });
-    if (!known || !model_->canPin())
-      throw std::invalid_argument("it pins '" + pin.bone +
-                                  "', which this model's skeleton cannot pin");
-    next.pins.push_back({pin.bone, pin.target});
-  }
-  next.validate(q);
-  if (project.view.dimX >= q || project.view.dimY >= q)
-    throw std::invalid_argument("its slice dimensions are beyond the model's");
-  gridSize_ = project.view.gridSize;
-  setPhysicsCleanup(project.view.physicsCleanup);
-  modelPath_ = QString::fromStdString(project.modelPath);
-  undo_->clear();
-  backgroundFresh_ = false;
-  updating_ = true;
-  sliceX_->setCurrentIndex(project.view.dimX);
-  sliceY_->setCurrentIndex(project.view.dimY);
-  updating_ = false;
-  applyState(next);
-  fillJointTarget();
-  undo_->setClean();
 }
 
 bool AuthoringPanel::isModified() const { return !undo_->isClean(); }

@@ -29,6 +29,7 @@ namespace motionlab {
 
 struct Project;
 class LatentEditor;
+class BlendBox;
 class TransitionBox;
 
 class AuthoringPanel : public QWidget {
@@ -65,6 +66,10 @@ class AuthoringPanel : public QWidget {
   // pool; the edit ("Make Transition") lands when it is done, transitionReady tells.
   void makeTransition(int fromSequence, int fromRow, int toSequence, int toRow);
   TransitionBox* transitionBox() const { return transition_; }
+  // Makes the path a blend of two training stretches (BlendBox), at once ("Make Blend");
+  // refused with a message() when the blend does not fit the sequences.
+  bool makeBlend(const PathBlend& blend);
+  BlendBox* blendBox() const { return blend_; }
   bool addControlPoint(const Eigen::RowVectorXd& point, double time);
   bool setControlPointTime(int index, double time);
   // Pins `bone` at `target` (body frame, skeleton units) and solves latent IK on the thread
@@ -144,6 +149,7 @@ class AuthoringPanel : public QWidget {
   std::array<QDoubleSpinBox*, 3> target_{};
   QPushButton* pinButton_ = nullptr;
   TransitionBox* transition_ = nullptr;
+  BlendBox* blend_ = nullptr;
   QLabel* pins_ = nullptr;
   QCheckBox* cleanup_ = nullptr;
   QPushButton* decode_ = nullptr;
