@@ -29,7 +29,9 @@ BlendBox::BlendBox(QWidget* parent) : QGroupBox(tr("Blend"), parent) {
     stretch->first = new QSpinBox;
     stretch->first->setObjectName("blendFirst" + label);
     stretch->first->setToolTip(tr("The stretch's first frame (0 to the sequence's last row)"));
+    stretch->first->setPrefix(tr("from "));
     stretch->frames = new QSpinBox;
+    stretch->frames->setSuffix(tr(" frames"));
     stretch->frames->setObjectName("blendFrames" + label);
     stretch->frames->setToolTip(
         tr("The stretch's length in frames (the blend lasts as long as the two on average)"));
