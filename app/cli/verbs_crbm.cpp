@@ -5,9 +5,11 @@
 // prediction error against repeat-last-frame and a linear AR model).
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -460,7 +462,7 @@ int ais(const std::vector<std::string>& args) {
 // ---- generate ---------------------------------------------------------------------------
 
 const char* const kGenerateUsage =
-    "usage: motionlab-cli generate --model MODEL --seed-from cmu35:TRIAL --frames N\n"
+    "usage: motionlab-cli generate --model MODEL --seed-from cmu35:TRIAL[:ROW] --frames N\n"
     "                              --out FILE.bvh|FILE.amc|FILE.csv [--seed S] [--gibbs G]\n"
     "                              [--report FILE] [--physics] [--free-root]\n"
     "\n"
@@ -472,6 +474,9 @@ const char* const kGenerateUsage =
     "  .amc  Acclaim motion for 35.asf (in resources/data/cmu35)\n"
     "  .csv  the 62 raw channels, one row per frame\n"
     "  --seed-from cmu35:35_01   any trial name of the benchmark (35_01..35_34)\n"
+    "  --seed-from cmu35:35_01:40  continue the trial onward from its row 40 (0-based in its\n"
+    "             59-dim rows, as `author` counts them): the seed is the rows ending there\n"
+    "             and the root continues from that frame (default: the first seed rows)\n"
     "  --seed S   sampling seed (default 1)\n"
     "  --gibbs G  alternating Gibbs steps per frame (default 30)\n"
     "  --report F write the range table to F instead of stdout\n"
@@ -504,8 +509,22 @@ int generate(const std::vector<std::string>& args) {
   if (type != ".bvh" && type != ".amc" && type != ".csv")
     throw UsageError("--out must end in .bvh, .amc or .csv, got '" + out + "'");
   if (seedFrom.rfind("cmu35:", 0) != 0)
-    throw UsageError("--seed-from must look like cmu35:35_01, got '" + seedFrom + "'");
-  const std::string trial = seedFrom.substr(6);
+    throw UsageError("--seed-from must look like cmu35:35_01 or cmu35:35_01:40, got '" + seedFrom +
+                     "'");
+  std::string trial = seedFrom.substr(6);
+  // An optional row to continue from: cmu35:35_01:40.
+  int fromRow = -1;
+  if (const size_t colon = trial.find(':'); colon != std::string::npos) {
+    const std::string row = trial.substr(colon + 1);
+    trial = trial.substr(0, colon);
+    char* end = nullptr;
+    errno = 0;
+    const long value = std::strtol(row.c_str(), &end, 10);
+    if (row.empty() || *end != '\0' || errno != 0 || value < 0 || value > 10000000)
+      throw UsageError("--seed-from: the row after '" + trial +
+                       ":' must be a whole number >= 0, got '" + row + "'");
+    fromRow = static_cast<int>(value);
+  }
   if (arguments.has("report")) {
     const fs::path reportParent = fs::path(arguments.required("report")).parent_path();
     std::error_code error;
@@ -549,7 +568,16 @@ int generate(const std::vector<std::string>& args) {
     throw std::runtime_error("trial " + trial + " has " + std::to_string(range.size()) +
                              " frames, the model needs " + std::to_string(seedLength) +
                              " seed frames");
-  const Eigen::MatrixXd seed = found.split->values.middleRows(range.start, seedLength);
+  if (fromRow < 0) fromRow = seedLength - 1;  // the trial's first seed rows
+  if (fromRow >= range.size() || fromRow < seedLength - 1)
+    throw UsageError("--seed-from: row " + std::to_string(fromRow) + " of " + trial +
+                     " cannot seed the model: it needs " + std::to_string(seedLength) +
+                     " rows ending there, and the trial has rows 0.." +
+                     std::to_string(range.size() - 1));
+  // The trial's rows up to the chosen one: the root is integrated through them, the model is
+  // seeded with the last seedLength of them.
+  const Eigen::MatrixXd preceding = found.split->values.middleRows(range.start, fromRow + 1);
+  const Eigen::MatrixXd seed = preceding.bottomRows(seedLength);
 
   ProgressBar bar("generate");
   Eigen::MatrixXd generated = kind == ModelKind::Crbm
@@ -557,11 +585,12 @@ int generate(const std::vector<std::string>& args) {
                                   : generateConditionalDbn(dbn, seed, count, options, &bar);
   bar.finish();
   if (!arguments.has("free-root"))
-    motionlab::cli::plantFeet(benchmark, found, seedLength, generated, std::cout);
-  // The root is integrated through the seed; only the generated frames are written.
-  writeCmu35Motion(out, benchmark, found, seed, generated);
-  std::cerr << "wrote " << count << " generated frames (seeded with " << seedLength << " frames of "
-            << trial << ") to " << out << "\n";
+    motionlab::cli::plantFeet(benchmark, found, fromRow + 1, generated, std::cout);
+  // Only the generated frames are written.
+  writeCmu35Motion(out, benchmark, found, preceding, generated);
+  std::cerr << "wrote " << count << " generated frames (seeded with rows "
+            << fromRow - seedLength + 1 << ".." << fromRow << " of " << trial << ") to " << out
+            << "\n";
   if (count < 2) {
     std::cout << "Range report     needs at least 2 generated frames\n";
     return 0;

@@ -124,6 +124,22 @@ case "$case" in
     run 0 generate --model "$work/small.crbm" --seed-from cmu35:35_01 --frames 20 --out "$work/walk.amc"
     cmu="$(dirname "$(dirname "$(readlink -f "$0")")")/../resources/data/cmu35"
     run 0 dataset info "$work/walk.amc" --skeleton "$cmu/35.asf"; contains "$out" "^Frames +20$"
+    # Continuing from a chosen row: row 1 (order 2: rows 0..1) is the default seed exactly; from
+    # row 40 the root goes on from that frame: 38 frames (1.3 s) of walking on, about 1.6 m
+    # (28 CMU units) from where the default starts.
+    run 0 generate --model "$work/small.crbm" --seed-from cmu35:35_01:1 --frames 60 --out "$work/w3.bvh"
+    cmp -s "$work/walk.bvh" "$work/w3.bvh" || fail "cmu35:35_01:1 is not the default seed"
+    run 0 generate --model "$work/small.crbm" --seed-from cmu35:35_01 --frames 5 --free-root --out "$work/start.csv"
+    run 0 generate --model "$work/small.crbm" --seed-from cmu35:35_01:40 --frames 5 --free-root --out "$work/later.csv"
+    contains "$err" "seeded with rows 39\.\.40 of 35_01"
+    awk -F, 'FNR == 2 { if (NR == FNR) { x = $1; z = $3 } else { d = sqrt(($1 - x)^2 + ($3 - z)^2); exit !(d > 20 && d < 40) } }' \
+      "$work/start.csv" "$work/later.csv" || fail "from row 40 the root does not start where the trial is then"
+    run 2 generate --model "$work/small.crbm" --seed-from cmu35:35_01:0 --frames 5 --out "$work/x.bvh"
+    contains "$err" "row 0 of 35_01 cannot seed the model: it needs 2 rows ending there"
+    run 2 generate --model "$work/small.crbm" --seed-from cmu35:35_01:5000 --frames 5 --out "$work/x.bvh"
+    contains "$err" "the trial has rows 0\.\.8[0-9]"
+    run 2 generate --model "$work/small.crbm" --seed-from cmu35:35_01:4x --frames 5 --out "$work/x.bvh"
+    contains "$err" "must be a whole number >= 0, got '4x'"
     run 2 generate --model "$work/small.crbm" --seed-from cmu35:35_99 --frames 5 --out "$work/x.bvh"
     contains "$err" "no trial '35_99'"
     run 2 generate --model "$work/small.crbm" --seed-from cmu35:35_01 --frames 5 --out "$work/x.txt"
