@@ -30,6 +30,7 @@
 #include "app/gui/authoring/authoring_panel.h"
 #include "app/gui/authoring/blend_box.h"
 #include "app/gui/authoring/project_reactions.h"
+#include "app/gui/authoring/sequence_path_box.h"
 #include "app/gui/authoring/transition_box.h"
 #include "app/gui/main_window.h"
 #include "core/authoring/latent_decoder.h"
@@ -667,6 +668,48 @@ class AuthoringTest : public QObject {
     QSignalSpy added(authoring, &AuthoringController::authoredMotionAdded);
     panel->findChild<QPushButton*>(QStringLiteral("decodePathButton"))->click();
     QVERIFY(added.wait(20000));
+  }
+
+  // The Sequence path box: a stretch of a training sequence's own latent path becomes the
+  // edited path (its latent points every N frames, timed at the frame rate), one undoable
+  // edit; a stretch that does not fit is refused with nothing changed.
+  void sequencePathBecomesTheEditedPath() {
+    MainWindow window;
+    QVERIFY(openWindow(window));
+    AuthoringPanel* panel = window.authoring()->panel();
+    SequencePathBox* box = panel->sequencePathBox();
+    QVERIFY(box->isEnabled());
+    const auto& ranges = panel->model()->data().ranges;
+    QVERIFY(!box->choose(1, 20, ranges[1].size(), 4));  // runs past the sequence's end
+    QVERIFY(!box->choose(1, 20, 40, 0));
+    QVERIFY(box->choose(1, 20, 40, 4));
+    const AuthoringState before = panel->state();
+    QVERIFY(!panel->editSequencePath(1, 20, 40, 0));
+    QVERIFY(panel->state() == before);
+    box->findChild<QPushButton*>(QStringLiteral("editSequencePathButton"))->click();
+    const AuthoringState after = panel->state();
+    QCOMPARE(panel->undoStack()->undoText(), QStringLiteral("Edit Sequence Path"));
+    // Rows 20, 24, ..., 56 and the last, 59, of the sequence: 11 points, on its latents.
+    QCOMPARE(after.controls.size(), std::size_t{11});
+    const Eigen::MatrixXd& latents = panel->model()->decoder().trainingLatents();
+    const double rate = panel->model()->frameRate();
+    for (std::size_t c = 0; c < 10; ++c) {
+      QVERIFY(after.controls[c].point == latents.row(ranges[1].start + 20 + 4 * int(c)));
+      QCOMPARE(after.controls[c].time, 4.0 * c / rate);
+    }
+    QVERIFY(after.controls.back().point == latents.row(ranges[1].start + 59));
+    QCOMPARE(after.controls.back().time, 39.0 / rate);
+    // It edits like a drawn path: a control point dragged in the editor moves.
+    LatentEditor* editor = panel->editor();
+    const QPointF third = editor->toWidget(
+        QPointF(after.controls[3].point(panel->dimX()), after.controls[3].point(panel->dimY())));
+    drag(editor, third, third + QPointF(25, -15));
+    QVERIFY(panel->state().controls[3].point != after.controls[3].point);
+    QCOMPARE(panel->undoStack()->undoText(), QStringLiteral("Move Control Point"));
+    panel->undoStack()->undo();
+    QVERIFY(panel->state() == after);
+    panel->undoStack()->undo();
+    QVERIFY(panel->state() == before);
   }
 
   // Closing the window with authored work not saved in a project asks first: Cancel keeps the

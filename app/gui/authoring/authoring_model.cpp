@@ -195,17 +195,25 @@ std::vector<LatentControlPoint> AuthoringModel::transitionControls(int fromSeque
   return controlsAlong(transition.path, spacing);
 }
 
+Eigen::MatrixXd AuthoringModel::stretchLatents(int sequence, int first, int frames) const {
+  if (frames < 2)
+    throw std::invalid_argument("a stretch needs at least two frames (it has " +
+                                std::to_string(frames) + ")");
+  const int start = trainingRow(sequence, first);
+  trainingRow(sequence, first + frames - 1);  // the stretch ends inside the sequence
+  return decoder_.trainingLatents().middleRows(start, frames);
+}
+
+std::vector<LatentControlPoint> AuthoringModel::sequenceControls(int sequence, int first,
+                                                                 int frames, int every) const {
+  if (every < 1)
+    throw std::invalid_argument("control points every " + std::to_string(every) + " frames");
+  return controlsAlong(stretchLatents(sequence, first, frames), every / frameRate());
+}
+
 std::vector<LatentControlPoint> AuthoringModel::blendControls(const PathBlend& blend) const {
-  auto segment = [this](int sequence, int first, int frames) -> Eigen::MatrixXd {
-    if (frames < 2)
-      throw std::invalid_argument("a blended stretch needs at least two frames (it has " +
-                                  std::to_string(frames) + ")");
-    const int start = trainingRow(sequence, first);
-    trainingRow(sequence, first + frames - 1);  // the stretch ends inside the sequence
-    return decoder_.trainingLatents().middleRows(start, frames);
-  };
-  const Eigen::MatrixXd a = segment(blend.sequenceA, blend.firstA, blend.framesA);
-  const Eigen::MatrixXd b = segment(blend.sequenceB, blend.firstB, blend.framesB);
+  const Eigen::MatrixXd a = stretchLatents(blend.sequenceA, blend.firstA, blend.framesA);
+  const Eigen::MatrixXd b = stretchLatents(blend.sequenceB, blend.firstB, blend.framesB);
   // The blend lasts as long as the two stretches on average: a walk blended with a slower
   // one comes out in between.
   const int frames = static_cast<int>(std::lround(0.5 * (blend.framesA + blend.framesB)));

@@ -109,6 +109,12 @@ class AuthoringModel {
   // keeps of each motion. Throws std::invalid_argument for a sequence or stretch out of range
   // or a blend window outside 0 <= from < to <= 1.
   std::vector<LatentControlPoint> blendControls(const PathBlend& blend) const;
+  // A stretch of training sequence `sequence` (`frames` rows from row `first`) as its own
+  // latent path: control points on its latent points every `every` frames and at its last,
+  // timed at the data's frame rate from 0. Throws std::invalid_argument for a sequence or
+  // stretch out of range or every < 1.
+  std::vector<LatentControlPoint> sequenceControls(int sequence, int first, int frames,
+                                                   int every) const;
   // Decodes the path into a motion (cleanup: core/physics foot skate, ground and limits, for
   // ASF skeletons). Throws std::invalid_argument on an empty path or a cleanup that cannot run.
   AuthoredMotion author(const AuthoringState& state, bool cleanup, const std::string& name) const;
@@ -121,6 +127,8 @@ class AuthoringModel {
  private:
   // The model's row of row `row` of training sequence `sequence` (throws when out of range).
   int trainingRow(int sequence, int row) const;
+  // The training latents of a stretch of a training sequence (throws when out of range).
+  Eigen::MatrixXd stretchLatents(int sequence, int first, int frames) const;
   // A sampled latent path (frames x Q at the data's rate) as control points every `spacing` s
   // (at least every frame) and at its last frame.
   std::vector<LatentControlPoint> controlsAlong(const Eigen::MatrixXd& path, double spacing) const;

@@ -22,9 +22,11 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <functional>
 #include <utility>
 
 #include "app/gui/authoring/blend_box.h"
+#include "app/gui/authoring/sequence_path_box.h"
 #include "app/gui/authoring/transition_box.h"
 #include "widgets/latent_editor.h"
 #include "widgets/latent_view.h"
@@ -261,6 +263,10 @@ AuthoringPanel::AuthoringPanel(QWidget* parent) : QWidget(parent) {
   blend_ = new BlendBox;
   connect(blend_, &BlendBox::blendRequested, this, &AuthoringPanel::makeBlend);
   column->addWidget(blend_);
+  sequencePath_ = new SequencePathBox;
+  connect(sequencePath_, &SequencePathBox::sequencePathRequested, this,
+          &AuthoringPanel::editSequencePath);
+  column->addWidget(sequencePath_);
   column->addWidget(status_);
   auto* scroll = new QScrollArea;
   scroll->setWidget(controls);
@@ -322,6 +328,7 @@ void AuthoringPanel::setModel(const GpSnapshot& snapshot, std::shared_ptr<const 
           for (const RowRange& range : model_->data().ranges) rows.push_back(range.size());
           transition_->setSequences(model_->data().names, rows);
           blend_->setSequences(model_->data().names, rows);
+          sequencePath_->setSequences(model_->data().names, rows);
         }
         setEnabled(true);
         refreshEditor();
@@ -686,23 +693,35 @@ void AuthoringPanel::makeTransition(int fromSequence, int fromRow, int toSequenc
       });
 }
 
-bool AuthoringPanel::makeBlend(const PathBlend& blend) {
+bool AuthoringPanel::replacePath(const QString& name, const QString& what,
+                                 const std::function<std::vector<LatentControlPoint>()>& make) {
   if (!model_) return false;
   std::vector<LatentControlPoint> controls;
   try {
-    controls = model_->blendControls(blend);  // resampling a few hundred rows: microseconds
+    controls = make();  // copying or resampling a few hundred rows: microseconds
   } catch (const std::exception& error) {
-    emit message(tr("Cannot make the blend: %1").arg(QString::fromUtf8(error.what())));
+    emit message(tr("Cannot make the %1: %2").arg(what, QString::fromUtf8(error.what())));
     return false;
   }
   AuthoringState next = state_;
   next.controls = std::move(controls);
   next.point = next.controls.front().point;
-  if (!edit(tr("Make Blend"), next)) return false;
-  emit message(tr("Blend of %1 s through %2 control points: Decode path makes it a motion")
+  if (!edit(name, next)) return false;
+  emit message(tr("The %1 lasts %2 s, through %3 control points: Decode path makes it a motion")
+                   .arg(what)
                    .arg(next.controls.back().time, 0, 'f', 2)
                    .arg(next.controls.size()));
   return true;
+}
+
+bool AuthoringPanel::makeBlend(const PathBlend& blend) {
+  return replacePath(tr("Make Blend"), tr("blend"),
+                     [this, blend] { return model_->blendControls(blend); });
+}
+
+bool AuthoringPanel::editSequencePath(int sequence, int first, int frames, int every) {
+  return replacePath(tr("Edit Sequence Path"), tr("sequence's path"),
+                     [=] { return model_->sequenceControls(sequence, first, frames, every); });
 }
 
 void AuthoringPanel::decodePath() {

@@ -12,6 +12,7 @@
 #include <QString>
 #include <QWidget>
 #include <array>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -30,6 +31,7 @@ namespace motionlab {
 struct Project;
 class LatentEditor;
 class BlendBox;
+class SequencePathBox;
 class TransitionBox;
 
 class AuthoringPanel : public QWidget {
@@ -70,6 +72,10 @@ class AuthoringPanel : public QWidget {
   // refused with a message() when the blend does not fit the sequences.
   bool makeBlend(const PathBlend& blend);
   BlendBox* blendBox() const { return blend_; }
+  // Makes a stretch of a training sequence's own latent path the edited path
+  // (SequencePathBox: control points every `every` frames), at once ("Edit Sequence Path").
+  bool editSequencePath(int sequence, int first, int frames, int every);
+  SequencePathBox* sequencePathBox() const { return sequencePath_; }
   bool addControlPoint(const Eigen::RowVectorXd& point, double time);
   bool setControlPointTime(int index, double time);
   // Pins `bone` at `target` (body frame, skeleton units) and solves latent IK on the thread
@@ -118,6 +124,10 @@ class AuthoringPanel : public QWidget {
   void onControlPointMoved(int index, const QPointF& latent, bool finished);
   void onTimeEdited(int row, int column);
   void decodePath();
+  // One "replace the path" edit (blend, sequence path): `make` computes the control points;
+  // an error is a message naming `what`, and nothing changes.
+  bool replacePath(const QString& name, const QString& what,
+                   const std::function<std::vector<LatentControlPoint>()>& make);
   void startPin();
   void fillJointTarget();
   void fillSliceBoxes();
@@ -150,6 +160,7 @@ class AuthoringPanel : public QWidget {
   QPushButton* pinButton_ = nullptr;
   TransitionBox* transition_ = nullptr;
   BlendBox* blend_ = nullptr;
+  SequencePathBox* sequencePath_ = nullptr;
   QLabel* pins_ = nullptr;
   QCheckBox* cleanup_ = nullptr;
   QPushButton* decode_ = nullptr;
