@@ -136,12 +136,16 @@ int main(int argc, char** argv) {
     bool oneTarget;
     double targetSd;   // skeleton units (5.64 cm each)
     double relevance;  // optimise the dimensions with ARD weight >= this x the largest
+    double ceiling;    // variance ceiling, times the training p95 (0: none; 0.9: the window's,
+                       // confidentLatentIkOptions)
   };
-  for (const IkCase c :
-       {IkCase{true, 0.05, 1e-3}, IkCase{false, 0.05, 1e-3}, IkCase{false, 0.05, 0.05},
-        IkCase{false, 0.01, 1e-3}, IkCase{false, 0.2, 1e-3}}) {
+  for (const IkCase c : {IkCase{true, 0.05, 1e-3, 0.0}, IkCase{false, 0.05, 1e-3, 0.0},
+                         IkCase{false, 0.05, 0.05, 0.0}, IkCase{false, 0.01, 1e-3, 0.0},
+                         IkCase{false, 0.2, 1e-3, 0.0}, IkCase{false, 0.05, 1e-3, 1.0},
+                         IkCase{false, 0.05, 1e-3, 0.9}, IkCase{true, 0.05, 1e-3, 0.9}}) {
     LatentIkOptions options;
     options.targetSd = c.targetSd;
+    options.varianceCeiling = c.ceiling * p95;
     options.dimensions = decoder.relevantDimensions(c.relevance);
     Eigen::RowVectorXd current = latents.row(first);
     std::vector<double> times, errors;
@@ -159,11 +163,12 @@ int main(int argc, char** argv) {
       current = result.point;
     }
     std::printf(
-        "latent IK, %s, sd %.2f units, %d dims, 35_29 (%d frames, warm-started): time median "
+        "latent IK, %s, sd %.2f units, %d dims, variance ceiling %.1f x p95, 35_29 (%d frames, "
+        "warm-started): time median "
         "%.1f ms, p95 %.1f ms; effector error median %.2f cm, p90 %.2f cm; variance below the "
         "training p95 (%.4g) at %d of %d answers\n",
         c.oneTarget ? "one target (right hand)" : "four targets (feet, hands)", c.targetSd,
-        static_cast<int>(options.dimensions.size()), static_cast<int>(test.rows()),
+        static_cast<int>(options.dimensions.size()), c.ceiling, static_cast<int>(test.rows()),
         1e3 * quantile(times, 0.5), 1e3 * quantile(times, 0.95), quantile(errors, 0.5),
         quantile(errors, 0.9), p95, confident, static_cast<int>(test.rows()));
   }

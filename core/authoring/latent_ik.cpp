@@ -79,7 +79,19 @@ double LatentIkSolver::objective(const std::vector<EffectorTarget>& targets,
   const double plausibility =
       0.5 * decoder_.outputDim() * std::log(variance) +
       0.5 * ((point - priorMean_).array().square() / priorVariance_.array()).sum();
-  return fit + options.plausibilityWeight * plausibility;
+  double wall = 0.0;
+  if (options.varianceCeiling > 0.0 && variance > options.varianceCeiling) {
+    const double excess = std::log(variance / options.varianceCeiling);
+    wall = options.ceilingWeight * 0.5 * decoder_.outputDim() * excess * excess;
+  }
+  return fit + options.plausibilityWeight * plausibility + wall;
+}
+
+LatentIkOptions confidentLatentIkOptions(const LatentDecoder& decoder) {
+  LatentIkOptions options;
+  // 0.9, not 1: the wall is soft, and answers pressed against it sit a little above it.
+  options.varianceCeiling = 0.9 * decoder.trainingVarianceQuantile(0.95);
+  return options;
 }
 
 LatentIkResult LatentIkSolver::solve(const std::vector<EffectorTarget>& targets,
@@ -92,10 +104,11 @@ LatentIkResult LatentIkSolver::solve(const std::vector<EffectorTarget>& targets,
                                 " finite coordinates");
   if (!(options.targetSd > 0.0) || !(options.plausibilityWeight >= 0.0) ||
       !(options.relativeStep > 0.0) || options.maxIterations < 1 ||
-      !(options.relativeTolerance >= 0.0))
+      !(options.relativeTolerance >= 0.0) || !(options.varianceCeiling >= 0.0) ||
+      !(options.ceilingWeight >= 0.0))
     throw std::invalid_argument(
-        "latent IK: targetSd and relativeStep must be positive, plausibilityWeight non-negative "
-        "and maxIterations at least 1");
+        "latent IK: targetSd and relativeStep must be positive, plausibilityWeight, "
+        "varianceCeiling and ceilingWeight non-negative and maxIterations at least 1");
   const Pose probe = poseAt(start);
   for (const EffectorTarget& target : targets)
     if (target.joint < 0 || target.joint >= static_cast<int>(probe.positions.size()) ||

@@ -5,6 +5,7 @@
 // plausible. Minimised over the latent point x (warm-started from the current point):
 //   E(x) = sum_j w_j |p_j(f(x)) - t_j|^2 / (2 sd^2)
 //          + lambda [ D/2 log var(x) + 1/2 sum_q (x_q - c_q)^2 / v_q ]
+//          (+ a soft wall where var(x) exceeds an optional ceiling, LatentIkOptions)
 // f(x) the decoded mean pose, p_j forward kinematics of joint j, var(x) the predictive
 // variance (latent_decoder.h); c, v the mean and variance of the training latent means per
 // dimension (a Gaussian latent prior for every model kind). With the pose at the model's mean
@@ -53,6 +54,13 @@ struct LatentIkOptions {
   // short of the target (bench/authoring_benchmark.cpp: 1.5 cm median at 0.01, 0.76 at 0.05).
   double targetSd = 0.05;           // how closely targets are met, in the pose's length units
   double plausibilityWeight = 1.0;  // lambda; 0 fits the targets alone
+  // A ceiling on the answer's predictive variance (0: none). Above it E grows by
+  //   ceilingWeight * D/2 * log(var / ceiling)^2,
+  // a soft wall that keeps the pose where the model is confident (e.g. the training
+  // latents' 95th percentile, LatentDecoder::trainingVarianceQuantile) at the cost of a
+  // target met less closely.
+  double varianceCeiling = 0.0;
+  double ceilingWeight = 200.0;
   int maxIterations = 100;
   double relativeStep = 1e-5;  // finite-difference step, times each dimension's latent sd
   // The latent dimensions optimised (empty: those ARD keeps, relevantDimensions(1e-3): the
@@ -63,6 +71,14 @@ struct LatentIkOptions {
   // distant target defeat (LBFGSpp's Armijo search then stops at the start).
   OptimiserMethod method = OptimiserMethod::ScaledConjugateGradient;
 };
+
+// The options the authoring window pins joints with when "Stay confident" is on: a variance
+// ceiling at 0.9 x the 95th percentile of the variances at the training latents, so that
+// answers stay where the model is confident. Measured on the CMU-35 VGPDS
+// (bench/authoring_benchmark.cpp, 35_29, four targets): every answer below the 95th percentile (101
+// of 124 without the ceiling) for a median effector error of 0.88 cm instead of 0.76. (At 1.0 x the
+// soft wall leaves answers just above it: 101 of 124 again.)
+LatentIkOptions confidentLatentIkOptions(const LatentDecoder& decoder);
 
 struct LatentIkResult {
   Eigen::RowVectorXd point;    // the answer (1 x Q)

@@ -145,13 +145,15 @@ Eigen::Vector3d AuthoringModel::jointPosition(const std::string& bone,
 }
 
 LatentIkResult AuthoringModel::solvePins(const std::vector<AuthoringPin>& pins,
-                                         const Eigen::RowVectorXd& start) const {
+                                         const Eigen::RowVectorXd& start,
+                                         bool stayConfident) const {
   if (!solver_) throw std::invalid_argument("this model's skeleton has no joints to pin");
   if (pins.empty()) throw std::invalid_argument("no joint is pinned");
   std::vector<EffectorTarget> targets;
   for (const AuthoringPin& pin : pins)
     targets.push_back({asfEffectorIndex(*asfSkeleton(), pin.bone), pin.target, 1.0});
-  return solver_->solve(targets, start);
+  return solver_->solve(targets, start,
+                        stayConfident ? confidentLatentIkOptions(decoder_) : LatentIkOptions{});
 }
 
 double AuthoringModel::frameRate() const {

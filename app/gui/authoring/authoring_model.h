@@ -89,8 +89,10 @@ class AuthoringModel {
   double centimetresPerUnit() const;
   Eigen::Vector3d jointPosition(const std::string& bone, const Eigen::RowVectorXd& point) const;
   // Throws std::invalid_argument for no pins, an unknown bone or no ASF skeleton.
-  LatentIkResult solvePins(const std::vector<AuthoringPin>& pins,
-                           const Eigen::RowVectorXd& start) const;
+  // stayConfident: keep the answer's variance under the training frames' 95th percentile
+  // (confidentLatentIkOptions), meeting the targets less closely where they ask for more.
+  LatentIkResult solvePins(const std::vector<AuthoringPin>& pins, const Eigen::RowVectorXd& start,
+                           bool stayConfident = false) const;
 
   // The path's latent points at the data's frame rate (frames x Q); empty with no control
   // points; one control point: one frame.

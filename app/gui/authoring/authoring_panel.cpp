@@ -195,6 +195,12 @@ AuthoringPanel::AuthoringPanel(QWidget* parent) : QWidget(parent) {
     next.pins.clear();
     edit(tr("Remove Pins"), next);
   });
+  stayConfident_ = new QCheckBox(tr("Stay confident"));
+  stayConfident_->setObjectName("stayConfidentCheck");
+  stayConfident_->setToolTip(
+      tr("Keep the pinned pose where the model is confident (its variance under the 95th "
+         "percentile of the training frames'); a target the data never reached is then met "
+         "less closely"));
   pins_ = new QLabel;
   pins_->setObjectName("pinsLabel");
   pins_->setWordWrap(true);
@@ -204,7 +210,8 @@ AuthoringPanel::AuthoringPanel(QWidget* parent) : QWidget(parent) {
   pinLayout->addLayout(targetRow, 1, 0, 1, 2);
   pinLayout->addWidget(pinButton_, 2, 0);
   pinLayout->addWidget(unpin, 2, 1);
-  pinLayout->addWidget(pins_, 3, 0, 1, 2);
+  pinLayout->addWidget(stayConfident_, 3, 0, 1, 2);
+  pinLayout->addWidget(pins_, 4, 0, 1, 2);
 
   cleanup_ = new QCheckBox(tr("Physics cleanup"));
   cleanup_->setObjectName("physicsCleanupCheck");
@@ -613,9 +620,10 @@ void AuthoringPanel::pin(const std::string& bone, const Eigen::Vector3d& target)
   emit message(tr("Solving latent IK for %1…").arg(jointLabel(bone)));
   runInBackground<IkAnswer>(
       this,
-      [model, pins, start = requested.point]() -> IkAnswer {
+      [model, pins, start = requested.point,
+       confident = stayConfident_->isChecked()]() -> IkAnswer {
         try {
-          return {model->solvePins(pins, start), {}};
+          return {model->solvePins(pins, start, confident), {}};
         } catch (const std::exception& error) {
           return {{}, QString::fromUtf8(error.what())};
         }

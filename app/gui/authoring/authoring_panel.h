@@ -158,6 +158,7 @@ class AuthoringPanel : public QWidget {
   QComboBox* joint_ = nullptr;
   std::array<QDoubleSpinBox*, 3> target_{};
   QPushButton* pinButton_ = nullptr;
+  QCheckBox* stayConfident_ = nullptr;
   TransitionBox* transition_ = nullptr;
   BlendBox* blend_ = nullptr;
   SequencePathBox* sequencePath_ = nullptr;

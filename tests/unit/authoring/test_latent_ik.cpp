@@ -126,3 +126,37 @@ TEST(LatentIk, PlausibilityKeepsAnUnreachableTargetConfident) {
   expectInvalid([&] { solver.solve({{999, target.position, 1.0}}, start); }, "joint 999");
   expectInvalid([&] { solver.solve({target}, Eigen::RowVectorXd::Zero(2)); }, "3 finite");
 }
+
+TEST(LatentIk, AVarianceCeilingKeepsAnAnswerUnderIt) {
+  const SmallCmuModel& cmu = smallCmuModel();
+  const LatentDecoder decoder(cmu.model);
+  const LatentIkSolver solver(
+      decoder, cmu35PoseFunction(cmu.benchmark.skeleton, cmu.rows.constantChannelValues));
+  const int hand = asfEffectorIndex(cmu.benchmark.skeleton, "rhand");
+  const Eigen::RowVectorXd start = decoder.trainingLatents().row(50);
+  // The hand 60 cm above where it is, the targets alone (no plausibility term): the answer
+  // follows it out of the confident region; with the window's ceiling (0.9 x the training
+  // p95) it does not.
+  EffectorTarget target{hand, solver.poseAt(start).positions[static_cast<size_t>(hand)], 1.0};
+  target.position.y() += 10.6;
+  LatentIkOptions plain;
+  plain.targetSd = 0.05;
+  plain.plausibilityWeight = 0.0;
+  LatentIkOptions walled = confidentLatentIkOptions(decoder);
+  walled.targetSd = 0.05;
+  walled.plausibilityWeight = 0.0;
+  const double p95 = decoder.trainingVarianceQuantile(0.95);
+  EXPECT_DOUBLE_EQ(walled.varianceCeiling, 0.9 * p95);
+  const LatentIkResult free = solver.solve({target}, start, plain);
+  const LatentIkResult kept = solver.solve({target}, start, walled);
+  EXPECT_GT(free.variance, p95) << "the test needs a target that leaves the confident region";
+  EXPECT_LE(kept.variance, p95);
+  // The wall is only felt above the ceiling.
+  LatentIkOptions high = plain;
+  high.varianceCeiling = 1e6;
+  EXPECT_DOUBLE_EQ(solver.objective({target}, start, high),
+                   solver.objective({target}, start, plain));
+  LatentIkOptions bad = plain;
+  bad.varianceCeiling = -1.0;
+  expectInvalid([&] { solver.solve({target}, start, bad); }, "varianceCeiling");
+}
