@@ -21,6 +21,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <thread>
 
 namespace motionlab {
 
@@ -139,6 +140,13 @@ QSurfaceFormat VtkViewWidget::vtkSurfaceFormat() {
 void VtkViewWidget::prepareApplication() {
   QSurfaceFormat::setDefaultFormat(vtkSurfaceFormat());
   if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "xcb");
+  // Without a GPU, Mesa's llvmpipe rasterises with one thread per core. On a 2-core machine a
+  // frame then waits for whichever of the two is descheduled: measured under xvfb
+  // (bench/authoring_drag_benchmark.cpp), a drag step's 95th percentile was 16 ms with 2
+  // threads and 12.5-13.5 ms with 4-8, the median unchanged. Only set where the user has not,
+  // and only where the default would be fewer than 4; GPU drivers ignore the variable.
+  if (qEnvironmentVariableIsEmpty("LP_NUM_THREADS") && std::thread::hardware_concurrency() < 4)
+    qputenv("LP_NUM_THREADS", "4");
 }
 
 bool VtkViewWidget::isOpenGLAvailable() {
