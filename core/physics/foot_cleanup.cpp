@@ -277,12 +277,29 @@ CleanupResult cleanupMotion(const PhysicsMotion& motion, const CleanupOptions& o
       }
       need[static_cast<size_t>(f)] = std::max(0.0, result.ground.floorHeight - lowest);
     }
+    // The raise: what each frame needs, dilated over +-h frames (a frame within h of one
+    // that needs r gets at least r), then averaged with smoothstep weights over the same
+    // +-h, h = half the blend. Every frame still gets at least its need (the average at f
+    // sees only dilated values >= need_f), and the raise has no corner where the frame that
+    // sets it changes. The maximum of shifted blend curves used before had such corners:
+    // on three generated walks the cleanup raised jerk by 10.7-12.2%, 9% of it from this
+    // pass. Measured (docs/BENCHMARKS.md): h = 1, 2, 3, 4 gave +8.5-9.7%, +3.6-4.7%,
+    // +1.9-3.2%, +0.6-2.1%, and a mean float of 9-11, 13-16, 17-20, 21-25 mm (10 mm
+    // before); h = 2 keeps the jerk well inside 10% for 4 mm more float.
+    const int blend = (options.blendFrames + 1) / 2;
+    std::vector<double> dilated(static_cast<size_t>(frames), 0.0);
+    for (int f = 0; f < frames; ++f)
+      for (int s = std::max(0, f - blend); s <= std::min(frames - 1, f + blend); ++s)
+        dilated[static_cast<size_t>(f)] =
+            std::max(dilated[static_cast<size_t>(f)], need[static_cast<size_t>(s)]);
     for (int f = 0; f < frames; ++f) {
-      double raise = 0.0;
-      for (int s = std::max(0, f - options.blendFrames);
-           s <= std::min(frames - 1, f + options.blendFrames); ++s)
-        raise = std::max(raise, need[static_cast<size_t>(s)] *
-                                    blendWeight(std::abs(f - s), options.blendFrames));
+      double sum = 0.0, weights = 0.0;
+      for (int s = std::max(0, f - blend); s <= std::min(frames - 1, f + blend); ++s) {
+        const double w = blendWeight(std::abs(f - s), blend);
+        sum += w * dilated[static_cast<size_t>(s)];
+        weights += w;
+      }
+      const double raise = weights > 0.0 ? sum / weights : 0.0;
       if (raise > 0.0) {
         result.frames(f, ty) += raise / unit;
         ++result.framesRaised;

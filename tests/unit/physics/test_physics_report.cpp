@@ -210,6 +210,40 @@ TEST(PhysicsCleanup, TheCleanedMotionsOwnContactsDoNotSlide) {
   }
 }
 
+// The ground pass: a 30 fps walk sunk 3 cm into the floor for single frames here and there
+// (as generated walks dip) comes out with no penetration, and the root's raise has no corner
+// (the maximum of shifted blend curves had steps in its slope where the frame setting it
+// changed): a smaller third difference.
+TEST(PhysicsCleanup, TheGroundPassRaisesWithoutCorners) {
+  PhysicsMotion at30 = walk01();
+  at30.frames.resize(walk01().frames.rows() / 4, walk01().frames.cols());
+  for (Eigen::Index f = 0; f < at30.frames.rows(); ++f)
+    at30.frames.row(f) = walk01().frames.row(4 * f);
+  at30.frameRate = 30.0;
+  const double sink = 0.03 / at30.metresPerUnit;  // root.TY lowered 3 cm
+  PhysicsMotion dipped = at30;
+  for (Eigen::Index f = 10; f + 10 < dipped.frames.rows(); f += 13) dipped.frames(f, 1) -= sink;
+  CleanupOptions groundOnly;
+  groundOnly.skate = false;
+  groundOnly.limits = false;
+  const CleanupResult fixed = cleanupMotion(dipped, groundOnly);
+  PhysicsMotion after = dipped;
+  after.frames = fixed.frames;
+  PhysicsReportOptions same;
+  same.ground = &fixed.ground;
+  EXPECT_LE(physicsReport(after, same).penetrationMean, 1e-12);
+  EXPECT_GT(fixed.framesRaised, 0);
+  const Eigen::VectorXd raise = (fixed.frames.col(1) - dipped.frames.col(1)) * at30.metresPerUnit;
+  EXPECT_GE(raise.minCoeff(), 0.0);
+  double third = 0.0;
+  for (Eigen::Index f = 3; f < raise.size(); ++f)
+    third =
+        std::max(third, std::abs(raise(f) - 3 * raise(f - 1) + 3 * raise(f - 2) - raise(f - 3)));
+  // A 3 cm jump in one frame would give 9 cm here; the maximum of shifted blend curves (the
+  // pass before) gave 8.6 mm, the dilated and averaged raise gives 5.4 mm.
+  EXPECT_LT(third, 0.0065) << "largest third difference of the raise, m";
+}
+
 TEST(GaitReport, RealWalkAtThirtyFramesPerSecond) {
   PhysicsMotion motion = walk01();
   Eigen::MatrixXd every4(motion.frames.rows() / 4, motion.frames.cols());
