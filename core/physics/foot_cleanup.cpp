@@ -285,7 +285,7 @@ CleanupResult cleanupMotion(const PhysicsMotion& motion, const CleanupOptions& o
     // on three generated walks the cleanup raised jerk by 10.7-12.2%, 9% of it from this
     // pass. Measured (docs/BENCHMARKS.md): h = 1, 2, 3, 4 gave +8.5-9.7%, +3.6-4.7%,
     // +1.9-3.2%, +0.6-2.1%, and a mean float of 9-11, 13-16, 17-20, 21-25 mm (10 mm
-    // before); h = 2 keeps the jerk well inside 10% for 4 mm more float.
+    // before, seed 1); h = 2 keeps the jerk well inside 10% for 3 mm more float.
     const int blend = (options.blendFrames + 1) / 2;
     std::vector<double> dilated(static_cast<size_t>(frames), 0.0);
     for (int f = 0; f < frames; ++f)
