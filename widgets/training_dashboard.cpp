@@ -357,6 +357,7 @@ TrainingSettings TrainingDashboard::settings() const {
   s.epochs = epochs_->value();
   s.learningRate = learningRate_->value();
   s.aisEveryEpochs = aisEveryBox_->value();
+  s.crbmSelectEvery = selectEvery_->value();
   return s;
 }
 
@@ -381,6 +382,7 @@ void TrainingDashboard::setSettings(const TrainingSettings& s) {
   epochs_->setValue(s.epochs);
   learningRate_->setValue(s.learningRate);
   aisEveryBox_->setValue(s.aisEveryEpochs);
+  selectEvery_->setValue(s.crbmSelectEvery);
 }
 
 bool TrainingDashboard::isAisRunning() const { return aisRunning_ > 0 || !aisQueue_.empty(); }
@@ -434,6 +436,7 @@ void TrainingDashboard::start() {
   lastSettings_ = s;
   lastGpModel_.reset();
   lastCrbmModel_.reset();
+  chosenEpoch_ = 0;
   lastDatasetName_ = QString::fromStdString(dataset_->name);
   stopReason_.clear();
   aisEvery_ = s.aisEveryEpochs;
@@ -459,6 +462,8 @@ void TrainingDashboard::start() {
   connect(thread_, &QThread::finished, thread_, &QObject::deleteLater);
   connect(worker_, &TrainingWorker::gpSnapshot, this, &TrainingDashboard::onGpSnapshot);
   connect(worker_, &TrainingWorker::crbmEpoch, this, &TrainingDashboard::onCrbmEpoch);
+  connect(worker_, &TrainingWorker::crbmCheckpointChosen, this,
+          &TrainingDashboard::onCrbmCheckpointChosen);
   connect(worker_, &TrainingWorker::statusMessage, status_, &QLabel::setText);
   connect(worker_, &TrainingWorker::paused, this, [this] {
     if (!paused_ || cancelling_) return;  // resumed or cancelled since
@@ -581,6 +586,13 @@ void TrainingDashboard::onCrbmEpoch(const CrbmEpochUpdate& update) {
   emit crbmEpoch(update);
 }
 
+void TrainingDashboard::onCrbmCheckpointChosen(const CrbmEpochUpdate& update) {
+  if (update.model) lastCrbmModel_ = update.model;
+  chosenEpoch_ = update.epoch;
+  chosenError_ = update.rolloutError;
+  emit crbmCheckpointChosen(update);
+}
+
 void TrainingDashboard::startNextAis() {
   if (aisRunning_ > 0 || aisQueue_.empty()) return;
   const CrbmEpochUpdate update = aisQueue_.front();
@@ -675,6 +687,11 @@ void TrainingDashboard::onFinished(bool cancelled, const QString& error) {
                          .arg(modelFamilyName(runningFamily_))
                          .arg(lastIteration_)
                          .arg(stopReason_));
+  else if (!isGpFamily(runningFamily_) && chosenEpoch_ > 0)
+    status_->setText(tr("Finished CRBM: kept epoch %1, whose 20 s rollout spreads most like "
+                        "the data (error %2).")
+                         .arg(chosenEpoch_)
+                         .arg(chosenError_, 0, 'g', 3));
   else
     status_->setText(tr("Finished %1.").arg(modelFamilyName(runningFamily_)));
   updateButtons();

@@ -100,6 +100,9 @@ class TrainingDashboard : public QWidget {
   void trainingStarted(motionlab::ModelFamily family);
   void gpSnapshot(const motionlab::GpSnapshot& snapshot);
   void crbmEpoch(const motionlab::CrbmEpochUpdate& update);
+  // The checkpoint a CRBM run kept (its 20 s rollout closest to the data's spread): the
+  // model Save model writes and the window generates with from then on.
+  void crbmCheckpointChosen(const motionlab::CrbmEpochUpdate& update);
   void aisUpdated(const motionlab::AisUpdate& update);
   void trainingFinished(bool cancelled, const QString& error);
   // error is empty when the file was written.
@@ -118,6 +121,7 @@ class TrainingDashboard : public QWidget {
   void addPreviousGraphs(ModelFamily family);
   void onGpSnapshot(const GpSnapshot& snapshot);
   void onCrbmEpoch(const CrbmEpochUpdate& update);
+  void onCrbmCheckpointChosen(const CrbmEpochUpdate& update);
   void startAis(const CrbmEpochUpdate& update);
   void startNextAis();
   void rescaleObjective();
@@ -139,6 +143,8 @@ class TrainingDashboard : public QWidget {
   TrainingSettings lastSettings_;
   std::shared_ptr<const GpLatentModel> lastGpModel_;
   std::shared_ptr<const Crbm> lastCrbmModel_;
+  int chosenEpoch_ = 0;  // the checkpoint kept by the last CRBM run (0: none)
+  double chosenError_ = 0.0;
   QString lastDatasetName_;
   QString stopReason_;  // why the last GP fit ended
   bool saving_ = false;
@@ -166,6 +172,7 @@ class TrainingDashboard : public QWidget {
   QSpinBox* epochs_ = nullptr;
   QDoubleSpinBox* learningRate_ = nullptr;
   QSpinBox* aisEveryBox_ = nullptr;
+  QSpinBox* selectEvery_ = nullptr;
   QPushButton* startButton_ = nullptr;
   QPushButton* pauseButton_ = nullptr;
   QPushButton* resumeButton_ = nullptr;

@@ -174,6 +174,14 @@ void TrainingDashboard::buildForm() {
   addRow(crbmForm, tr("Epochs"), epochs_);
   addRow(crbmForm, tr("Learning rate"), learningRate_);
   addRow(crbmForm, tr("AIS every"), aisEveryBox_);
+  selectEvery_ =
+      spinBox(0, 10000, defaults.crbmSelectEvery, "selectEverySpin",
+              tr("Epochs between checkpoints scored by a 20 s rollout; the run keeps the one whose "
+                 "generated motion spreads most like the data (a CRBM's swing decays or grows with "
+                 "training). Never: the last epoch is kept"));
+  selectEvery_->setSpecialValueText(tr("never"));
+  selectEvery_->setSuffix(tr(" epochs"));
+  addRow(crbmForm, tr("Best checkpoint every"), selectEvery_);
 
   pages_ = new QStackedWidget;
   pages_->addWidget(gpPage);

@@ -49,6 +49,9 @@ struct TrainingSettings {
   int hidden = 150;
   int cdSteps = 1;
   bool persistent = true;
+  // Epochs per checkpoint scored by a 20 s rollout (core/rbm/crbm_selection.h); the best one
+  // is kept when the run ends, as `motionlab-cli train` does (0: the last epoch is kept).
+  int crbmSelectEvery = 25;
   int epochs = 100;
   int batchSize = 100;
   double learningRate = 1e-3;
@@ -109,6 +112,8 @@ struct CrbmEpochUpdate {
   double epochsPerSecond = 0.0;
   std::shared_ptr<const Crbm> model;  // an immutable copy
   std::shared_ptr<const TrainingData> data;
+  // Only in the update of the checkpoint kept at the end: its rollout score.
+  double rolloutError = 0.0;
 };
 
 // A held-out log-likelihood estimate (AIS), mean per frame with its +/- 3 sigma band.

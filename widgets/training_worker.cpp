@@ -10,6 +10,7 @@
 #include "core/gp/gp_latent_model.h"
 #include "core/motion/dataset.h"
 #include "core/rbm/crbm.h"
+#include "core/rbm/crbm_selection.h"
 #include "widgets/background_priority.h"
 #include "widgets/training_data.h"
 
@@ -167,6 +168,11 @@ class TrainingWorker::CrbmObserver : public ProgressObserver {
         epochs_(epochs) {}
   bool cancelRequested() const override { return worker_.cancel_.cancelRequested(); }
   void progress(double, const std::string& message) override {
+    // A checkpoint's score ("checkpoint 50: rollout error 0.46"), not an epoch.
+    if (message.rfind("checkpoint ", 0) == 0) {
+      emit worker_.statusMessage(QString::fromStdString(message));
+      return;
+    }
     CrbmEpochUpdate update;
     update.epoch = crbm_.trainedEpochs;
     update.totalEpochs = epochs_;
@@ -338,7 +344,26 @@ void TrainingWorker::runCrbm(const std::shared_ptr<const TrainingData>& data) {
   CrbmObserver observer(*this, crbm, std::move(trainFrames), std::move(heldOutFrames), data,
                         settings_.epochs);
   if (!waitWhilePaused()) return;
-  trainCrbm(crbm, train, options, &observer, data->heldOut.empty() ? nullptr : &data->heldOut);
+  const std::vector<Sequence>* heldOut = data->heldOut.empty() ? nullptr : &data->heldOut;
+  if (settings_.crbmSelectEvery <= 0) {
+    trainCrbm(crbm, train, options, &observer, heldOut);
+    return;
+  }
+  RolloutSelectionOptions selection;
+  selection.every = settings_.crbmSelectEvery;
+  const RolloutSelectionReport report =
+      trainCrbmSelectingByRollout(crbm, train, options, selection, &observer, heldOut);
+  if (report.checkpoints.empty()) return;  // cancelled before the first checkpoint
+  CrbmEpochUpdate chosen;
+  chosen.epoch = report.chosenEpoch;
+  chosen.totalEpochs = settings_.epochs;
+  chosen.reconstructionError = std::numeric_limits<double>::quiet_NaN();
+  chosen.trainFreeEnergy = std::numeric_limits<double>::quiet_NaN();
+  chosen.heldOutFreeEnergy = std::numeric_limits<double>::quiet_NaN();
+  chosen.model = std::make_shared<const Crbm>(crbm);  // the best checkpoint, left in crbm
+  chosen.data = data;
+  chosen.rolloutError = report.chosenError;
+  emit crbmCheckpointChosen(chosen);
 }
 
 }  // namespace motionlab

@@ -42,6 +42,8 @@ class TrainingWorker : public QObject {
  signals:
   void gpSnapshot(const motionlab::GpSnapshot& snapshot);
   void crbmEpoch(const motionlab::CrbmEpochUpdate& update);
+  // After the last epoch (or a cancel) of a run that scores checkpoints: the one kept.
+  void crbmCheckpointChosen(const motionlab::CrbmEpochUpdate& update);
   void statusMessage(const QString& message);
   void paused();
   void resumed();

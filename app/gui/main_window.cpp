@@ -171,6 +171,14 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
             if (error.isEmpty()) finishPendingClose();
           });
   connect(dashboard_, &TrainingDashboard::crbmEpoch, this, &MainWindow::onCrbmEpoch);
+  // The checkpoint the run kept replaces the last epoch's model (generation, export).
+  connect(dashboard_, &TrainingDashboard::crbmCheckpointChosen, this,
+          [this](const CrbmEpochUpdate& update) {
+            crbm_ = update;
+            crbmDataset_ = trainedDataset_;
+            updateOverlayChoices();
+            if (playback_->overlayBox()->currentText() == tr("CRBM generation")) recomputeOverlay();
+          });
   connect(
       dashboard_, &TrainingDashboard::trainingFinished, this,
       [this](bool cancelled, const QString& error) {

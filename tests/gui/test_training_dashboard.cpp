@@ -7,6 +7,7 @@
 #include <QComboBox>
 #include <QFile>
 #include <QImage>
+#include <QLabel>
 #include <QPushButton>
 #include <QRegularExpression>
 #include <QSignalSpy>
@@ -122,6 +123,7 @@ class TestTrainingDashboard : public QObject {
   void gpRunsAFewIterationsAndExports();
   void pauseHoldsAndResumeContinues();
   void crbmRunsEpochsWithAis();
+  void crbmKeepsTheCheckpointItsRolloutChose();
   void stepAdvancesOneEpochThenHolds();
   void stepAdvancesOneGpIterationThenHolds();
   void previousRunStaysForComparison();
@@ -341,6 +343,59 @@ void TestTrainingDashboard::crbmRunsEpochsWithAis() {
   QVERIFY(std::isfinite(estimate.meanLogLikelihood));
   QVERIFY(estimate.high >= estimate.meanLogLikelihood - 1e-9);
   QTRY_VERIFY_WITH_TIMEOUT(!dashboard.isAisRunning(), 15000);
+}
+
+// With "Best checkpoint every 10 epochs" a 30-epoch run scores epochs 10, 20 and 30 by a 20 s
+// rollout (shown in the status line) and keeps one of them: the update that says so carries
+// that epoch's model (its trainedEpochs), which Save model then writes; every epoch still
+// arrives once. With "never" no checkpoint is chosen and the last epoch's model is kept.
+void TestTrainingDashboard::crbmKeepsTheCheckpointItsRolloutChose() {
+  TrainingDashboard dashboard;
+  dashboard.setDataset(syntheticDataset());
+  TrainingSettings s = tinyCrbm(30, false);
+  s.crbmSelectEvery = 10;
+  dashboard.setSettings(s);
+  QCOMPARE(dashboard.settings().crbmSelectEvery, 10);
+  QCOMPARE(dashboard.findChild<QSpinBox*>(QStringLiteral("selectEverySpin"))->value(), 10);
+  QSignalSpy epochs(&dashboard, &TrainingDashboard::crbmEpoch);
+  QSignalSpy chosen(&dashboard, &TrainingDashboard::crbmCheckpointChosen);
+  QSignalSpy finished(&dashboard, &TrainingDashboard::trainingFinished);
+  dashboard.start();
+  QVERIFY(finished.wait(30000));
+  QVERIFY2(finished.first().at(1).toString().isEmpty(),
+           qPrintable(finished.first().at(1).toString()));
+  QCOMPARE(epochs.count(), 30);
+  for (int i = 0; i < epochs.count(); ++i)
+    QCOMPARE(epochs.at(i).at(0).value<motionlab::CrbmEpochUpdate>().epoch, i + 1);
+  QCOMPARE(chosen.count(), 1);
+  const auto kept = chosen.first().at(0).value<motionlab::CrbmEpochUpdate>();
+  QVERIFY(kept.epoch == 10 || kept.epoch == 20 || kept.epoch == 30);
+  QVERIFY(kept.model);
+  QCOMPARE(kept.model->trainedEpochs, kept.epoch);
+  QVERIFY(std::isfinite(kept.rolloutError));
+  auto* status = dashboard.findChild<QLabel*>(QStringLiteral("trainingStatus"));
+  QVERIFY(status);
+  QVERIFY2(status->text().contains(QStringLiteral("kept epoch %1").arg(kept.epoch)),
+           qPrintable(status->text()));
+  // Save model writes the kept checkpoint.
+  QTemporaryDir folder;
+  const QString path = folder.filePath(QStringLiteral("kept.crbm"));
+  QSignalSpy saved(&dashboard, &TrainingDashboard::modelSaved);  // written on the pool
+  QVERIFY(dashboard.saveModel(path));
+  QVERIFY(saved.wait(10000));
+  QVERIFY2(saved.last().at(1).toString().isEmpty(), qPrintable(saved.last().at(1).toString()));
+  QCOMPARE(motionlab::loadCrbmFile(path.toStdString()).trainedEpochs, kept.epoch);
+
+  s.crbmSelectEvery = 0;
+  dashboard.setSettings(s);
+  QSignalSpy none(&dashboard, &TrainingDashboard::crbmCheckpointChosen);
+  QSignalSpy again(&dashboard, &TrainingDashboard::trainingFinished);
+  dashboard.start();
+  QVERIFY(again.wait(30000));
+  QCOMPARE(none.count(), 0);
+  QVERIFY(dashboard.saveModel(path));
+  QVERIFY(saved.wait(10000));
+  QCOMPARE(motionlab::loadCrbmFile(path.toStdString()).trainedEpochs, 30);
 }
 
 // Pause, then Step: exactly one more epoch arrives (with its usual update) and the run stays
@@ -594,7 +649,8 @@ void TestTrainingDashboard::savesTheTrainedModels() {
   QVERIFY((loaded.latentMeans() - last.means).cwiseAbs().maxCoeff() < 1e-8);
   QVERIFY(QString::fromStdString(description).contains("VGPDS on synthetic"));
 
-  // A CRBM, cancelled after a few epochs: its last complete epoch is saved.
+  // A CRBM, cancelled after a few epochs: its last complete epoch is saved (no checkpoint
+  // choice here: with one, the best checkpoint scored so far is kept, as the CLI does).
   TrainingSettings c;
   c.family = ModelFamily::Crbm;
   c.order = 2;
@@ -602,6 +658,7 @@ void TestTrainingDashboard::savesTheTrainedModels() {
   c.epochs = 100000;
   c.batchSize = 20;
   c.aisEveryEpochs = 0;
+  c.crbmSelectEvery = 0;
   dashboard.setSettings(c);
   QSignalSpy epochs(&dashboard, &TrainingDashboard::crbmEpoch);
   finished.clear();
