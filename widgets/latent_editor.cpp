@@ -69,10 +69,14 @@ void LatentEditor::setTrainingPoints(std::vector<QPointF> points, std::vector<in
 // changed is repainted, so the window composes a few hundred pixels of the editor per step
 // instead of all of it.
 
-QRectF LatentEditor::controlPointRect(const QPointF& latent, std::size_t index) const {
+QFont LatentEditor::labelFont() const {
   QFont small = font();
   small.setPointSizeF(std::max(6.0, font().pointSizeF() * 0.8));
-  const QFontMetricsF metrics(small);
+  return small;
+}
+
+QRectF LatentEditor::controlPointRect(const QPointF& latent, std::size_t index) const {
+  const QFontMetricsF metrics(labelFont());
   const QPointF p = toWidget(latent);
   const QRectF label(
       p + QPointF(7, -7 - metrics.ascent()),
@@ -115,7 +119,6 @@ void LatentEditor::setPathCurve(std::vector<QPointF> curve) {
     QRectF changed;
     for (std::size_t i = from; i <= to; ++i) {
       const QPointF a = toWidget(curve_[i]), b = toWidget(curve[i]);
-      changed |= QRectF(a, QSizeF(0, 0)).normalized() | QRectF(b, QSizeF(0, 0)).normalized();
       changed |= QRectF(a - QPointF(3, 3), QSizeF(6, 6)) | QRectF(b - QPointF(3, 3), QSizeF(6, 6));
     }
     curve_ = std::move(curve);
@@ -228,9 +231,7 @@ void LatentEditor::paintEvent(QPaintEvent*) {
     painter.setPen(QPen(kPathColour, 2.0));
     painter.drawPath(line);
   }
-  QFont small = font();
-  small.setPointSizeF(std::max(6.0, font().pointSizeF() * 0.8));
-  painter.setFont(small);
+  painter.setFont(labelFont());
   for (std::size_t i = 0; i < controls_.size(); ++i) {
     const QPointF p = toWidget(controls_[i]);
     const bool selected = static_cast<int>(i) == selected_;

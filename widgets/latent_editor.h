@@ -65,6 +65,8 @@ class LatentEditor : public QWidget {
 
  private:
   QRectF plotRect() const;
+  // The smaller font of the control points' numbers.
+  QFont labelFont() const;
   // The widget area a control point (with its number) or the edited point's ring covers.
   QRectF controlPointRect(const QPointF& latent, std::size_t index) const;
   QRectF editedPointRect(const QPointF& latent) const;

@@ -173,12 +173,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   connect(dashboard_, &TrainingDashboard::crbmEpoch, this, &MainWindow::onCrbmEpoch);
   // The checkpoint the run kept replaces the last epoch's model (generation, export).
   connect(dashboard_, &TrainingDashboard::crbmCheckpointChosen, this,
-          [this](const CrbmEpochUpdate& update) {
-            crbm_ = update;
-            crbmDataset_ = trainedDataset_;
-            updateOverlayChoices();
-            if (playback_->overlayBox()->currentText() == tr("CRBM generation")) recomputeOverlay();
-          });
+          [this](const CrbmEpochUpdate& update) { adoptCrbm(update, true); });
   connect(
       dashboard_, &TrainingDashboard::trainingFinished, this,
       [this](bool cancelled, const QString& error) {
@@ -662,12 +657,15 @@ void MainWindow::onGpSnapshot(const GpSnapshot& snapshot) {
 }
 
 void MainWindow::onCrbmEpoch(const CrbmEpochUpdate& update) {
+  // Generating a sequence costs more than an epoch of a small model: refresh now and then.
+  adoptCrbm(update, update.epoch % 10 == 0 || update.epoch == update.totalEpochs);
+}
+
+void MainWindow::adoptCrbm(const CrbmEpochUpdate& update, bool regenerate) {
   crbm_ = update;
   crbmDataset_ = trainedDataset_;
   updateOverlayChoices();
-  // Generating a sequence costs more than an epoch of a small model: refresh now and then.
-  if (playback_->overlayBox()->currentText() == tr("CRBM generation") &&
-      (update.epoch % 10 == 0 || update.epoch == update.totalEpochs))
+  if (regenerate && playback_->overlayBox()->currentText() == tr("CRBM generation"))
     recomputeOverlay();
 }
 

@@ -172,6 +172,9 @@ class MainWindow : public QMainWindow {
   void showRestPose(const Dataset& data);
   void onGpSnapshot(const GpSnapshot& snapshot);
   void onCrbmEpoch(const CrbmEpochUpdate& update);
+  // The dashboard's latest CRBM (an epoch's or the checkpoint a run kept) becomes the one the
+  // window generates with; `regenerate` redraws a shown CRBM overlay with it.
+  void adoptCrbm(const CrbmEpochUpdate& update, bool regenerate);
   void onLatentPicked(int trainingSequence, int row);
   // A point picked in the second latent view: its own model's data, not necessarily gp_'s.
   void onSecondLatentPicked(int trainingSequence, int row);

@@ -286,16 +286,16 @@ CleanupResult cleanupMotion(const PhysicsMotion& motion, const CleanupOptions& o
     // pass. Measured (docs/BENCHMARKS.md): h = 1, 2, 3, 4 gave +8.5-9.7%, +3.6-4.7%,
     // +1.9-3.2%, +0.6-2.1%, and a mean float of 9-11, 13-16, 17-20, 21-25 mm (10 mm
     // before, seed 1); h = 2 keeps the jerk well inside 10% for 3 mm more float.
-    const int blend = (options.blendFrames + 1) / 2;
+    const int halfWidth = (options.blendFrames + 1) / 2;
     std::vector<double> dilated(static_cast<size_t>(frames), 0.0);
     for (int f = 0; f < frames; ++f)
-      for (int s = std::max(0, f - blend); s <= std::min(frames - 1, f + blend); ++s)
+      for (int s = std::max(0, f - halfWidth); s <= std::min(frames - 1, f + halfWidth); ++s)
         dilated[static_cast<size_t>(f)] =
             std::max(dilated[static_cast<size_t>(f)], need[static_cast<size_t>(s)]);
     for (int f = 0; f < frames; ++f) {
       double sum = 0.0, weights = 0.0;
-      for (int s = std::max(0, f - blend); s <= std::min(frames - 1, f + blend); ++s) {
-        const double w = blendWeight(std::abs(f - s), blend);
+      for (int s = std::max(0, f - halfWidth); s <= std::min(frames - 1, f + halfWidth); ++s) {
+        const double w = blendWeight(std::abs(f - s), halfWidth);
         sum += w * dilated[static_cast<size_t>(s)];
         weights += w;
       }

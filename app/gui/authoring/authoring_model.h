@@ -44,7 +44,6 @@ struct AuthoringState {
   void validate(int q) const;
 };
 
-// An authored motion: raw frames of the data set's channels, ready for the browser.
 // Two stretches of training sequences blended into one path (core blendPaths): stretch A
 // (`framesA` rows of sequence `sequenceA` from row `firstA`) fades into stretch B over the
 // normalised time from `from` to `to` (0 <= from < to <= 1).
@@ -54,6 +53,7 @@ struct PathBlend {
   double from = 0.0, to = 1.0;
 };
 
+// An authored motion: raw frames of the data set's channels, ready for the browser.
 struct AuthoredMotion {
   std::shared_ptr<const Dataset> dataset;  // one sequence
   Eigen::VectorXd variance;                // predictive variance per frame

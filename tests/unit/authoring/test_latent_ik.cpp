@@ -43,6 +43,16 @@ const SmallCmuModel& smallCmuModel() {
   return built;
 }
 
+// The right hand 60 cm (about 10.6 units) above where it is at `start`: no walking pose does
+// that.
+EffectorTarget handHighAbove(const SmallCmuModel& cmu, const LatentIkSolver& solver,
+                             const Eigen::RowVectorXd& start) {
+  const int hand = asfEffectorIndex(cmu.benchmark.skeleton, "rhand");
+  EffectorTarget target{hand, solver.poseAt(start).positions[static_cast<size_t>(hand)], 1.0};
+  target.position.y() += 10.6;
+  return target;
+}
+
 }  // namespace
 
 TEST(Cmu35PoseFunction, PutsTheRootAtTheOriginFacingZero) {
@@ -108,11 +118,8 @@ TEST(LatentIk, PlausibilityKeepsAnUnreachableTargetConfident) {
   const LatentDecoder decoder(cmu.model);
   const LatentIkSolver solver(
       decoder, cmu35PoseFunction(cmu.benchmark.skeleton, cmu.rows.constantChannelValues));
-  const int hand = asfEffectorIndex(cmu.benchmark.skeleton, "rhand");
   const Eigen::RowVectorXd start = decoder.trainingLatents().row(50);
-  // The hand 60 cm (about 10.6 units) above where it is: no walking pose does that.
-  EffectorTarget target{hand, solver.poseAt(start).positions[static_cast<size_t>(hand)], 1.0};
-  target.position.y() += 10.6;
+  const EffectorTarget target = handHighAbove(cmu, solver, start);
   LatentIkOptions plausible;
   plausible.targetSd = 1.0;
   LatentIkOptions free = plausible;
@@ -132,13 +139,11 @@ TEST(LatentIk, AVarianceCeilingKeepsAnAnswerUnderIt) {
   const LatentDecoder decoder(cmu.model);
   const LatentIkSolver solver(
       decoder, cmu35PoseFunction(cmu.benchmark.skeleton, cmu.rows.constantChannelValues));
-  const int hand = asfEffectorIndex(cmu.benchmark.skeleton, "rhand");
   const Eigen::RowVectorXd start = decoder.trainingLatents().row(50);
   // The hand 60 cm above where it is, the targets alone (no plausibility term): the answer
   // follows it out of the confident region; with the window's ceiling (0.9 x the training
   // p95) it does not.
-  EffectorTarget target{hand, solver.poseAt(start).positions[static_cast<size_t>(hand)], 1.0};
-  target.position.y() += 10.6;
+  const EffectorTarget target = handHighAbove(cmu, solver, start);
   LatentIkOptions plain;
   plain.targetSd = 0.05;
   plain.plausibilityWeight = 0.0;
