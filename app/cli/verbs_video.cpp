@@ -155,12 +155,13 @@ const char* const kReproduceUsage =
     "  pixel in grey levels 0-255 (MSE beside it), VGPDS (present pixels; time only) and k-NN\n"
     "  k = 1..5 on the present pixels, beside the published figures.\n"
     "  --quick          frames downsized (missa 32x32, ocean 44x36, dog 80x45), 60 iterations\n"
-    "  --iters N        training iterations (default 300, 50 of them with the noise fixed)\n"
+    "  --iters N        training iterations (default 1000, 300 of them with the noise fixed)\n"
     "  --test-iters N   test-time iterations (default 100)\n"
     "  --optimiser M    lbfgs (default) or scg, the toolbox's, for training\n"
     "  --fixed-iters N  of the training iterations, those with the noise fixed (default\n"
-    "                   min(iters / 3, 50))\n"
-    "  --snr R          initial signal-to-noise var(Y) beta (default 100, the toolbox's)\n"
+    "                   30%, rounded)\n"
+    "  --snr R          initial signal-to-noise var(Y) beta (default 20; the toolbox's 100\n"
+    "                   lets the Dog model explain its frames as noise)\n"
     "  --init-jitter S  sd of the seeded noise on the PCA start and the inducing inputs\n"
     "                   (default 0.1; latent dimensions have unit variance)\n"
     "  --latent Q       initial latent dimensions for every clip (default: the protocol's,\n"
@@ -246,8 +247,9 @@ int reproduceVideo(const std::vector<std::string>& args) {
     return static_cast<int>(v);
   };
   VideoSchedule schedule;
-  schedule.iterations = integer("iters", quick ? 60 : 300);
-  schedule.fixedBetaIterations = std::min(schedule.iterations / 3, quick ? 20 : 50);
+  schedule.iterations = integer("iters", quick ? 60 : schedule.iterations);
+  schedule.fixedBetaIterations = quick ? std::min(schedule.iterations / 3, 20)
+                                       : videoFixedNoiseIterations(schedule.iterations);
   if (arguments.has("fixed-iters")) {
     const double v = arguments.number("fixed-iters", 0);
     if (v < 0 || v > schedule.iterations || v != std::floor(v))
@@ -447,8 +449,8 @@ const std::string kTrainUsage =
         "  --latent Q        latent dimensions before ARD (default 10)\n"
         "  --inducing M      inducing points (default: one per frame)\n"
         "  --time-kernel T   vgpds: rbf (default), matern32, matern52, periodic, rbf+periodic\n"
-        "  --iters N         optimiser iterations (default 300, the first min(50, N/3) with the\n"
-        "                    noise fixed)\n"
+        "  --iters N         optimiser iterations (default 1000, the first 30% with the noise\n"
+        "                    fixed at an initial signal-to-noise ratio of 20, as reproduce video)\n"
         "  --seed S          seed of the initial jitter and the inducing choice (default 1)\n"
         "The model file records the frame size, frame rate and scale, for `sample`.\n") +
     kVideoSourceHelp;
@@ -486,10 +488,14 @@ int trainOnVideo(const std::vector<std::string>& args) {
   options.kernel = "rbf+bias+white";
   options.timeKernel =
       vgpdsTimeKernel(arguments.choice("time-kernel", vgpdsTimeKernelChoices(), "rbf"));
-  options.iterations = integer("iters", 300, 0, 1000000);
-  options.fixedBetaIterations = std::min(50, options.iterations / 3);
+  // The Table 2 schedule's defaults (VideoSchedule): 1000 iterations, 30% of them a
+  // warm-up with the noise fixed at an initial signal-to-noise ratio of 20.
+  const VideoSchedule schedule;
+  options.iterations = integer("iters", schedule.iterations, 0, 1000000);
+  options.fixedBetaIterations = videoFixedNoiseIterations(options.iterations);
+  options.signalToNoise = schedule.signalToNoise;
   options.seed = static_cast<unsigned>(integer("seed", 1, 0, 2147483647));
-  options.initialJitter = VideoSchedule{}.initialJitter;
+  options.initialJitter = schedule.initialJitter;
   options.optimiser =
       parseOptimiserMethod(arguments.choice("optimiser", {"lbfgs", "scg"}, "lbfgs"));
   // One global scale (the toolbox's scaleVal): the model's initial white and bias variances

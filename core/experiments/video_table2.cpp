@@ -187,6 +187,10 @@ std::vector<Eigen::MatrixXd> nearestNeighbourVideo(const Eigen::MatrixXd& train,
   return predictions;
 }
 
+int videoFixedNoiseIterations(int iterations) {
+  return static_cast<int>(std::lround(0.3 * std::max(iterations, 0)));
+}
+
 VideoRunResult runVideoTable2(const VideoFrames& clip, const VideoProtocol& protocol,
                               const VideoSchedule& schedule, ProgressObserver* observer) {
   if (clip.channels != 1) throw std::invalid_argument("Table 2 runs on grey frames");

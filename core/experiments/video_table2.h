@@ -62,9 +62,14 @@ std::vector<Eigen::MatrixXd> nearestNeighbourVideo(const Eigen::MatrixXd& train,
                                                    const std::vector<bool>& missing, int maxK);
 
 struct VideoSchedule {
-  int iterations = 300;          // training, L-BFGS, fixed-noise warm-up included
-  int fixedBetaIterations = 50;  // warm-up with beta and the signal variance fixed
-  double signalToNoise = 100.0;  // initial var(Y) * beta (the toolbox's 1 / 0.01)
+  // Training, L-BFGS, the fixed-noise warm-up included. The warm-up is long (30%) and starts
+  // at a lower signal-to-noise ratio than the toolbox's 100: measured on the three clips
+  // (docs/BENCHMARKS.md, "Third round"), 50 warm-up iterations at SNR 100 let Dog's signal
+  // variance collapse to 0 (the data explained as noise, bound -1.26e7) and Missa's end at a
+  // bound of -2.5e4; 300 at SNR 20 reach -9.5e6 and +2.8e5.
+  int iterations = 1000;
+  int fixedBetaIterations = 300;  // warm-up with beta and the signal variance fixed
+  double signalToNoise = 20.0;    // initial var(Y) * beta
   // The time kernel's initial inverse width (RBF, Matern, periodic) is this over the squared
   // range of all the clip's time stamps, its white variance timeWhiteVariance: the video
   // demo's invWidthMultDyn = 100 and whiteVar = 0.1 (vargplvmInitDynKernel.m). 0: the
@@ -86,6 +91,9 @@ struct VideoSchedule {
   // prediction stays empty), so at most one T x D prediction is alive at a time.
   bool keepPredictions = true;
 };
+
+// The warm-up share of the schedule above for another iteration budget: 30%, rounded.
+int videoFixedNoiseIterations(int iterations);
 
 struct VideoMethodResult {
   std::string method;  // "vgpds", "vgpds (joint)", "vgpds (time only)", "nn k=1" ..

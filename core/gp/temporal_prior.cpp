@@ -10,6 +10,11 @@
 
 namespace motionlab {
 
+namespace {
+// Below this sqrt(lambda) the posterior's stable forms would divide by it.
+constexpr double kSmallestRoot = 1e-100;
+}  // namespace
+
 TemporalPrior::TemporalPrior(const Kernel& timeKernel, const Eigen::VectorXd& times,
                              std::vector<RowRange> blocks)
     : kernel_(timeKernel.clone()), times_(times), blocks_(std::move(blocks)) {
@@ -40,6 +45,7 @@ TemporalPrior::Posterior TemporalPrior::posterior(const Eigen::MatrixXd& mubar,
   result.mu.resize(n, q);
   result.S.resize(n, q);
   result.fullS.assign(blocks_.size(), std::vector<Eigen::MatrixXd>(static_cast<size_t>(q)));
+  result.fullBinv = result.fullS;
   // One task per (sequence, dimension): each writes its own rows and S block; the KL terms
   // are summed afterwards in the serial order, so threads do not change a bit.
   const int tasks = static_cast<int>(blocks_.size()) * static_cast<int>(q);
@@ -53,24 +59,35 @@ TemporalPrior::Posterior TemporalPrior::posterior(const Eigen::MatrixXd& mubar,
     const Eigen::VectorXd mb = mubar.col(j).segment(block.start, size);
     const Eigen::VectorXd lam = lambda.col(j).segment(block.start, size);
     const Eigen::ArrayXd root = lam.array().sqrt();
-    // B = I + L^1/2 K L^1/2; V = LB^-1 L^1/2 K; S = K - V^T V.
+    // B = I + L^1/2 K L^1/2, well conditioned while K has its white term. S = (K^-1 + L)^-1
+    // = L^-1/2 (I - B^-1) L^-1/2 = L^-1/2 B^-1 L^1/2 K: the textbook K - K L^1/2 B^-1 L^1/2 K
+    // cancels once lambda is large (S ~ 1/lambda far below K's entries; the optimiser pushes
+    // there on wide data, where every pixel pays for latent variance) and came out <= 0.
     Eigen::MatrixXd B = (root.matrix().asDiagonal() * K * root.matrix().asDiagonal());
     B.diagonal().array() += 1.0;
     double jitter = 0.0;
     const Eigen::MatrixXd LB = jitteredCholesky(B, 0.0, jitter, "temporal B");
-    Eigen::MatrixXd V = root.matrix().asDiagonal() * K;
-    LB.triangularView<Eigen::Lower>().solveInPlace(V);
-    Eigen::MatrixXd S = K;
-    S.selfadjointView<Eigen::Lower>().rankUpdate(V.transpose(), -1.0);
-    Eigen::MatrixXd full = S.selfadjointView<Eigen::Lower>();
-    S = std::move(full);
+    Eigen::MatrixXd Linv = Eigen::MatrixXd::Identity(size, size);
+    LB.triangularView<Eigen::Lower>().solveInPlace(Linv);
+    Eigen::MatrixXd Binv(size, size);
+    Binv.noalias() = Linv.transpose() * Linv;
+    Eigen::MatrixXd S(size, size);
+    if (root.minCoeff() > kSmallestRoot) {
+      S.noalias() = Binv * root.matrix().asDiagonal() * K;
+      S = root.inverse().matrix().asDiagonal() * S;
+      S = (0.5 * (S + S.transpose())).eval();
+    } else {  // lambda ~ 0 somewhere: no cancellation in the textbook form, and no 1/root
+      Eigen::MatrixXd V = Linv * root.matrix().asDiagonal() * K;
+      S = K;
+      S.noalias() -= V.transpose() * V;
+    }
     const Eigen::VectorXd diagS = S.diagonal();
     result.mu.col(j).segment(block.start, size) = K * mb;
     result.S.col(j).segment(block.start, size) = diagS;
-    // tr(B^-1) = N - sum_j lambda_j S_jj (since B^-1 = I - L^1/2 S L^1/2).
-    const double traceBInverse = static_cast<double>(size) - lam.dot(diagS);
+    const double traceBInverse = Linv.squaredNorm();
     kl[static_cast<size_t>(task)] =
         0.5 * (traceBInverse + mb.dot(K * mb) - static_cast<double>(size) + logDetFromCholesky(LB));
+    result.fullBinv[b][static_cast<size_t>(j)] = std::move(Binv);
     result.fullS[b][static_cast<size_t>(j)] = std::move(S);
   });
   for (const double term : kl) result.kl += term;
@@ -125,25 +142,30 @@ Eigen::VectorXd TemporalPrior::kernelGradient(const Posterior& posterior,
     const RowRange& block = blocks_[b];
     const Eigen::Index size = block.size();
     const Eigen::MatrixXd& K = covariances_[b];
-    // dF/dK_t for this block. Everything comes from the posterior's S = (K^-1 + Lambda)^-1
-    // with B^-1 = I - L^1/2 S L^1/2, so no factorisation is repeated:
-    //   R = L^1/2 B^-1 L^1/2 = Lambda - Lambda S Lambda,  P = K^-1 S = I - R K.
+    // dF/dK_t for this block, from the posterior's S = (K^-1 + Lambda)^-1 and B^-1 (no
+    // factorisation repeated), in forms without cancellation when lambda is large:
+    //   R = L^1/2 B^-1 L^1/2 = (K + Lambda^-1)^-1,  P = K^-1 S = (I + Lambda K)^-1 = L^1/2 B^-1
+    //   L^-1/2.
     const auto mb = mubar.middleRows(block.start, size);
     Eigen::MatrixXd G = (dFhatdMu.middleRows(block.start, size) - 0.5 * mb) * mb.transpose();
-    Eigen::MatrixXd R(size, size), P(size, size), TS(size, size);
+    Eigen::MatrixXd R(size, size), P(size, size), BB(size, size);
     for (Eigen::Index j = 0; j < q; ++j) {
-      const Eigen::VectorXd lam = lambda.col(j).segment(block.start, size);
+      const Eigen::ArrayXd root = lambda.col(j).segment(block.start, size).array().sqrt();
       const Eigen::VectorXd gS = dFhatdS.col(j).segment(block.start, size);
-      const Eigen::MatrixXd& S = posterior.fullS[b][static_cast<size_t>(j)];
-      R.noalias() = -(lam.asDiagonal() * S * lam.asDiagonal());  // R - Lambda = -Lambda S Lambda
-      P.noalias() = -(R * K);                                    // Lambda S Lambda K
-      P -= lam.asDiagonal() * K;
-      P.diagonal().array() += 1.0;                         // P = I - (Lambda - Lambda S Lambda) K
+      const Eigen::MatrixXd& Binv = posterior.fullBinv[b][static_cast<size_t>(j)];
+      R.noalias() = root.matrix().asDiagonal() * Binv * root.matrix().asDiagonal();
+      if (root.minCoeff() > kSmallestRoot) {
+        P.noalias() = root.matrix().asDiagonal() * Binv * root.inverse().matrix().asDiagonal();
+      } else {
+        P.noalias() = -(R * K);
+        P.diagonal().array() += 1.0;
+      }
       G.noalias() += P * gS.asDiagonal() * P.transpose();  // through diag(S)
-      // KL = 0.5 [tr(B^-1) + mubar^T K mubar - N + log|B|]; its K-derivative term
-      // L^1/2 (B^-1 - B^-2) L^1/2 = Lambda S Lambda - Lambda S Lambda S Lambda.
-      TS.noalias() = R * S;  // -Lambda S Lambda S
-      G.noalias() += 0.5 * (R - TS * lam.asDiagonal());
+      // KL = 0.5 [tr(B^-1) + mubar^T K mubar - N + log|B|]; its K-derivative is
+      // 0.5 L^1/2 (B^-1 - B^-2) L^1/2.
+      BB.noalias() = Binv * Binv;
+      BB = Binv - BB;
+      G.noalias() -= 0.5 * (root.matrix().asDiagonal() * BB * root.matrix().asDiagonal());
     }
     const Eigen::MatrixXd t = times_.segment(block.start, size);
     perBlock[b] = kernel_->gradParams(G, t);

@@ -33,6 +33,8 @@ class TemporalPrior {
     double kl = 0.0;     // sum over q and blocks
     // Per block and dimension, the full S_q block (needed by the lambda gradient).
     std::vector<std::vector<Eigen::MatrixXd>> fullS;
+    // ... and B^-1 = (I + L^1/2 K L^1/2)^-1 (needed by the kernel gradient).
+    std::vector<std::vector<Eigen::MatrixXd>> fullBinv;
   };
   // mubar and lambda are N x Q (lambda > 0).
   Posterior posterior(const Eigen::MatrixXd& mubar, const Eigen::MatrixXd& lambda) const;

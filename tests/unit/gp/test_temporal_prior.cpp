@@ -258,3 +258,56 @@ TEST(TemporalPrior, SamplesHaveThePredictiveMeanAndVariance) {
   EXPECT_THROW(prior.sample(1, newTimes, s.mubar, s.lambda, Eigen::MatrixXd::Zero(2, 2)),
                std::invalid_argument);
 }
+
+// With lambda = l I the posterior commutes with K: in K's eigenbasis S has k / (1 + l k) and
+// KL = 0.5 sum [1 / (1 + l k) - 1 + log(1 + l k)] + 0.5 mubar^T K mubar. A large l (the
+// optimiser drives latent variances towards 0 on wide data) made the textbook
+// S = K - K L^1/2 B^-1 L^1/2 K cancel to <= 0; a tiny one must not divide by sqrt(l).
+TEST(TemporalPrior, LargeAndTinyLambdaKeepTheVariancesAccurate) {
+  const PriorSetup s = randomSetup(7);
+  const TemporalPrior prior(*timeKernel(), s.times, s.blocks);
+  for (const double l : {1e12, 1e6, 1e-250}) {
+    const Eigen::MatrixXd lambda = Eigen::MatrixXd::Constant(9, 2, l);
+    const auto p = prior.posterior(s.mubar, lambda);
+    double kl = 0;
+    for (size_t b = 0; b < s.blocks.size(); ++b) {
+      const RowRange& r = s.blocks[b];
+      const Eigen::MatrixXd K = prior.blockCovariance(b);
+      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(K);
+      const Eigen::ArrayXd k = eigen.eigenvalues().array();
+      const Eigen::MatrixXd S = eigen.eigenvectors() * (k / (1 + l * k)).matrix().asDiagonal() *
+                                eigen.eigenvectors().transpose();
+      for (int j = 0; j < 2; ++j) {
+        const Eigen::VectorXd mb = s.mubar.col(j).segment(r.start, r.size());
+        for (Eigen::Index i = 0; i < r.size(); ++i)
+          EXPECT_NEAR(p.S(r.start + i, j), S(i, i), 1e-9 * S(i, i)) << "lambda " << l;
+        kl += 0.5 * ((1 / (1 + l * k)).sum() - static_cast<double>(r.size()) +
+                     (l * k).log1p().sum() + mb.dot(K * mb));
+      }
+    }
+    EXPECT_NEAR(p.kl, kl, 1e-9 * std::abs(kl)) << "lambda " << l;
+  }
+  // The kernel gradient through both forms (one column large, the other tiny).
+  Eigen::MatrixXd lambda(9, 2);
+  lambda.col(0).setConstant(1e6);
+  lambda.col(1).setConstant(1e-250);
+  const DataTerm term = DataTerm::random(12);
+  const auto p = prior.posterior(s.mubar, lambda);
+  Eigen::MatrixXd dMu, dS;
+  term.gradients(p, dMu, dS);
+  const Eigen::VectorXd gradient = prior.kernelGradient(p, s.mubar, lambda, dMu, dS);
+  const Eigen::VectorXd params = prior.kernel().params();
+  for (Eigen::Index i = 0; i < params.size(); ++i) {
+    const double h = 1e-6;
+    Eigen::VectorXd plus = params, minus = params;
+    plus(i) += h;
+    minus(i) -= h;
+    TemporalPrior up = prior, down = prior;
+    up.setKernelParams(plus);
+    down.setKernelParams(minus);
+    const double numeric =
+        (objective(up, term, s.mubar, lambda) - objective(down, term, s.mubar, lambda)) / (2 * h);
+    EXPECT_NEAR(gradient(i), numeric, 1e-5 * std::max(1.0, std::abs(numeric)))
+        << "time kernel parameter " << i;
+  }
+}
