@@ -36,7 +36,8 @@ echo "screenshots: wrote docs/screenshots/latent_split_view.png"
 QT_SCALE_FACTOR=1.5 shoot --frame 45 --screenshot docs/screenshots/main_window_150.png
 echo "screenshots: wrote docs/screenshots/main_window_150.png"
 # The Video dock: Missa at 32 x 32 after a short VGPDS from the dashboard, a test frame shown
-# (the window test's end-to-end case saves it).
+# (the window test's end-to-end case saves it), and a video sampled from that model.
 QT_QPA_PLATFORM=xcb MOTIONLAB_VIDEO_SCREENSHOT="$root/docs/screenshots/video_dock.png" \
+  MOTIONLAB_VIDEO_SAMPLE_SCREENSHOT="$root/docs/screenshots/video_sample.png" \
   xvfb-run -a -s "-screen 0 1366x768x24" "$build/tests/gui/test_video_window" endToEnd >/dev/null
-echo "screenshots: wrote docs/screenshots/video_dock.png"
+echo "screenshots: wrote docs/screenshots/video_dock.png, docs/screenshots/video_sample.png"

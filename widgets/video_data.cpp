@@ -134,3 +134,44 @@ VideoModelOutput reconstructVideoClip(const GpLatentModel& model, const VideoCli
 }
 
 }  // namespace motionlab
+
+namespace motionlab {
+
+std::shared_ptr<const VideoClipData> sampleVideoClip(const GpLatentModel& model,
+                                                     const VideoClipData& clip, int frames,
+                                                     std::uint64_t seed) {
+  if (model.kind() != LatentModelKind::Vgpds)
+    throw std::invalid_argument("sampling a video needs the dynamics of a VGPDS model");
+  if (model.outputDim() != clip.clip.values.cols())
+    throw std::invalid_argument("the model has " + std::to_string(model.outputDim()) +
+                                " outputs, the clip's frames " +
+                                std::to_string(clip.clip.values.cols()) + " pixels");
+  if (frames < 1) throw std::invalid_argument("a sampled video needs at least one frame");
+  const Eigen::VectorXd& trained = model.times();
+  const double step = trained.size() > 1 ? trained(1) - trained(0) : 1.0;
+  const double first = trained(trained.size() - 1) + step;
+  const Eigen::VectorXd times =
+      Eigen::VectorXd::LinSpaced(frames, first, first + step * (frames - 1));
+  auto sample = std::make_shared<VideoClipData>();
+  sample->name = QStringLiteral("%1 sample (seed %2)").arg(clip.name).arg(seed);
+  sample->source = clip.source;
+  sample->sampledFrom = QStringLiteral("VGPDS trained on %1, %2 iterations, seed %3")
+                            .arg(clip.name)
+                            .arg(model.trainedIterations())
+                            .arg(seed);
+  sample->clip.width = clip.clip.width;
+  sample->clip.height = clip.clip.height;
+  sample->clip.channels = clip.clip.channels;
+  sample->clip.fps = clip.clip.fps;
+  sample->clip.codec = "sample";
+  sample->clip.values = model.sampleSequence(0, times, seed).frames;
+  sample->protocol.name = "sample";
+  sample->protocol.train.resize(static_cast<std::size_t>(frames));
+  for (int f = 0; f < frames; ++f) sample->protocol.train[static_cast<std::size_t>(f)] = f;
+  sample->protocol.missing.assign(static_cast<std::size_t>(clip.clip.values.cols()), false);
+  sample->protocol.missingRule = "nothing";
+  sample->protocol.timeKernel = clip.protocol.timeKernel;
+  return sample;
+}
+
+}  // namespace motionlab

@@ -7,6 +7,7 @@
 // into core; no modelling here.
 #include <Eigen/Core>
 #include <QString>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -26,6 +27,11 @@ struct VideoClipData {
   // k-NN on the present pixels, k = 1..: test frames x pixels (grey levels), and their errors.
   std::vector<Eigen::MatrixXd> nearest;
   std::vector<PixelErrors> nearestErrors;
+
+  // Non-empty for a video drawn from a model (sampleVideoClip) rather than read from a file:
+  // what drew it. Its frames are all "training" frames; it has no test frames and no k-NN.
+  QString sampledFrom;
+  bool isSample() const { return !sampledFrom.isEmpty(); }
 
   int testFrames() const { return static_cast<int>(protocol.test.size()); }
   int trainingFrames() const { return static_cast<int>(protocol.train.size()); }
@@ -68,5 +74,14 @@ Eigen::VectorXd videoTestTimes(const VideoProtocol& protocol, const Eigen::Vecto
 // model's training rows do not fit the clip.
 VideoModelOutput reconstructVideoClip(const GpLatentModel& model, const VideoClipData& clip,
                                       int testIterations, ProgressObserver* observer = nullptr);
+
+// A new video drawn from a VGPDS model trained on `clip`'s training frames (as the window
+// trains it, in grey levels): latent paths from the temporal prior at `frames` time stamps
+// one training step apart after the last training frame (their smooth part), each frame the
+// mapping's mean at its latent point (GpLatentModel::sampleSequence). Named after the clip
+// and the seed. std::invalid_argument for a model without dynamics or of another frame size.
+std::shared_ptr<const VideoClipData> sampleVideoClip(const GpLatentModel& model,
+                                                     const VideoClipData& clip, int frames,
+                                                     std::uint64_t seed);
 
 }  // namespace motionlab

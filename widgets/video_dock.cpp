@@ -6,6 +6,8 @@
 #include <QComboBox>
 #include <QHBoxLayout>
 #include <QLabel>
+#include <QPushButton>
+#include <QSpinBox>
 #include <QVBoxLayout>
 #include <algorithm>
 #include <exception>
@@ -48,6 +50,20 @@ VideoDock::VideoDock(QWidget* parent) : QWidget(parent) {
   errorOf_->addItems({tr("model"), tr("NN")});
   errorOf_->setToolTip(tr("The reconstruction the heat map compares with the original"));
   controls->addWidget(errorOf_);
+  sampleFrames_ = new QSpinBox;
+  sampleFrames_->setRange(2, 2000);
+  sampleFrames_->setValue(100);
+  sampleFrames_->setSuffix(tr(" frames"));
+  sampleFrames_->setToolTip(tr("How many frames Sample draws"));
+  controls->addWidget(sampleFrames_);
+  sample_ = new QPushButton(tr("Sample"));
+  sample_->setObjectName("sampleVideoButton");
+  sample_->setToolTip(
+      tr("Draw a new video from the VGPDS model trained on this clip: latent paths from its "
+         "temporal prior after the last training frame, each frame from its mapping. The "
+         "video opens as a new data set and plays."));
+  sample_->setEnabled(false);
+  controls->addWidget(sample_);
   layout->addLayout(controls);
   panels_ = new VideoPanels;
   layout->addWidget(panels_, 1);
@@ -57,6 +73,8 @@ VideoDock::VideoDock(QWidget* parent) : QWidget(parent) {
     updateScale();
     refresh();
   });
+  connect(sample_, &QPushButton::clicked, this,
+          [this] { emit sampleRequested(sampleFrames_->value()); });
   connect(errorOf_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this] {
     updateScale();
     refresh();
@@ -79,12 +97,19 @@ void VideoDock::setClip(std::shared_ptr<const VideoClipData> clip) {
     }
   }
   setEnabled(clip_ != nullptr);
+  const bool sample = clip_ && clip_->isSample();
+  nearestK_->setEnabled(!sample);
+  errorOf_->setEnabled(!sample);
   frame_ = clip_ && !clip_->protocol.test.empty() ? clip_->protocol.test.front() : 0;
   updateScale();
   updateSummary();
   refresh();
   emit clipChanged();
 }
+
+void VideoDock::setSamplingAvailable(bool available) { sample_->setEnabled(available); }
+
+int VideoDock::sampleFrameCount() const { return sampleFrames_->value(); }
 
 void VideoDock::setModelOutput(std::shared_ptr<const VideoModelOutput> output) {
   output_ = std::move(output);
@@ -137,6 +162,12 @@ void VideoDock::updateSummary() { summary_->setFullText(summary()); }
 
 QString VideoDock::summary() const {
   if (!clip_) return {};
+  if (clip_->isSample())
+    return tr("Sampled from %1: %2 frames at %3 fps (File > Export Video Reconstruction "
+              "writes it)")
+        .arg(clip_->sampledFrom)
+        .arg(clip_->clip.frames())
+        .arg(clip_->clip.fps, 0, 'g', 4);
   QString text = tr("MAE per missing pixel, grey levels, %1 test frames:").arg(clip_->testFrames());
   if (output_ && output_->testReconstructed.size() > 0)
     text += tr(" model %1 (MSE %2);")
@@ -159,6 +190,18 @@ void VideoDock::refresh() {
   const VideoFrames& clip = clip_->clip;
   const int w = clip.width, h = clip.height;
   const Eigen::RowVectorXd truth = clip.values.row(frame_);
+  if (clip_->isSample()) {  // nothing was observed: one panel, the drawn frame
+    info_->setFullText(
+        tr("%1: sampled frame %2 of %3").arg(clip_->name).arg(frame_ + 1).arg(clip.frames()));
+    panels_->panel(P::Original)->setImage(videoFrameImage(truth, w, h));
+    panels_->setTitle(P::Original, tr("Sampled"));
+    const QString none = tr("A sampled frame: nothing observed to compare with");
+    for (const P::Panel p : {P::Observed, P::Vgpds, P::Nearest, P::Error}) {
+      panels_->panel(p)->setImage({}, p == P::Observed ? none : QString());
+      panels_->setTitle(p, QString());
+    }
+    return;
+  }
   const int test = clip_->testIndexOf(frame_);
   const int train = clip_->trainingIndexOf(frame_);
   const QString modelName = output_ ? tr("model (%1)").arg(output_->label) : tr("model");
@@ -241,6 +284,7 @@ bool VideoDock::exportPanelsPng(const QString& path, QString* error) {
 }
 
 bool VideoDock::hasReconstruction() const {
+  if (clip_ && clip_->isSample()) return true;  // the sample is what there is to write
   return clip_ && output_ && output_->testReconstructed.rows() == clip_->testFrames();
 }
 
@@ -248,6 +292,7 @@ VideoFrames VideoDock::reconstructedClip() const {
   VideoFrames out;
   if (!hasReconstruction()) return out;
   out = clip_->clip;
+  if (clip_->isSample()) return out;
   for (int t = 0; t < clip_->testFrames(); ++t)
     out.values.row(clip_->protocol.test[static_cast<std::size_t>(t)]) =
         output_->testReconstructed.row(t);

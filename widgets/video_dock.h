@@ -12,6 +12,8 @@
 #include "widgets/video_panels.h"
 
 class QComboBox;
+class QPushButton;
+class QSpinBox;
 
 namespace motionlab {
 
@@ -29,6 +31,10 @@ class VideoDock : public QWidget {
   // What a GP model trained on the clip gives (null: no model). Shown at once.
   void setModelOutput(std::shared_ptr<const VideoModelOutput> output);
   const std::shared_ptr<const VideoModelOutput>& modelOutput() const { return output_; }
+  // Whether the Sample button may draw from a model (the window knows whether a VGPDS model
+  // trained on this clip exists).
+  void setSamplingAvailable(bool available);
+  int sampleFrameCount() const;
   // What the model panel says while it has no image ("Reconstructing…").
   void setModelStatus(const QString& text);
 
@@ -50,7 +56,8 @@ class VideoDock : public QWidget {
   // The five panels as one PNG (atomically); false with the reason in `error`.
   bool exportPanelsPng(const QString& path, QString* error = nullptr);
   // The clip with every test frame's missing pixels from the model's reconstruction (empty
-  // values when there is none yet), for writing as MP4 / AVI / PNG frames.
+  // values when there is none yet), for writing as MP4 / AVI / PNG frames; a sampled clip as
+  // it is.
   VideoFrames reconstructedClip() const;
   bool hasReconstruction() const;
 
@@ -58,6 +65,8 @@ class VideoDock : public QWidget {
   void clipChanged();
   void modelOutputChanged();
   void frameShown(int clipFrame);
+  // The Sample button: draw a new video of `frames` frames from the model.
+  void sampleRequested(int frames);
 
  private:
   void refresh();
@@ -73,6 +82,8 @@ class VideoDock : public QWidget {
   ElidedLabel* summary_ = nullptr;
   QComboBox* nearestK_ = nullptr;
   QComboBox* errorOf_ = nullptr;
+  QSpinBox* sampleFrames_ = nullptr;
+  QPushButton* sample_ = nullptr;
   VideoPanels* panels_ = nullptr;
 };
 

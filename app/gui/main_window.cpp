@@ -479,6 +479,7 @@ void MainWindow::createMenus() {
   QAction* taylor = analysis->addAction(tr("&Taylor reconstruction of 35_29…"));
   taylor->setObjectName("taylorReconstructionAction");
   new TaylorReconstructionReaction(taylor, *this);
+  video_->addAnalysisActions(analysis);
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));
   QAction* guide = help->addAction(tr("&User guide"));

@@ -76,6 +76,11 @@ std::shared_ptr<const Dataset> videoDataset(const VideoClipData& clip) {
       out.row(static_cast<Eigen::Index>(f)) = clip.clip.values.row(frames[f]);
     return out;
   };
+  if (clip.isSample()) {
+    data->description = "sampled from " + clip.sampledFrom.toStdString();
+    data->sequences.push_back({"sampled frames", clip.clip.values, {"sample"}});
+    return data;
+  }
   data->sequences.push_back({"training frames", rows(clip.protocol.train), {"train"}});
   data->sequences.push_back({"test frames", rows(clip.protocol.test), {"test"}});
   return data;
@@ -126,6 +131,7 @@ VideoController::VideoController(MainWindow& window) : QObject(&window), window_
   // After the window's own connection, which records the snapshot and its data set.
   connect(window.dashboard(), &TrainingDashboard::gpSnapshot, this, &VideoController::onSnapshot);
   connect(&window, &MainWindow::modelLoadFinished, this, &VideoController::onModelLoaded);
+  connect(dock_, &VideoDock::sampleRequested, this, [this](int frames) { sampleVideo(frames); });
 }
 
 VideoController::~VideoController() = default;
@@ -240,6 +246,7 @@ void VideoController::showClipOf(int datasetIndex) {
   dock_->setClip(entry->clip);
   if (entry->output) dock_->setModelOutput(entry->output);
   window_.view_->setSegments({});  // a video has no skeleton
+  updateSampling();
 }
 
 bool VideoController::plotChannels(int datasetIndex, const Sequence& sequence) {
@@ -266,7 +273,9 @@ bool VideoController::showFrame(int frame) {
   if (!window_.playback_->isPlaying())
     window_.statusBar()->showMessage(tr("%1, %2: frame %3 of %4 (clip frame %5)")
                                          .arg(clip->name)
-                                         .arg(sequence == 0 ? tr("training") : tr("test"))
+                                         .arg(clip->isSample() ? tr("sampled")
+                                              : sequence == 0  ? tr("training")
+                                                               : tr("test"))
                                          .arg(frame + 1)
                                          .arg(frames.size())
                                          .arg(frames[static_cast<std::size_t>(frame)] + 1));
@@ -326,6 +335,7 @@ void VideoController::startJob(Job job) {
       if (shown) dock_->setModelStatus(tr("Failed: %1").arg(result.error));
       window_.statusBar()->showMessage(tr("Video reconstruction failed: %1").arg(result.error));
     }
+    updateSampling();
     emit modelOutputReady(result.error);
     if (waiting_) {
       std::unique_ptr<Job> next = std::move(waiting_);
@@ -386,6 +396,89 @@ bool VideoController::exportReconstruction(const QString& path) {
     }
   }));
   return true;
+}
+
+const VideoController::Entry* VideoController::samplingSource() const {
+  const Entry* entry = entryOf(window_.gpDataset_);
+  const auto& model = window_.gp_.model;
+  if (!entry || !model || model->kind() != LatentModelKind::Vgpds || entry->clip->isSample() ||
+      model->rows() != entry->clip->trainingFrames() ||
+      model->outputDim() != entry->clip->clip.values.cols())
+    return nullptr;
+  return entry;
+}
+
+void VideoController::updateSampling() {
+  const Entry* source = samplingSource();
+  // Offered on the clip the model was trained on and on the samples drawn from it.
+  const Entry* shown = entryOf(shown_.lock());
+  dock_->setSamplingAvailable(source && shown && !sampling_ &&
+                              (shown == source || shown->clip->isSample()));
+}
+
+bool VideoController::sampleVideo(int frames) {
+  const Entry* source = samplingSource();
+  if (!source) {
+    window_.statusBar()->showMessage(
+        tr("Sampling a video needs a VGPDS model trained on a video: train one in the "
+           "Training dock"));
+    return false;
+  }
+  if (sampling_) return false;
+  sampling_ = true;
+  updateSampling();
+  const std::shared_ptr<const GpLatentModel> model = window_.gp_.model;
+  const std::shared_ptr<const VideoClipData> clip = source->clip;
+  const unsigned seed = nextSampleSeed_++;
+  window_.statusBar()->showMessage(tr("Sampling %1 frames from the model…").arg(frames));
+  struct Sampled {
+    std::shared_ptr<const VideoClipData> clip;
+    std::shared_ptr<const Dataset> dataset;
+    QString error;
+  };
+  auto* watcher = new QFutureWatcher<Sampled>(this);
+  connect(watcher, &QFutureWatcher<Sampled>::finished, this, [this, watcher] {
+    const Sampled sampled = watcher->result();
+    watcher->deleteLater();
+    sampling_ = false;
+    if (!sampled.clip) {
+      window_.statusBar()->showMessage(tr("Sampling failed: %1").arg(sampled.error));
+      window_.reportError(tr("Could not sample a video"), sampled.error);
+      updateSampling();
+      emit sampleFinished(sampled.error);
+      return;
+    }
+    entries_.push_back({sampled.dataset, sampled.clip, nullptr});
+    window_.addDataset(sampled.dataset);  // shows it, and so the dock
+    window_.statusBar()->showMessage(
+        tr("Sampled %1: %2 frames").arg(sampled.clip->name).arg(sampled.clip->clip.frames()));
+    updateSampling();
+    window_.playback_->play();
+    emit sampleFinished({});
+  });
+  watcher->setFuture(QtConcurrent::run([model, clip, frames, seed]() -> Sampled {
+    const BackgroundPriority priority;
+    Sampled out;
+    try {
+      out.clip = sampleVideoClip(*model, *clip, frames, seed);
+      out.dataset = videoDataset(*out.clip);
+    } catch (const std::exception& error) {
+      out.error = QString::fromUtf8(error.what());
+    }
+    return out;
+  }));
+  return true;
+}
+
+void VideoController::addAnalysisActions(QMenu* analysis) {
+  QAction* sample = analysis->addAction(tr("Sample New &Video"));
+  sample->setObjectName("sampleVideoAction");
+  sample->setToolTip(dock_->findChild<QWidget*>("sampleVideoButton")->toolTip());
+  connect(sample, &QAction::triggered, this, [this] {
+    dockWidget_->show();
+    dockWidget_->raise();
+    sampleVideo(dock_->sampleFrameCount());
+  });
 }
 
 }  // namespace motionlab

@@ -62,12 +62,20 @@ class VideoController : public QObject {
   // pattern with one integer field for PNG frames) on the pool; false when there is none.
   // exportFinished tells when it is done.
   bool exportReconstruction(const QString& path);
+  // Draws a new video of `frames` frames from the window's VGPDS model, when it was trained
+  // on a video's training frames, on the pool (a new seed each time); it opens as a new data
+  // set and plays. false (with the reason on the status bar) when there is no such model or
+  // a job runs; sampleFinished tells when it is done.
+  bool sampleVideo(int frames);
+  // The Analysis menu's Sample New Video.
+  void addAnalysisActions(QMenu* analysis);
   bool isBusy() const { return busy_; }
 
  signals:
   // A model's output for a clip is ready (error empty) or failed.
   void modelOutputReady(const QString& error);
   void exportFinished(const QString& path, const QString& error);
+  void sampleFinished(const QString& error);
 
  private:
   // Clips are known by their data set, not its index: closing a data set renumbers the rest.
@@ -91,6 +99,10 @@ class VideoController : public QObject {
   void startJob(Job job);
   void showClipOf(int datasetIndex);
   void applyVideoDefaults(const VideoClipData& clip);
+  // The clip the window's GP model can sample from: a VGPDS model trained on a video data set
+  // that is not itself a sample (null otherwise).
+  const Entry* samplingSource() const;
+  void updateSampling();
 
   MainWindow& window_;
   VideoDock* dock_ = nullptr;
@@ -99,6 +111,8 @@ class VideoController : public QObject {
   std::weak_ptr<const Dataset> shown_;  // whose clip the dock shows
   bool busy_ = false;
   std::unique_ptr<Job> waiting_;
+  bool sampling_ = false;
+  unsigned nextSampleSeed_ = 1;
 };
 
 }  // namespace motionlab

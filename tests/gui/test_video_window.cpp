@@ -4,12 +4,15 @@
 // live and, when it ends, reconstructs the test frames' missing pixels better than filling them
 // with the training frames' mean; picking a latent point shows its frame decoded in the dock,
 // the playback shows the test frames masked; the panels export as PNG and the reconstruction
-// as MP4 (read back: the clip's frames, close to what was shown); playing while a model trains
+// as MP4 (read back: the clip's frames, close to what was shown); a new video sampled from the
+// model opens as a data set, plays and exports; playing while a model trains
 // keeps up; a bad file says why. With MOTIONLAB_VIDEO_SCREENSHOT=FILE the window (1366 x 768)
-// is saved there (scripts/screenshots.sh).
+// is saved there (scripts/screenshots.sh), with MOTIONLAB_VIDEO_SAMPLE_SCREENSHOT=FILE the
+// window showing a sampled video.
 #include <QDockWidget>
 #include <QElapsedTimer>
 #include <QPainter>
+#include <QPushButton>
 #include <QSettings>
 #include <QSignalSpy>
 #include <QTemporaryDir>
@@ -201,6 +204,59 @@ void TestVideoWindow::endToEnd() {
   const double mae = (back.values - written.values).cwiseAbs().mean();
   qInfo("MP4 read back: mean |difference| %.2f grey levels (lossy MPEG-4)", mae);
   QVERIFY(mae < 12.0);
+
+  // A new video drawn from the model (the dock's Sample button): it opens as a data set of
+  // its own, plays, looks like the clip (its grey levels) without being one still frame, and
+  // exports as MP4.
+  QPushButton* sample = dock->findChild<QPushButton*>(QStringLiteral("sampleVideoButton"));
+  QVERIFY(sample);
+  QVERIFY(sample->isEnabled());
+  const int datasets = window.datasetCount();
+  QSignalSpy sampled(window.video(), &VideoController::sampleFinished);
+  sample->click();
+  QVERIFY(sampled.wait(30000));
+  QVERIFY2(sampled.first().at(0).toString().isEmpty(),
+           qPrintable(sampled.first().at(0).toString()));
+  QCOMPARE(window.datasetCount(), datasets + 1);
+  const auto drawn = dock->clip();
+  QVERIFY(drawn && drawn->isSample());
+  QCOMPARE(drawn->clip.frames(), dock->sampleFrameCount());
+  QCOMPARE(drawn->clip.width, 32);
+  QVERIFY(window.playback()->isPlaying());
+  window.playback()->pause();
+  QCOMPARE(dock->panels()->title(VideoPanels::Original), QStringLiteral("Sampled"));
+  QVERIFY(!dock->panels()->panel(VideoPanels::Original)->image().isNull());
+  const double trainMean = train.mean(), sampleMean = drawn->clip.values.mean();
+  const double change =
+      (drawn->clip.values.bottomRows(1) - drawn->clip.values.topRows(1)).cwiseAbs().mean();
+  const double spread =
+      std::sqrt((drawn->clip.values.rowwise() - drawn->clip.values.colwise().mean()).squaredNorm() /
+                drawn->clip.values.size());
+  qInfo(
+      "sampled %d frames: mean grey level %.1f (training %.1f), first-to-last mean |change| "
+      "%.2f, spread over time %.2f grey levels",
+      drawn->clip.frames(), sampleMean, trainMean, change, spread);
+  if (const QByteArray path = qgetenv("MOTIONLAB_VIDEO_SAMPLE_SCREENSHOT"); !path.isEmpty()) {
+    window.selectFrame(window.currentDatasetIndex(), 0, 40);
+    QTest::qWait(300);
+    QVERIFY(grabWindow(window).save(QString::fromLocal8Bit(path), "PNG"));
+  }
+  QVERIFY(std::abs(sampleMean - trainMean) < 25.0);
+  QVERIFY(change > 0.5);
+  QVERIFY(dock->hasReconstruction());
+  const QString sampleMp4 = dir.filePath(QStringLiteral("sample.mp4"));
+  QSignalSpy sampleExported(window.video(), &VideoController::exportFinished);
+  QVERIFY(window.video()->exportReconstruction(sampleMp4));
+  QVERIFY(sampleExported.wait(20000));
+  QCOMPARE(readVideo(sampleMp4.toStdString()).frames(), drawn->clip.frames());
+  // Again from the sample's own dock: a new seed, a different video.
+  QVERIFY(sample->isEnabled());
+  sampled.clear();
+  sample->click();
+  QVERIFY(sampled.wait(30000));
+  QCOMPARE(window.datasetCount(), datasets + 2);
+  QVERIFY(dock->clip()->name != drawn->name);
+  QVERIFY((dock->clip()->clip.values - drawn->clip.values).cwiseAbs().mean() > 0.1);
 }
 
 void TestVideoWindow::badFile() {
