@@ -188,6 +188,7 @@ void saveMotion(const std::string& path, const LoadedMotion& loaded,
 struct References {
   std::vector<DofRange> ranges;  // 0.5-99.5% of the 31 training trials
   GaitReference walks;           // training walks, 30 fps, same code
+  SwingProfile swing;            // the training walks' swing clearance (25% per phase bin)
 };
 
 const References& cmu35References(const ContactOptions& contact) {
@@ -200,6 +201,7 @@ const References& cmu35References(const ContactOptions& contact) {
   Eigen::MatrixXd stacked(rows, benchmark.skeleton.channelCount());
   rows = 0;
   std::vector<GaitMeasures> walks;
+  std::vector<PhysicsMotion> walkMotions;
   for (const Sequence& s : benchmark.train) {
     stacked.middleRows(rows, s.frames.rows()) = s.frames;
     rows += s.frames.rows();
@@ -211,7 +213,9 @@ const References& cmu35References(const ContactOptions& contact) {
     options.contact = contact;
     physicsReport(walk, options, &tracks);
     walks.push_back(gaitOfMotion(walk, tracks).tail);
+    walkMotions.push_back(std::move(walk));
   }
+  references.swing = swingProfile(walkMotions, contact);
   references.ranges = empiricalRanges(benchmark.skeleton.channelNames(), stacked);
   references.walks = gaitReference(walks);
   cached = std::move(references);
@@ -311,7 +315,9 @@ void printCleanup(std::ostream& out, const FixOutcome& o, int frames) {
       << " frames raised, " << o.cleanup.legValuesOutsideLimits
       << " femur/tibia values left past a limit by the IK, root shifted at most "
       << fixedText(1000.0 * o.cleanup.maxRootShift, 1) << " mm, largest planted residual "
-      << fixedText(1000.0 * o.cleanup.maxResidual, 2) << " mm\n"
+      << fixedText(1000.0 * o.cleanup.maxResidual, 2) << " mm, " << o.cleanup.framesLifted
+      << " frames with a swing foot lifted to the CMU-35 walks' clearance (at most "
+      << fixedText(1000.0 * o.cleanup.maxLift, 1) << " mm)\n"
       << "Timing           report + cleanup + report " << fixedText(1000.0 * o.seconds / frames, 3)
       << " ms per frame (" << fixedText(o.seconds, 3) << " s)\n";
 }
@@ -371,7 +377,8 @@ int physicsReportVerb(const std::vector<std::string>& args) {
 
 const char* const kFixUsage =
     "usage: motionlab-cli physics fix MOTION --out FIXED.bvh|amc|csv [--no-skate] [--no-ground]\n"
-    "                                 [--no-limits] [--blend N] [--skeleton F.asf] [--json OUT]\n"
+    "                                 [--no-limits] [--no-clearance] [--blend N]\n"
+    "                                 [--skeleton F.asf] [--json OUT]\n"
     "                                 [--fps R] [--unit M] [--floor H] [--contact-* ...]\n"
     "\n"
     "Cleans up a motion (core/physics/foot_cleanup.h) and prints the physics report before and\n"
@@ -379,7 +386,10 @@ const char* const kFixUsage =
     "foot point is below the floor (blended); foot skating removed in the manner of Kovar et al.\n"
     "2002 (one target per planted span, the root moved only as far as a target needs, analytic\n"
     "two-bone leg IK keeping the bone lengths and the knee's side, the foot's orientation kept,\n"
-    "the change faded over N frames either side, default 4). The result is the same skeleton\n"
+    "the change faded over N frames either side, default 4); on the CMU-35 skeleton, each swing\n"
+    "between two planted spans lifted to at least the CMU-35 walks' swing clearance (the 25%\n"
+    "ball height per phase of the swing; --no-clearance leaves it). The result is the same "
+    "skeleton\n"
     "with new channels (a BVH without --skeleton keeps its own joints and can only be written\n"
     "as .bvh). MOTION and the other options as for `physics report`; --json writes the after\n"
     "report.\n";
@@ -387,7 +397,8 @@ const char* const kFixUsage =
 int physicsFixVerb(const std::vector<std::string>& args) {
   std::set<std::string> valueOptions = kMeasureOptions;
   valueOptions.insert({"out", "blend"});
-  const Arguments arguments(args, valueOptions, {"no-skate", "no-ground", "no-limits"});
+  const Arguments arguments(args, valueOptions,
+                            {"no-skate", "no-ground", "no-limits", "no-clearance"});
   arguments.expectPositional(1, "MOTION");
   const std::string out = arguments.required("out");
   const std::string type = lowerExtension(out);
@@ -408,6 +419,9 @@ int physicsFixVerb(const std::vector<std::string>& args) {
   if (arguments.has("floor")) floor = arguments.number("floor", 0.0);
   options.floorHeight = floor ? &*floor : nullptr;
   const LoadedMotion loaded = loadMotion(arguments.positional()[0], loadOptions(arguments));
+  // The swing clearance comes from the CMU-35 walks: for motion on their skeleton.
+  if (!arguments.has("no-clearance") && loaded.cmu35Skeleton)
+    options.swingClearance = &cmu35References(options.contact).swing;
   if (loaded.origin == Origin::BvhGeneric && type != ".bvh")
     throw UsageError("a BVH read without an ASF skeleton can only be written as .bvh");
   const FixOutcome outcome = fixMotion(loaded, options, floor ? &*floor : nullptr);
@@ -449,6 +463,7 @@ void reportGeneratedMotion(const std::string& path, bool fix, std::ostream& out)
     return;
   }
   CleanupOptions cleanup;
+  cleanup.swingClearance = &cmu35References(contact).swing;
   const FixOutcome outcome = fixMotion(loaded, cleanup, nullptr);
   saveMotion(path, loaded, outcome.cleanup.frames);
   out << formatPhysicsReports({"generated", "cleaned"}, outcome.reports);

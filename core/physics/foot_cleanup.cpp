@@ -307,10 +307,11 @@ CleanupResult cleanupMotion(const PhysicsMotion& motion, const CleanupOptions& o
     }
   }
 
+  // The spans the skate pass pins (grown by its rounds); the swing lift works between them.
+  std::array<std::vector<ContactSpan>, 2> spans{tracks[0].spans, tracks[1].spans};
   if (options.skate) {
     const PhysicsMotion current{skeleton, result.frames, motion.frameRate, unit,
                                 motion.unitsSource};
-    std::array<std::vector<ContactSpan>, 2> spans{tracks[0].spans, tracks[1].spans};
     SkateOutcome skated;
     // The blend slows the foot next to a pinned span, so the cleaned motion's own contacts
     // can reach a frame or two past it, where the foot still moves: pin those frames too
@@ -336,6 +337,24 @@ CleanupResult cleanupMotion(const PhysicsMotion& motion, const CleanupOptions& o
     result.maxResidual = skated.maxResidual;
     result.clampedValues += skated.clampedValues;
     result.legValuesOutsideLimits = skated.legValuesOutsideLimits;
+  }
+  if (options.swingClearance) {
+    const SwingLift lifted =
+        liftSwings(motion, result.frames, feet, result.ground, spans, *options.swingClearance);
+    result.framesLifted = lifted.framesLifted;
+    result.maxLift = lifted.maxLift;
+    // The lifted legs are clamped into their limits again: a swinging foot has no target to
+    // keep, so a clamp only takes back a little of the lift.
+    if (options.limits)
+      for (int f = 0; f < frames; ++f) {
+        Eigen::VectorXd frame = result.frames.row(f).transpose();
+        for (size_t side = 0; side < 2; ++side) {
+          if (!lifted.lifted[side][static_cast<size_t>(f)]) continue;
+          for (int bone : {feet[side].femur, feet[side].tibia, feet[side].foot})
+            result.clampedValues += clampBone(skeleton, bone, frame);
+        }
+        result.frames.row(f) = frame.transpose();
+      }
   }
   for (int f = 0; f < frames; ++f)
     if ((result.frames.row(f) - motion.frames.row(f)).cwiseAbs().maxCoeff() > 0.0)

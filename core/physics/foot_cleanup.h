@@ -3,11 +3,12 @@
 // foot point is below the floor, blended), and foot-skate cleanup in the manner of Kovar,
 // Schreiner & Gleicher 2002 (one target per planted span, the root moved only as far as the
 // targets need, analytic two-bone leg IK, the change blended over a few frames either side,
-// the foot's global orientation kept while the correction applies). The result is the same
-// skeleton with new channels.
+// the foot's global orientation kept while the correction applies), and optionally the swing
+// foot lifted to a real walk's clearance. The result is the same skeleton with new channels.
 #include <Eigen/Core>
 
 #include "core/physics/physics_motion.h"
+#include "core/physics/swing_clearance.h"
 
 namespace motionlab {
 
@@ -19,7 +20,10 @@ struct CleanupOptions {
   int ikIterations = 4;    // passes of leg IK + foot orientation per frame
   ContactOptions contact;  // how contacts are found (on the motion as given)
   const double* floorHeight = nullptr;  // metres; fitted when null
-  void validate() const;                // throws std::invalid_argument naming the bad option
+  // The swing clearance of real walks (swing_clearance.h): when given, every swing between
+  // two planted spans is lifted to at least its height (after the other passes).
+  const SwingProfile* swingClearance = nullptr;
+  void validate() const;  // throws std::invalid_argument naming the bad option
 };
 
 struct CleanupResult {
@@ -31,6 +35,8 @@ struct CleanupResult {
   int legValuesOutsideLimits = 0;  // femur / tibia values the skate IK left past a limit
   double maxRootShift = 0.0;       // metres, moved by the skate pass so a target is reachable
   double maxResidual = 0.0;        // metres, largest ball-to-target distance left while planted
+  int framesLifted = 0;            // frames with a swing foot lifted (swingClearance)
+  double maxLift = 0.0;            // metres
 };
 
 // Throws std::invalid_argument on bad options, a skeleton without feet, or (ground) a root

@@ -46,6 +46,15 @@ case "$case" in
       fail "no planted foot speed in: $out"
     awk -v p="$planted" -v f="$free" 'BEGIN { exit !(p <= 15 && p < f) }' ||
       fail "planted foot speed $planted cm/s by default, $free with --free-root"
+    # --physics: after the cleanup (the swing foot lifted to the real walks' clearance among
+    # the rest) the skating ratio is at most the real walks' (0.26-0.37) and the jerk rises
+    # by at most 10%.
+    run 0 generate --model "$work/walk.crbm" --seed-from cmu35:35_01 --frames 600 --seed 1 --out "$work/clean.bvh" --physics
+    contains "$out" " frames with a swing foot lifted to the CMU-35 walks' clearance "
+    awk '/^skating ratio / { exit !($4 <= 0.37 && $4 < $3) }' <<<"$out" ||
+      fail "skating ratio after cleanup: $(grep '^skating ratio' <<<"$out")"
+    awk '/^mean jerk / { exit !($5 <= 1.10 * $4) }' <<<"$out" ||
+      fail "the cleanup raised the jerk by more than 10%: $(grep '^mean jerk' <<<"$out")"
     ;;
   *) fail "unknown case" ;;
 esac

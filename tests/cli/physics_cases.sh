@@ -54,8 +54,12 @@ case "$case" in
     run 2 physics fix "$work/generic.bvh" --out "$work/generic.amc"
     contains "$err" "can only be written as .bvh"
     # AMC out, and every correction off: nothing changes.
-    run 0 physics fix "$cmu/35_01.amc" --out "$work/same.amc" --no-skate --no-ground --no-limits
+    run 0 physics fix "$cmu/35_01.amc" --out "$work/same.amc" --no-skate --no-ground --no-limits --no-clearance
     contains "$out" "^Cleanup +0 of 358 frames changed"
+    # The swing clearance alone: a real walk's swings mostly clear the CMU-35 walks' 25%
+    # profile, a few frames are lifted by a couple of centimetres at most.
+    run 0 physics fix "$cmu/35_01.amc" --out "$work/lifted.amc" --no-skate --no-ground --no-limits
+    contains "$out" " frames with a swing foot lifted to the CMU-35 walks' clearance \(at most (1?[0-9]|2[0-5])\.[0-9] mm\)"
     ;;
   physics-generate)
     run 0 train --model crbm --data cmu35 --order 2 --hidden 20 --epochs 3 --seed 5 --out "$work/small.crbm"
