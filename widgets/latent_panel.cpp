@@ -15,6 +15,7 @@
 #include <exception>
 
 #include "core/motion/dataset.h"
+#include "widgets/background_pool.h"
 #include "widgets/colour_bar.h"
 #include "widgets/confidence_image.h"
 #include "widgets/control_strip.h"
@@ -459,7 +460,7 @@ void LatentPanel::updateConfidenceSlice() {
     view_->setConfidenceSlice(slice.image, slice.x.low, slice.x.high, slice.y.low, slice.y.high,
                               slice.height);
   });
-  watcher->setFuture(QtConcurrent::run([shown, dims]() -> Slice {
+  watcher->setFuture(QtConcurrent::run(backgroundPool(), [shown, dims]() -> Slice {
     Slice slice;
     try {
       const LatentDecoder decoder(*shown->model);

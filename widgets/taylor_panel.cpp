@@ -24,6 +24,7 @@
 #include "core/gp/gp_latent_model.h"
 #include "core/numerics/progress.h"
 #include "core/rbm/crbm.h"
+#include "widgets/background_pool.h"
 #include "widgets/background_priority.h"
 #include "widgets/playback_controls.h"
 #include "widgets/skeleton_view.h"
@@ -296,7 +297,7 @@ bool TaylorPanel::start() {
   watcher_ = new QFutureWatcher<void>(this);
   connect(watcher_, &QFutureWatcher<void>::finished, this, &TaylorPanel::onJobFinished);
   const std::shared_ptr<Job> job = job_;
-  watcher_->setFuture(QtConcurrent::run([job] {
+  watcher_->setFuture(QtConcurrent::run(backgroundPool(), [job] {
     const BackgroundPriority priority;  // the window stays responsive on a busy machine
     try {
       if (!job->task) job->task = loadTaylorTask();

@@ -37,6 +37,7 @@
 #include "core/rbm/crbm.h"
 #include "io/crbm_file.h"
 #include "io/gp_model_file.h"
+#include "widgets/background_pool.h"
 #include "widgets/background_priority.h"
 #include "widgets/figure_export.h"
 #include "widgets/plot_fitting.h"
@@ -631,25 +632,27 @@ void TrainingDashboard::startAis(const CrbmEpochUpdate& update) {
     detailPlot_->replot(QCustomPlot::rpQueuedReplot);
     emit aisUpdated(result);
   });
-  watcher->setFuture(QtConcurrent::run([model, data, cancel, options, epoch]() -> AisUpdate {
-    const BackgroundPriority priority;
-    const auto begin = std::chrono::steady_clock::now();
-    AisUpdate result;
-    result.epoch = epoch;
-    result.meanLogLikelihood = std::numeric_limits<double>::quiet_NaN();
-    try {
-      const CrbmLogLikelihood ll = crbmLogLikelihood(*model, data->heldOut, options, cancel.get());
-      if (ll.cancelled) return result;
-      result.meanLogLikelihood = ll.meanLogLikelihood;
-      result.low = finiteMean(ll.low);
-      result.high = finiteMean(ll.high);
-    } catch (const std::exception&) {
-      return result;
-    }
-    result.seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
-    return result;
-  }));
+  watcher->setFuture(
+      QtConcurrent::run(backgroundPool(), [model, data, cancel, options, epoch]() -> AisUpdate {
+        const BackgroundPriority priority;
+        const auto begin = std::chrono::steady_clock::now();
+        AisUpdate result;
+        result.epoch = epoch;
+        result.meanLogLikelihood = std::numeric_limits<double>::quiet_NaN();
+        try {
+          const CrbmLogLikelihood ll =
+              crbmLogLikelihood(*model, data->heldOut, options, cancel.get());
+          if (ll.cancelled) return result;
+          result.meanLogLikelihood = ll.meanLogLikelihood;
+          result.low = finiteMean(ll.low);
+          result.high = finiteMean(ll.high);
+        } catch (const std::exception&) {
+          return result;
+        }
+        result.seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+        return result;
+      }));
 }
 
 void TrainingDashboard::setRecentOnly(bool recent) { recentOnly_->setChecked(recent); }
@@ -771,17 +774,18 @@ bool TrainingDashboard::saveModel(const QString& path) {
     updateButtons();
     emit modelSaved(path, error);
   });
-  watcher->setFuture(QtConcurrent::run([file, gp, crbm, description]() -> QString {
-    try {
-      if (gp)
-        saveGpModelFile(file, *gp, description);
-      else
-        saveCrbmFile(file, *crbm);
-      return {};
-    } catch (const std::exception& error) {
-      return QString::fromUtf8(error.what());
-    }
-  }));
+  watcher->setFuture(
+      QtConcurrent::run(backgroundPool(), [file, gp, crbm, description]() -> QString {
+        try {
+          if (gp)
+            saveGpModelFile(file, *gp, description);
+          else
+            saveCrbmFile(file, *crbm);
+          return {};
+        } catch (const std::exception& error) {
+          return QString::fromUtf8(error.what());
+        }
+      }));
   return true;
 }
 

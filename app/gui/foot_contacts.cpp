@@ -10,6 +10,7 @@
 #include <exception>
 
 #include "core/motion/dataset.h"
+#include "widgets/background_pool.h"
 #include "widgets/physics_display.h"
 
 namespace motionlab {
@@ -53,7 +54,7 @@ void FootContacts::setSequence(std::shared_ptr<const Dataset> dataset, int seque
     if (display_ && redraw_) redraw_();
     emit contactsReady();
   });
-  watcher->setFuture(QtConcurrent::run([dataset, sequence]() -> ContactResult {
+  watcher->setFuture(QtConcurrent::run(backgroundPool(), [dataset, sequence]() -> ContactResult {
     try {
       return {std::make_shared<const FootContactDisplay>(footContactDisplay(
                   *dataset, dataset->sequences[static_cast<std::size_t>(sequence)])),

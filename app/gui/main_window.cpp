@@ -59,6 +59,7 @@
 #include "io/csv.h"
 #include "io/datasets.h"
 #include "io/gp_model_file.h"
+#include "widgets/background_pool.h"
 #include "widgets/background_priority.h"
 #include "widgets/channel_plot.h"
 #include "widgets/latent_models.h"
@@ -732,7 +733,8 @@ void MainWindow::recomputeOverlay() {
     overlayStart_ = result.start;
     showFrame(playback_->currentFrame());
   });
-  watcher->setFuture(QtConcurrent::run([request] { return computeOverlay(request); }));
+  watcher->setFuture(
+      QtConcurrent::run(backgroundPool(), [request] { return computeOverlay(request); }));
 }
 
 // The status bar while playing says so (the frame number would go stale at once).

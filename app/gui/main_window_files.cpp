@@ -60,6 +60,7 @@
 #include "io/datasets.h"
 #include "io/gp_model_file.h"
 #include "io/project_file.h"
+#include "widgets/background_pool.h"
 #include "widgets/background_priority.h"
 #include "widgets/channel_plot.h"
 #include "widgets/latent_models.h"
@@ -219,7 +220,7 @@ void MainWindow::openDatasetInBackground(const QString& nameOrPath, const QStrin
               emit datasetLoadFinished(false);
             }
           });
-  watcher->setFuture(QtConcurrent::run([source, skeleton]() -> LoadResult {
+  watcher->setFuture(QtConcurrent::run(backgroundPool(), [source, skeleton]() -> LoadResult {
     try {
       return {std::make_shared<const Dataset>(openDataset(source, skeleton)), {}};
     } catch (const std::exception& error) {
@@ -339,19 +340,20 @@ void MainWindow::openModelInBackground(const QString& path) {
         recomputeOverlay();
         emit modelLoadFinished(true);
       });
-  watcher->setFuture(QtConcurrent::run([file, datasets, preferred]() -> ModelLoadResult {
-    try {
-      return loadModel(file, datasets, preferred);
-    } catch (const std::exception& error) {
-      ModelLoadResult failed;
-      failed.error = QString::fromUtf8(error.what());
-      return failed;
-    } catch (...) {
-      ModelLoadResult failed;
-      failed.error = QStringLiteral("unknown error");
-      return failed;
-    }
-  }));
+  watcher->setFuture(
+      QtConcurrent::run(backgroundPool(), [file, datasets, preferred]() -> ModelLoadResult {
+        try {
+          return loadModel(file, datasets, preferred);
+        } catch (const std::exception& error) {
+          ModelLoadResult failed;
+          failed.error = QString::fromUtf8(error.what());
+          return failed;
+        } catch (...) {
+          ModelLoadResult failed;
+          failed.error = QStringLiteral("unknown error");
+          return failed;
+        }
+      }));
 }
 
 bool MainWindow::closeDataset(int datasetIndex) {

@@ -22,6 +22,7 @@
 #include "core/gp/gp_latent_model.h"
 #include "core/motion/dataset.h"
 #include "io/video.h"
+#include "widgets/background_pool.h"
 #include "widgets/background_priority.h"
 #include "widgets/channel_plot.h"
 #include "widgets/latent_view.h"
@@ -176,8 +177,9 @@ void VideoController::open(const QString& path, int width, int height) {
             .arg(clip.nearestErrors[static_cast<std::size_t>(clip.bestK() - 1)].mae, 0, 'f', 2));
     emit window_.datasetLoadFinished(true);
   });
-  watcher->setFuture(QtConcurrent::run(
-      [path, width, height]() -> LoadedVideo { return loadVideo(path, width, height); }));
+  watcher->setFuture(QtConcurrent::run(backgroundPool(), [path, width, height]() -> LoadedVideo {
+    return loadVideo(path, width, height);
+  }));
 }
 
 void VideoController::applyVideoDefaults(const VideoClipData& clip) {
@@ -342,7 +344,7 @@ void VideoController::startJob(Job job) {
       startJob(std::move(*next));
     }
   });
-  watcher->setFuture(QtConcurrent::run([job, clip]() -> JobResult {
+  watcher->setFuture(QtConcurrent::run(backgroundPool(), [job, clip]() -> JobResult {
     const BackgroundPriority priority;  // the GUI thread and playback come first
     JobResult result;
     try {
@@ -384,7 +386,7 @@ bool VideoController::exportReconstruction(const QString& path) {
     if (!error.isEmpty()) window_.reportError(tr("Could not write %1").arg(path), error);
     emit exportFinished(path, error);
   });
-  watcher->setFuture(QtConcurrent::run([frames, path]() -> QString {
+  watcher->setFuture(QtConcurrent::run(backgroundPool(), [frames, path]() -> QString {
     try {
       if (path.contains(QLatin1Char('%')))
         writePngFrames(path.toStdString(), frames);
@@ -456,7 +458,7 @@ bool VideoController::sampleVideo(int frames) {
     window_.playback_->play();
     emit sampleFinished({});
   });
-  watcher->setFuture(QtConcurrent::run([model, clip, frames, seed]() -> Sampled {
+  watcher->setFuture(QtConcurrent::run(backgroundPool(), [model, clip, frames, seed]() -> Sampled {
     const BackgroundPriority priority;
     Sampled out;
     try {

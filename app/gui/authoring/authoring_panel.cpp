@@ -28,6 +28,7 @@
 #include "app/gui/authoring/blend_box.h"
 #include "app/gui/authoring/sequence_path_box.h"
 #include "app/gui/authoring/transition_box.h"
+#include "widgets/background_pool.h"
 #include "widgets/latent_editor.h"
 #include "widgets/latent_view.h"
 
@@ -76,7 +77,7 @@ void runInBackground(QObject* owner, Work work, Done done) {
     watcher->deleteLater();
     done(result);
   });
-  watcher->setFuture(QtConcurrent::run(std::move(work)));
+  watcher->setFuture(QtConcurrent::run(backgroundPool(), std::move(work)));
 }
 
 }  // namespace
