@@ -4,6 +4,8 @@
 
 #include <QCoreApplication>
 
+#include <algorithm>
+#include <optional>
 #include <stdexcept>
 #include <variant>
 
@@ -105,13 +107,22 @@ OverlayPhysics overlayPhysics(const Dataset& dataset, const Sequence& sequence,
             tr("the cleanup of an overlay on a BVH skeleton is not available in the "
                "window (motionlab-cli physics fix cleans BVH files)");
       } else if (cleanup) {
-        CleanupResult cleaned = cleanupMotion(overlayMotion);
-        PhysicsReportOptions options;
-        options.ground = &cleaned.ground;  // the same floor as before the cleanup
+        // As `physics fix` on CMU-35: each swing lifted to the clearance of the data set's
+        // own walks (the sequences labelled "walk"), when it has any.
+        std::vector<PhysicsMotion> walks;
+        for (const Sequence& s : dataset.sequences)
+          if (std::find(s.labels.begin(), s.labels.end(), "walk") != s.labels.end())
+            walks.push_back(motionOf(acclaimFrames(dataset, s, acclaim.fromBvh)));
+        const std::optional<SwingProfile> clearance = swingProfileIfAny(walks, {});
+        CleanupOptions options;
+        if (clearance) options.swingClearance = &*clearance;
+        CleanupResult cleaned = cleanupMotion(overlayMotion, options);
+        PhysicsReportOptions same;
+        same.ground = &cleaned.ground;  // the same floor as before the cleanup
         PhysicsMotion cleanedMotion = overlayMotion;
         cleanedMotion.frames = cleaned.frames;
         names.push_back(overlayName.toStdString() + " cleaned");
-        reports.push_back(physicsReport(cleanedMotion, options));
+        reports.push_back(physicsReport(cleanedMotion, same));
         result.cleanedFrames = std::move(cleaned.frames);
       }
     }

@@ -85,6 +85,16 @@ SwingProfile swingProfile(const std::vector<PhysicsMotion>& walks, const Contact
   return profile;
 }
 
+std::optional<SwingProfile> swingProfileIfAny(const std::vector<PhysicsMotion>& walks,
+                                              const ContactOptions& contact) {
+  if (walks.empty()) return std::nullopt;
+  try {
+    return swingProfile(walks, contact);
+  } catch (const std::invalid_argument&) {  // no swing between two planted spans
+    return std::nullopt;
+  }
+}
+
 SwingLift liftSwings(const PhysicsMotion& motion, Eigen::MatrixXd& frames,
                      const std::array<FootChain, 2>& feet, const GroundModel& ground,
                      const std::array<std::vector<ContactSpan>, 2>& spans,

@@ -8,6 +8,7 @@
 // frames next to them keep their height.
 #include <Eigen/Core>
 #include <array>
+#include <optional>
 #include <vector>
 
 #include "core/physics/physics_motion.h"
@@ -29,6 +30,11 @@ struct SwingProfile {
 // foot at most longestSeconds long. std::invalid_argument when no swing is found.
 SwingProfile swingProfile(const std::vector<PhysicsMotion>& walks, const ContactOptions& contact,
                           int bins = 20, double quantile = 0.25, double longestSeconds = 1.0);
+
+// As swingProfile with the defaults, or nothing when `walks` is empty or has no swing between
+// two planted spans (a data set without walks: the cleanup then lifts nothing).
+std::optional<SwingProfile> swingProfileIfAny(const std::vector<PhysicsMotion>& walks,
+                                              const ContactOptions& contact);
 
 struct SwingLift {
   std::array<std::vector<bool>, 2> lifted;  // per foot and frame

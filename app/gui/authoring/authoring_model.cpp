@@ -244,7 +244,19 @@ AuthoredMotion AuthoringModel::author(const AuthoringState& state, bool cleanup,
     physics.frameRate = frameRate();
     physics.metresPerUnit = asfLengthToMetres(*asf);
     physics.unitsSource = "ASF :units length";
-    CleanupResult cleaned = cleanupMotion(physics);
+    // As `physics fix` on CMU-35: each swing lifted to the clearance of the data set's own
+    // walks (the sequences labelled "walk"), when it has any.
+    std::vector<PhysicsMotion> walks;
+    if (dataset_)
+      for (const Sequence& s : dataset_->sequences)
+        if (s.frames.cols() == frames.cols() &&
+            std::find(s.labels.begin(), s.labels.end(), "walk") != s.labels.end())
+          walks.push_back(
+              {*asf, s.frames, frameRate(), physics.metresPerUnit, physics.unitsSource});
+    const std::optional<SwingProfile> clearance = swingProfileIfAny(walks, {});
+    CleanupOptions options;
+    if (clearance) options.swingClearance = &*clearance;
+    CleanupResult cleaned = cleanupMotion(physics, options);
     frames = std::move(cleaned.frames);
     motion.cleanedFrames = cleaned.framesChanged;
   }
