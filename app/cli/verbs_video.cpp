@@ -152,7 +152,9 @@ const char* const kReproduceUsage =
     "                                     [--fixed-iters N] [--snr R] [--init-jitter S]\n"
     "                                     [--time-width W] [--latent Q]\n"
     "  The survey's Table 2: missing pixels of test frames (a fixed mask), MAE per missing\n"
-    "  pixel in grey levels 0-255 (MSE beside it), VGPDS (present pixels; time only) and k-NN\n"
+    "  pixel in grey levels 0-255 (MSE beside it), VGPDS (present pixels: decoupled, the table's\n"
+    "  row; joint with training fixed; re-optimised, the toolbox's: training latents, time\n"
+    "  kernel and inducing inputs optimised with the test block; time only) and k-NN\n"
     "  k = 1..5 on the present pixels, beside the published figures.\n"
     "  --quick          frames downsized (missa 32x32, ocean 44x36, dog 80x45), 60 iterations\n"
     "  --iters N        training iterations (default 1000, 300 of them with the noise fixed)\n"
@@ -199,6 +201,7 @@ std::string methodFileName(const std::string& method) {
   if (method == "vgpds") return "vgpds";
   if (method == "vgpds (time only)") return "vgpds-time";
   if (method == "vgpds (joint)") return "vgpds-joint";
+  if (method == "vgpds (re-optimised)") return "vgpds-reoptimised";
   return "nn-k" + method.substr(method.size() - 1);  // "nn k=3"
 }
 

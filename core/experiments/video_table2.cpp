@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "core/gp/fixed_mask_reconstruction.h"
+#include "core/gp/fixed_mask_reoptimise.h"
 #include "core/gp/gp_latent_model.h"
 #include "core/motion/rotation.h"  // kPi
 
@@ -307,6 +308,20 @@ VideoRunResult runVideoTable2(const VideoFrames& clip, const VideoProtocol& prot
     run.methods.insert(run.methods.begin() + (variant == ReconstructionVariant::Joint ? 1 : 0),
                        std::move(m));
   }
+  // The toolbox's own test-time procedure: training latents, time kernel and inducing inputs
+  // re-optimised with the test block (fixed_mask_reoptimise.h).
+  {
+    const auto testStart = std::chrono::steady_clock::now();
+    const ReoptimisingReconstructor reconstructor(model, observed, testTimes);
+    FixedMaskResult filled = reconstructor.run(schedule.testIterations, observer);
+    VideoMethodResult m;
+    m.method = "vgpds (re-optimised)";
+    m.latentKept = kept;
+    m.seconds = run.trainingSeconds +
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - testStart).count();
+    score(m, filled.filled);
+    run.methods.insert(run.methods.begin() + 2, std::move(m));
+  }
   observed.resize(0, 0);
   {
     const auto testStart = std::chrono::steady_clock::now();
@@ -318,7 +333,7 @@ VideoRunResult runVideoTable2(const VideoFrames& clip, const VideoProtocol& prot
     m.seconds = run.trainingSeconds +
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - testStart).count();
     score(m, predicted);
-    run.methods.insert(run.methods.begin() + 2, std::move(m));
+    run.methods.insert(run.methods.begin() + 3, std::move(m));
   }
   return run;
 }

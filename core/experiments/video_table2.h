@@ -96,7 +96,8 @@ struct VideoSchedule {
 int videoFixedNoiseIterations(int iterations);
 
 struct VideoMethodResult {
-  std::string method;  // "vgpds", "vgpds (joint)", "vgpds (time only)", "nn k=1" ..
+  // "vgpds", "vgpds (joint)", "vgpds (re-optimised)", "vgpds (time only)", "nn k=1" ..
+  std::string method;
   PixelErrors errors;
   int latentKept = 0;  // ARD dimensions kept (VGPDS), 0 for NN
   double seconds = 0;
@@ -104,10 +105,11 @@ struct VideoMethodResult {
 };
 
 struct VideoRunResult {
-  std::vector<VideoMethodResult> methods;  // vgpds, vgpds (joint), vgpds (time only), nn k=1..5
-  std::vector<double> boundTrace;          // the training bound per evaluation
-  std::string stopReason;                  // the optimiser's, for the last training phase
-  int restarts = 0;                        // line-search failures the training went on after
+  // vgpds, vgpds (joint), vgpds (re-optimised), vgpds (time only), nn k=1..5
+  std::vector<VideoMethodResult> methods;
+  std::vector<double> boundTrace;  // the training bound per evaluation
+  std::string stopReason;          // the optimiser's, for the last training phase
+  int restarts = 0;                // line-search failures the training went on after
   double trainingSeconds = 0;
   int parameters = 0;
 };
@@ -116,7 +118,9 @@ struct VideoRunResult {
 // global standard deviation, the toolbox's sqrt(var(Ytr(:))); inducing points = the training
 // frames, mapping kernel ARD RBF + bias + white), reconstructs the test frames' missing pixels with
 // the fixed-mask variants (core/gp/fixed_mask_reconstruction.h: decoupled, and joint with training
-// fixed) and from time alone, and runs k-NN.
+// fixed; core/gp/fixed_mask_reoptimise.h: the toolbox's, training latents, time kernel and
+// inducing inputs re-optimised with the test block) and from time alone, and runs k-NN. The
+// table's row is the decoupled variant.
 VideoRunResult runVideoTable2(const VideoFrames& clip, const VideoProtocol& protocol,
                               const VideoSchedule& schedule, ProgressObserver* observer = nullptr);
 

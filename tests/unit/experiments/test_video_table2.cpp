@@ -112,13 +112,16 @@ TEST(VideoTable2, VgpdsBeatsNearestNeighboursOnASyntheticMovingBlob) {
   schedule.testIterations = 60;
   schedule.latentDim = 4;
   const VideoRunResult run = runVideoTable2(clip, protocol, schedule);
-  ASSERT_EQ(run.methods.size(), 8u);
-  EXPECT_EQ(run.methods[1].method, "vgpds (joint)");
+  ASSERT_EQ(run.methods.size(), 9u);
   EXPECT_EQ(run.methods[0].method, "vgpds");
+  EXPECT_EQ(run.methods[1].method, "vgpds (joint)");
+  EXPECT_EQ(run.methods[2].method, "vgpds (re-optimised)");
+  EXPECT_EQ(run.methods[3].method, "vgpds (time only)");
   double bestNn = 1e300;
   for (const VideoMethodResult& m : run.methods)
     if (m.method.rfind("nn", 0) == 0) bestNn = std::min(bestNn, m.errors.mae);
   EXPECT_LT(run.methods[0].errors.mae, bestNn);
+  EXPECT_LT(run.methods[2].errors.mae, bestNn);  // the toolbox's procedure beats k-NN too
   EXPECT_GT(run.methods[0].latentKept, 0);
   EXPECT_GT(run.boundTrace.back(), run.boundTrace.front());
 }
@@ -160,5 +163,6 @@ TEST(VideoTable2, DroppingPredictionsKeepsTheScoresAndSeedsMoveTheStart) {
   schedule.seed = 2;
   const VideoRunResult other = runVideoTable2(clip, protocol, schedule);
   EXPECT_NE(other.boundTrace.front(), dropped.boundTrace.front());
-  EXPECT_EQ(other.methods[3].errors.mae, dropped.methods[3].errors.mae);  // k-NN: no seed
+  EXPECT_EQ(other.methods[4].errors.mae, dropped.methods[4].errors.mae);  // k-NN: no seed
+  EXPECT_EQ(other.methods[4].method, "nn k=1");
 }
