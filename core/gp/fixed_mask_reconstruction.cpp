@@ -37,15 +37,7 @@ FixedMaskReconstructor::FixedMaskReconstructor(const GpLatentModel& model,
     throw std::invalid_argument("test frames have " + std::to_string(test.cols()) +
                                 " values, the model " + std::to_string(d));
   if (rows_ < 1) throw std::invalid_argument("no test frames");
-  for (Eigen::Index c = 0; c < d; ++c) {
-    const bool missing = std::isnan(test(0, c));
-    for (Eigen::Index r = 1; r < rows_; ++r)
-      if (std::isnan(test(r, c)) != missing)
-        throw std::invalid_argument("the mask is not fixed: column " + std::to_string(c + 1) +
-                                    " is missing on some test frames only");
-    (missing ? missing_ : present_).push_back(static_cast<int>(c));
-  }
-  if (present_.empty()) throw std::invalid_argument("no present columns in the test frames");
+  fixedMaskColumns(test, present_, missing_);
   if (model.kind() == LatentModelKind::Vgpds && testTimes.size() != rows_)
     throw std::invalid_argument("one time stamp per test frame is needed");
 
@@ -211,10 +203,10 @@ FixedMaskResult FixedMaskReconstructor::fill(const Eigen::VectorXd& x) const {
   return result;
 }
 
-FixedMaskResult FixedMaskReconstructor::run(int iterations, ProgressObserver* observer) const {
+FitReport maximiseReconstructionBound(const ReconstructionObjective& bound, Eigen::VectorXd& x,
+                                      int iterations, ProgressObserver* observer) {
   const auto startTime = std::chrono::steady_clock::now();
-  Eigen::VectorXd x = start_;
-  std::vector<double> trace;
+  FitReport report;
   OptimiserOptions options;
   options.maxIterations = iterations;
   const OptimiserResult run = minimise(
@@ -225,21 +217,46 @@ FixedMaskResult FixedMaskReconstructor::run(int iterations, ProgressObserver* ob
       },
       x, options,
       [&](int evaluation, double value) {
-        trace.push_back(-value);
+        report.boundTrace.push_back(-value);
         if (observer)
           observer->progress(optimiserProgress(evaluation, iterations),
                              "bound " + std::to_string(-value));
       },
       observer);
-  FixedMaskResult result = fill(x);
-  result.report.boundTrace = std::move(trace);
-  result.report.iterations = run.iterations;
-  result.report.evaluations = run.evaluations;
-  result.report.cancelled = run.cancelled;
-  result.report.stopReason = run.stopReason;
-  result.report.finalBound = -run.value;
-  result.report.seconds =
+  report.iterations = run.iterations;
+  report.evaluations = run.evaluations;
+  report.cancelled = run.cancelled;
+  report.stopReason = run.stopReason;
+  report.finalBound = -run.value;
+  report.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - startTime).count();
+  return report;
+}
+
+void fixedMaskColumns(const Eigen::MatrixXd& test, std::vector<int>& present,
+                      std::vector<int>& missing) {
+  present.clear();
+  missing.clear();
+  for (Eigen::Index c = 0; c < test.cols(); ++c) {
+    const bool absent = std::isnan(test(0, c));
+    for (Eigen::Index r = 1; r < test.rows(); ++r)
+      if (std::isnan(test(r, c)) != absent)
+        throw std::invalid_argument("the mask is not fixed: column " + std::to_string(c + 1) +
+                                    " is missing on some test frames only");
+    (absent ? missing : present).push_back(static_cast<int>(c));
+  }
+  if (present.empty()) throw std::invalid_argument("no present columns in the test frames");
+}
+
+FixedMaskResult FixedMaskReconstructor::run(int iterations, ProgressObserver* observer) const {
+  Eigen::VectorXd x = start_;
+  FitReport report = maximiseReconstructionBound(
+      [this](const Eigen::VectorXd& point, Eigen::VectorXd* gradient) {
+        return bound(point, gradient);
+      },
+      x, iterations, observer);
+  FixedMaskResult result = fill(x);
+  result.report = std::move(report);
   return result;
 }
 

@@ -18,6 +18,7 @@
 // pixels), for the static models N(0, I). The missing entries are the posterior mean
 // Psi1(q*) alpha_M plus the pixel means.
 #include <Eigen/Core>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -31,6 +32,18 @@ struct FixedMaskResult {
   Eigen::MatrixXd latentMean, latentVariance;  // T x Q
   FitReport report;
 };
+
+// The present and missing columns of test rows that miss the same columns (NaN) on every row;
+// std::invalid_argument when the mask varies between rows or no column is present.
+void fixedMaskColumns(const Eigen::MatrixXd& test, std::vector<int>& present,
+                      std::vector<int>& missing);
+
+// Maximises `bound` (value, and the gradient when asked) from x with L-BFGS for at most
+// `iterations`, x moved to the point reached; the report's trace, counts, stop reason, final
+// bound and seconds. Shared by the fixed-mask reconstructors.
+using ReconstructionObjective = std::function<double(const Eigen::VectorXd&, Eigen::VectorXd*)>;
+FitReport maximiseReconstructionBound(const ReconstructionObjective& bound, Eigen::VectorXd& x,
+                                      int iterations, ProgressObserver* observer);
 
 class FixedMaskReconstructor {
  public:

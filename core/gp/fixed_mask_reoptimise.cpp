@@ -5,7 +5,6 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -14,7 +13,6 @@
 #include "core/gp/psi_statistics.h"
 #include "core/gp/temporal_prior.h"
 #include "core/gp/vardtc.h"
-#include "core/numerics/optimizer.h"
 
 namespace motionlab {
 namespace {
@@ -53,15 +51,7 @@ ReoptimisingReconstructor::ReoptimisingReconstructor(const GpLatentModel& model,
   if (test_ < 1) throw std::invalid_argument("no test frames");
   if (testTimes.size() != test_)
     throw std::invalid_argument("one time stamp per test frame is needed");
-  for (Eigen::Index c = 0; c < d; ++c) {
-    const bool missing = std::isnan(test(0, c));
-    for (Eigen::Index r = 1; r < test_; ++r)
-      if (std::isnan(test(r, c)) != missing)
-        throw std::invalid_argument("the mask is not fixed: column " + std::to_string(c + 1) +
-                                    " is missing on some test frames only");
-    (missing ? missing_ : present_).push_back(static_cast<int>(c));
-  }
-  if (present_.empty()) throw std::invalid_argument("no present columns in the test frames");
+  fixedMaskColumns(test, present_, missing_);
 
   const Eigen::MatrixXd& centred = model.centredTrainingData();
   train_ = centred.rows();
@@ -229,34 +219,14 @@ FixedMaskResult ReoptimisingReconstructor::fill(const Eigen::VectorXd& x) const 
 }
 
 FixedMaskResult ReoptimisingReconstructor::run(int iterations, ProgressObserver* observer) const {
-  const auto startTime = std::chrono::steady_clock::now();
   Eigen::VectorXd x = start_;
-  std::vector<double> trace;
-  OptimiserOptions options;
-  options.maxIterations = iterations;
-  const OptimiserResult run = minimise(
-      [&](const Eigen::VectorXd& point, Eigen::VectorXd& gradient) {
-        const double value = bound(point, &gradient);
-        gradient = -gradient;
-        return -value;
+  FitReport report = maximiseReconstructionBound(
+      [this](const Eigen::VectorXd& point, Eigen::VectorXd* gradient) {
+        return bound(point, gradient);
       },
-      x, options,
-      [&](int evaluation, double value) {
-        trace.push_back(-value);
-        if (observer)
-          observer->progress(optimiserProgress(evaluation, iterations),
-                             "bound " + std::to_string(-value));
-      },
-      observer);
+      x, iterations, observer);
   FixedMaskResult result = fill(x);
-  result.report.boundTrace = std::move(trace);
-  result.report.iterations = run.iterations;
-  result.report.evaluations = run.evaluations;
-  result.report.cancelled = run.cancelled;
-  result.report.stopReason = run.stopReason;
-  result.report.finalBound = -run.value;
-  result.report.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - startTime).count();
+  result.report = std::move(report);
   return result;
 }
 
