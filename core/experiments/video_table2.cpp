@@ -189,7 +189,7 @@ std::vector<Eigen::MatrixXd> nearestNeighbourVideo(const Eigen::MatrixXd& train,
 }
 
 int videoFixedNoiseIterations(int iterations) {
-  return static_cast<int>(std::lround(0.3 * std::max(iterations, 0)));
+  return std::min(300, static_cast<int>(std::lround(0.3 * std::max(iterations, 0))));
 }
 
 VideoRunResult runVideoTable2(const VideoFrames& clip, const VideoProtocol& protocol,

@@ -62,12 +62,13 @@ std::vector<Eigen::MatrixXd> nearestNeighbourVideo(const Eigen::MatrixXd& train,
                                                    const std::vector<bool>& missing, int maxK);
 
 struct VideoSchedule {
-  // Training, L-BFGS, the fixed-noise warm-up included. The warm-up is long (30%) and starts
-  // at a lower signal-to-noise ratio than the toolbox's 100: measured on the three clips
-  // (docs/BENCHMARKS.md, "Third round"), 50 warm-up iterations at SNR 100 let Dog's signal
-  // variance collapse to 0 (the data explained as noise, bound -1.26e7) and Missa's end at a
-  // bound of -2.5e4; 300 at SNR 20 reach -9.5e6 and +2.8e5.
-  int iterations = 1000;
+  // Training, L-BFGS, the fixed-noise warm-up included. The warm-up is long (300 iterations)
+  // and starts at a lower signal-to-noise ratio than the toolbox's 100: measured on the three
+  // clips (docs/BENCHMARKS.md, "Third round"), 50 warm-up iterations at SNR 100 let Dog's
+  // signal variance collapse to 0 (the data explained as noise, bound -1.26e7) and Missa's end
+  // at a bound of -2.5e4; 300 at SNR 20 reach -9.5e6 and +2.8e5 after 1000 iterations, and
+  // -9.3e6 and +3.2e5 after 3000 (still rising slowly; the toolbox ran 16,000-20,000).
+  int iterations = 3000;
   int fixedBetaIterations = 300;  // warm-up with beta and the signal variance fixed
   double signalToNoise = 20.0;    // initial var(Y) * beta
   // The time kernel's initial inverse width (RBF, Matern, periodic) is this over the squared
@@ -92,7 +93,8 @@ struct VideoSchedule {
   bool keepPredictions = true;
 };
 
-// The warm-up share of the schedule above for another iteration budget: 30%, rounded.
+// The warm-up of the schedule above for another iteration budget: 30% of it, rounded, at most
+// 300.
 int videoFixedNoiseIterations(int iterations);
 
 struct VideoMethodResult {
