@@ -100,6 +100,7 @@ void VideoDock::setClip(std::shared_ptr<const VideoClipData> clip) {
   const bool sample = clip_ && clip_->isSample();
   nearestK_->setEnabled(!sample);
   errorOf_->setEnabled(!sample);
+  panels_->scaleBar()->setVisible(!sample);  // no error to scale
   frame_ = clip_ && !clip_->protocol.test.empty() ? clip_->protocol.test.front() : 0;
   updateScale();
   updateSummary();
