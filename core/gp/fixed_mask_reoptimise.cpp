@@ -17,20 +17,18 @@
 namespace motionlab {
 namespace {
 
-constexpr double kKuuJitter = 1e-6;  // relative to the mean diagonal, as the model's Kuu
 constexpr Eigen::Index kChunk = 4096;
-
-Eigen::MatrixXd jitteredKuu(const Kernel& kernel, const Eigen::MatrixXd& Z) {
-  Eigen::MatrixXd K = kernel.K(Z);
-  K.diagonal().array() += kKuuJitter * std::max(K.diagonal().mean(), 1e-300);
-  return K;
-}
 
 }  // namespace
 
 struct ReoptimisingReconstructor::Unpacked {
   Eigen::MatrixXd mubar, lambda, Z;
   std::unique_ptr<Kernel> timeKernel;
+  // What both the bound and the filled frames need: the joint temporal block, its
+  // posterior q(X) over training then test rows, and Kuu at Z.
+  std::unique_ptr<TemporalPrior> prior;
+  TemporalPrior::Posterior q;
+  Eigen::MatrixXd K;
 };
 
 ReoptimisingReconstructor::ReoptimisingReconstructor(const GpLatentModel& model,
@@ -129,16 +127,20 @@ ReoptimisingReconstructor::Unpacked ReoptimisingReconstructor::unpack(
   u.lambda = Eigen::Map<const Eigen::MatrixXd>(x.data() + block, rows, latent_).array().exp();
   u.Z = Eigen::Map<const Eigen::MatrixXd>(x.data() + 2 * block, inducing_, latent_);
   u.timeKernel->setParams(x.tail(timeParams));
+  u.prior = std::make_unique<TemporalPrior>(
+      *u.timeKernel, times_, std::vector<RowRange>{RowRange{0, static_cast<int>(rows)}});
+  u.q = u.prior->posterior(u.mubar, u.lambda);
+  u.K = jitteredInducingCovariance(model_.kernel(), u.Z);
   return u;
 }
 
 double ReoptimisingReconstructor::bound(const Eigen::VectorXd& x, Eigen::VectorXd* gradient) const {
   const Unpacked u = unpack(x);
   const Eigen::Index rows = train_ + test_;
-  const TemporalPrior prior(*u.timeKernel, times_, {RowRange{0, static_cast<int>(rows)}});
-  const TemporalPrior::Posterior q = prior.posterior(u.mubar, u.lambda);
+  const TemporalPrior& prior = *u.prior;
+  const TemporalPrior::Posterior& q = u.q;
+  const Eigen::MatrixXd& K = u.K;
   const Kernel& kernel = model_.kernel();
-  const Eigen::MatrixXd K = jitteredKuu(kernel, u.Z);
   // Psi statistics of the training and the test rows apart: the present columns' term sums
   // both, the missing columns' term takes the training rows only.
   const Eigen::MatrixXd muTrain = q.mu.topRows(train_), sTrain = q.S.topRows(train_);
@@ -171,8 +173,8 @@ double ReoptimisingReconstructor::bound(const Eigen::VectorXd& x, Eigen::VectorX
   dS << gTrain.dS, gTest.dS;
   Eigen::MatrixXd dMubar, dLambda;
   prior.gradients(q, u.mubar, u.lambda, dMu, dS, dMubar, dLambda);
-  Eigen::MatrixXd dK = both ? Eigen::MatrixXd(present.dKuu + missing.dKuu) : present.dKuu;
-  dK.diagonal().array() += kKuuJitter * dK.trace() / static_cast<double>(K.rows());
+  const Eigen::MatrixXd dK = inducingCovarianceGradient(
+      both ? Eigen::MatrixXd(present.dKuu + missing.dKuu) : present.dKuu);
   const Eigen::MatrixXd dZ = gTrain.dZ + gTest.dZ + kernel.gradX(dK, u.Z);
   const Eigen::VectorXd dTime = prior.kernelGradient(q, u.mubar, u.lambda, dMu, dS);
   const Eigen::MatrixXd dLogLambda = dLambda.cwiseProduct(u.lambda);
@@ -185,11 +187,9 @@ double ReoptimisingReconstructor::bound(const Eigen::VectorXd& x, Eigen::VectorX
 
 FixedMaskResult ReoptimisingReconstructor::fill(const Eigen::VectorXd& x) const {
   const Unpacked u = unpack(x);
-  const Eigen::Index rows = train_ + test_;
-  const TemporalPrior prior(*u.timeKernel, times_, {RowRange{0, static_cast<int>(rows)}});
-  const TemporalPrior::Posterior q = prior.posterior(u.mubar, u.lambda);
+  const TemporalPrior::Posterior& q = u.q;
+  const Eigen::MatrixXd& K = u.K;
   const Kernel& kernel = model_.kernel();
-  const Eigen::MatrixXd K = jitteredKuu(kernel, u.Z);
   const PsiStatistics psiTrain =
       computePsiStatistics(kernel, q.mu.topRows(train_), q.S.topRows(train_), u.Z);
   FixedMaskResult result;

@@ -433,20 +433,26 @@ void GpLatentModel::setParameters(const Eigen::VectorXd& x) {
   if (prior_) prior_ = std::make_unique<TemporalPrior>(*u.prior);
 }
 
-Eigen::MatrixXd GpLatentModel::kuu() const {
-  Eigen::MatrixXd K = kernel_->K(Z_);
+Eigen::MatrixXd jitteredInducingCovariance(const Kernel& kernel, const Eigen::MatrixXd& Z) {
+  Eigen::MatrixXd K = kernel.K(Z);
   K.diagonal().array() += kKuuJitter * std::max(K.diagonal().mean(), 1e-300);
   return K;
 }
+
+Eigen::MatrixXd inducingCovarianceGradient(const Eigen::MatrixXd& dKuu) {
+  Eigen::MatrixXd dK = dKuu;
+  dK.diagonal().array() += kKuuJitter * dKuu.trace() / static_cast<double>(dKuu.rows());
+  return dK;
+}
+
+Eigen::MatrixXd GpLatentModel::kuu() const { return jitteredInducingCovariance(*kernel_, Z_); }
 
 double GpLatentModel::bound(const Eigen::VectorXd& x, Eigen::VectorXd* gradient) const {
   const Unpacked u = unpack(x);
   std::unique_ptr<Kernel> kernel = kernel_->clone();
   kernel->setParams(u.kernelParams);
   const PsiStatistics psi = computePsiStatistics(*kernel, u.mu, u.S, u.Z);
-  Eigen::MatrixXd K = kernel->K(u.Z);
-  const double jitter = kKuuJitter * std::max(K.diagonal().mean(), 1e-300);
-  K.diagonal().array() += jitter;
+  const Eigen::MatrixXd K = jitteredInducingCovariance(*kernel, u.Z);
   Eigen::MatrixXd lessOffsets;
   const Eigen::MatrixXd& Y = dataLessOffsets(u.offsets, lessOffsets);
   const VarDtcGradients g =
@@ -498,9 +504,7 @@ double GpLatentModel::bound(const Eigen::VectorXd& x, Eigen::VectorXd* gradient)
       break;
     }
   }
-  // The jitter is relative to mean(diag Kuu), so it carries a share of dF/dKuu on the diagonal.
-  Eigen::MatrixXd dK = g.dKuu;
-  dK.diagonal().array() += kKuuJitter * g.dKuu.trace() / static_cast<double>(K.rows());
+  const Eigen::MatrixXd dK = inducingCovarianceGradient(g.dKuu);
   put(pg.dZ + kernel->gradX(dK, u.Z));
   gradient->segment(offset, kernel->numParams()) = pg.dTheta + kernel->gradParams(dK, u.Z);
   offset += kernel->numParams();

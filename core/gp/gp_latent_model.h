@@ -121,6 +121,12 @@ struct Reconstruction {
   FitReport report;
 };
 
+// The inducing covariance the models use: K(Z, Z) plus a jitter of 1e-6 of its mean diagonal.
+Eigen::MatrixXd jitteredInducingCovariance(const Kernel& kernel, const Eigen::MatrixXd& Z);
+// dF/dKuu carried back to K(Z, Z): the jitter follows the mean diagonal, so it takes a share
+// of dF/dKuu onto every diagonal entry.
+Eigen::MatrixXd inducingCovarianceGradient(const Eigen::MatrixXd& dKuu);
+
 class GpLatentModel {
  public:
   // Y: N x D training data (rows are frames; centred internally). sequences/times describe
