@@ -222,6 +222,25 @@ void CleanupOptions::validate() const {
                                 std::to_string(ikIterations));
 }
 
+std::vector<double> smoothCover(const std::vector<double>& need, int halfWidth) {
+  const int n = static_cast<int>(need.size());
+  std::vector<double> dilated(need.size(), 0.0), cover(need.size(), 0.0);
+  for (int i = 0; i < n; ++i)
+    for (int s = std::max(0, i - halfWidth); s <= std::min(n - 1, i + halfWidth); ++s)
+      dilated[static_cast<size_t>(i)] =
+          std::max(dilated[static_cast<size_t>(i)], need[static_cast<size_t>(s)]);
+  for (int i = 0; i < n; ++i) {
+    double sum = 0.0, weights = 0.0;
+    for (int s = std::max(0, i - halfWidth); s <= std::min(n - 1, i + halfWidth); ++s) {
+      const double w = blendWeight(std::abs(i - s), halfWidth);
+      sum += w * dilated[static_cast<size_t>(s)];
+      weights += w;
+    }
+    cover[static_cast<size_t>(i)] = weights > 0.0 ? sum / weights : 0.0;
+  }
+  return cover;
+}
+
 int clampToLimits(const AsfSkeleton& skeleton, Eigen::MatrixXd& frames) {
   int moved = 0;
   for (size_t b = 0; b < skeleton.bones.size(); ++b) {
@@ -286,20 +305,9 @@ CleanupResult cleanupMotion(const PhysicsMotion& motion, const CleanupOptions& o
     // pass. Measured (docs/BENCHMARKS.md): h = 1, 2, 3, 4 gave +8.5-9.7%, +3.6-4.7%,
     // +1.9-3.2%, +0.6-2.1%, and a mean float of 9-11, 13-16, 17-20, 21-25 mm (10 mm
     // before, seed 1); h = 2 keeps the jerk well inside 10% for 3 mm more float.
-    const int halfWidth = (options.blendFrames + 1) / 2;
-    std::vector<double> dilated(static_cast<size_t>(frames), 0.0);
-    for (int f = 0; f < frames; ++f)
-      for (int s = std::max(0, f - halfWidth); s <= std::min(frames - 1, f + halfWidth); ++s)
-        dilated[static_cast<size_t>(f)] =
-            std::max(dilated[static_cast<size_t>(f)], need[static_cast<size_t>(s)]);
+    const std::vector<double> raises = smoothCover(need, (options.blendFrames + 1) / 2);
     for (int f = 0; f < frames; ++f) {
-      double sum = 0.0, weights = 0.0;
-      for (int s = std::max(0, f - halfWidth); s <= std::min(frames - 1, f + halfWidth); ++s) {
-        const double w = blendWeight(std::abs(f - s), halfWidth);
-        sum += w * dilated[static_cast<size_t>(s)];
-        weights += w;
-      }
-      const double raise = weights > 0.0 ? sum / weights : 0.0;
+      const double raise = raises[static_cast<size_t>(f)];
       if (raise > 0.0) {
         result.frames(f, ty) += raise / unit;
         ++result.framesRaised;

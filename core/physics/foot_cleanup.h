@@ -6,6 +6,7 @@
 // the foot's global orientation kept while the correction applies), and optionally the swing
 // foot lifted to a real walk's clearance. The result is the same skeleton with new channels.
 #include <Eigen/Core>
+#include <vector>
 
 #include "core/physics/physics_motion.h"
 #include "core/physics/swing_clearance.h"
@@ -42,6 +43,12 @@ struct CleanupResult {
 // Throws std::invalid_argument on bad options, a skeleton without feet, or (ground) a root
 // without a Y translation channel.
 CleanupResult cleanupMotion(const PhysicsMotion& motion, const CleanupOptions& options = {});
+
+// Each entry of `need` dilated over +-halfWidth (an entry within halfWidth of one that needs r
+// gets at least r), then averaged with smoothstep weights over the same +-halfWidth: every
+// entry still gets at least its need, and the result has no corner where the entry setting
+// it changes. The ground raise and the swing lift.
+std::vector<double> smoothCover(const std::vector<double>& need, int halfWidth);
 
 // Clamps every rotation dof with finite ASF limits into them; returns the values moved.
 int clampToLimits(const AsfSkeleton& skeleton, Eigen::MatrixXd& frames);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/physics/foot_cleanup.h"
 #include "core/physics/leg_ik.h"
 
 namespace motionlab {
@@ -118,28 +119,19 @@ SwingLift liftSwings(const PhysicsMotion& motion, Eigen::MatrixXd& frames,
     const int ball = feet[side].ballSlot();
     for (const Swing& swing : swingsBetween(spans[side], longest)) {
       const int n = swing.length();
-      std::vector<double> need(static_cast<size_t>(n)), dilated(static_cast<size_t>(n), 0.0);
+      std::vector<double> need(static_cast<size_t>(n));
       for (int i = 0; i < n; ++i) {
         const int f = swing.start + i;
         const double height = positions.positions[static_cast<size_t>(f)](1, ball) - rest;
         need[static_cast<size_t>(i)] = std::max(0.0, profile.at(swing.phase(f)) - height);
       }
-      // Dilated and then averaged with smoothstep weights (as the ground pass): each frame
-      // gets at least its need and the lift has no corner; then tapered at the swing's ends.
-      for (int i = 0; i < n; ++i)
-        for (int s = std::max(0, i - halfWidth); s <= std::min(n - 1, i + halfWidth); ++s)
-          dilated[static_cast<size_t>(i)] =
-              std::max(dilated[static_cast<size_t>(i)], need[static_cast<size_t>(s)]);
+      // Covered as the ground raise is (each frame at least its need, no corner), then
+      // tapered at the swing's ends.
+      const std::vector<double> cover = smoothCover(need, halfWidth);
       for (int i = 0; i < n; ++i) {
-        double sum = 0.0, weights = 0.0;
-        for (int s = std::max(0, i - halfWidth); s <= std::min(n - 1, i + halfWidth); ++s) {
-          const double w = smoothstep(1.0 - static_cast<double>(std::abs(i - s)) / (halfWidth + 1));
-          sum += w * dilated[static_cast<size_t>(s)];
-          weights += w;
-        }
         const int fromEdge = std::min(i, n - 1 - i);
         const double taper = smoothstep(static_cast<double>(fromEdge + 1) / (taperFrames + 1));
-        lift[side][swing.start + i] = taper * sum / weights;
+        lift[side][swing.start + i] = taper * cover[static_cast<size_t>(i)];
       }
     }
   }
