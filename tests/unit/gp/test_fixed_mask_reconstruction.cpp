@@ -10,46 +10,16 @@
 
 #include "core/gp/fixed_mask_reconstruction.h"
 #include "core/gp/gp_latent_model.h"
+#include "wide_task.h"
 
 using namespace motionlab;
 
 namespace {
 
-// N frames of D values on smooth latent paths; the last `test` rows are returned separately.
-struct WideTask {
-  Eigen::MatrixXd train, test;
-  Eigen::VectorXd trainTimes, testTimes;
-};
-WideTask wideTask(int n, int test, int d, unsigned seed, double noise = 0.05) {
-  std::mt19937 generator(seed);
-  std::normal_distribution<double> normal;
-  Eigen::MatrixXd weights(2, d);
-  for (Eigen::Index i = 0; i < weights.size(); ++i) weights.data()[i] = normal(generator);
-  Eigen::MatrixXd Y(n + test, d);
-  Eigen::VectorXd t(n + test);
-  for (int i = 0; i < n + test; ++i) {
-    t(i) = 0.2 * i;
-    Eigen::RowVector2d x(std::sin(t(i)), std::cos(1.3 * t(i)));
-    Y.row(i) = (x * weights).array().tanh().matrix();
-    for (int c = 0; c < d; ++c) Y(i, c) += noise * normal(generator);
-  }
-  WideTask task{Y.topRows(n), Y.bottomRows(test), t.head(n), t.tail(test)};
-  for (int c = 0; c < d / 2; ++c) task.test.col(c).setConstant(std::nan(""));
-  return task;
-}
+using test_support::WideTask;
+using test_support::wideTask;
 
-GpLatentModel trained(const WideTask& task, LatentModelKind kind) {
-  GpTrainingOptions options;
-  options.kind = kind;
-  options.latentDim = 2;
-  options.inducing = 6;
-  options.kernel = "rbf+bias+white";
-  options.iterations = 15;
-  options.fixedBetaIterations = 5;
-  GpLatentModel model(task.train, {}, task.trainTimes, options);
-  model.fit();
-  return model;
-}
+using test_support::trainedOnWideTask;
 
 // The bound's gradient at the start moved by N(0, 0.2^2) noise (from `seed`) against central
 // differences, entry by entry.
@@ -76,7 +46,7 @@ void expectGradientMatchesFiniteDifferences(const FixedMaskReconstructor& recons
 
 TEST(FixedMaskReconstruction, StaticObjectiveIsTheModelsDecoupledObjective) {
   const WideTask task = wideTask(12, 3, 30, 1);
-  const GpLatentModel model = trained(task, LatentModelKind::BayesianGplvm);
+  const GpLatentModel model = trainedOnWideTask(task, LatentModelKind::BayesianGplvm);
   ASSERT_TRUE(model.usesDataGram());
   const FixedMaskReconstructor reconstructor(model, task.test, task.testTimes);
   Eigen::VectorXd x = reconstructor.start();
@@ -90,7 +60,7 @@ TEST(FixedMaskReconstruction, StaticObjectiveIsTheModelsDecoupledObjective) {
 
 TEST(FixedMaskReconstruction, VgpdsGradientMatchesFiniteDifferences) {
   const WideTask task = wideTask(12, 3, 30, 3);
-  const GpLatentModel model = trained(task, LatentModelKind::Vgpds);
+  const GpLatentModel model = trainedOnWideTask(task, LatentModelKind::Vgpds);
   const FixedMaskReconstructor reconstructor(model, task.test, task.testTimes);
   EXPECT_EQ(reconstructor.priorMean().rows(), 3);
   EXPECT_TRUE((reconstructor.priorVariance().array() > 0).all());
@@ -99,7 +69,7 @@ TEST(FixedMaskReconstruction, VgpdsGradientMatchesFiniteDifferences) {
 
 TEST(FixedMaskReconstruction, FillsOnlyTheMissingColumnsAndRaisesTheObjective) {
   const WideTask task = wideTask(14, 3, 30, 5);
-  const GpLatentModel model = trained(task, LatentModelKind::Vgpds);
+  const GpLatentModel model = trainedOnWideTask(task, LatentModelKind::Vgpds);
   const FixedMaskReconstructor reconstructor(model, task.test, task.testTimes);
   const FixedMaskResult result = reconstructor.run(20);
   EXPECT_GE(result.report.finalBound, reconstructor.bound(reconstructor.start(), nullptr));
@@ -112,7 +82,7 @@ TEST(FixedMaskReconstruction, FillsOnlyTheMissingColumnsAndRaisesTheObjective) {
 
 TEST(FixedMaskReconstruction, RefusesAMaskThatVariesBetweenFrames) {
   const WideTask task = wideTask(12, 3, 30, 6);
-  const GpLatentModel model = trained(task, LatentModelKind::BayesianGplvm);
+  const GpLatentModel model = trainedOnWideTask(task, LatentModelKind::BayesianGplvm);
   Eigen::MatrixXd test = task.test;
   test(1, 20) = std::nan("");
   EXPECT_THROW(FixedMaskReconstructor(model, test, task.testTimes), std::invalid_argument);
@@ -123,7 +93,7 @@ TEST(FixedMaskReconstruction, JointObjectiveDiffersFromTheModelsJointObjectiveBy
   // training rows only: the two differ by the same constant at every point. (The Y Y^T form
   // cancels large terms, -beta/2 tr(YY^T) against the fit: noisier data keep beta moderate.)
   const WideTask task = wideTask(12, 3, 30, 7, 0.3);
-  const GpLatentModel model = trained(task, LatentModelKind::BayesianGplvm);
+  const GpLatentModel model = trainedOnWideTask(task, LatentModelKind::BayesianGplvm);
   const FixedMaskReconstructor reconstructor(model, task.test, task.testTimes,
                                              ReconstructionVariant::Joint);
   std::mt19937 generator(8);
@@ -141,7 +111,7 @@ TEST(FixedMaskReconstruction, JointObjectiveDiffersFromTheModelsJointObjectiveBy
 
 TEST(FixedMaskReconstruction, JointVgpdsGradientMatchesFiniteDifferences) {
   const WideTask task = wideTask(12, 3, 30, 9, 0.3);
-  const GpLatentModel model = trained(task, LatentModelKind::Vgpds);
+  const GpLatentModel model = trainedOnWideTask(task, LatentModelKind::Vgpds);
   const FixedMaskReconstructor reconstructor(model, task.test, task.testTimes,
                                              ReconstructionVariant::Joint);
   expectGradientMatchesFiniteDifferences(reconstructor, 10);

@@ -15,47 +15,16 @@
 #include "core/gp/psi_statistics.h"
 #include "core/gp/temporal_prior.h"
 #include "core/gp/vardtc.h"
+#include "wide_task.h"
 
 using namespace motionlab;
 
 namespace {
 
-struct WideTask {
-  Eigen::MatrixXd train, test, truth;
-  Eigen::VectorXd trainTimes, testTimes;
-};
-// N training frames of D values on smooth latent paths, then `test` frames whose first D / 2
-// columns are missing.
-WideTask wideTask(int n, int test, int d, unsigned seed, double noise = 0.05) {
-  std::mt19937 generator(seed);
-  std::normal_distribution<double> normal;
-  Eigen::MatrixXd weights(2, d);
-  for (Eigen::Index i = 0; i < weights.size(); ++i) weights.data()[i] = normal(generator);
-  Eigen::MatrixXd Y(n + test, d);
-  Eigen::VectorXd t(n + test);
-  for (int i = 0; i < n + test; ++i) {
-    t(i) = 0.2 * i;
-    Eigen::RowVector2d x(std::sin(t(i)), std::cos(1.3 * t(i)));
-    Y.row(i) = (x * weights).array().tanh().matrix();
-    for (int c = 0; c < d; ++c) Y(i, c) += noise * normal(generator);
-  }
-  WideTask task{Y.topRows(n), Y.bottomRows(test), Y.bottomRows(test), t.head(n), t.tail(test)};
-  for (int c = 0; c < d / 2; ++c) task.test.col(c).setConstant(std::nan(""));
-  return task;
-}
+using test_support::WideTask;
+using test_support::wideTask;
 
-GpLatentModel trained(const WideTask& task, LatentModelKind kind) {
-  GpTrainingOptions options;
-  options.kind = kind;
-  options.latentDim = 2;
-  options.inducing = 6;
-  options.kernel = "rbf+bias+white";
-  options.iterations = 15;
-  options.fixedBetaIterations = 5;
-  GpLatentModel model(task.train, {}, task.trainTimes, options);
-  model.fit();
-  return model;
-}
+using test_support::trainedOnWideTask;
 
 Eigen::VectorXd perturbed(const Eigen::VectorXd& x, unsigned seed, double sd) {
   std::mt19937 generator(seed);
@@ -69,7 +38,7 @@ Eigen::VectorXd perturbed(const Eigen::VectorXd& x, unsigned seed, double sd) {
 
 TEST(ReoptimisingReconstruction, BoundIsTheTwoVarDtcTermsLessTheJointKl) {
   const WideTask task = wideTask(12, 3, 30, 1);
-  const GpLatentModel model = trained(task, LatentModelKind::Vgpds);
+  const GpLatentModel model = trainedOnWideTask(task, LatentModelKind::Vgpds);
   const ReoptimisingReconstructor reconstructor(model, task.test, task.testTimes);
   const Eigen::VectorXd x = perturbed(reconstructor.start(), 2, 0.1);
   // Unpack x as documented and compute F directly, with the plain (N x D) VarDTC bound.
@@ -105,7 +74,7 @@ TEST(ReoptimisingReconstruction, BoundIsTheTwoVarDtcTermsLessTheJointKl) {
 
 TEST(ReoptimisingReconstruction, GradientMatchesFiniteDifferences) {
   const WideTask task = wideTask(12, 3, 30, 3);
-  const GpLatentModel model = trained(task, LatentModelKind::Vgpds);
+  const GpLatentModel model = trainedOnWideTask(task, LatentModelKind::Vgpds);
   const ReoptimisingReconstructor reconstructor(model, task.test, task.testTimes);
   const Eigen::VectorXd x = perturbed(reconstructor.start(), 4, 0.1);
   Eigen::VectorXd gradient;
@@ -127,7 +96,7 @@ TEST(ReoptimisingReconstruction, GradientMatchesFiniteDifferences) {
 
 TEST(ReoptimisingReconstruction, RaisesTheBoundAndFillsTheMissingColumns) {
   const WideTask task = wideTask(14, 3, 30, 5);
-  const GpLatentModel model = trained(task, LatentModelKind::Vgpds);
+  const GpLatentModel model = trainedOnWideTask(task, LatentModelKind::Vgpds);
   const ReoptimisingReconstructor reconstructor(model, task.test, task.testTimes);
   const FixedMaskResult result = reconstructor.run(30);
   EXPECT_GE(result.report.finalBound, reconstructor.bound(reconstructor.start(), nullptr));
@@ -147,9 +116,9 @@ TEST(ReoptimisingReconstruction, RaisesTheBoundAndFillsTheMissingColumns) {
 
 TEST(ReoptimisingReconstruction, RefusesStaticModelsAndMasksThatVary) {
   const WideTask task = wideTask(12, 3, 30, 6);
-  const GpLatentModel bgplvm = trained(task, LatentModelKind::BayesianGplvm);
+  const GpLatentModel bgplvm = trainedOnWideTask(task, LatentModelKind::BayesianGplvm);
   EXPECT_THROW(ReoptimisingReconstructor(bgplvm, task.test, task.testTimes), std::invalid_argument);
-  const GpLatentModel vgpds = trained(task, LatentModelKind::Vgpds);
+  const GpLatentModel vgpds = trainedOnWideTask(task, LatentModelKind::Vgpds);
   Eigen::MatrixXd varying = task.test;
   varying(1, 20) = std::nan("");
   EXPECT_THROW(ReoptimisingReconstructor(vgpds, varying, task.testTimes), std::invalid_argument);

@@ -78,6 +78,31 @@ double objective(const TemporalPrior& prior, const DataTerm& term, const Eigen::
   return term.value(p) - p.kl;
 }
 
+// The time kernel's gradient of term - KL at (mubar, lambda) against central differences in
+// its parameters, to `tolerance` relative.
+void expectTimeKernelGradient(const TemporalPrior& prior, const DataTerm& term,
+                              const Eigen::MatrixXd& mubar, const Eigen::MatrixXd& lambda,
+                              double tolerance) {
+  const auto p = prior.posterior(mubar, lambda);
+  Eigen::MatrixXd dMu, dS;
+  term.gradients(p, dMu, dS);
+  const Eigen::VectorXd gradient = prior.kernelGradient(p, mubar, lambda, dMu, dS);
+  const Eigen::VectorXd params = prior.kernel().params();
+  for (Eigen::Index i = 0; i < params.size(); ++i) {
+    const double h = 1e-6;
+    Eigen::VectorXd plus = params, minus = params;
+    plus(i) += h;
+    minus(i) -= h;
+    TemporalPrior up = prior, down = prior;
+    up.setKernelParams(plus);
+    down.setKernelParams(minus);
+    const double numeric =
+        (objective(up, term, mubar, lambda) - objective(down, term, mubar, lambda)) / (2 * h);
+    EXPECT_NEAR(gradient(i), numeric, tolerance * std::max(1.0, std::abs(numeric)))
+        << "time kernel parameter " << i;
+  }
+}
+
 }  // namespace
 
 TEST(TemporalPrior, MatchesTheDirectFormulas) {
@@ -194,27 +219,8 @@ TEST(TemporalPrior, PredictionAtTrainingTimesReproducesThePosteriorMean) {
 
 TEST(TemporalPrior, TimeKernelGradientMatchesFiniteDifferences) {
   const PriorSetup s = randomSetup(5);
-  TemporalPrior prior(*timeKernel(), s.times, s.blocks);
-  const DataTerm term = DataTerm::random(10);
-  const auto p = prior.posterior(s.mubar, s.lambda);
-  Eigen::MatrixXd dMu, dS;
-  term.gradients(p, dMu, dS);
-  const Eigen::VectorXd gradient = prior.kernelGradient(p, s.mubar, s.lambda, dMu, dS);
-  const Eigen::VectorXd params = prior.kernel().params();
-  for (Eigen::Index i = 0; i < params.size(); ++i) {
-    const double h = 1e-6;
-    Eigen::VectorXd plus = params, minus = params;
-    plus(i) += h;
-    minus(i) -= h;
-    TemporalPrior up = prior, down = prior;
-    up.setKernelParams(plus);
-    down.setKernelParams(minus);
-    const double numeric =
-        (objective(up, term, s.mubar, s.lambda) - objective(down, term, s.mubar, s.lambda)) /
-        (2 * h);
-    EXPECT_NEAR(gradient(i), numeric, 1e-6 * std::max(1.0, std::abs(numeric)))
-        << "time kernel parameter " << i;
-  }
+  const TemporalPrior prior(*timeKernel(), s.times, s.blocks);
+  expectTimeKernelGradient(prior, DataTerm::random(10), s.mubar, s.lambda, 1e-6);
 }
 
 // Draws with the white term have predict()'s mean and variance; smooth draws (the default)
@@ -291,23 +297,5 @@ TEST(TemporalPrior, LargeAndTinyLambdaKeepTheVariancesAccurate) {
   Eigen::MatrixXd lambda(9, 2);
   lambda.col(0).setConstant(1e6);
   lambda.col(1).setConstant(1e-250);
-  const DataTerm term = DataTerm::random(12);
-  const auto p = prior.posterior(s.mubar, lambda);
-  Eigen::MatrixXd dMu, dS;
-  term.gradients(p, dMu, dS);
-  const Eigen::VectorXd gradient = prior.kernelGradient(p, s.mubar, lambda, dMu, dS);
-  const Eigen::VectorXd params = prior.kernel().params();
-  for (Eigen::Index i = 0; i < params.size(); ++i) {
-    const double h = 1e-6;
-    Eigen::VectorXd plus = params, minus = params;
-    plus(i) += h;
-    minus(i) -= h;
-    TemporalPrior up = prior, down = prior;
-    up.setKernelParams(plus);
-    down.setKernelParams(minus);
-    const double numeric =
-        (objective(up, term, s.mubar, lambda) - objective(down, term, s.mubar, lambda)) / (2 * h);
-    EXPECT_NEAR(gradient(i), numeric, 1e-5 * std::max(1.0, std::abs(numeric)))
-        << "time kernel parameter " << i;
-  }
+  expectTimeKernelGradient(prior, DataTerm::random(12), s.mubar, lambda, 1e-5);
 }
