@@ -27,6 +27,20 @@ Eigen::Vector3d hingeAxis(const AsfBone& tibia, const Eigen::Vector3d& femurVect
   return axisMatrix(tibia) * Eigen::Vector3d::UnitX();
 }
 
+// The tibia's only rotation dof (its index among the bone's dofs), or -1.
+int hingeChannel(const AsfSkeleton& skeleton, int tibiaBone) {
+  const AsfBone& tibia = skeleton.bones[static_cast<size_t>(tibiaBone)];
+  int found = -1;
+  for (size_t d = 0; d < tibia.dofs.size(); ++d)
+    if (isRotation(tibia.dofs[d])) {
+      if (found >= 0) return -1;
+      found = static_cast<int>(d);
+    }
+  if (found < 0 || static_cast<size_t>(found) >= tibia.limits.size()) return -1;
+  const auto [low, high] = tibia.limits[static_cast<size_t>(found)];
+  return std::isfinite(low) && std::isfinite(high) ? found : -1;
+}
+
 struct LegGeometry {
   Eigen::Vector3d femurVector, tibiaVector, hinge;  // femur frame
   Eigen::Vector3d along, perpendicular;             // c' = f + v_par, and v_perp
@@ -104,6 +118,19 @@ double solveLegIk(const AsfSkeleton& skeleton, const FootChain& leg, Eigen::Vect
     const double q = std::clamp((distance * distance - base) / (2.0 * a * b), -1.0, 1.0);
     const double angle = std::acos(q);
     phi = (alpha >= 0.0 ? angle : -angle) - alpha;
+    // A one-dof knee bends one way only: at or past straight, alpha's sign is noise (or the
+    // wrong way), so take the bend the tibia's limits allow.
+    const AsfBone& tibia = skeleton.bones[static_cast<size_t>(leg.tibia)];
+    if (int channel = hingeChannel(skeleton, leg.tibia); channel >= 0) {
+      const auto [low, high] = tibia.limits[static_cast<size_t>(channel)];
+      const double value = frame[skeleton.firstChannelOfBone(leg.tibia) + channel];
+      auto excess = [&](double bend) {
+        const double v = value + radToDeg(bend);
+        return std::max({0.0, low - v, v - high});
+      };
+      const double other = (alpha >= 0.0 ? -angle : angle) - alpha;
+      if (excess(other) < excess(phi)) phi = other;
+    }
   }
   const Eigen::Matrix3d bend(Eigen::AngleAxisd(phi, g.hinge));
   const Eigen::Matrix3d tibiaLocal = bend * boneLocalRotation(skeleton, leg.tibia, frame);
@@ -115,13 +142,13 @@ double solveLegIk(const AsfSkeleton& skeleton, const FootChain& leg, Eigen::Vect
   Eigen::Matrix3d global = swing * femurGlobal;
   const Eigen::Vector3d u = toTarget / distance;
   auto across = [&](const Eigen::Vector3d& v) { return Eigen::Vector3d(v - v.dot(u) * u); };
-  const Eigen::Vector3d kneeNow = across(global * g.femurVector);
-  const Eigen::Vector3d kneeWas = across(femurGlobal * g.femurVector);
-  // Only a bent knee defines a pole: near a straight leg the knee's offset from the line is
-  // noise, and the swing alone (the least rotation) keeps the leg's plane.
-  const double poleFloor = 0.05 * g.femurVector.norm();
-  if (kneeNow.norm() > poleFloor && kneeWas.norm() > poleFloor) {
-    const double twist = std::atan2(u.dot(kneeNow.cross(kneeWas)), kneeNow.dot(kneeWas));
+  // The pole is the knee's hinge, not the knee's offset from the line: the hinge is defined
+  // for a straight leg too, where the offset is noise (or points backwards past straight) and
+  // once turned a thigh half round.
+  const Eigen::Vector3d hingeNow = across(global * g.hinge);
+  const Eigen::Vector3d hingeWas = across(femurGlobal * g.hinge);
+  if (hingeNow.norm() > 1e-6 && hingeWas.norm() > 1e-6) {
+    const double twist = std::atan2(u.dot(hingeNow.cross(hingeWas)), hingeNow.dot(hingeWas));
     global = Eigen::Matrix3d(Eigen::AngleAxisd(twist, u)) * global;
   }
   setBoneRotation(skeleton, leg.femur, frame, parentGlobal.transpose() * global);

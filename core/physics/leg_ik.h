@@ -2,7 +2,8 @@
 // Analytic two-bone inverse kinematics for a leg of an Acclaim skeleton: the knee bends about
 // its hinge (the tibia's one rotation axis, or the axis normal to the leg's plane), the femur
 // swings the ankle onto the target and twists about the hip-target line so the knee stays on
-// the side of the original knee (the pole). Bone lengths never change.
+// the side its hinge allows (the pole: the hinge kept where it pointed). Bone lengths never
+// change.
 #include <Eigen/Core>
 
 #include "core/motion/skeleton.h"

@@ -92,6 +92,42 @@ TEST(LegIk, StopsAtTheLegsReachAndKeepsTheKneeSide) {
   EXPECT_GT(kneeBefore * kneeAfter, 0.0) << kneeBefore << " -> " << kneeAfter;
 }
 
+// A knee at or a little past straight (a generated walk's planted leg, tibia rx -2 within its
+// -10 limit) has no bend to show the knee's side: the IK must still bend it the anatomical way
+// and keep the femur's twist, not turn the thigh half round (a DBN walk's cleanup once left a
+// femur at (-186, -15, 160) deg, 90 deg past its limit, this way).
+TEST(LegIk, BendsAStraightKneeForwardWithoutTurningTheThigh) {
+  const AsfSkeleton& skeleton = cmu().skeleton;
+  const auto feet = findFeet(skeleton);
+  int checked = 0;
+  for (int row = 0; row < cmu().frames.rows(); row += 7)
+    for (const FootChain& leg : feet)
+      for (double knee : {-2.0, 0.0, 0.5}) {
+        Eigen::VectorXd frame = cmu().frames.row(row).transpose();
+        const int femurFirst = skeleton.firstChannelOfBone(leg.femur);
+        const int tibiaFirst = skeleton.firstChannelOfBone(leg.tibia);
+        frame[tibiaFirst] = knee;
+        const Eigen::Vector3d femurBefore = frame.segment<3>(femurFirst);
+        const Pose pose = forwardKinematics(skeleton, frame);
+        const AsfBone& femur = skeleton.bones[static_cast<size_t>(leg.femur)];
+        const Eigen::Vector3d hip = pose.positions[static_cast<size_t>(femur.parent) + 1];
+        const Eigen::Vector3d ankle = pose.positions[static_cast<size_t>(leg.ankleSlot())];
+        // The ankle drawn 10% of the way towards the hip: the knee must bend about 50 deg.
+        const Eigen::Vector3d target = hip + 0.9 * (ankle - hip);
+        EXPECT_LT(solveLegIk(skeleton, leg, frame, target), 1e-6) << row;
+        const auto [kneeLow, kneeHigh] = skeleton.bones[static_cast<size_t>(leg.tibia)].limits[0];
+        EXPECT_GT(frame[tibiaFirst], 20.0) << "row " << row << ", knee " << knee;
+        EXPECT_LE(frame[tibiaFirst], kneeHigh);
+        EXPECT_GE(frame[tibiaFirst], kneeLow);
+        for (int d = 0; d < 3; ++d)
+          EXPECT_LT(std::abs(frame[femurFirst + d] - femurBefore[d]), 45.0)
+              << "row " << row << ", knee " << knee << ", femur dof " << d << ": "
+              << femurBefore.transpose() << " -> " << frame.segment<3>(femurFirst).transpose();
+        ++checked;
+      }
+  EXPECT_GT(checked, 100);
+}
+
 TEST(BvhChannels, RecoversAmcChannelsFromTheBvhOfAnAsf) {
   const AsfSkeleton& skeleton = cmu().skeleton;
   const Eigen::MatrixXd frames = cmu().frames.topRows(50);
