@@ -20,4 +20,8 @@ void reportGeneratedMotion(const std::string& path, bool fix, std::ostream& out)
 void plantFeet(const Cmu35Benchmark& benchmark, const Cmu35Trial& trial, int precedingRows,
                Eigen::MatrixXd& rows, std::ostream& out);
 
+// The mean cadence of the 22 CMU-35 training walks (steps per minute, their last 10 s at 30
+// fps), measured as `physics report` measures any motion.
+double cmu35WalkCadence();
+
 }  // namespace motionlab::cli

@@ -45,6 +45,15 @@ Cmu35Problem cmu35Problem() {
   return Cmu35Problem{split.train, split.test, benchmark.taylorScale};
 }
 
+// The names of the training trials labelled "walk" (22 of the 31), in the split's order.
+std::vector<std::string> cmu35WalkNames(const Cmu35Benchmark& benchmark,
+                                        const Cmu35Gplvm59& train) {
+  std::vector<std::string> names;
+  for (const Sequence& walk : sequencesLabelled(train, benchmark.train, "walk"))
+    names.push_back(walk.name);
+  return names;
+}
+
 int integerOption(const Arguments& arguments, const std::string& name, int fallback, int low,
                   int high) {
   const double value = arguments.number(name, fallback);
@@ -60,7 +69,7 @@ const char* const kTrainUsage =
     "usage: motionlab-cli train --model gplvm|bgplvm|vgpds --data cmu35 --out MODEL\n"
     "                           [--latent Q] [--inducing M] [--kernel K] [--time-kernel T]\n"
     "                           [--iters N] [--seed S] [--trace BOUND.csv] [--sequence-offsets]\n"
-    "                           [--optimiser lbfgs|scg]\n"
+    "                           [--optimiser lbfgs|scg] [--trials all|walks] [--period P]\n"
     "\n"
     "Fits a GP latent variable model to the 2613 x 59 CMU-35 training matrix (31 sequences,\n"
     "time stamps 0.05 s apart restarting per sequence); progress on stderr, summary on stdout.\n"
@@ -68,7 +77,13 @@ const char* const kTrainUsage =
     "  --inducing M      inducing points, 1 <= M <= 2613 (default 100)\n"
     "  --kernel K        mapping kernel: a sum of rbf, linear, bias, white (default rbf+white)\n"
     "  --time-kernel T   vgpds: rbf, matern32, matern52, periodic or rbf+periodic; bias and white\n"
-    "                    are added (default rbf)\n"
+    "                    are added (default rbf; rbf+periodic with --trials walks)\n"
+    "  --period P        vgpds with a periodic time kernel: its starting period in time units\n"
+    "                    (default 1 = 20 frames; with --trials walks the walks' mean stride,\n"
+    "                    two steps at their cadence measured as `physics report` does: 1.59)\n"
+    "  --trials T        all (default: the 31 training trials, Table 1's model) or walks (the\n"
+    "                    22 training walks: a walk model for `sample`, whose draws continue\n"
+    "                    the gait cycle)\n"
     "  --iters N         optimiser iterations (default 300; the first 50 hold beta fixed;\n"
     "                    reproduce cmu35 trains VGPDS for 2550, as the original demo did)\n"
     "  --seed S          seed of the inducing-point choice (default 1)\n"
@@ -96,7 +111,7 @@ std::string offsetSummary(const GpLatentModel& model) {
 int train(const std::vector<std::string>& args) {
   const Arguments arguments(args,
                             {"model", "data", "latent", "inducing", "kernel", "time-kernel",
-                             "iters", "seed", "out", "trace", "optimiser"},
+                             "iters", "seed", "out", "trace", "optimiser", "trials", "period"},
                             {"sequence-offsets"});
   arguments.expectPositional(0, "");
   const std::string model = arguments.choice("model", {"gplvm", "bgplvm", "vgpds"});
@@ -108,19 +123,40 @@ int train(const std::vector<std::string>& args) {
   options.latentDim = integerOption(arguments, "latent", 9, 1, 100);
   options.inducing = integerOption(arguments, "inducing", 100, 1, 1000000);
   options.kernel = arguments.value("kernel", "rbf+white");
-  options.timeKernel =
-      vgpdsTimeKernel(arguments.choice("time-kernel", vgpdsTimeKernelChoices(), "rbf"));
+  const std::string trials = arguments.choice("trials", {"all", "walks"}, "all");
+  // A walk model continues a gait cycle: its time kernel has a periodic part by default.
+  options.timeKernel = vgpdsTimeKernel(arguments.choice(
+      "time-kernel", vgpdsTimeKernelChoices(), trials == "walks" ? "rbf+periodic" : "rbf"));
   options.iterations = integerOption(arguments, "iters", 300, 0, 1000000);
   options.fixedBetaIterations = std::min(50, options.iterations / 2);
   options.seed = static_cast<unsigned>(integerOption(arguments, "seed", 1, 0, 2147483647));
   options.sequenceOffsets = arguments.has("sequence-offsets");
   options.optimiser =
       parseOptimiserMethod(arguments.choice("optimiser", {"lbfgs", "scg"}, "lbfgs"));
-  const Cmu35Problem problem = cmu35Problem();
+  const bool periodic = options.kind == LatentModelKind::Vgpds &&
+                        options.timeKernel.find("periodic") != std::string::npos;
+  if (arguments.has("period")) {
+    if (!periodic)
+      throw UsageError("--period applies to a vgpds model with a periodic time kernel");
+    options.timePeriod = arguments.number("period", 0.0);
+    if (!(options.timePeriod > 0) || !std::isfinite(options.timePeriod))
+      throw UsageError("--period must be a positive number of time units, got '" +
+                       arguments.required("period") + "'");
+  }
+  const Cmu35Benchmark benchmark = loadCmu35();
+  const Cmu35Gplvm59 allRows = cmu35Gplvm59Split(benchmark.train, benchmark.test).train;
+  const Cmu35Gplvm59 rows =
+      trials == "all" ? allRows : rowsOfSequences(allRows, cmu35WalkNames(benchmark, allRows));
+  if (periodic && trials == "walks" && !arguments.has("period")) {
+    // The walks' own stride: two steps at their mean cadence, in rows (30 per second) times
+    // the time step per row. Started at the kernel's 1 (20 rows) the period stays near it and
+    // the model switches its periodic part off (docs/BENCHMARKS.md, gait).
+    const double step = rows.times(1) - rows.times(0);
+    options.timePeriod = 2.0 * 60.0 / motionlab::cli::cmu35WalkCadence() * 30.0 * step;
+  }
   std::unique_ptr<GpLatentModel> trained;
   try {
-    trained = std::make_unique<GpLatentModel>(problem.train.values, problem.train.ranges,
-                                              problem.train.times, options);
+    trained = std::make_unique<GpLatentModel>(rows.values, rows.ranges, rows.times, options);
   } catch (const std::invalid_argument& error) {
     throw UsageError(error.what());  // an impossible option, named by the model
   }
@@ -133,6 +169,8 @@ int train(const std::vector<std::string>& args) {
               << (options.kind == LatentModelKind::Vgpds ? " time " + options.timeKernel : "")
               << " iters " << options.iterations << " seed " << options.seed
               << (options.sequenceOffsets ? " sequence-offsets" : "")
+              << (trials == "walks" ? " trials walks" : "")
+              << (options.timePeriod > 0 ? " period " + formatShortest(options.timePeriod) : "")
               << (options.optimiser != OptimiserMethod::Lbfgs
                       ? " optimiser " + optimiserMethodName(options.optimiser)
                       : "");
@@ -239,6 +277,9 @@ const char* const kSampleUsage =
     "Draws a new sequence from a VGPDS model trained on cmu35: one joint sample of the latent\n"
     "trajectories from the temporal posterior of training trial TRIAL (e.g. 35_01), mapped\n"
     "through the predictive mean of the 59 outputs, written on the subject-35 skeleton.\n"
+    "A walk model (`train --model vgpds --data cmu35 --trials walks`: the 22 walks, a\n"
+    "periodic time kernel) keeps walking; the 31-trial model's RBF prior wanders off the gait\n"
+    "within a few seconds (docs/BENCHMARKS.md, gait).\n"
     "  --frames N        frames to draw (default 600, 20 s at 30 fps)\n"
     "  --from continue   time stamps after the trial's last frame: the sequence continues it\n"
     "                    (default; far beyond the data the draw follows the temporal prior)\n"
@@ -273,13 +314,19 @@ int sample(const std::vector<std::string>& args) {
                      " model: sampling a sequence needs the dynamics of a vgpds model");
   const Cmu35Benchmark benchmark = loadCmu35();
   const Cmu35Gplvm59Split split = cmu35Gplvm59Split(benchmark.train, benchmark.test);
-  if (model.outputDim() != kCmu35Gplvm59Columns ||
-      model.sequences().size() != split.train.ranges.size() ||
-      model.rows() != split.train.values.rows())
-    throw UsageError("model '" + path + "' was not trained on the cmu35 training split (" +
-                     std::to_string(model.sequences().size()) + " sequences, " +
-                     std::to_string(model.rows()) + " x " + std::to_string(model.outputDim()) +
-                     ")");
+  // The rows the model was trained on: all 31 training trials, or the 22 walks
+  // (`train --trials walks`).
+  const Cmu35Gplvm59 walks = rowsOfSequences(split.train, cmu35WalkNames(benchmark, split.train));
+  auto trainedOn = [&](const Cmu35Gplvm59& rows) {
+    return model.outputDim() == kCmu35Gplvm59Columns &&
+           model.sequences().size() == rows.ranges.size() && model.rows() == rows.values.rows();
+  };
+  if (!trainedOn(split.train) && !trainedOn(walks))
+    throw UsageError(
+        "model '" + path + "' was not trained on the cmu35 training split or its walks (" +
+        std::to_string(model.sequences().size()) + " sequences, " + std::to_string(model.rows()) +
+        " x " + std::to_string(model.outputDim()) + ")");
+  const Cmu35Gplvm59& rows = trainedOn(split.train) ? split.train : walks;
   Cmu35Trial trial;
   try {
     trial = findCmu35Trial(benchmark, split, trialName);
@@ -291,7 +338,12 @@ int sample(const std::vector<std::string>& args) {
         "--sequence " + trialName +
         " is a test trial: the model has a temporal posterior for training trials only");
 
-  const RowRange range = model.sequences()[trial.index];
+  const auto named = std::find(rows.sequenceNames.begin(), rows.sequenceNames.end(), trialName);
+  if (named == rows.sequenceNames.end())
+    throw UsageError("--sequence " + trialName + " is not one of the walks model '" + path +
+                     "' was trained on");
+  const size_t index = static_cast<size_t>(named - rows.sequenceNames.begin());
+  const RowRange range = model.sequences()[index];
   const Eigen::VectorXd trialTimes = model.times().segment(range.start, range.size());
   const double step = range.size() > 1 ? trialTimes(1) - trialTimes(0) : 0.05;
   const double first =
@@ -299,11 +351,11 @@ int sample(const std::vector<std::string>& args) {
   const Eigen::VectorXd times =
       Eigen::VectorXd::LinSpaced(frames, first, first + step * (frames - 1));
   GpLatentModel::SampledSequence drawn =
-      model.sampleSequence(trial.index, times, static_cast<std::uint64_t>(seed),
+      model.sampleSequence(index, times, static_cast<std::uint64_t>(seed),
                            arguments.has("white-noise") ? TemporalPrior::Draw::WithWhiteNoise
                                                         : TemporalPrior::Draw::Smooth);
   const Eigen::MatrixXd preceding =
-      from == "continue" ? Eigen::MatrixXd(split.train.values.middleRows(range.start, range.size()))
+      from == "continue" ? Eigen::MatrixXd(rows.values.middleRows(range.start, range.size()))
                          : Eigen::MatrixXd();
   if (!arguments.has("free-root"))
     plantFeet(benchmark, trial, static_cast<int>(preceding.rows()), drawn.frames, std::cout);

@@ -472,6 +472,8 @@ void reportGeneratedMotion(const std::string& path, bool fix, std::ostream& out)
       << "Physics          cleaned motion written to " << path << "\n";
 }
 
+double cmu35WalkCadence() { return cmu35References(ContactOptions{}).walks.cadence.mean; }
+
 void plantFeet(const Cmu35Benchmark& benchmark, const Cmu35Trial& trial, int precedingRows,
                Eigen::MatrixXd& rows, std::ostream& out) {
   PlantedRoot planted(benchmark.skeleton, asfLengthToMetres(benchmark.skeleton),

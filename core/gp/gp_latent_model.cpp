@@ -291,6 +291,13 @@ GpLatentModel::GpLatentModel(const Eigen::MatrixXd& Y, std::vector<RowRange> seq
           if (component.name() == "matern32" || component.name() == "matern52")
             timeValues(offset + 1) = 1.0;
         });
+      if (options.timePeriod < 0 || !std::isfinite(options.timePeriod))
+        throw std::invalid_argument("the starting period must be positive, got " +
+                                    std::to_string(options.timePeriod));
+      if (options.timePeriod > 0)
+        forEachComponent(*timeKernel, [&](const Kernel& component, int offset) {
+          if (component.name() == "periodic") timeValues(offset + 1) = options.timePeriod;
+        });
       timeKernel->setValues(timeValues);
       prior_ = std::make_unique<TemporalPrior>(*timeKernel, times_, sequences_);
       variationalA_ = prior_->mubarFor(X);

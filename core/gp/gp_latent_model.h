@@ -51,6 +51,10 @@ struct GpTrainingOptions {
   double timeWhiteVariance = 0.135;
   // 0: as the original demo: RBF 30 / range(t of the last sequence)^2, Matern length scale 1 s
   double timeInverseWidth = 0;
+  // VGPDS: the starting period of a periodic time kernel, in time units (0: the kernel's 1).
+  // A walk's stride (about 1.6 units of the CMU-35 time axis) lies far from 1, and a period
+  // started there stays where it started (docs/BENCHMARKS.md, gait).
+  double timePeriod = 0;
   // Random effects: every training sequence s gets its own constant output offset b_s (one
   // value per column, added to all its frames): y = f(x) + b_s + noise, b_s ~ N(0, diag v),
   // v the spread of the sequences' means (sequenceOffsetPriorVariance), MAP-fitted with the

@@ -1,6 +1,8 @@
+// The 59-dim GP-LVM representation of CMU-35 (see cmu35_representation.h).
 #include "core/motion/cmu35_representation.h"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -167,6 +169,35 @@ std::vector<Sequence> sequencesLabelled(const Cmu35Gplvm59& rows, const std::vec
         break;
       }
   return labelled;
+}
+
+Cmu35Gplvm59 rowsOfSequences(const Cmu35Gplvm59& rows, const std::vector<std::string>& names) {
+  if (names.empty()) throw std::invalid_argument("rowsOfSequences: no sequence named");
+  Cmu35Gplvm59 subset;
+  subset.columnNames = rows.columnNames;
+  subset.constantChannelValues = rows.constantChannelValues;
+  std::vector<RowRange> from;
+  int total = 0;
+  for (const std::string& name : names) {
+    const auto found = std::find(rows.sequenceNames.begin(), rows.sequenceNames.end(), name);
+    if (found == rows.sequenceNames.end() ||
+        static_cast<size_t>(found - rows.sequenceNames.begin()) >= rows.ranges.size())
+      throw std::invalid_argument("rowsOfSequences: no sequence '" + name + "'");
+    from.push_back(rows.ranges[static_cast<size_t>(found - rows.sequenceNames.begin())]);
+    total += from.back().size();
+  }
+  subset.values.resize(total, rows.values.cols());
+  subset.times.resize(total);
+  int row = 0;
+  for (size_t s = 0; s < names.size(); ++s) {
+    const RowRange& range = from[s];
+    subset.values.middleRows(row, range.size()) = rows.values.middleRows(range.start, range.size());
+    subset.times.segment(row, range.size()) = rows.times.segment(range.start, range.size());
+    subset.sequenceNames.push_back(names[s]);
+    subset.ranges.push_back({row, row + range.size()});
+    row += range.size();
+  }
+  return subset;
 }
 
 Cmu35Gplvm59Split cmu35Gplvm59Split(const std::vector<Sequence>& train,

@@ -86,6 +86,11 @@ std::vector<Sequence> sequencesOf(const Cmu35Gplvm59& rows);
 std::vector<Sequence> sequencesLabelled(const Cmu35Gplvm59& rows, const std::vector<Sequence>& raw,
                                         const std::string& label);
 
+// The rows of the named sequences only, in the order of `names` (times and names kept, the
+// constant-channel values of `rows`). Throws std::invalid_argument naming a sequence that
+// `rows` does not hold, or when `names` is empty.
+Cmu35Gplvm59 rowsOfSequences(const Cmu35Gplvm59& rows, const std::vector<std::string>& names);
+
 // Root state of the raw frame before the first row (what differencing removed).
 struct Cmu35RootState {
   double x = 0.0;          // root.TX

@@ -56,6 +56,21 @@ case "$case" in
     awk '/^mean jerk / { exit !($5 <= 1.10 * $4) }' <<<"$out" ||
       fail "the cleanup raised the jerk by more than 10%: $(grep '^mean jerk' <<<"$out")"
     ;;
+  gait-walk-vgpds)
+    # VGPDS samples walk too: a walk model with the `train` defaults (--trials walks: the 22
+    # walks, RBF + periodic time kernel started at their stride, 300 iterations), one draw
+    # of 20 s continuing 35_01 with `sample`'s defaults, within 25% of the real walks on all
+    # four measures. The draw is not a chaotic rollout: on another CPU it differs only
+    # through the training's rounding.
+    run 0 train --model vgpds --data cmu35 --trials walks --out "$work/walk.model"
+    contains "$out" "^model +cmu35 vgpds Q=9 M=100 kernel rbf\+white time rbf\+periodic\+bias\+white iters 300 seed 1 trials walks period 1\.5[0-9]*$"
+    run 0 sample --model "$work/walk.model" --data cmu35 --sequence 35_01 --seed 1 --out "$work/walk.bvh"
+    contains "$out" "^Gait verdict +last 10 s vs the real walks' mean: .* -> within 25%$"
+    windows="$(grep -E '^  window ' <<<"$out")"
+    [ "$(wc -l <<<"$windows")" -eq 10 ] || fail "expected 10 gait windows: $windows"
+    # Still stepping at the end: every 2 s window has a cadence (foot strikes) and moves.
+    awk '{ if ($4 + 0 <= 0.8 || $5 == "n/a") exit 1 }' <<<"$windows" || fail "a window below 0.8 m/s or without a step: $windows"
+    ;;
   *) fail "unknown case" ;;
 esac
 echo "ok [$case]"

@@ -109,6 +109,13 @@ case "$case" in
     run 0 train --model bgplvm --data cmu35 --latent 3 --inducing 15 --iters 2 --out "$work/b.model"
     run 2 sample --model "$work/b.model" --data cmu35 --sequence 35_01 --out "$work/x.bvh"; contains "$err" "needs the dynamics"
     [ ! -e "$work/x.bvh" ] || fail "a refused sample left a file"
+    # A walk model (the 22 training walks, a periodic time kernel started at their stride).
+    run 0 train --model vgpds --data cmu35 --trials walks --latent 3 --inducing 15 --iters 4 --out "$work/w.model"
+    contains "$out" "^model +cmu35 vgpds .* time rbf\+periodic\+bias\+white .* trials walks period 1\.5[0-9]*"
+    run 0 sample --model "$work/w.model" --data cmu35 --sequence 35_02 --frames 60 --seed 3 --out "$work/w.bvh"
+    grep -q "^Frames: 60$" "$work/w.bvh" || fail "the walk model's BVH does not hold 60 frames"
+    run 2 sample --model "$work/w.model" --data cmu35 --sequence 35_17 --out "$work/x.bvh"; contains "$err" "not one of the walks"
+    [ ! -e "$work/x.bvh" ] || fail "a refused sample left a file"
     ;;
   bad-options)
     run 2 train --model vgpds --data cmu35 --latent 0 --out "$work/x.model"; contains "$err" "--latent 0"
@@ -116,6 +123,9 @@ case "$case" in
     run 2 train --model vgpds --data cmu35 --time-kernel cubic --out "$work/x.model"; contains "$err" "not one of"
     run 2 train --model vgpds --data cmu35 --optimiser newton --out "$work/x.model"; contains "$err" "newton"
     run 2 train --model bgplvm --data cmu35 --kernel wiggly --iters 1 --out "$work/x.model"; contains "$err" "wiggly"
+    run 2 train --model vgpds --data cmu35 --period 1.6 --out "$work/x.model"; contains "$err" "periodic time kernel"
+    run 2 train --model vgpds --data cmu35 --time-kernel periodic --period -1 --out "$work/x.model"; contains "$err" "positive number"
+    run 2 train --model vgpds --data cmu35 --trials jogs --out "$work/x.model"; contains "$err" "jogs"
     run 2 train --model vgpds --data mnist --out "$work/x.model"
     [ ! -e "$work/x.model" ] || fail "a refused training left a model file"
     printf 'motionlab-gp-model 7\n' >"$work/new.model"

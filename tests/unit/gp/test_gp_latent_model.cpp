@@ -165,6 +165,28 @@ TEST(GpLatentModel, VgpdsTimeKernelStartsAsTheOriginalDemo) {
   }
 }
 
+// The starting period of a periodic time kernel (a walk's stride; the kernel's own start of 1
+// time unit made the CMU-35 model switch its periodic part off).
+TEST(GpLatentModel, VgpdsPeriodicTimeKernelStartsAtTheGivenPeriod) {
+  const Synthetic s = synthetic(21, 3, 0.1, 4);
+  GpTrainingOptions options;
+  options.kind = LatentModelKind::Vgpds;
+  options.latentDim = 2;
+  options.inducing = 5;
+  options.timeKernel = "rbf+periodic+bias+white";
+  // values: rbf (variance, inverse width), periodic (variance, period, length scale), bias, white
+  EXPECT_DOUBLE_EQ(GpLatentModel(s.Y, s.sequences, s.times, options).state().timeKernelValues(3),
+                   1.0);
+  options.timePeriod = 1.59;
+  const Eigen::VectorXd values =
+      GpLatentModel(s.Y, s.sequences, s.times, options).state().timeKernelValues;
+  ASSERT_EQ(values.size(), 7);
+  EXPECT_DOUBLE_EQ(values(3), 1.59);
+  EXPECT_NEAR(values(1), 30.0, 1e-12);  // the RBF part as before
+  options.timePeriod = -1.0;
+  EXPECT_THROW(GpLatentModel(s.Y, s.sequences, s.times, options), std::invalid_argument);
+}
+
 // Records the progress fractions a fit reports.
 class FractionRecorder : public ProgressObserver {
  public:

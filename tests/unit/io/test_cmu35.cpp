@@ -307,6 +307,47 @@ TEST(Cmu35, Gplvm59SplitHasTheBenchmarkSizesAndSequenceEnds) {
   EXPECT_EQ(expected[49], "ang:rthumb.rz");
 }
 
+// The 22 walks of the training split as rows of their own (a walk model's training data):
+// every row, time and range is the split's own, in the order asked for.
+TEST(Cmu35, RowsOfSequencesKeepsEachSequencesRowsAndTimes) {
+  const Cmu35Gplvm59Split split = cmu35Gplvm59Split(benchmark().train, benchmark().test);
+  std::vector<std::string> walks;
+  for (const Sequence& walk : sequencesLabelled(split.train, benchmark().train, "walk"))
+    walks.push_back(walk.name);
+  ASSERT_EQ(walks.size(), 22u);
+  EXPECT_EQ(std::find(walks.begin(), walks.end(), "35_17"), walks.end());  // a jog
+  const Cmu35Gplvm59 rows = rowsOfSequences(split.train, walks);
+  ASSERT_EQ(rows.sequenceNames, walks);
+  ASSERT_EQ(rows.ranges.size(), 22u);
+  int expectedRows = 0;
+  for (size_t s = 0; s < walks.size(); ++s) {
+    const size_t k = static_cast<size_t>(
+        std::find(split.train.sequenceNames.begin(), split.train.sequenceNames.end(), walks[s]) -
+        split.train.sequenceNames.begin());
+    const RowRange& from = split.train.ranges[k];
+    const RowRange& to = rows.ranges[s];
+    EXPECT_EQ(to.start, expectedRows) << walks[s];
+    ASSERT_EQ(to.size(), from.size()) << walks[s];
+    EXPECT_EQ(rows.values.middleRows(to.start, to.size()),
+              split.train.values.middleRows(from.start, from.size()))
+        << walks[s];
+    EXPECT_EQ(rows.times.segment(to.start, to.size()),
+              split.train.times.segment(from.start, from.size()))
+        << walks[s];
+    expectedRows += to.size();
+  }
+  EXPECT_EQ(rows.values.rows(), expectedRows);
+  EXPECT_EQ(rows.columnNames, split.train.columnNames);
+  EXPECT_EQ(rows.constantChannelValues, split.train.constantChannelValues);
+  // Another order gives the rows in that order.
+  const Cmu35Gplvm59 two = rowsOfSequences(split.train, {"35_02", "35_01"});
+  EXPECT_EQ(
+      two.values.topRows(two.ranges[0].size()),
+      split.train.values.middleRows(split.train.ranges[1].start, split.train.ranges[1].size()));
+  EXPECT_THROW(rowsOfSequences(split.train, {"35_01", "35_99"}), std::invalid_argument);
+  EXPECT_THROW(rowsOfSequences(split.train, {}), std::invalid_argument);
+}
+
 TEST(Cmu35, Gplvm59RowsMatchHandComputedEntries) {
   const RawCsv train = readRawIndependently("cmu35WalkJog_train_raw62.csv");
   const RawCsv test = readRawIndependently("cmu35WalkJog_test_raw62.csv");
