@@ -13,6 +13,10 @@ namespace {
 
 // Rounds of pinning the spans the cleaned motion itself shows (cleanupMotion).
 constexpr int kSpanRounds = 4;
+// Root moves for a planted ball the legs cannot reach within their limits, and what is close
+// enough (metres).
+constexpr int kLimitRootRounds = 3;
+constexpr double kLimitRootTolerance = 1e-4;
 
 struct SkateOutcome {
   Eigen::MatrixXd frames;
@@ -126,33 +130,66 @@ SkateOutcome skatePass(const PhysicsMotion& current, const std::array<FootChain,
         shift += move;
       }
     }
-    out.maxRootShift = std::max(out.maxRootShift, shift.norm() * unit);
     if (shift.norm() > 0.0)
       for (size_t side = 0; side < 2; ++side)
         if (weight[side][f] <= 0.0) solveLegIk(skeleton, feet[side], frame, ankleBefore[side]);
-    for (int pass = 0; pass < options.ikIterations; ++pass) {
-      for (size_t side = 0; side < 2; ++side) {
-        if (weight[side][f] <= 0.0) continue;
-        const FootChain& leg = feet[side];
-        Pose pose = forwardKinematics(skeleton, frame);
-        // Where the ankle must go for the ball to reach its target with the foot as it is now.
-        const Eigen::Vector3d ankleTarget = pose.positions[static_cast<size_t>(leg.tibia) + 1] +
-                                            ballTarget[side] -
-                                            pose.positions[static_cast<size_t>(leg.ballSlot())];
+    // Within the limits when they are enforced: a leg solved past one (a hip extended past
+    // 20 deg at toe-off) would be clamped afterwards and its foot moved off the target again.
+    auto solveLeg = [&](const FootChain& leg, const Eigen::Vector3d& ankleTarget) {
+      if (options.limits)
+        solveLegIkWithinLimits(skeleton, leg, frame, ankleTarget);
+      else
         solveLegIk(skeleton, leg, frame, ankleTarget);
-        // Keep the foot's global orientation (blended with its own by the weight).
-        pose = forwardKinematics(skeleton, frame);
-        const Eigen::Matrix3d tibiaGlobal = pose.rotations[static_cast<size_t>(leg.tibia) + 1];
-        const Eigen::Matrix3d wanted =
-            tibiaGlobal.transpose() * rotations[static_cast<size_t>(leg.foot) + 1];
-        const Eigen::Matrix3d own = boneLocalRotation(skeleton, leg.foot, frame);
-        const Eigen::Quaterniond blended =
-            Eigen::Quaterniond(own).slerp(weight[side][f], Eigen::Quaterniond(wanted));
-        setBoneRotation(skeleton, leg.foot, frame, blended.toRotationMatrix());
-        // A clamp of the foot moves the ball; the next pass re-solves the leg for it.
-        if (options.limits) clampBone(skeleton, leg.foot, frame);
+    };
+    auto solveFeet = [&] {
+      for (int pass = 0; pass < options.ikIterations; ++pass) {
+        for (size_t side = 0; side < 2; ++side) {
+          if (weight[side][f] <= 0.0) continue;
+          const FootChain& leg = feet[side];
+          Pose pose = forwardKinematics(skeleton, frame);
+          // Where the ankle must go for the ball to reach its target with the foot as it is now.
+          const Eigen::Vector3d ankleTarget = pose.positions[static_cast<size_t>(leg.tibia) + 1] +
+                                              ballTarget[side] -
+                                              pose.positions[static_cast<size_t>(leg.ballSlot())];
+          solveLeg(leg, ankleTarget);
+          // Keep the foot's global orientation (blended with its own by the weight).
+          pose = forwardKinematics(skeleton, frame);
+          const Eigen::Matrix3d tibiaGlobal = pose.rotations[static_cast<size_t>(leg.tibia) + 1];
+          const Eigen::Matrix3d wanted =
+              tibiaGlobal.transpose() * rotations[static_cast<size_t>(leg.foot) + 1];
+          const Eigen::Matrix3d own = boneLocalRotation(skeleton, leg.foot, frame);
+          const Eigen::Quaterniond blended =
+              Eigen::Quaterniond(own).slerp(weight[side][f], Eigen::Quaterniond(wanted));
+          setBoneRotation(skeleton, leg.foot, frame, blended.toRotationMatrix());
+          // A clamp of the foot moves the ball; the next pass re-solves the leg for it.
+          if (options.limits) clampBone(skeleton, leg.foot, frame);
+        }
       }
+    };
+    solveFeet();
+    // A planted ball the legs cannot reach within their limits: the root moves (horizontally)
+    // by what is missing, the other leg is solved again, as for a target out of reach.
+    for (int round = 0; options.limits && round < kLimitRootRounds; ++round) {
+      const Pose pose = forwardKinematics(skeleton, frame);
+      Eigen::Vector3d missing = Eigen::Vector3d::Zero();
+      for (size_t side = 0; side < 2; ++side) {
+        if (weight[side][f] < 1.0) continue;
+        Eigen::Vector3d miss =
+            ballTarget[side] - pose.positions[static_cast<size_t>(feet[side].ballSlot())];
+        miss[1] = 0.0;
+        if (miss.norm() > missing.norm()) missing = miss;
+      }
+      if (missing.norm() * unit < kLimitRootTolerance) break;
+      for (int axis : {0, 2}) {
+        const int channel = rootChannel(skeleton, static_cast<Dof>(axis));
+        if (channel >= 0) frame[channel] += missing[axis];
+      }
+      shift += missing;
+      for (size_t side = 0; side < 2; ++side)
+        if (weight[side][f] <= 0.0) solveLeg(feet[side], ankleBefore[side]);
+      solveFeet();
     }
+    out.maxRootShift = std::max(out.maxRootShift, shift.norm() * unit);
     const Pose solved = forwardKinematics(skeleton, frame);
     for (size_t side = 0; side < 2; ++side)
       if (weight[side][f] >= 1.0)

@@ -1,9 +1,11 @@
 // Analytic two-bone leg IK on ASF bones (see leg_ik.h).
 #include "core/physics/leg_ik.h"
 
+#include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace motionlab {
 namespace {
@@ -155,6 +157,93 @@ double solveLegIk(const AsfSkeleton& skeleton, const FootChain& leg, Eigen::Vect
   setBoneRotation(skeleton, leg.tibia, frame, tibiaLocal);
   const Pose solved = forwardKinematics(skeleton, frame);
   return (solved.positions[static_cast<size_t>(leg.tibia) + 1] - ankleTarget).norm();
+}
+
+namespace {
+
+// The leg's rotation dofs with finite limits: channel and limits.
+struct BoundedDof {
+  int channel;
+  double low, high;
+};
+
+std::vector<BoundedDof> boundedLegDofs(const AsfSkeleton& skeleton, const FootChain& leg) {
+  std::vector<BoundedDof> dofs;
+  for (int bone : {leg.femur, leg.tibia}) {
+    const AsfBone& b = skeleton.bones[static_cast<size_t>(bone)];
+    const int first = skeleton.firstChannelOfBone(bone);
+    for (size_t d = 0; d < b.dofs.size() && d < b.limits.size(); ++d) {
+      const auto [low, high] = b.limits[d];
+      if (isRotation(b.dofs[d]) && std::isfinite(low) && std::isfinite(high) && low <= high)
+        dofs.push_back({first + static_cast<int>(d), low, high});
+    }
+  }
+  return dofs;
+}
+
+Eigen::Vector3d ankleOf(const AsfSkeleton& skeleton, const FootChain& leg,
+                        const Eigen::VectorXd& frame) {
+  return forwardKinematics(skeleton, frame).positions[static_cast<size_t>(leg.tibia) + 1];
+}
+
+}  // namespace
+
+double solveLegIkWithinLimits(const AsfSkeleton& skeleton, const FootChain& leg,
+                              Eigen::VectorXd& frame, const Eigen::Vector3d& ankleTarget) {
+  const double analytic = solveLegIk(skeleton, leg, frame, ankleTarget);
+  const std::vector<BoundedDof> dofs = boundedLegDofs(skeleton, leg);
+  bool outside = false;
+  for (const BoundedDof& d : dofs) {
+    double& v = frame[d.channel];
+    if (v < d.low || v > d.high) {
+      v = std::clamp(v, d.low, d.high);
+      outside = true;
+    }
+  }
+  if (!outside) return analytic;
+  // Degrees in, skeleton units out: a step of 1e-4 degree moves the ankle ~1e-5 of the leg.
+  const int k = static_cast<int>(dofs.size());
+  constexpr double kStep = 1e-4;
+  Eigen::Vector3d r = ankleOf(skeleton, leg, frame) - ankleTarget;
+  double damping = 1e-3;
+  for (int iteration = 0; iteration < 50 && r.norm() > 1e-9; ++iteration) {
+    Eigen::MatrixXd J(3, k);
+    for (int j = 0; j < k; ++j) {
+      Eigen::VectorXd moved = frame;
+      const BoundedDof& d = dofs[static_cast<size_t>(j)];
+      // One-sided at a bound, so the probe stays inside the limits.
+      const double h = frame[d.channel] + kStep > d.high ? -kStep : kStep;
+      moved[d.channel] += h;
+      const Eigen::Vector3d column = (ankleOf(skeleton, leg, moved) - ankleTarget - r) / h;
+      // Element by element: GCC 12 warns (-Warray-bounds) on Eigen's AVX-512 copy of a
+      // 3-vector into a dynamic column.
+      for (int a = 0; a < 3; ++a) J(a, j) = column[a];
+    }
+    const Eigen::MatrixXd JtJ = J.transpose() * J;
+    const Eigen::VectorXd g = J.transpose() * r;
+    bool improved = false;
+    for (int attempt = 0; attempt < 8 && !improved; ++attempt) {
+      Eigen::MatrixXd A = JtJ;
+      A.diagonal().array() += damping * (1.0 + JtJ.diagonal().array());
+      const Eigen::VectorXd delta = A.ldlt().solve(-g);
+      Eigen::VectorXd trial = frame;
+      for (int j = 0; j < k; ++j) {
+        const BoundedDof& d = dofs[static_cast<size_t>(j)];
+        trial[d.channel] = std::clamp(trial[d.channel] + delta[j], d.low, d.high);
+      }
+      const Eigen::Vector3d rTrial = ankleOf(skeleton, leg, trial) - ankleTarget;
+      if (rTrial.norm() < r.norm()) {
+        frame = trial;
+        r = rTrial;
+        damping = std::max(1e-9, damping * 0.3);
+        improved = true;
+      } else {
+        damping *= 10.0;
+      }
+    }
+    if (!improved) break;
+  }
+  return r.norm();
 }
 
 }  // namespace motionlab

@@ -17,6 +17,13 @@ namespace motionlab {
 double solveLegIk(const AsfSkeleton& skeleton, const FootChain& leg, Eigen::VectorXd& frame,
                   const Eigen::Vector3d& ankleTarget);
 
+// solveLegIk, then, where that leaves a femur or tibia dof past its finite ASF limit, the
+// leg's rotation dofs clamped into their limits and refined by a bounded Levenberg-Marquardt
+// towards the same target (the reachable point nearest to it within the limits). Returns the
+// distance left (0 up to rounding when the target is reachable within the limits).
+double solveLegIkWithinLimits(const AsfSkeleton& skeleton, const FootChain& leg,
+                              Eigen::VectorXd& frame, const Eigen::Vector3d& ankleTarget);
+
 // Sets the dofs of `bone` (its rotations only) from a wanted local rotation: the angles of
 // C^T L C in the bone's axis order, each unwrapped to the nearest of its old value's turns.
 // Exact for a bone with three rotation dofs; dofs it lacks are dropped.

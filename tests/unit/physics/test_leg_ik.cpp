@@ -5,6 +5,7 @@
 
 #include "core/motion/skeleton_conversion.h"
 #include "core/physics/bvh_channels.h"
+#include "core/physics/foot_cleanup.h"
 #include "core/physics/leg_ik.h"
 #include "io/asf_amc.h"
 #include "test_support.h"
@@ -126,6 +127,80 @@ TEST(LegIk, BendsAStraightKneeForwardWithoutTurningTheThigh) {
         ++checked;
       }
   EXPECT_GT(checked, 100);
+}
+
+// Targets the analytic IK reaches only past a limit (the hip extended beyond its 20 deg, as a
+// planted foot left behind at toe-off asks): the bounded solve stays inside every limit and
+// gets closer than clamping the analytic solution; targets reachable within the limits are
+// reached as before.
+TEST(LegIk, WithinLimitsStaysInsideAndBeatsClamping) {
+  const AsfSkeleton& skeleton = cmu().skeleton;
+  const auto feet = findFeet(skeleton);
+  auto inside = [&](const FootChain& leg, const Eigen::VectorXd& frame) {
+    for (int bone : {leg.femur, leg.tibia}) {
+      const AsfBone& b = skeleton.bones[static_cast<size_t>(bone)];
+      const int first = skeleton.firstChannelOfBone(bone);
+      for (size_t d = 0; d < b.dofs.size(); ++d) {
+        const double v = frame[first + static_cast<int>(d)];
+        if (v < b.limits[d].first - 1e-12 || v > b.limits[d].second + 1e-12) return false;
+      }
+    }
+    return true;
+  };
+  int beyond = 0;
+  for (int row = 0; row < cmu().frames.rows(); row += 11)
+    for (const FootChain& leg : feet) {
+      const Eigen::VectorXd start = cmu().frames.row(row).transpose();
+      const int femurFirst = skeleton.firstChannelOfBone(leg.femur);
+      const int tibiaFirst = skeleton.firstChannelOfBone(leg.tibia);
+      // The ankle where a hip extended 12 deg past its limit (knee at 5 deg) would put it.
+      Eigen::VectorXd extended = start;
+      extended[femurFirst] = skeleton.bones[static_cast<size_t>(leg.femur)].limits[0].second + 12;
+      extended[tibiaFirst] = 5.0;
+      const Eigen::Vector3d target =
+          forwardKinematics(skeleton, extended).positions[static_cast<size_t>(leg.ankleSlot())];
+      Eigen::VectorXd analytic = start;
+      solveLegIk(skeleton, leg, analytic, target);
+      if (inside(leg, analytic)) continue;  // another pose reached it within the limits
+      ++beyond;
+      Eigen::MatrixXd clamped = analytic.transpose();
+      clampToLimits(skeleton, clamped);
+      const double clampedMiss = (forwardKinematics(skeleton, clamped.row(0).transpose())
+                                      .positions[static_cast<size_t>(leg.ankleSlot())] -
+                                  target)
+                                     .norm();
+      Eigen::VectorXd bounded = start;
+      const double miss = solveLegIkWithinLimits(skeleton, leg, bounded, target);
+      EXPECT_TRUE(inside(leg, bounded)) << "row " << row;
+      EXPECT_NEAR(
+          miss,
+          (forwardKinematics(skeleton, bounded).positions[static_cast<size_t>(leg.ankleSlot())] -
+           target)
+              .norm(),
+          1e-12);
+      EXPECT_LT(miss, 0.5 * clampedMiss) << "row " << row << ": clamping misses by " << clampedMiss;
+      for (Eigen::Index c = 0; c < bounded.size(); ++c)
+        if (c < femurFirst || (c >= femurFirst + 3 && c != tibiaFirst)) {
+          EXPECT_EQ(bounded[c], start[c]);
+        }
+    }
+  EXPECT_GT(beyond, 10);
+  // Reachable within the limits: the same answer as the analytic IK.
+  int reached = 0;
+  for (int row = 0; row < cmu().frames.rows(); row += 13) {
+    const FootChain& leg = feet[static_cast<size_t>(row % 2)];
+    Eigen::VectorXd frame = cmu().frames.row(row).transpose();
+    const Pose pose = forwardKinematics(skeleton, frame);
+    const Eigen::Vector3d target =
+        pose.positions[static_cast<size_t>(leg.ankleSlot())] + Eigen::Vector3d(0.3, 0.2, -0.4);
+    Eigen::VectorXd analytic = frame;
+    const double free = solveLegIk(skeleton, leg, analytic, target);
+    if (!inside(leg, analytic) || free > 1e-6) continue;
+    EXPECT_LT(solveLegIkWithinLimits(skeleton, leg, frame, target), 1e-6);
+    EXPECT_EQ(frame, analytic);
+    ++reached;
+  }
+  EXPECT_GT(reached, 5);
 }
 
 TEST(BvhChannels, RecoversAmcChannelsFromTheBvhOfAnAsf) {
