@@ -4,7 +4,7 @@
 # until RUNS executions (default 10 million) or SECONDS (default 3600) have passed, whichever
 # comes first, on the same seeds and dictionaries as the smoke run; prints each target's
 # executions, coverage and peak memory, and fails on the first finding.
-# Usage: scripts/fuzz_campaign.sh [TARGET...]   (default: all seven, fastest first)
+# Usage: scripts/fuzz_campaign.sh [TARGET...]   (default: all eight, fastest first)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${FUZZ_BUILD_DIR:-$root/build-fuzz}"
@@ -19,17 +19,19 @@ seeds_for() {
     bvh) echo "$data/bvh $data/bad" ;;
     csv | gp_model | crbm_model) echo "$data/bad $fuzz/seeds" ;;
     video) echo "$fuzz/seeds/video" ;;
+    video_container) echo "$fuzz/seeds/video_container" ;;
     *) echo "fuzz-campaign: unknown target '$1'" >&2; exit 2 ;;
   esac
 }
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(amc csv asf gp_model crbm_model bvh video)
+[ ${#targets[@]} -eq 0 ] && targets=(amc csv asf gp_model crbm_model bvh video video_container)
 for format in "${targets[@]}"; do
   binary="$build/tests/fuzz/fuzz_$format"
   [ -x "$binary" ] || { echo "fuzz-campaign: $binary not built (run scripts/fuzz_smoke.sh)" >&2; exit 1; }
   started=$(date +%s)
   # shellcheck disable=SC2046
-  line=$(FUZZ_RUNS="$runs" bash "$fuzz/run_fuzzer.sh" "$binary" "$seconds" "$fuzz/dict/$format.dict" \
+  dictionary="$fuzz/dict/${format%_container}.dict"  # the container target uses video's
+  line=$(FUZZ_RUNS="$runs" bash "$fuzz/run_fuzzer.sh" "$binary" "$seconds" "$dictionary" \
     $(seeds_for "$format")) || { echo "fuzz_$format: FINDING"; echo "$line"; exit 1; }
   executions=$(echo "$line" | sed -n 's/^stat::number_of_executed_units: *//p')
   rss=$(echo "$line" | sed -n 's/^stat::peak_rss_mb: *//p')

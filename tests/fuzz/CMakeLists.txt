@@ -1,5 +1,6 @@
 # libFuzzer targets, one per parser entry point (ASF, AMC, BVH, CSV, GP model file, CRBM model
-# file, the video readers' raw frames / names / options / container header), each with a seed corpus (the bundled and test data and the bad-input corpus) and a
+# file, the video readers' raw frames / names / options, a video container through OpenCV),
+# each with a seed corpus (the bundled and test data and the bad-input corpus) and a
 # dictionary of the format's keywords. Built only in a clang build configured with
 # -DMOTIONLAB_FUZZ=ON (which instruments core and io too); skipped with a message otherwise.
 # ctest -L fuzz runs each for MOTIONLAB_FUZZ_SECONDS (the CI smoke run).
@@ -20,18 +21,30 @@ set(fuzz_seeds_csv ${data}/bad ${CMAKE_CURRENT_SOURCE_DIR}/seeds)
 set(fuzz_seeds_gp_model ${data}/bad ${CMAKE_CURRENT_SOURCE_DIR}/seeds)
 set(fuzz_seeds_crbm_model ${data}/bad ${CMAKE_CURRENT_SOURCE_DIR}/seeds)
 set(fuzz_seeds_video ${CMAKE_CURRENT_SOURCE_DIR}/seeds/video)
+set(fuzz_seeds_video_container ${CMAKE_CURRENT_SOURCE_DIR}/seeds/video_container)
 
+# The container target shares the video dictionary (it holds the AVI chunk ids).
 foreach(format asf amc bvh csv gp_model crbm_model video)
-  add_executable(fuzz_${format} fuzz_${format}.cpp fuzz_support.h)
+  set(dict_${format} ${format})
+endforeach()
+set(dict_video_container video)
+foreach(format asf amc bvh csv gp_model crbm_model video video_container)
+  add_executable(fuzz_${format} fuzz_${format}.cpp fuzz_support.h fuzz_video_support.h)
   target_link_libraries(fuzz_${format} PRIVATE motionlab_io motionlab_warnings)
   target_compile_options(fuzz_${format} PRIVATE -fsanitize=fuzzer)
   target_link_options(fuzz_${format} PRIVATE -fsanitize=fuzzer)
   add_test(NAME fuzz.${format}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.sh $<TARGET_FILE:fuzz_${format}>
-                   ${MOTIONLAB_FUZZ_SECONDS} ${CMAKE_CURRENT_SOURCE_DIR}/dict/${format}.dict
+                   ${MOTIONLAB_FUZZ_SECONDS} ${CMAKE_CURRENT_SOURCE_DIR}/dict/${dict_${format}}.dict
                    ${fuzz_seeds_${format}})
   math(EXPR timeout "${MOTIONLAB_FUZZ_SECONDS} + 120")
   set_tests_properties(fuzz.${format} PROPERTIES LABELS fuzz TIMEOUT ${timeout})
 endforeach()
 target_link_libraries(fuzz_video PRIVATE motionlab_io_video)
+target_link_libraries(fuzz_video_container PRIVATE motionlab_io_video)
+# Not in the CI smoke run (label fuzz-container, not fuzz): within seconds it finds an
+# out-of-bounds read inside Debian's libswscale (FFmpeg 5.1) that OpenCV 4.6's FFmpeg capture
+# makes on an MJPEG AVI whose frames change size, outside MotionLab's code; documented in
+# docs/BENCHMARKS.md ("Fuzzing the parsers") with what a fix takes.
+set_tests_properties(fuzz.video_container PROPERTIES LABELS fuzz-container)
 target_compile_definitions(fuzz_amc PRIVATE MOTIONLAB_FUZZ_SKELETON="${data}/asf/tiny.asf")
