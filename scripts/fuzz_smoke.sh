@@ -16,4 +16,4 @@ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_C_COMPI
   -DMOTIONLAB_BUILD_GUI=OFF -DMOTIONLAB_BUILD_BENCHMARKS=OFF -DMOTIONLAB_NATIVE=OFF >/dev/null
 targets=(fuzz_asf fuzz_amc fuzz_bvh fuzz_csv fuzz_gp_model fuzz_crbm_model fuzz_video)
 cmake --build "$build" -j "$(nproc)" --target "${targets[@]}"
-ctest --test-dir "$build" -L fuzz --output-on-failure -j "$(nproc)"
+ctest --test-dir "$build" -L '^fuzz$' --output-on-failure -j "$(nproc)"

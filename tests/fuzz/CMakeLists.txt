@@ -3,7 +3,7 @@
 # each with a seed corpus (the bundled and test data and the bad-input corpus) and a
 # dictionary of the format's keywords. Built only in a clang build configured with
 # -DMOTIONLAB_FUZZ=ON (which instruments core and io too); skipped with a message otherwise.
-# ctest -L fuzz runs each for MOTIONLAB_FUZZ_SECONDS (the CI smoke run).
+# ctest -L '^fuzz$' runs each for MOTIONLAB_FUZZ_SECONDS (the CI smoke run).
 if(NOT MOTIONLAB_FUZZ)
   return()
 endif()
