@@ -1,6 +1,9 @@
+// The conditional deep belief network: two CRBMs stacked (see conditional_dbn.h).
 #include "core/rbm/conditional_dbn.h"
 
 #include <Eigen/Dense>
+#include <algorithm>
+#include <random>
 #include <stdexcept>
 #include <string>
 
@@ -103,37 +106,59 @@ ConditionalDbnTrainingReport trainConditionalDbn(
 
 Eigen::MatrixXd generateConditionalDbn(const ConditionalDbn& dbn, const Eigen::MatrixXd& seedFrames,
                                        int count, const CrbmGenerationOptions& options,
-                                       ProgressObserver* observer) {
+                                       ProgressObserver* observer, Eigen::MatrixXd* recognised) {
   dbn.validate();
   options.validate();
+  if (count < 0)
+    throw std::invalid_argument("frame count must be >= 0, got " + std::to_string(count));
   const Crbm& l1 = dbn.layer1;
-  const int n1 = l1.order, D = l1.visibleCount();
+  const int n1 = l1.order, n2 = dbn.layer2.order, D = l1.visibleCount();
   if (seedFrames.rows() < dbn.seedLength() || seedFrames.cols() != l1.inputDimension())
     throw std::invalid_argument(
         "conditional DBN seed must have at least " + std::to_string(dbn.seedLength()) +
         " frames of " + std::to_string(l1.inputDimension()) + " channels, got " +
         std::to_string(seedFrames.rows()) + " x " + std::to_string(seedFrames.cols()));
   const Eigen::MatrixXd seed = l1.normalisation.normalise(seedFrames.bottomRows(dbn.seedLength()));
-  // Layer 2 runs on the hidden sequence of the seed, then each new hidden vector drives one
-  // mean-field down pass through layer 1 conditioned on the generated visible history.
-  const Eigen::MatrixXd hiddenSeed = crbmHiddenSequence(l1, seed);  // layer2.order rows
-  // Layer 2 draws binary states (its own history: as means they settle on a fixed point and
-  // the walk freezes), and layer 1's down pass takes the probabilities they were drawn from
-  // (the drawn states themselves make every frame jitter: 7x the real walks' jerk).
-  Eigen::MatrixXd probabilities;
-  generateCrbmModelSpace(dbn.layer2, hiddenSeed, count, options, observer, &probabilities);
-  const Eigen::MatrixXd& hidden = probabilities;
-  Eigen::MatrixXd z(n1 + hidden.rows(), D);
+  // Layer 2's history: the seed's recognised hidden sequence (layer2.order rows), then one
+  // drawn state per generated frame. Open loop (layer 2 on its own draws, layer 1 following)
+  // the two layers drifted apart: one walk in three slowed to a shuffle (docs/BENCHMARKS.md).
+  Eigen::MatrixXd history(n2 + count, l1.hiddenCount());
+  history.topRows(n2) = crbmHiddenSequence(l1, seed);
+  Eigen::MatrixXd z(n1 + count, D);
   z.topRows(n1) = seed.bottomRows(n1);
-  Eigen::MatrixXd p(1, l1.historyLength()), vb, hb;
+  if (recognised != nullptr) recognised->resize(count, l1.hiddenCount());
+  std::mt19937_64 rng(options.seed);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  Eigen::MatrixXd p(1, l1.historyLength()), vb, hb, probabilities;
   const auto correct = inputUnitsCorrection(l1.normalisation, options.correctFrame);
-  for (Eigen::Index t = 0; t < hidden.rows(); ++t) {
+  CrbmGenerationOptions step = options;
+  step.correctFrame = nullptr;
+  for (int t = 0; t < count; ++t) {
+    if (observer != nullptr && t % 64 == 0) {
+      if (observer->cancelRequested()) {
+        if (recognised != nullptr) recognised->conservativeResize(t, l1.hiddenCount());
+        return l1.normalisation.denormalise(z.middleRows(n1, t));
+      }
+      observer->progress(static_cast<double>(t) / std::max(1, count), "generating frames");
+    }
+    // Layer 2's frame: layer 1's hidden probabilities (its Gibbs chain seeded per frame).
+    step.seed = options.seed * 0x9E3779B97F4A7C15ULL + static_cast<std::uint64_t>(t) + 1;
+    generateCrbmModelSpace(dbn.layer2, history.middleRows(t, n2), 1, step, nullptr, &probabilities);
+    // Layer 1's down pass, mean field (drawn states would make every frame jitter: 7x the
+    // real walks' jerk).
     for (int k = 0; k < n1; ++k) p.block(0, k * D, 1, D) = z.row(n1 + t - 1 - k);
     crbmDynamicBiases(l1, p, vb, hb);
-    z.row(n1 + t) = hidden.row(t) * l1.W.transpose() + vb;
+    z.row(n1 + t) = probabilities.row(0) * l1.W.transpose() + vb;
     if (correct) correct(z.row(n1 + t));
+    // What layer 1 recognises in the frame it made, drawn as a state for layer 2's history
+    // (as states: its probabilities settle on a fixed cycle that no seed changes).
+    Eigen::MatrixXd h = z.row(n1 + t) * l1.W + hb;
+    h.array() = (1.0 + (-h.array()).exp()).inverse();
+    if (recognised != nullptr) recognised->row(t) = h.row(0);
+    for (Eigen::Index j = 0; j < h.cols(); ++j)
+      history(n2 + t, j) = uniform(rng) < h(0, j) ? 1.0 : 0.0;
   }
-  return l1.normalisation.denormalise(z.bottomRows(hidden.rows()));
+  return l1.normalisation.denormalise(z.bottomRows(count));
 }
 
 void saveConditionalDbn(const ConditionalDbn& dbn, std::ostream& out) {

@@ -50,10 +50,16 @@ ConditionalDbnTrainingReport trainConditionalDbn(
     const RolloutSelectionOptions* selection2 = nullptr);
 
 // Seeds with the last seedLength() rows of seedFrames (input units) and returns `count` new
-// frames (input units); reproducible for a given seed.
+// frames (input units); reproducible for a given seed. Closed loop, frame by frame: layer 2
+// makes the frame's layer-1 hidden probabilities from its history (Gibbs, final mean field),
+// layer 1's down pass turns them into the visible frame, and layer 2's next history row is a
+// binary state drawn from what layer 1 recognises in that frame, P(h1 | frame, its history),
+// as layer 2 was trained on layer 1's recognition of real frames. `recognised`, when given,
+// receives those probabilities (count x layer-1 hidden units).
 Eigen::MatrixXd generateConditionalDbn(const ConditionalDbn& dbn, const Eigen::MatrixXd& seedFrames,
                                        int count, const CrbmGenerationOptions& options,
-                                       ProgressObserver* observer = nullptr);
+                                       ProgressObserver* observer = nullptr,
+                                       Eigen::MatrixXd* recognised = nullptr);
 
 // "motionlab-cdbn 1" followed by the two CRBM sections.
 constexpr int kConditionalDbnFormatVersion = 1;

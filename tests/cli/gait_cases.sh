@@ -56,6 +56,26 @@ case "$case" in
     awk '/^mean jerk / { exit !($5 <= 1.10 * $4) }' <<<"$out" ||
       fail "the cleanup raised the jerk by more than 10%: $(grep '^mean jerk' <<<"$out")"
     ;;
+  gait-default-cdbn)
+    # The conditional DBN with the `train` defaults (layer 1 as the CRBM, layer 2 50 epochs)
+    # and `generate`'s: its closed-loop generation keeps the pace (open loop, one walk in
+    # three slowed to a shuffle). Speed and cadence within 25%, every 2 s window above 0.8
+    # m/s; the knee range within 30% only (seed 1 is 21% short here, and the rollout is
+    # chaotic: on another CPU it differs a little). 18 walks in docs/BENCHMARKS.md.
+    run 0 train --model cdbn --data cmu35 --out "$work/walk.cdbn"
+    contains "$out" "^Model +cdbn \(order 6 \+ 6, 150 \+ 150 hidden, cd-1, 22 walks\)$"
+    run 0 generate --model "$work/walk.cdbn" --seed-from cmu35:35_01 --frames 600 --seed 1 --out "$work/walk.bvh"
+    verdict="$(grep -E "^Gait verdict +last 10 s vs the real walks' mean: " <<<"$out")" ||
+      fail "no gait verdict in: $out"
+    for measure in speed:25 cadence:25 knee:30; do
+      percent="$(grep -oE "${measure%:*} -?[0-9]+%" <<<"$verdict" | grep -oE -- "-?[0-9]+")" ||
+        fail "no ${measure%:*} in: $verdict"
+      [ "${percent#-}" -le "${measure#*:}" ] || fail "${measure%:*} $percent% off the real walks: $verdict"
+    done
+    windows="$(grep -E '^  window ' <<<"$out")"
+    [ "$(wc -l <<<"$windows")" -eq 10 ] || fail "expected 10 gait windows: $windows"
+    awk '{ if ($4 + 0 <= 0.8) exit 1 }' <<<"$windows" || fail "a window below 0.8 m/s: $windows"
+    ;;
   gait-walk-vgpds)
     # VGPDS samples walk too: a walk model with the `train` defaults (--trials walks: the 22
     # walks, RBF + periodic time kernel started at their stride, 300 iterations), one draw

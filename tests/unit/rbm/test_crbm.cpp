@@ -353,6 +353,20 @@ TEST(Crbm, ConditionalDbnTrainsGeneratesReproduciblyAndRoundTrips) {
   EXPECT_EQ((a - b).cwiseAbs().maxCoeff(), 0.0);
   expectInvalid([&] { generateConditionalDbn(dbn, train[0].frames.topRows(3), 5, g); },
                 "at least 4 frames");
+  // Closed loop: layer 2 is conditioned on what layer 1 recognises in the frames it made,
+  // exactly the recognition of those frames after the seed's last layer-1 history.
+  Eigen::MatrixXd recognised;
+  const Eigen::MatrixXd traced =
+      generateConditionalDbn(dbn, train[0].frames.topRows(4), 30, g, nullptr, &recognised);
+  EXPECT_EQ((traced - a).cwiseAbs().maxCoeff(), 0.0);
+  ASSERT_EQ(recognised.rows(), 30);
+  ASSERT_EQ(recognised.cols(), 10);
+  Eigen::MatrixXd frames(32, a.cols());
+  frames.topRows(2) = train[0].frames.middleRows(2, 2);
+  frames.bottomRows(30) = a;
+  const Eigen::MatrixXd expected =
+      crbmHiddenSequence(dbn.layer1, dbn.layer1.normalisation.normalise(frames));
+  EXPECT_LT((recognised - expected).cwiseAbs().maxCoeff(), 1e-9);
   // Layer 1's frames pass through the correction hook (layer 2's hidden states do not).
   int calls = 0;
   g.correctFrame = [&calls](FrameRef frame) {
