@@ -1,3 +1,4 @@
+// Reading and writing Acclaim .asf skeletons and .amc motions (see asf_amc.h).
 #include "io/asf_amc.h"
 
 #include <algorithm>

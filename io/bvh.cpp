@@ -1,3 +1,4 @@
+// Reading and writing Biovision .bvh files (see bvh.h).
 #include "io/bvh.h"
 
 #include <cmath>

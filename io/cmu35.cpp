@@ -1,3 +1,4 @@
+// Loading the bundled CMU subject-35 walk/jog benchmark (see cmu35.h).
 #include "io/cmu35.h"
 
 #include <cmath>

@@ -1,3 +1,4 @@
+// Writing 59-dim CMU-35 rows made by a model as CSV, AMC or BVH (see cmu35_export.h).
 #include "io/cmu35_export.h"
 
 #include <filesystem>

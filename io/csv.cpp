@@ -1,3 +1,4 @@
+// Numeric CSV tables with a header line (see csv.h).
 #include "io/csv.h"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// Finding the bundled data and opening any supported source as a Dataset (see datasets.h).
 #include "io/datasets.h"
 
 #include <cstdlib>

@@ -1,3 +1,4 @@
+// Saved GP models: the versioned text file, its checks and checksum (see gp_model_file.h).
 #include "io/gp_model_file.h"
 
 #include <cmath>

@@ -1,3 +1,4 @@
+// Shortest round-trip text for doubles (see number_format.h).
 #include "io/number_format.h"
 
 #include <charconv>

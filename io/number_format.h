@@ -1,4 +1,5 @@
 #pragma once
+// Shortest text that reads back as the same double, for the text formats MotionLab writes.
 #include <string>
 
 namespace motionlab {

@@ -1,3 +1,4 @@
+// Line-oriented reading shared by the text formats (see text_reader.h).
 #include "io/text_reader.h"
 
 #include <cerrno>

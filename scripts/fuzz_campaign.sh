@@ -36,5 +36,8 @@ for format in "${targets[@]}"; do
   executions=$(echo "$line" | sed -n 's/^stat::number_of_executed_units: *//p')
   rss=$(echo "$line" | sed -n 's/^stat::peak_rss_mb: *//p')
   coverage=$(echo "$line" | grep -o 'cov: [0-9]*' | tail -1)
-  echo "fuzz_$format: $executions executions in $(( $(date +%s) - started )) s, $coverage, peak RSS ${rss} MB, no finding"
+  echo "$line" | grep "^slow unit " || true
+  short=""
+  [ "${executions:-0}" -lt "$runs" ] && short=" (short of $runs)"
+  echo "fuzz_$format: $executions executions$short in $(( $(date +%s) - started )) s, $coverage, peak RSS ${rss} MB, no finding"
 done

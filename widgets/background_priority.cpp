@@ -1,3 +1,4 @@
+// Lowers a background thread's scheduling priority while it lives (see background_priority.h).
 #include "widgets/background_priority.h"
 
 #ifdef __linux__

@@ -1,3 +1,4 @@
+// The 3-D skeleton view: bones, joints, ground grid, planted feet (see skeleton_view.h).
 #include "widgets/skeleton_view.h"
 
 #include <vtkActor.h>

@@ -1,3 +1,4 @@
+// From a Dataset to the rows a model trains on, and back (see training_data.h).
 #include "widgets/training_data.h"
 
 #include <algorithm>

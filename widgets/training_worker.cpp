@@ -1,3 +1,4 @@
+// Trains one model off the GUI thread (see training_worker.h).
 #include "widgets/training_worker.h"
 
 #include <algorithm>

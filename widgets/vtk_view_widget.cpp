@@ -1,3 +1,4 @@
+// The QOpenGLWidget that hosts a VTK render window (see vtk_view_widget.h).
 #include "widgets/vtk_view_widget.h"
 
 // Qt's GL headers first: they define the GL enums used below. No VTK header included here

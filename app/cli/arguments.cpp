@@ -1,3 +1,4 @@
+// Command-line parsing for motionlab-cli (see arguments.h).
 #include "arguments.h"
 
 #include <cmath>

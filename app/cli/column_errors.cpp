@@ -1,3 +1,4 @@
+// The --by-column table of the CMU-35 reconstruction verbs (see column_errors.h).
 #include "column_errors.h"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// The CLI progress bar on stderr (see progress_bar.h).
 #include "progress_bar.h"
 
 #include <unistd.h>

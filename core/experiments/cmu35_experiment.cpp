@@ -1,3 +1,4 @@
+// The survey's Table 1 experiment on CMU subject 35 (see cmu35_experiment.h).
 #include "core/experiments/cmu35_experiment.h"
 
 #include <chrono>

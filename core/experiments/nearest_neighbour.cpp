@@ -1,3 +1,4 @@
+// Nearest-neighbour baselines of the CMU-35 missing-data benchmark (see nearest_neighbour.h).
 #include "core/experiments/nearest_neighbour.h"
 
 #include <Eigen/Dense>

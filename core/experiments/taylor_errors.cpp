@@ -1,3 +1,4 @@
+// Error measures of the CMU-35 missing-data benchmark (see taylor_errors.h).
 #include "core/experiments/taylor_errors.h"
 
 #include <Eigen/Dense>

@@ -1,3 +1,4 @@
+// Covariance functions with analytic gradients (see kernel.h).
 #include "core/gp/kernel.h"
 
 #include <Eigen/Dense>

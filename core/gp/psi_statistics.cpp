@@ -1,3 +1,4 @@
+// Psi statistics of the Bayesian GP-LVM / VGPDS bound (see psi_statistics.h).
 #include "core/gp/psi_statistics.h"
 
 #include <Eigen/Dense>

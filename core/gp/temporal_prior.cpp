@@ -1,3 +1,4 @@
+// The temporal prior of VGPDS, one GP over time per latent dimension (see temporal_prior.h).
 #include "core/gp/temporal_prior.h"
 
 #include <Eigen/Dense>

@@ -1,3 +1,4 @@
+// The collapsed variational (VarDTC) bound and its gradients (see vardtc.h).
 #include "core/gp/vardtc.h"
 
 #include <Eigen/Dense>

@@ -1,3 +1,4 @@
+// Data sets of motion: named sequences sharing one channel layout (see dataset.h).
 #include "core/motion/dataset.h"
 
 #include <cmath>

@@ -1,3 +1,4 @@
+// Euler-angle conventions shared by the ASF and BVH skeletons (see rotation.h).
 #include "core/motion/rotation.h"
 
 #include <Eigen/Geometry>

@@ -1,3 +1,4 @@
+// ASF and BVH skeletons and their forward kinematics (see skeleton.h).
 #include "core/motion/skeleton.h"
 
 #include <stdexcept>

@@ -1,3 +1,4 @@
+// ASF <-> BVH skeleton conversions that keep every joint position (see skeleton_conversion.h).
 #include "core/motion/skeleton_conversion.h"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// Small dense linear-algebra helpers of the GP models (see linalg.h).
 #include "core/numerics/linalg.h"
 
 #include <Eigen/Cholesky>

@@ -1,3 +1,4 @@
+// L-BFGS (LBFGSpp) and scaled conjugate gradient minimisation (see optimizer.h).
 #include "core/numerics/optimizer.h"
 
 #include <LBFGS.h>

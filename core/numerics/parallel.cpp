@@ -1,3 +1,4 @@
+// The fork-join helper for the GP core's data-parallel sums (see parallel.h).
 #include "core/numerics/parallel.h"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// A trained CRBM's quality beside trivial references (see crbm_quality.h).
 #include "core/rbm/crbm_quality.h"
 
 #include <Eigen/Dense>

@@ -1,3 +1,4 @@
+// Restricted Boltzmann machines: training, free energy, exact log Z for small ones (see rbm.h).
 #include "core/rbm/rbm.h"
 
 #include <Eigen/Dense>

@@ -26,16 +26,20 @@ runs=()
   corpus seeds >"$work/log" 2>&1
 code=$?
 grep -E "^(Done|stat::number_of_executed_units|stat::peak_rss_mb|#[0-9]+.*DONE)" "$work/log"
-# libFuzzer also writes inputs that took over 10 s of wall time as slow-unit-* files. On a
-# loaded machine (a nice-19 fuzzer beside builds) a quick input can be descheduled that long,
-# so each is run again alone: under 1 s it is reported and dropped, otherwise it is a finding.
-for slow in "$work"/findings/slow-unit-*; do
+# libFuzzer also writes inputs that took over 10 s of wall time as slow-unit-* files, and stops
+# on one that passes -timeout (timeout-*). On a loaded machine (a nice-19 fuzzer beside builds)
+# a quick input can be descheduled that long, or ASan's allocator can spend it returning
+# memory to the system (seen once: a 1-byte BVH after 8.5 million inputs), so each is run again
+# alone: under 1 s it is reported and dropped, otherwise it is a finding. A run stopped by such
+# a timeout passes with the executions it made (which the caller compares with its target).
+for slow in "$work"/findings/slow-unit-* "$work"/findings/timeout-*; do
   [ -e "$slow" ] || continue
   started=$(date +%s%N)
   if timeout 10 "$target" "$slow" >/dev/null 2>&1 &&
      [ $(( ($(date +%s%N) - started) / 1000000 )) -lt 1000 ]; then
     echo "slow unit $(basename "$slow") ($(wc -c <"$slow") bytes) took $(( ($(date +%s%N) - started) / 1000000 )) ms alone: machine load, not a finding"
     rm -f "$slow"
+    case "$(basename "$slow")" in timeout-*) grep -q "ERROR: libFuzzer: timeout" "$work/log" && code=0 ;; esac
   fi
 done
 if [ "$code" -ne 0 ] || [ -n "$(ls -A "$work/findings")" ]; then

@@ -1,3 +1,4 @@
+// Unit tests of the CMU-35 benchmark's error measures and nearest-neighbour baselines.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,3 +1,4 @@
+// Unit tests of the GP latent variable models (core/gp/gp_latent_model.h).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,3 +1,4 @@
+// Unit tests of the covariance functions and their gradients (core/gp/kernel.h).
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>

@@ -1,3 +1,4 @@
+// Unit tests of the psi statistics (core/gp/psi_statistics.h).
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>

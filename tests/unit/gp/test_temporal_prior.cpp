@@ -1,3 +1,4 @@
+// Unit tests of the VGPDS temporal prior (core/gp/temporal_prior.h).
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>

@@ -1,3 +1,4 @@
+// Unit tests of the VarDTC bound (core/gp/vardtc.h).
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>

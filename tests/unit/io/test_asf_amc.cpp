@@ -1,3 +1,4 @@
+// Unit tests of the ASF / AMC reader and writer (io/asf_amc.h).
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>

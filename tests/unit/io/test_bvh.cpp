@@ -1,3 +1,4 @@
+// Unit tests of the BVH reader and writer (io/bvh.h).
 #include <gtest/gtest.h>
 
 #include "test_support.h"

@@ -1,3 +1,4 @@
+// Unit tests of the bundled CMU-35 benchmark and its 59-dim representation.
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// Unit tests of the CSV reader and writer (io/csv.h).
 #include <gtest/gtest.h>
 
 #include <cmath>

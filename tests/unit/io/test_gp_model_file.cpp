@@ -1,3 +1,4 @@
+// Unit tests of the saved GP model file (io/gp_model_file.h).
 #include <gtest/gtest.h>
 
 #include <algorithm>

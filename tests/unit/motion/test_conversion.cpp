@@ -1,3 +1,4 @@
+// Unit tests of the ASF <-> BVH conversions (core/motion/skeleton_conversion.h).
 #include <gtest/gtest.h>
 
 #include "test_support.h"

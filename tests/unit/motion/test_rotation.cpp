@@ -1,3 +1,4 @@
+// Unit tests of the Euler-angle conventions (core/motion/rotation.h).
 #include <gtest/gtest.h>
 
 #include <random>

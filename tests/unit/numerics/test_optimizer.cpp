@@ -1,3 +1,4 @@
+// Unit tests of the optimisers (core/numerics/optimizer.h).
 #include <gtest/gtest.h>
 
 #include <cmath>

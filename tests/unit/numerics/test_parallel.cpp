@@ -1,3 +1,4 @@
+// Unit tests of the fork-join helper (core/numerics/parallel.h).
 #include <gtest/gtest.h>
 
 #include <atomic>

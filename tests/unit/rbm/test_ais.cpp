@@ -1,3 +1,4 @@
+// Unit tests of annealed importance sampling (core/rbm/ais.h).
 #include <gtest/gtest.h>
 
 #include <Eigen/QR>

@@ -1,3 +1,4 @@
+// Unit tests of the CRBM and the conditional DBN (core/rbm/crbm.h, conditional_dbn.h).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,3 +1,4 @@
+// Unit tests of the CRBM quality measures (core/rbm/crbm_quality.h).
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>

@@ -1,3 +1,4 @@
+// Unit tests of the RBM (core/rbm/rbm.h).
 #include <gtest/gtest.h>
 
 #include <cmath>
