@@ -67,6 +67,13 @@ std::string formatPattern(const std::string& pattern, int index) {
   return buffer.data();
 }
 
+// The patterns, compiled once (std::regex compiles on construction: per call it was most of
+// the time of reading a small raw file).
+const std::regex& integerField() {
+  static const std::regex pattern("%0?[0-9]*d");
+  return pattern;
+}
+
 // The files of an image sequence, in order.
 std::vector<std::string> sequenceFiles(const std::string& path) {
   std::vector<std::string> files;
@@ -75,8 +82,7 @@ std::vector<std::string> sequenceFiles(const std::string& path) {
       if (entry.is_regular_file() && isImage(entry.path())) files.push_back(entry.path().string());
     std::sort(files.begin(), files.end());
   } else {
-    if (!std::regex_search(path, std::regex("%0?[0-9]*d")) ||
-        std::count(path.begin(), path.end(), '%') != 1)
+    if (!std::regex_search(path, integerField()) || std::count(path.begin(), path.end(), '%') != 1)
       fail(path, "an image pattern needs exactly one integer field such as %05d");
     int index = fs::exists(formatPattern(path, 0)) ? 0 : 1;
     for (; fs::exists(formatPattern(path, index)); ++index)
@@ -102,7 +108,8 @@ RawLayout rawLayout(const std::string& path, const VideoReadOptions& options) {
   const std::string name = lower(fs::path(path).filename().string());
   std::smatch match;
   if (layout.width <= 0 || layout.height <= 0) {
-    if (std::regex_search(name, match, std::regex("(^|[_.-])([0-9]+)x([0-9]+)([_.-]|$)"))) {
+    static const std::regex sizeInName("(^|[_.-])([0-9]+)x([0-9]+)([_.-]|$)");
+    if (std::regex_search(name, match, sizeInName)) {
       // ROWSxCOLS, as the bundled files are named
       layout.height = parseDigits(match[2], path + ": raw frame rows");
       layout.width = parseDigits(match[3], path + ": raw frame columns");
@@ -126,7 +133,8 @@ RawLayout rawLayout(const std::string& path, const VideoReadOptions& options) {
   const std::uintmax_t bytes = fs::file_size(path, error);
   if (error) fail(path, "cannot read: " + error.message());
   int expected = options.rawFrames;
-  if (expected <= 0 && std::regex_search(name, match, std::regex("[_.-]([0-9]+)f([_.-]|$)")))
+  static const std::regex countInName("[_.-]([0-9]+)f([_.-]|$)");
+  if (expected <= 0 && std::regex_search(name, match, countInName))
     expected = parseDigits(match[1], path + ": raw frame count");
   if (expected > 0) {
     if (bytes != layout.frameBytes * static_cast<std::uintmax_t>(expected))
@@ -258,7 +266,8 @@ bool isRaw(const std::string& path) {
 
 void parseFrameSize(const std::string& text, int& width, int& height, const std::string& what) {
   std::smatch match;
-  if (!std::regex_match(text, match, std::regex("([0-9]{1,5})x([0-9]{1,5})")))
+  static const std::regex widthByHeight("([0-9]{1,5})x([0-9]{1,5})");
+  if (!std::regex_match(text, match, widthByHeight))
     throw VideoError(what + " '" + text + "' is not WIDTHxHEIGHT (e.g. 160x90)");
   width = std::stoi(match[1]);
   height = std::stoi(match[2]);
@@ -268,7 +277,8 @@ void parseFrameSize(const std::string& text, int& width, int& height, const std:
 
 void parseFrameRange(const std::string& text, int& first, int& last) {
   std::smatch match;
-  if (!std::regex_match(text, match, std::regex("([0-9]{1,7}):([0-9]{0,7})")))
+  static const std::regex range("([0-9]{1,7}):([0-9]{0,7})");
+  if (!std::regex_match(text, match, range))
     throw VideoError("frame range '" + text + "' is not A:B (1-based, inclusive; B may be empty)");
   first = std::stoi(match[1]) - 1;
   last = match[2].length() ? std::stoi(match[2]) - 1 : -1;
@@ -436,7 +446,7 @@ void writeVideoFile(const std::string& path, const VideoFrames& frames) {
 
 void writePngFrames(const std::string& pattern, const VideoFrames& frames) {
   if (std::count(pattern.begin(), pattern.end(), '%') != 1 ||
-      !std::regex_search(pattern, std::regex("%0?[0-9]*d")))
+      !std::regex_search(pattern, integerField()))
     fail(pattern, "a PNG frame pattern needs exactly one integer field such as %04d");
   std::vector<std::vector<unsigned char>> encoded(static_cast<size_t>(frames.frames()));
   for (int f = 0; f < frames.frames(); ++f)
