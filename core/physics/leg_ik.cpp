@@ -124,7 +124,9 @@ double solveLegIk(const AsfSkeleton& skeleton, const FootChain& leg, Eigen::Vect
     // wrong way), so take the bend the tibia's limits allow.
     const AsfBone& tibia = skeleton.bones[static_cast<size_t>(leg.tibia)];
     if (int channel = hingeChannel(skeleton, leg.tibia); channel >= 0) {
-      const auto [low, high] = tibia.limits[static_cast<size_t>(channel)];
+      // Plain names, not a structured binding: C++17 lambdas cannot capture those (clang).
+      const double low = tibia.limits[static_cast<size_t>(channel)].first;
+      const double high = tibia.limits[static_cast<size_t>(channel)].second;
       const double value = frame[skeleton.firstChannelOfBone(leg.tibia) + channel];
       auto excess = [&](double bend) {
         const double v = value + radToDeg(bend);
