@@ -14,33 +14,39 @@ Eigen::Matrix3d axisMatrix(const AsfBone& bone) {
   return eulerToMatrix(bone.axisDegrees * (kPi / 180.0), bone.axisOrder);
 }
 
+// A rotation dof with finite ASF limits: its channel in the frame, and the limits (degrees).
+struct BoundedDof {
+  int channel;
+  double low, high;
+};
+
+// The rotation dofs of `bone` with finite limits, in the bone's dof order.
+std::vector<BoundedDof> boundedRotations(const AsfSkeleton& skeleton, int bone) {
+  const AsfBone& b = skeleton.bones[static_cast<size_t>(bone)];
+  const int first = skeleton.firstChannelOfBone(bone);
+  std::vector<BoundedDof> dofs;
+  for (size_t d = 0; d < b.dofs.size() && d < b.limits.size(); ++d) {
+    const auto [low, high] = b.limits[d];
+    if (isRotation(b.dofs[d]) && std::isfinite(low) && std::isfinite(high) && low <= high)
+      dofs.push_back({first + static_cast<int>(d), low, high});
+  }
+  return dofs;
+}
+
+int rotationCount(const AsfBone& bone) {
+  return static_cast<int>(std::count_if(bone.dofs.begin(), bone.dofs.end(), isRotation));
+}
+
 // The knee's hinge in the femur's frame, and whether the tibia can only turn about it.
 Eigen::Vector3d hingeAxis(const AsfBone& tibia, const Eigen::Vector3d& femurVector,
                           const Eigen::Vector3d& tibiaVector) {
-  int rotations = 0, axis = 0;
-  for (Dof dof : tibia.dofs)
-    if (isRotation(dof)) {
-      ++rotations;
-      axis = dofAxis(dof);
-    }
-  if (rotations == 1) return axisMatrix(tibia) * Eigen::Vector3d::Unit(axis);
+  if (rotationCount(tibia) == 1) {
+    const Dof dof = *std::find_if(tibia.dofs.begin(), tibia.dofs.end(), isRotation);
+    return axisMatrix(tibia) * Eigen::Vector3d::Unit(dofAxis(dof));
+  }
   const Eigen::Vector3d normal = femurVector.cross(tibiaVector);
   if (normal.norm() > 1e-6 * femurVector.norm() * tibiaVector.norm()) return normal.normalized();
   return axisMatrix(tibia) * Eigen::Vector3d::UnitX();
-}
-
-// The tibia's only rotation dof (its index among the bone's dofs), or -1.
-int hingeChannel(const AsfSkeleton& skeleton, int tibiaBone) {
-  const AsfBone& tibia = skeleton.bones[static_cast<size_t>(tibiaBone)];
-  int found = -1;
-  for (size_t d = 0; d < tibia.dofs.size(); ++d)
-    if (isRotation(tibia.dofs[d])) {
-      if (found >= 0) return -1;
-      found = static_cast<int>(d);
-    }
-  if (found < 0 || static_cast<size_t>(found) >= tibia.limits.size()) return -1;
-  const auto [low, high] = tibia.limits[static_cast<size_t>(found)];
-  return std::isfinite(low) && std::isfinite(high) ? found : -1;
 }
 
 struct LegGeometry {
@@ -122,15 +128,13 @@ double solveLegIk(const AsfSkeleton& skeleton, const FootChain& leg, Eigen::Vect
     phi = (alpha >= 0.0 ? angle : -angle) - alpha;
     // A one-dof knee bends one way only: at or past straight, alpha's sign is noise (or the
     // wrong way), so take the bend the tibia's limits allow.
-    const AsfBone& tibia = skeleton.bones[static_cast<size_t>(leg.tibia)];
-    if (int channel = hingeChannel(skeleton, leg.tibia); channel >= 0) {
-      // Plain names, not a structured binding: C++17 lambdas cannot capture those (clang).
-      const double low = tibia.limits[static_cast<size_t>(channel)].first;
-      const double high = tibia.limits[static_cast<size_t>(channel)].second;
-      const double value = frame[skeleton.firstChannelOfBone(leg.tibia) + channel];
+    const std::vector<BoundedDof> knee = boundedRotations(skeleton, leg.tibia);
+    if (rotationCount(skeleton.bones[static_cast<size_t>(leg.tibia)]) == 1 && knee.size() == 1) {
+      const BoundedDof& hinge = knee.front();
+      const double value = frame[hinge.channel];
       auto excess = [&](double bend) {
         const double v = value + radToDeg(bend);
-        return std::max({0.0, low - v, v - high});
+        return std::max({0.0, hinge.low - v, v - hinge.high});
       };
       const double other = (alpha >= 0.0 ? -angle : angle) - alpha;
       if (excess(other) < excess(phi)) phi = other;
@@ -163,23 +167,10 @@ double solveLegIk(const AsfSkeleton& skeleton, const FootChain& leg, Eigen::Vect
 
 namespace {
 
-// The leg's rotation dofs with finite limits: channel and limits.
-struct BoundedDof {
-  int channel;
-  double low, high;
-};
-
 std::vector<BoundedDof> boundedLegDofs(const AsfSkeleton& skeleton, const FootChain& leg) {
-  std::vector<BoundedDof> dofs;
-  for (int bone : {leg.femur, leg.tibia}) {
-    const AsfBone& b = skeleton.bones[static_cast<size_t>(bone)];
-    const int first = skeleton.firstChannelOfBone(bone);
-    for (size_t d = 0; d < b.dofs.size() && d < b.limits.size(); ++d) {
-      const auto [low, high] = b.limits[d];
-      if (isRotation(b.dofs[d]) && std::isfinite(low) && std::isfinite(high) && low <= high)
-        dofs.push_back({first + static_cast<int>(d), low, high});
-    }
-  }
+  std::vector<BoundedDof> dofs = boundedRotations(skeleton, leg.femur);
+  const std::vector<BoundedDof> knee = boundedRotations(skeleton, leg.tibia);
+  dofs.insert(dofs.end(), knee.begin(), knee.end());
   return dofs;
 }
 

@@ -17,6 +17,29 @@ work="$(mktemp -d)"; trap 'rm -rf "$work"' EXIT
 # shellcheck source=common.sh
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
+# Fails unless each MEASURE:PERCENT given is within PERCENT of the real walks in the gait
+# verdict of $out (e.g. speed:25).
+verdict_within() {
+  local verdict measure percent
+  verdict="$(grep -E "^Gait verdict +last 10 s vs the real walks' mean: " <<<"$out")" ||
+    fail "no gait verdict in: $out"
+  for measure in "$@"; do
+    percent="$(grep -oE "${measure%:*} -?[0-9]+%" <<<"$verdict" | grep -oE -- "-?[0-9]+")" ||
+      fail "no ${measure%:*} in: $verdict"
+    [ "${percent#-}" -le "${measure#*:}" ] || fail "${measure%:*} $percent% off the real walks: $verdict"
+  done
+}
+
+# Fails unless $out's gait report has its ten 2 s windows all above 0.8 m/s (the walk does not
+# slow to a shuffle) and, with "stepping", each with a cadence (foot strikes).
+windows_keep_walking() {
+  local windows
+  windows="$(grep -E '^  window ' <<<"$out")"
+  [ "$(wc -l <<<"$windows")" -eq 10 ] || fail "expected 10 gait windows: $windows"
+  awk -v stepping="${1:-}" '{ if ($4 + 0 <= 0.8 || (stepping != "" && $5 == "n/a")) exit 1 }' \
+    <<<"$windows" || fail "a window below 0.8 m/s${1:+ or without a step}: $windows"
+}
+
 case "$case" in
   gait-default-crbm)
     run 0 train --model crbm --data cmu35 --out "$work/walk.crbm"
@@ -25,17 +48,9 @@ case "$case" in
     contains "$out" "^Checkpoint +epoch [0-9]+ of 400, rollout error [0-9.]+ \(every 25 epochs: 25:[0-9.]+ "
     run 0 generate --model "$work/walk.crbm" --seed-from cmu35:35_01 --frames 600 --seed 1 --out "$work/walk.bvh"
     contains "$out" "^Planted feet +the root followed a planted foot in [0-9]+ of 600 frames, moved [0-9.]+ mm per frame on average$"
-    verdict="$(grep -E "^Gait verdict +last 10 s vs the real walks' mean: " <<<"$out")" ||
-      fail "no gait verdict in: $out"
-    for measure in speed cadence knee; do
-      percent="$(grep -oE "$measure -?[0-9]+%" <<<"$verdict" | grep -oE -- "-?[0-9]+")" ||
-        fail "no $measure in: $verdict"
-      [ "${percent#-}" -le 25 ] || fail "$measure $percent% off the real walks: $verdict"
-    done
+    verdict_within speed:25 cadence:25 knee:25
     # The walk does not slow to a shuffle: every 2 s window of the clip above 0.8 m/s.
-    windows="$(grep -E '^  window ' <<<"$out")"
-    [ "$(wc -l <<<"$windows")" -eq 10 ] || fail "expected 10 gait windows: $windows"
-    awk '{ if ($4 + 0 <= 0.8) exit 1 }' <<<"$windows" || fail "a window below 0.8 m/s: $windows"
+    windows_keep_walking
     planted="$(grep -oE '^planted foot speed \(cm/s\) +[0-9.]+' <<<"$out" | grep -oE '[0-9.]+$')" ||
       fail "no planted foot speed in: $out"
     # --free-root: the model's own root, whose planted feet glide (at ~30 cm/s here); the
@@ -65,16 +80,8 @@ case "$case" in
     run 0 train --model cdbn --data cmu35 --out "$work/walk.cdbn"
     contains "$out" "^Model +cdbn \(order 6 \+ 6, 150 \+ 150 hidden, cd-1, 22 walks\)$"
     run 0 generate --model "$work/walk.cdbn" --seed-from cmu35:35_01 --frames 600 --seed 1 --out "$work/walk.bvh"
-    verdict="$(grep -E "^Gait verdict +last 10 s vs the real walks' mean: " <<<"$out")" ||
-      fail "no gait verdict in: $out"
-    for measure in speed:25 cadence:25 knee:30; do
-      percent="$(grep -oE "${measure%:*} -?[0-9]+%" <<<"$verdict" | grep -oE -- "-?[0-9]+")" ||
-        fail "no ${measure%:*} in: $verdict"
-      [ "${percent#-}" -le "${measure#*:}" ] || fail "${measure%:*} $percent% off the real walks: $verdict"
-    done
-    windows="$(grep -E '^  window ' <<<"$out")"
-    [ "$(wc -l <<<"$windows")" -eq 10 ] || fail "expected 10 gait windows: $windows"
-    awk '{ if ($4 + 0 <= 0.8) exit 1 }' <<<"$windows" || fail "a window below 0.8 m/s: $windows"
+    verdict_within speed:25 cadence:25 knee:30
+    windows_keep_walking
     ;;
   gait-walk-vgpds)
     # VGPDS samples walk too: a walk model with the `train` defaults (--trials walks: the 22
@@ -86,10 +93,8 @@ case "$case" in
     contains "$out" "^model +cmu35 vgpds Q=9 M=100 kernel rbf\+white time rbf\+periodic\+bias\+white iters 300 seed 1 trials walks period 1\.5[0-9]*$"
     run 0 sample --model "$work/walk.model" --data cmu35 --sequence 35_01 --seed 1 --out "$work/walk.bvh"
     contains "$out" "^Gait verdict +last 10 s vs the real walks' mean: .* -> within 25%$"
-    windows="$(grep -E '^  window ' <<<"$out")"
-    [ "$(wc -l <<<"$windows")" -eq 10 ] || fail "expected 10 gait windows: $windows"
     # Still stepping at the end: every 2 s window has a cadence (foot strikes) and moves.
-    awk '{ if ($4 + 0 <= 0.8 || $5 == "n/a") exit 1 }' <<<"$windows" || fail "a window below 0.8 m/s or without a step: $windows"
+    windows_keep_walking stepping
     ;;
   *) fail "unknown case" ;;
 esac

@@ -146,14 +146,20 @@ TEST(GpLatentModel, TrainingRaisesTheBoundAndKeepsItFinite) {
   EXPECT_EQ(report.finalBound, model.bound());
 }
 
-TEST(GpLatentModel, VgpdsTimeKernelStartsAsTheOriginalDemo) {
-  // RBF: inverse width 30 / range(t)^2 of the last sequence; Matern: the toolbox's length
-  // scale 1 (the demo's inverse-width line does not reach it). Variance 1, bias and white 0.135.
-  const Synthetic s = synthetic(21, 3, 0.1, 4);  // last sequence spans 1 s
+// A small VGPDS for the time kernel's start: its last sequence spans 1 s.
+GpTrainingOptions smallVgpdsOptions() {
   GpTrainingOptions options;
   options.kind = LatentModelKind::Vgpds;
   options.latentDim = 2;
   options.inducing = 5;
+  return options;
+}
+
+TEST(GpLatentModel, VgpdsTimeKernelStartsAsTheOriginalDemo) {
+  // RBF: inverse width 30 / range(t)^2 of the last sequence; Matern: the toolbox's length
+  // scale 1 (the demo's inverse-width line does not reach it). Variance 1, bias and white 0.135.
+  const Synthetic s = synthetic(21, 3, 0.1, 4);  // last sequence spans 1 s
+  GpTrainingOptions options = smallVgpdsOptions();
   for (const std::string base : {"rbf", "matern32", "matern52"}) {
     options.timeKernel = base + "+bias+white";
     const GpLatentModel model(s.Y, s.sequences, s.times, options);
@@ -170,10 +176,7 @@ TEST(GpLatentModel, VgpdsTimeKernelStartsAsTheOriginalDemo) {
 // time unit made the CMU-35 model switch its periodic part off).
 TEST(GpLatentModel, VgpdsPeriodicTimeKernelStartsAtTheGivenPeriod) {
   const Synthetic s = synthetic(21, 3, 0.1, 4);
-  GpTrainingOptions options;
-  options.kind = LatentModelKind::Vgpds;
-  options.latentDim = 2;
-  options.inducing = 5;
+  GpTrainingOptions options = smallVgpdsOptions();
   options.timeKernel = "rbf+periodic+bias+white";
   // values: rbf (variance, inverse width), periodic (variance, period, length scale), bias, white
   EXPECT_DOUBLE_EQ(GpLatentModel(s.Y, s.sequences, s.times, options).state().timeKernelValues(3),
