@@ -53,8 +53,13 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 set(MOTIONLAB_SOURCE_DATA_DIR "${PROJECT_SOURCE_DIR}/resources/data")
 include(GNUInstallDirs)
 set(MOTIONLAB_INSTALL_DATA_DIR "${CMAKE_INSTALL_FULL_DATADIR}/motionlab/data")
+# Helper programs (the video decoder process) go outside PATH, in libexec/motionlab.
+set(MOTIONLAB_INSTALL_LIBEXEC_SUBDIR "${CMAKE_INSTALL_LIBEXECDIR}/motionlab")
+set(MOTIONLAB_INSTALL_VIDEO_DECODER
+    "${CMAKE_INSTALL_FULL_LIBEXECDIR}/motionlab/motionlab-video-decode")
 
 add_subdirectory(core)
+add_subdirectory(app/video_decoder)
 add_subdirectory(io)
 add_subdirectory(app/cli)
 

@@ -36,3 +36,11 @@ if(TARGET motionlab_window)
   target_link_libraries(motionlab_bench_authoring_drag PRIVATE motionlab_window Qt6::Test motionlab_warnings)
   vtk_module_autoinit(TARGETS motionlab_bench_authoring_drag MODULES ${MOTIONLAB_VTK_LIBRARIES})
 endif()
+
+# What decoding video containers in the helper process costs against decoding them in process.
+# Built by: ninja motionlab_bench_video_read
+find_package(OpenCV REQUIRED COMPONENTS core videoio)
+add_executable(motionlab_bench_video_read video_read_benchmark.cpp)
+target_include_directories(motionlab_bench_video_read SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(motionlab_bench_video_read PRIVATE motionlab_io_video opencv_core
+                      opencv_videoio motionlab_warnings)

@@ -20,3 +20,10 @@ target_link_libraries(motionlab_io_video PUBLIC motionlab_io
                       PRIVATE opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio
                               motionlab_warnings)
 target_include_directories(motionlab_io_video SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+# Containers are decoded by the helper motionlab-video-decode (app/video_decoder/): where to
+# find it in the build tree and once installed; it is built before anything reading video.
+target_compile_definitions(motionlab_io_video PRIVATE
+  MOTIONLAB_BUILD_VIDEO_DECODER="$<TARGET_FILE:motionlab-video-decode>"
+  MOTIONLAB_INSTALL_VIDEO_DECODER="${MOTIONLAB_INSTALL_VIDEO_DECODER}"
+  MOTIONLAB_LIBEXEC_RELATIVE="${MOTIONLAB_INSTALL_LIBEXEC_SUBDIR}")
+add_dependencies(motionlab_io_video motionlab-video-decode)

@@ -1,6 +1,7 @@
-// Video readers and writers on OpenCV (io/video.h): video files through VideoCapture, image
-// sequences through imgcodecs, raw grey / YUV 4:2:0 read byte by byte; the shared per-frame
-// pipeline (grey conversion, crop, INTER_AREA resize, row-major flattening) and the writers.
+// Video readers and writers on OpenCV (io/video.h): video files through the decoder helper
+// process (io/video_container.h), image sequences through imgcodecs, raw grey / YUV 4:2:0 read
+// byte by byte; the shared per-frame pipeline (grey conversion, crop, INTER_AREA resize, row-major
+// flattening) and the writers.
 #include "io/video.h"
 
 #include <algorithm>
@@ -19,6 +20,7 @@
 #include <vector>
 
 #include "io/atomic_file.h"
+#include "io/video_container.h"
 
 namespace motionlab {
 namespace {
@@ -229,7 +231,6 @@ class FramePipeline {
   bool wanted(int index) const {
     return index >= options_.firstFrame && (options_.lastFrame < 0 || index <= options_.lastFrame);
   }
-  bool pastEnd(int index) const { return options_.lastFrame >= 0 && index > options_.lastFrame; }
 
  private:
   std::string path_;
@@ -302,14 +303,16 @@ VideoInfo probeVideo(const std::string& path, const VideoReadOptions& options) {
     info.codec = lower(fs::path(files.front()).extension().string().substr(1)) + " sequence";
     info.frames = static_cast<int>(files.size()), info.width = first.cols, info.height = first.rows;
   } else {
-    cv::VideoCapture capture(path, cv::CAP_FFMPEG);
-    if (!capture.isOpened()) fail(path, "cannot open as a video (unknown container or codec)");
+    ContainerDecoder decoder(path, true);
+    const ContainerHeader& header = decoder.header();
+    if (!header.opened) fail(path, "cannot open as a video (unknown container or codec)");
     info.kind = "video file";
-    info.codec = fourccName(capture.get(cv::CAP_PROP_FOURCC));
-    info.frames = propertyCount(capture.get(cv::CAP_PROP_FRAME_COUNT));
-    info.width = propertyCount(capture.get(cv::CAP_PROP_FRAME_WIDTH));
-    info.height = propertyCount(capture.get(cv::CAP_PROP_FRAME_HEIGHT));
-    info.fps = propertyRate(capture.get(cv::CAP_PROP_FPS));
+    info.codec = fourccName(header.fourcc);
+    info.frames = propertyCount(header.frameCount);
+    info.width = propertyCount(header.width);
+    info.height = propertyCount(header.height);
+    info.fps = propertyRate(header.fps);
+    decoder.finish();
   }
   return info;
 }
@@ -364,21 +367,23 @@ VideoFrames readVideo(const std::string& path, const VideoReadOptions& options) 
     }
     out.codec = lower(fs::path(files.front()).extension().string().substr(1)) + " sequence";
   } else {
-    cv::VideoCapture capture(path, cv::CAP_FFMPEG);
-    if (!capture.isOpened()) fail(path, "cannot open as a video (unknown container or codec)");
-    const double rate = propertyRate(capture.get(cv::CAP_PROP_FPS));
+    // Decoded in a helper process: a crash inside FFmpeg becomes a VideoError here.
+    ContainerDecoder decoder(path, false, options.firstFrame, options.lastFrame);
+    const ContainerHeader& header = decoder.header();
+    if (!header.opened) fail(path, "cannot open as a video (unknown container or codec)");
+    const double rate = propertyRate(header.fps);
     out.fps = rate > 0 ? rate : 25.0;
-    out.codec = fourccName(capture.get(cv::CAP_PROP_FOURCC));
-    const int reported = propertyCount(capture.get(cv::CAP_PROP_FRAME_COUNT));
+    out.codec = fourccName(header.fourcc);
+    const int reported = propertyCount(header.frameCount);
     if (reported > 0) {
       const int last = options.lastFrame < 0 ? reported - 1 : std::min(options.lastFrame, reported);
       pipeline.expectFrames(std::max(1, last - options.firstFrame + 1));
     }
     cv::Mat frame;
-    for (int index = 0; !pipeline.pastEnd(index); ++index) {
-      if (!capture.read(frame)) break;
+    int index = 0;
+    while (decoder.next(frame, index))
       if (pipeline.wanted(index)) pipeline.add(frame, index + 1, out);
-    }
+    decoder.finish();
   }
   pipeline.finish(out);
   if (options.lastFrame >= 0 && out.frames() != options.lastFrame - options.firstFrame + 1)

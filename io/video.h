@@ -1,7 +1,8 @@
 #pragma once
 // Reading and writing video for the GP models (OpenCV core / imgproc / imgcodecs / videoio
 // only; never highgui). Sources:
-//  - a video file (AVI, MP4, ... through OpenCV's FFmpeg backend);
+//  - a video file (AVI, MP4, ... through OpenCV's FFmpeg backend, in the helper process
+//    motionlab-video-decode: io/video_container.h);
 //  - an image sequence: a folder (its PNG / JPEG / BMP / TIFF files in name order) or a printf
 //    pattern such as "frames/%05d.png" (numbered from 0 or 1 until the first gap);
 //  - raw 8-bit grey ".gray" (frames one after another, each height rows of width pixels,
@@ -42,6 +43,12 @@ struct VideoInfo {
   int frames = 0, width = 0, height = 0;
   double fps = 0;
 };
+
+// The container decoder helper, motionlab-video-decode, that probeVideo / readVideo run for
+// video files: $MOTIONLAB_VIDEO_DECODER, else <exe>/../libexec/motionlab/ (an installed or
+// relocated binary), else the build tree's, else the configured install prefix's. VideoError
+// when none is an executable file.
+std::string videoDecoderPath();
 
 VideoInfo probeVideo(const std::string& path, const VideoReadOptions& options = {});
 VideoFrames readVideo(const std::string& path, const VideoReadOptions& options = {});

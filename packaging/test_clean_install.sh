@@ -6,6 +6,8 @@
 # apt (which must resolve every runtime dependency from the package's Depends alone), then, inside
 # the chroot, from a folder that is not the project and without MOTIONLAB_DATA_DIR:
 #   - `motionlab-cli demo --skip-gp` (reads the bundled data from /usr/share/motionlab/data);
+#   - `motionlab-cli dataset info` on the bundled AVI (decoded by the installed helper
+#     /usr/libexec/motionlab/motionlab-video-decode);
 #   - `motionlab --screenshot` under xvfb at 1366x768 (the window with CMU-35 open);
 #   - the .desktop entry and the MIME types are installed where the desktop looks for them.
 # Needs root (chroot, mounts) and network access to a Debian mirror. Not part of ctest (minutes,
@@ -47,6 +49,11 @@ echo "== motionlab-cli demo --skip-gp (from /tmp/run, no MOTIONLAB_DATA_DIR)"
 in_chroot sh -c 'rm -rf /tmp/run && mkdir -p /tmp/run && cd /tmp/run &&
   motionlab-cli demo --skip-gp --out /tmp/run/demo' | tail -12
 in_chroot test -s /tmp/run/demo/generated_walk.bvh
+
+echo "== motionlab-cli dataset info on the bundled AVI (the installed video decoder helper)"
+in_chroot sh -c 'cd /tmp/run && motionlab-cli dataset info \
+  /usr/share/motionlab/data/video/ocean-dyntex-seawave/seawave.avi' | grep -E '^frames +250$' ||
+  { echo "FAIL: the installed CLI cannot read the bundled AVI"; exit 1; }
 
 echo "== the desktop entry, the MIME types and the icon"
 for file in /usr/share/applications/org.motionlab.MotionLab.desktop \

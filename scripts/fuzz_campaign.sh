@@ -20,11 +20,12 @@ seeds_for() {
     csv | gp_model | crbm_model) echo "$data/bad $fuzz/seeds" ;;
     video) echo "$fuzz/seeds/video" ;;
     video_container) echo "$fuzz/seeds/video_container" ;;
+    video_stream) echo "$fuzz/seeds/video_stream" ;;
     *) echo "fuzz-campaign: unknown target '$1'" >&2; exit 2 ;;
   esac
 }
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(amc csv asf gp_model crbm_model bvh video video_container)
+[ ${#targets[@]} -eq 0 ] && targets=(amc csv asf gp_model crbm_model bvh video video_stream video_container)
 for format in "${targets[@]}"; do
   binary="$build/tests/fuzz/fuzz_$format"
   [ -x "$binary" ] || { echo "fuzz-campaign: $binary not built (run scripts/fuzz_smoke.sh)" >&2; exit 1; }

@@ -14,6 +14,6 @@ fi
 cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_C_COMPILER=clang \
   -DCMAKE_CXX_COMPILER=clang++ -DMOTIONLAB_FUZZ=ON -DMOTIONLAB_FUZZ_SECONDS="$seconds" \
   -DMOTIONLAB_BUILD_GUI=OFF -DMOTIONLAB_BUILD_BENCHMARKS=OFF -DMOTIONLAB_NATIVE=OFF >/dev/null
-targets=(fuzz_asf fuzz_amc fuzz_bvh fuzz_csv fuzz_gp_model fuzz_crbm_model fuzz_video)
+targets=(fuzz_asf fuzz_amc fuzz_bvh fuzz_csv fuzz_gp_model fuzz_crbm_model fuzz_video fuzz_video_stream)
 cmake --build "$build" -j "$(nproc)" --target "${targets[@]}"
 ctest --test-dir "$build" -L '^fuzz$' --output-on-failure -j "$(nproc)"

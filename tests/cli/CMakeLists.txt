@@ -31,6 +31,12 @@ foreach(case info-export bad-input reproduce-quick train-sample)
   set_tests_properties(cli.video-${case} PROPERTIES LABELS cli TIMEOUT 300
                        ENVIRONMENT "MOTIONLAB_DATA_DIR=${MOTIONLAB_SOURCE_DATA_DIR}")
 endforeach()
+# The installed layout: data and the decoder helper found relative to the installed CLI.
+add_test(NAME cli.video-installed-layout
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/video_cases.sh $<TARGET_FILE:motionlab-cli>
+                 installed-layout)
+set_tests_properties(cli.video-installed-layout PROPERTIES LABELS cli TIMEOUT 300
+  ENVIRONMENT "MOTIONLAB_DATA_DIR=${MOTIONLAB_SOURCE_DATA_DIR};MOTIONLAB_TEST_CMAKE=${CMAKE_COMMAND};MOTIONLAB_TEST_BUILD_DIR=${PROJECT_BINARY_DIR}")
 
 # The authoring verb (author: latent paths, transitions, CRBM continuation) end to end.
 foreach(case author-path author-crbm author-bad-input)

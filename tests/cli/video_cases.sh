@@ -83,6 +83,25 @@ case "$case" in
     contains "$err" "none.avi: no such file"
     [ ! -e "$work/q.gpm" ] || fail "a model was written after an error"
     ;;
+  installed-layout)
+    # Installed (cmake --install into a scratch prefix), the CLI finds its bundled data and
+    # the video decoder helper beside itself (prefix/libexec/motionlab), not in the build tree:
+    # the installed helper is wrapped to leave a mark when it runs.
+    prefix="$work/prefix"
+    "${MOTIONLAB_TEST_CMAKE:?}" --install "${MOTIONLAB_TEST_BUILD_DIR:?}" --prefix "$prefix" \
+      >"$work/install.log" 2>&1 || fail "cmake --install: $(tail -3 "$work/install.log")"
+    helper="$prefix/libexec/motionlab/motionlab-video-decode"
+    [ -x "$helper" ] || fail "the helper is not installed at $helper"
+    mv "$helper" "$helper.real"
+    printf '#!/bin/sh\ntouch "%s"\nexec "%s" "$@"\n' "$work/helper-ran" "$helper.real" >"$helper"
+    chmod +x "$helper"
+    cli="$prefix/bin/motionlab-cli"
+    (cd "$work" && unset MOTIONLAB_DATA_DIR && "$cli" dataset info \
+      "$prefix/share/motionlab/data/video/ocean-dyntex-seawave/seawave.avi") >"$work/out" 2>"$work/err" ||
+      fail "installed dataset info: $(cat "$work/err")"
+    contains "$(cat "$work/out")" "^frames +250$"
+    [ -e "$work/helper-ran" ] || fail "the installed CLI did not run the installed helper"
+    ;;
   *) fail "unknown case" ;;
 esac
 echo "ok [$case]"

@@ -1,5 +1,6 @@
 # libFuzzer targets, one per parser entry point (ASF, AMC, BVH, CSV, GP model file, CRBM model
-# file, the video readers' raw frames / names / options, a video container through OpenCV),
+# file, the video readers' raw frames / names / options, a video container through the decoder
+# helper and OpenCV, the stream that helper sends),
 # each with a seed corpus (the bundled and test data and the bad-input corpus) and a
 # dictionary of the format's keywords. Built only in a clang build configured with
 # -DMOTIONLAB_FUZZ=ON (which instruments core and io too); skipped with a message otherwise.
@@ -22,13 +23,14 @@ set(fuzz_seeds_gp_model ${data}/bad ${CMAKE_CURRENT_SOURCE_DIR}/seeds)
 set(fuzz_seeds_crbm_model ${data}/bad ${CMAKE_CURRENT_SOURCE_DIR}/seeds)
 set(fuzz_seeds_video ${CMAKE_CURRENT_SOURCE_DIR}/seeds/video)
 set(fuzz_seeds_video_container ${CMAKE_CURRENT_SOURCE_DIR}/seeds/video_container)
+set(fuzz_seeds_video_stream ${CMAKE_CURRENT_SOURCE_DIR}/seeds/video_stream)
 
 # The container target shares the video dictionary (it holds the AVI chunk ids).
-foreach(format asf amc bvh csv gp_model crbm_model video)
+foreach(format asf amc bvh csv gp_model crbm_model video video_stream)
   set(dict_${format} ${format})
 endforeach()
 set(dict_video_container video)
-foreach(format asf amc bvh csv gp_model crbm_model video video_container)
+foreach(format asf amc bvh csv gp_model crbm_model video video_container video_stream)
   add_executable(fuzz_${format} fuzz_${format}.cpp fuzz_support.h fuzz_video_support.h)
   target_link_libraries(fuzz_${format} PRIVATE motionlab_io motionlab_warnings)
   target_compile_options(fuzz_${format} PRIVATE -fsanitize=fuzzer)
@@ -42,9 +44,14 @@ foreach(format asf amc bvh csv gp_model crbm_model video video_container)
 endforeach()
 target_link_libraries(fuzz_video PRIVATE motionlab_io_video)
 target_link_libraries(fuzz_video_container PRIVATE motionlab_io_video)
-# Not in the CI smoke run (label fuzz-container, not fuzz): within seconds it finds an
-# out-of-bounds read inside Debian's libswscale (FFmpeg 5.1) that OpenCV 4.6's FFmpeg capture
-# makes on an MJPEG AVI whose frames change size, outside MotionLab's code; documented in
-# docs/BENCHMARKS.md ("Fuzzing the parsers") with what a fix takes.
+# The stream parser includes io/video_container.h, which uses cv::Mat.
+find_package(OpenCV REQUIRED COMPONENTS core)
+target_link_libraries(fuzz_video_stream PRIVATE motionlab_io_video opencv_core)
+target_include_directories(fuzz_video_stream SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+# Not in the CI smoke run (label fuzz-container, not fuzz): every input starts the decoder
+# helper process twice (probe, read), about 1.3 inputs/s under ASan, so 30 s would test ~40
+# inputs. In process it found an out-of-bounds read inside Debian's libswscale (FFmpeg 5.1) on
+# an MJPEG AVI whose frames change size (tests/fuzz/findings/); since containers are decoded in
+# the helper, such a crash is a VideoError here (docs/BENCHMARKS.md, "Fuzzing the parsers").
 set_tests_properties(fuzz.video_container PROPERTIES LABELS fuzz-container)
 target_compile_definitions(fuzz_amc PRIVATE MOTIONLAB_FUZZ_SKELETON="${data}/asf/tiny.asf")
