@@ -41,6 +41,7 @@
 #include "widgets/background_priority.h"
 #include "widgets/figure_export.h"
 #include "widgets/plot_fitting.h"
+#include "widgets/training_data.h"
 #include "widgets/training_worker.h"
 
 namespace motionlab {
@@ -227,8 +228,10 @@ void TrainingDashboard::preparePlots(ModelFamily family) {
 }
 
 QString TrainingDashboard::runLabel(const TrainingSettings& s) {
+  const QString walks = s.walksOnly ? tr(", walks") : QString();
   if (isGpFamily(s.family))
-    return tr("%1 Q %2 M %3").arg(modelFamilyName(s.family)).arg(s.latentDim).arg(s.inducing);
+    return tr("%1 Q %2 M %3").arg(modelFamilyName(s.family)).arg(s.latentDim).arg(s.inducing) +
+           walks;
   const TrainingSettings defaults;
   QString label =
       (s.persistent ? QStringLiteral("PCD-") : QStringLiteral("CD-")) + QString::number(s.cdSteps);
@@ -236,7 +239,7 @@ QString TrainingDashboard::runLabel(const TrainingSettings& s) {
   if (s.hidden != defaults.hidden) label += tr(", %1 hidden").arg(s.hidden);
   if (s.learningRate != defaults.learningRate)
     label += tr(", lr %1").arg(s.learningRate, 0, 'g', 3);
-  return label;
+  return label + walks;
 }
 
 // The curves of the latest run (as plotted now), kept when it has any: a run that ended
@@ -343,6 +346,8 @@ TrainingSettings TrainingDashboard::settings() const {
   TrainingSettings s = base_;  // what the form has no field for
   s.family = static_cast<ModelFamily>(model_->currentData().toInt());
   s.maxSequences = sequences_->value();
+  // A data set without walk labels trains on everything (the box is greyed out then).
+  s.walksOnly = walksOnly_->isChecked() && (!dataset_ || hasWalks(*dataset_));
   s.latentDim = latentDim_->value();
   s.inducing = inducing_->value();
   s.iterations = iterations_->value();
@@ -369,6 +374,7 @@ void TrainingDashboard::setSettings(const TrainingSettings& s) {
   base_ = s;
   model_->setCurrentIndex(model_->findData(static_cast<int>(s.family)));
   sequences_->setValue(s.maxSequences);
+  walksOnly_->setChecked(s.walksOnly);  // before the time kernel, which it would change
   latentDim_->setValue(s.latentDim);
   inducing_->setValue(s.inducing);
   iterations_->setValue(s.iterations);
@@ -424,6 +430,7 @@ void TrainingDashboard::updateButtons() {
   saveButton_->setEnabled(!running && !saving_ && hasSavableModel());
   model_->setEnabled(!running);
   sequences_->setEnabled(!running);
+  walksOnly_->setEnabled(!running && (!dataset_ || hasWalks(*dataset_)));
   pages_->setEnabled(!running);
 }
 

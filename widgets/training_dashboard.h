@@ -157,6 +157,7 @@ class TrainingDashboard : public QWidget {
 
   QComboBox* model_ = nullptr;
   QSpinBox* sequences_ = nullptr;
+  QCheckBox* walksOnly_ = nullptr;
   QStackedWidget* pages_ = nullptr;
   QSpinBox* latentDim_ = nullptr;
   QSpinBox* inducing_ = nullptr;

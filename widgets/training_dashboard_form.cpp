@@ -79,6 +79,19 @@ void TrainingDashboard::buildForm() {
                        tr("Train on the first N training sequences, 1 up to the data set's "
                           "count (all: the whole set; 3-5 train in seconds)"));
   sequences_->setSpecialValueText(tr("all"));
+  walksOnly_ = new QCheckBox(tr("walks only"));
+  walksOnly_->setObjectName("walksOnlyCheck");
+  walksOnly_->setChecked(false);  // VGPDS first; ticked for the CRBM (below)
+  walksOnly_->setToolTip(
+      tr("Train on the sequences labelled walk only: a walk model whose generated motion keeps "
+         "walking (with the jogs a CRBM's walks slow down). For VGPDS it also picks the RBF + "
+         "periodic time kernel, whose period starts at the walks' stride. Off: every training "
+         "sequence (the published CMU-35 rows)"));
+  connect(walksOnly_, &QCheckBox::toggled, this, [this](bool on) {
+    if (static_cast<ModelFamily>(model_->currentData().toInt()) != ModelFamily::Vgpds) return;
+    timeKernel_->setCurrentIndex(
+        timeKernel_->findData(on ? QStringLiteral("rbf+periodic") : QStringLiteral("rbf")));
+  });
 
   const TrainingSettings defaults;
   auto* gpPage = new QWidget;
@@ -191,6 +204,8 @@ void TrainingDashboard::buildForm() {
     pages_->setCurrentIndex(isGpFamily(family) ? 0 : 1);
     // The static models have no prior in time.
     timeKernel_->setEnabled(family == ModelFamily::Vgpds);
+    // Each family's default, as `motionlab-cli train`: the CRBM learns a walk model.
+    walksOnly_->setChecked(family == ModelFamily::Crbm);
     if (isRunning()) return;
     keepPreviousRun();  // the finished run's curves become the previous run's
     preparePlots(family);
@@ -248,6 +263,7 @@ void TrainingDashboard::buildForm() {
   common->setContentsMargins(0, 0, 0, 0);
   common->addRow(tr("Model"), model_);
   common->addRow(tr("Sequences"), sequences_);
+  common->addRow(QString(), walksOnly_);
   // Two rows of buttons: the dock stays narrow enough for a 1280-pixel screen.
   auto* buttons = new QGridLayout;
   buttons->addWidget(startButton_, 0, 0);

@@ -2,11 +2,14 @@
 #include "widgets/training_data.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "core/motion/dataset.h"
 #include "core/motion/skeleton_conversion.h"
 #include "core/physics/planted_root.h"
+#include "core/physics/walk_gait.h"
+#include "widgets/physics_display.h"
 
 namespace motionlab {
 
@@ -70,7 +73,12 @@ Cmu35RootState rootState(const Eigen::VectorXd& rawFrame) {
 
 }  // namespace
 
-TrainingData prepareTrainingData(const Dataset& dataset, int maxSequences) {
+bool hasWalks(const Dataset& dataset) {
+  return std::any_of(dataset.sequences.begin(), dataset.sequences.end(),
+                     [](const Sequence& s) { return hasLabel(s, "walk"); });
+}
+
+TrainingData prepareTrainingData(const Dataset& dataset, int maxSequences, bool walksOnly) {
   std::vector<int> trainIndices, testIndices;
   const bool labelled = std::any_of(dataset.sequences.begin(), dataset.sequences.end(),
                                     [](const Sequence& s) { return hasLabel(s, "train"); });
@@ -81,6 +89,17 @@ TrainingData prepareTrainingData(const Dataset& dataset, int maxSequences) {
       trainIndices.push_back(static_cast<int>(s));
     else if (hasLabel(sequence, "test"))
       testIndices.push_back(static_cast<int>(s));
+  }
+  if (walksOnly) {
+    trainIndices.erase(std::remove_if(trainIndices.begin(), trainIndices.end(),
+                                      [&](int s) {
+                                        return !hasLabel(
+                                            dataset.sequences[static_cast<std::size_t>(s)], "walk");
+                                      }),
+                       trainIndices.end());
+    if (trainIndices.empty())
+      throw std::invalid_argument(dataset.name +
+                                  " has no training sequence labelled walk (untick 'walks only')");
   }
   if (maxSequences > 0 && static_cast<int>(trainIndices.size()) > maxSequences)
     trainIndices.resize(static_cast<std::size_t>(maxSequences));
@@ -133,6 +152,28 @@ TrainingData prepareTrainingData(const Dataset& dataset, int maxSequences) {
   }
   data.heldOut = test;
   return data;
+}
+
+double trainingWalkCadence(const Dataset& dataset, const TrainingData& data) {
+  AcclaimMotion acclaim;
+  QString problem;
+  if (!acclaimMotion(dataset, acclaim, problem) || !(dataset.frameRate > 0.0)) return std::nan("");
+  std::vector<PhysicsMotion> walks;
+  for (int index : data.datasetSequence) {
+    const Sequence& sequence = dataset.sequences[static_cast<std::size_t>(index)];
+    if (!hasLabel(sequence, "walk")) continue;
+    PhysicsMotion walk;
+    walk.skeleton = acclaim.skeleton;
+    walk.frames = acclaimFrames(dataset, sequence, acclaim.fromBvh);
+    walk.frameRate = dataset.frameRate;
+    walk.metresPerUnit = acclaim.metresPerUnit;
+    walks.push_back(std::move(walk));
+  }
+  try {
+    return meanWalkCadence(walks);
+  } catch (const std::invalid_argument&) {
+    return std::nan("");  // a skeleton without feet: no stride to start from
+  }
 }
 
 bool plantGeneratedFeet(const TrainingData& data, const Dataset& dataset,

@@ -11,9 +11,17 @@ struct Dataset;
 
 // The CMU-35 benchmark (62 CMU channels) becomes the 59-column representation of its
 // sequences labelled "train" (all sequences if none is), with those labelled "test" held out;
-// any other data set is used as it is (times from its frame rate). maxSequences > 0 keeps
-// only the first training sequences. Throws std::invalid_argument when nothing is left.
-TrainingData prepareTrainingData(const Dataset& dataset, int maxSequences = 0);
+// any other data set is used as it is (times from its frame rate). walksOnly keeps the
+// training sequences labelled "walk"; maxSequences > 0 then keeps only the first ones. Throws
+// std::invalid_argument when nothing is left.
+TrainingData prepareTrainingData(const Dataset& dataset, int maxSequences = 0,
+                                 bool walksOnly = false);
+// Whether any sequence of the data set is labelled "walk" (a walk model can be trained).
+bool hasWalks(const Dataset& dataset);
+// The mean cadence (steps/min, core/physics/walk_gait.h) of the training sequences of `data`
+// labelled "walk", measured on the data set's skeleton; NaN without a skeleton, a frame rate
+// or a walk with steps.
+double trainingWalkCadence(const Dataset& dataset, const TrainingData& data);
 
 // Model rows (m x D) of one training sequence back to raw channels (m x raw channels), given
 // the raw frame just before the first row (the CMU-35 representation stores root motion as

@@ -24,11 +24,16 @@ bool isGpFamily(ModelFamily family);
 // How the form names one of vgpdsTimeKernelChoices(): "RBF", "Matern 3/2", ...
 QString timeKernelLabel(const std::string& name);
 
-// What the dashboard's form holds. Defaults follow the papers (GP: Q 9, M 100; CRBM: order 3,
-// 150 hidden units, CD-1, persistent chains).
+// What the dashboard's form holds. Defaults follow the papers (GP: Q 9, M 100) and
+// `motionlab-cli train` (CRBM: order 6, 400 epochs, 150 hidden units, CD-1, the best
+// checkpoint by rollout; the form ticks "walks only" for it).
 struct TrainingSettings {
   ModelFamily family = ModelFamily::Vgpds;
   int maxSequences = 0;  // the first N training sequences; 0 = all
+  // Only the training sequences labelled "walk": a walk model, as `motionlab-cli train
+  // --trials walks`. The form ticks it for the CRBM (the CLI's default) and, for VGPDS, starts
+  // the periodic time kernel's period at the walks' stride (core/physics/walk_gait.h).
+  bool walksOnly = false;
   unsigned seed = 1;
   // GP family
   int latentDim = 9;
@@ -45,14 +50,14 @@ struct TrainingSettings {
   // bias and white are added, as `motionlab-cli train --time-kernel` does.
   std::string timeKernel = "rbf";
   // CRBM
-  int order = 3;
+  int order = 6;  // `motionlab-cli train`'s: with 3, generated walks lose their swing
   int hidden = 150;
   int cdSteps = 1;
-  bool persistent = true;
+  bool persistent = false;  // plain CD-1, as `motionlab-cli train` (its walks are measured)
   // Epochs per checkpoint scored by a 20 s rollout (core/rbm/crbm_selection.h); the best one
   // is kept when the run ends, as `motionlab-cli train` does (0: the last epoch is kept).
   int crbmSelectEvery = 25;
-  int epochs = 100;
+  int epochs = 400;  // `motionlab-cli train`'s (the best checkpoint by rollout is kept)
   int batchSize = 100;
   double learningRate = 1e-3;
   int aisEveryEpochs = 10;  // 0: no AIS estimate

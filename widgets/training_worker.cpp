@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <exception>
 #include <limits>
 #include <utility>
@@ -10,6 +11,7 @@
 
 #include "core/gp/gp_latent_model.h"
 #include "core/motion/dataset.h"
+#include "core/physics/walk_gait.h"
 #include "core/rbm/crbm.h"
 #include "core/rbm/crbm_selection.h"
 #include "widgets/background_priority.h"
@@ -285,7 +287,7 @@ void TrainingWorker::run() {
     if (!dataset_) throw std::invalid_argument("no data set is open");
     emit statusMessage(tr("Preparing %1…").arg(QString::fromStdString(dataset_->name)));
     auto data = std::make_shared<const TrainingData>(
-        prepareTrainingData(*dataset_, settings_.maxSequences));
+        prepareTrainingData(*dataset_, settings_.maxSequences, settings_.walksOnly));
     if (isGpFamily(settings_.family))
       runGp(data);
     else
@@ -309,6 +311,20 @@ void TrainingWorker::runGp(const std::shared_ptr<const TrainingData>& data) {
   options.sequenceOffsets = settings_.sequenceOffsets;
   options.optimiser = settings_.optimiser;
   options.timeKernel = vgpdsTimeKernel(settings_.timeKernel);
+  if (options.kind == LatentModelKind::Vgpds && settings_.walksOnly &&
+      options.timeKernel.find("periodic") != std::string::npos) {
+    // As `motionlab-cli train --trials walks`: the period starts at the walks' stride (from the
+    // kernel's 1 VGPDS switches its periodic part off).
+    const double cadence = trainingWalkCadence(*dataset_, *data);
+    if (std::isfinite(cadence) && data->times.size() > 1) {
+      options.timePeriod =
+          strideTimePeriod(cadence, dataset_->frameRate, data->times(1) - data->times(0));
+      emit statusMessage(tr("The periodic time kernel starts at the walks' stride: %1 time units "
+                            "(%2 steps/min)")
+                             .arg(options.timePeriod, 0, 'f', 2)
+                             .arg(cadence, 0, 'f', 1));
+    }
+  }
   emit statusMessage(tr("Initialising %1 on %2 frames…")
                          .arg(modelFamilyName(settings_.family))
                          .arg(data->rows.rows()));

@@ -16,6 +16,7 @@
 #include "core/experiments/cmu35_experiment.h"
 #include "core/gp/gp_latent_model.h"
 #include "core/motion/rotation.h"
+#include "core/physics/walk_gait.h"
 #include "io/atomic_file.h"
 #include "io/cmu35.h"
 #include "io/cmu35_export.h"
@@ -151,8 +152,8 @@ int train(const std::vector<std::string>& args) {
     // The walks' own stride: two steps at their mean cadence, in rows (30 per second) times
     // the time step per row. Started at the kernel's 1 (20 rows) the period stays near it and
     // the model switches its periodic part off (docs/BENCHMARKS.md, gait).
-    const double step = rows.times(1) - rows.times(0);
-    options.timePeriod = 2.0 * 60.0 / motionlab::cli::cmu35WalkCadence() * 30.0 * step;
+    options.timePeriod =
+        strideTimePeriod(motionlab::cli::cmu35WalkCadence(), 30.0, rows.times(1) - rows.times(0));
   }
   std::unique_ptr<GpLatentModel> trained;
   try {

@@ -138,7 +138,7 @@ int main(int argc, char* argv[]) {
                                             QStringLiteral("GP iterations (default 300)."),
                                             QStringLiteral("n"));
   const QCommandLineOption epochsOption(
-      QStringLiteral("epochs"), QStringLiteral("CRBM epochs (default 100)."), QStringLiteral("n"));
+      QStringLiteral("epochs"), QStringLiteral("CRBM epochs (default 400)."), QStringLiteral("n"));
   const QCommandLineOption sequencesOption(
       QStringLiteral("sequences"),
       QStringLiteral("Train on the first <n> sequences (default all)."), QStringLiteral("n"));

@@ -1,6 +1,10 @@
-// Gait report of a motion from its detected contacts (walk_gait.h).
+// Gait report of a motion from its detected contacts, and the walks' stride that starts a walk
+// model's period (walk_gait.h).
 #include "core/physics/walk_gait.h"
 
+#include <cmath>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace motionlab {
@@ -26,6 +30,26 @@ GaitReport gaitOfMotion(const PhysicsMotion& motion, const ContactOptions& conta
   const MotionPositions positions = computePositions(motion);
   const GroundModel ground = fitGround(positions, feet);
   return gaitOfMotion(motion, detectContacts(motion, positions, feet, ground, contact));
+}
+
+double strideTimePeriod(double cadence, double rowsPerSecond, double timeStep) {
+  if (!(cadence > 0) || !(rowsPerSecond > 0) || !(timeStep > 0) || !std::isfinite(cadence) ||
+      !std::isfinite(rowsPerSecond) || !std::isfinite(timeStep))
+    throw std::invalid_argument("a stride needs a positive cadence (" + std::to_string(cadence) +
+                                " /min), row rate and time step");
+  return 2.0 * 60.0 / cadence * rowsPerSecond * timeStep;
+}
+
+double meanWalkCadence(const std::vector<PhysicsMotion>& walks, const ContactOptions& contact) {
+  double sum = 0.0;
+  int count = 0;
+  for (const PhysicsMotion& walk : walks) {
+    const double cadence = gaitOfMotion(walk, contact).tail.cadence;
+    if (!std::isfinite(cadence)) continue;
+    sum += cadence;
+    ++count;
+  }
+  return count ? sum / count : std::nan("");
 }
 
 }  // namespace motionlab

@@ -16,6 +16,7 @@ motionlab_gui_test(test_latent_view test_latent_view.cpp)
 motionlab_gui_test(test_training_dashboard test_training_dashboard.cpp)
 motionlab_gui_test(test_channel_plot test_channel_plot.cpp)
 motionlab_gui_test(test_plot_fitting test_plot_fitting.cpp)
+motionlab_gui_test(test_walk_model_form test_walk_model_form.cpp)
 # The whole window (app/gui's motionlab_window library: the window and its reactions).
 motionlab_gui_test(test_app_smoke test_app_smoke.cpp)
 target_link_libraries(test_app_smoke PRIVATE motionlab_window)
@@ -51,7 +52,7 @@ foreach(name video_dock video_window)
 endforeach()
 
 # No GL in the dashboard or the channel plot: the offscreen platform, no X server needed.
-foreach(name training_dashboard channel_plot playback_clock plot_fitting)
+foreach(name training_dashboard channel_plot playback_clock plot_fitting walk_model_form)
   add_test(NAME gui.${name} COMMAND test_${name})
   set_tests_properties(gui.${name} PROPERTIES
     ENVIRONMENT "QT_QPA_PLATFORM=offscreen" LABELS gui TIMEOUT 120)

@@ -149,10 +149,10 @@ void TestTrainingDashboard::defaultsPerModel() {
   QCOMPARE(s.family, ModelFamily::Vgpds);
   QCOMPARE(s.latentDim, 9);
   QCOMPARE(s.inducing, 100);
-  QCOMPARE(s.order, 3);
+  QCOMPARE(s.order, 6);
   QCOMPARE(s.hidden, 150);
   QCOMPARE(s.cdSteps, 1);
-  QVERIFY(s.persistent);
+  QVERIFY(!s.persistent);  // CD-1, as `motionlab-cli train`
   QVERIFY(!s.sequenceOffsets);  // the published models by default
   QCOMPARE(s.optimiser, motionlab::OptimiserMethod::Lbfgs);
   QCOMPARE(s.timeKernel, std::string("rbf"));

@@ -122,7 +122,7 @@ DemoTourPanel::DemoTourPanel(MainWindow& window) : QWidget(&window, Qt::Tool), w
           "skeleton shows the pose the model decodes from it."),
        {}},
       {tr("Train a CRBM"),
-       tr("A conditional RBM learns to generate the next frame from the last three. Watch the "
+       tr("A conditional RBM learns to generate the next frame from the last six. Watch the "
           "<b>reconstruction error</b> fall and the two <b>free energies</b>: a widening gap "
           "between training and held-out frames would mean overfitting."),
        [this, dashboard] {

@@ -1,6 +1,7 @@
 // gaitOfMotion (core/physics/walk_gait.h): the gait of a real walk through its own contact
 // detection equals the gait report fed with the physics report's contacts, and holds the
-// figures of CMU 35_01 at 30 fps; a skeleton without feet is refused.
+// figures of CMU 35_01 at 30 fps; a skeleton without feet is refused. The stride a walk
+// model's period starts from: two steps at the walks' mean cadence, in model time units.
 #include <gtest/gtest.h>
 
 #include "core/motion/skeleton_conversion.h"
@@ -54,6 +55,21 @@ TEST(WalkGait, RefusesBadOptionsAndSkeletonsWithoutFeet) {
   for (AsfBone& bone : footless.skeleton.bones)
     if (bone.name.find("foot") != std::string::npos) bone.name = "paw";
   expectInvalid([&] { gaitOfMotion(footless); }, "the skeleton has no left foot");
+}
+
+TEST(WalkGait, StrideIsTwoStepsAtTheMeanCadenceInModelTimeUnits) {
+  // 120 steps/min: a stride of 1 s = 30 rows at 30 rows/s, 0.05 time units per row.
+  EXPECT_DOUBLE_EQ(strideTimePeriod(120.0, 30.0, 0.05), 1.5);
+  EXPECT_DOUBLE_EQ(strideTimePeriod(60.0, 120.0, 1.0 / 120.0), 2.0);
+  EXPECT_THROW(strideTimePeriod(0.0, 30.0, 0.05), std::invalid_argument);
+  EXPECT_THROW(strideTimePeriod(120.0, -30.0, 0.05), std::invalid_argument);
+  EXPECT_THROW(strideTimePeriod(std::nan(""), 30.0, 0.05), std::invalid_argument);
+  // The mean over walks of their tail cadences; a motion too short to step adds nothing.
+  const PhysicsMotion walk = walk01At30();
+  PhysicsMotion still = walk;
+  still.frames = walk.frames.topRows(5);
+  EXPECT_NEAR(meanWalkCadence({walk, walk, still}), gaitOfMotion(walk).tail.cadence, 1e-12);
+  EXPECT_TRUE(std::isnan(meanWalkCadence({})));
 }
 
 }  // namespace
