@@ -173,8 +173,8 @@ int main(int argc, char* argv[]) {
   const QCommandLineOption compareOption(
       QStringLiteral("compare-cd"),
       QStringLiteral("With --train crbm: first train <n> epochs with CD-1 (no persistent chains), "
-                     "then the run asked for, whose plots then show the CD-1 run as the previous "
-                     "run (screenshots)."),
+                     "then the run asked for with persistent chains (PCD), whose plots then show "
+                     "the CD-1 run as the previous run (screenshots)."),
       QStringLiteral("n"));
   parser.addPositionalArgument(
       QStringLiteral("file"),
@@ -240,8 +240,11 @@ int main(int argc, char* argv[]) {
     }
     settings.timeKernel = timeKernel;
   }
+  // The dock's default for the CRBM: a walk model, as `motionlab-cli train`.
+  if (settings.family == motionlab::ModelFamily::Crbm) settings.walksOnly = true;
   const int compareEpochs = parser.value(compareOption).toInt();
   bool comparing = compareEpochs > 0;
+  if (comparing) settings.persistent = true;  // CD-1 first, then PCD beside it
   if (comparing &&
       (!train || settings.family != motionlab::ModelFamily::Crbm || latencySeconds > 0)) {
     std::fprintf(stderr,
