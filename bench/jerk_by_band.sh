@@ -12,6 +12,7 @@ export MOTIONLAB_DATA_DIR="${MOTIONLAB_DATA_DIR:-$root/resources/data}"
 asf="$MOTIONLAB_DATA_DIR/cmu35/35.asf"
 work="$(mktemp -d)"; trap 'rm -rf "$work"' EXIT
 cd "$work"
+trap 'echo "jerk_by_band: a step failed; its messages:" >&2; tail -20 log >&2' ERR
 # CSV -> CSV: the rows of one 'sequence' (or all rows), that column dropped, optionally each
 # channel filtered 1-2-1 (the first and last frame kept).
 cat >band.py <<'PY'
@@ -39,19 +40,19 @@ row() {  # NAME CSV SEQUENCE|-
   python3 band.py "$2" smooth.csv "$3" 1
   printf '%-22s %10s %10s\n' "$1" "$(jerk raw.csv)" "$(jerk smooth.csv)"
 }
-"$cli" dataset export cmu35 --out real.csv >/dev/null
-"$cli" train --model crbm --data cmu35 --out crbm.crbm >/dev/null 2>&1
-"$cli" train --model cdbn --data cmu35 --out dbn.crbm >/dev/null 2>&1
-"$cli" train --model vgpds --data cmu35 --trials walks --out walks.gpm >/dev/null 2>&1
+"$cli" dataset export cmu35 --out real.csv >/dev/null 2>>log
+"$cli" train --model crbm --data cmu35 --out crbm.crbm >/dev/null 2>>log
+"$cli" train --model cdbn --data cmu35 --out dbn.crbm >/dev/null 2>>log
+"$cli" train --model vgpds --data cmu35 --trials walks --out walks.gpm >/dev/null 2>>log
 printf '%-22s %10s %10s\n' "motion" "as is" "1-2-1"
 for trial in 35_01 35_02 35_03 35_04 35_05; do row "real $trial" real.csv "$trial"; done
 for seed in 1 2 3; do
   "$cli" generate --model crbm.crbm --seed-from cmu35:35_01 --frames 600 --seed "$seed" \
-    --physics --out "crbm$seed.csv" >/dev/null
+    --physics --out "crbm$seed.csv" >/dev/null 2>>log
   "$cli" generate --model dbn.crbm --seed-from cmu35:35_01 --frames 600 --seed "$seed" \
-    --physics --out "dbn$seed.csv" >/dev/null
+    --physics --out "dbn$seed.csv" >/dev/null 2>>log
   "$cli" sample --model walks.gpm --data cmu35 --sequence 35_01 --seed "$seed" --physics \
-    --out "vgpds$seed.csv" >/dev/null
+    --out "vgpds$seed.csv" >/dev/null 2>>log
   row "CRBM seed $seed" "crbm$seed.csv" -
   row "conditional DBN seed $seed" "dbn$seed.csv" -
   row "VGPDS walks seed $seed" "vgpds$seed.csv" -
