@@ -104,6 +104,14 @@ SkateOutcome skatePass(const PhysicsMotion& current, const std::array<FootChain,
     std::array<Eigen::Vector3d, 2> ballTarget;
     for (size_t side = 0; side < 2; ++side)
       ballTarget[side] = (before.col(feet[side].ballSlot()) + delta[side].col(f)) / unit;
+    // Within the limits when they are enforced: a leg solved past one (a hip extended past
+    // 20 deg at toe-off) would be clamped afterwards and its foot moved off the target again.
+    auto solveLeg = [&](const FootChain& leg, const Eigen::Vector3d& ankleTarget) {
+      if (options.limits)
+        solveLegIkWithinLimits(skeleton, leg, frame, ankleTarget);
+      else
+        solveLegIk(skeleton, leg, frame, ankleTarget);
+    };
     // The root moves only as far as an out-of-reach target needs; a leg without a target
     // then keeps its ankle where it was.
     std::array<Eigen::Vector3d, 2> ankleBefore;
@@ -132,15 +140,7 @@ SkateOutcome skatePass(const PhysicsMotion& current, const std::array<FootChain,
     }
     if (shift.norm() > 0.0)
       for (size_t side = 0; side < 2; ++side)
-        if (weight[side][f] <= 0.0) solveLegIk(skeleton, feet[side], frame, ankleBefore[side]);
-    // Within the limits when they are enforced: a leg solved past one (a hip extended past
-    // 20 deg at toe-off) would be clamped afterwards and its foot moved off the target again.
-    auto solveLeg = [&](const FootChain& leg, const Eigen::Vector3d& ankleTarget) {
-      if (options.limits)
-        solveLegIkWithinLimits(skeleton, leg, frame, ankleTarget);
-      else
-        solveLegIk(skeleton, leg, frame, ankleTarget);
-    };
+        if (weight[side][f] <= 0.0) solveLeg(feet[side], ankleBefore[side]);
     auto solveFeet = [&] {
       for (int pass = 0; pass < options.ikIterations; ++pass) {
         for (size_t side = 0; side < 2; ++side) {
