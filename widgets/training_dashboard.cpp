@@ -17,6 +17,7 @@
 #include <QPushButton>
 #include <QResizeEvent>
 #include <QScrollArea>
+#include <QScrollBar>
 #include <QSpinBox>
 #include <QStackedWidget>
 #include <QTextStream>
@@ -668,7 +669,14 @@ void TrainingDashboard::setRecentOnly(bool recent) { recentOnly_->setChecked(rec
 // dock shows every field, a short one scrolls them.
 void TrainingDashboard::resizeEvent(QResizeEvent* event) {
   QWidget::resizeEvent(event);
-  const int baseline = 3 * fontMetrics().lineSpacing();
+  // At least three whole rows of the form (a combo box's height each, with the spacing),
+  // so that a short dock (1366 x 768 at 150%) shows the model, the sequences and "walks
+  // only" rather than a row cut in half.
+  const int row = std::max(model_->sizeHint().height(), sequences_->sizeHint().height()) +
+                  std::max(0, layout()->spacing());
+  // Room for the sideways scroll bar, which a narrow dock shows under the rows.
+  const int sideways = settingsScroll_->horizontalScrollBar()->sizeHint().height();
+  const int baseline = std::max(3 * fontMetrics().lineSpacing(), 3 * row + sideways);
   const int whole = settingsScroll_->widget()->sizeHint().height() + 4;
   const int others = layout()->minimumSize().height() - settingsScroll_->minimumHeight();
   const int plotsWanted = 3 * 165 - 120;  // room for curves and legends, beyond the minimum
