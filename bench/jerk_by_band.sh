@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Mean jerk (physics report) of real and generated walks as they are and after a 1-2-1 filter
 # over 3 frames of every channel, which keeps 98.9% of the 1 Hz stride at 30 fps and removes
-# most content near the frame rate: which band carries the generated walks' jerk gap
+# most content near the frame rate: which band carries the generated walks' jerk gap; and the
+# real walks decimated from their 120 fps AMC with and without a 4-frame mean
 # (docs/BENCHMARKS.md, Physics and gait, seventh session). Trains the CLI's default CRBM,
 # conditional DBN and VGPDS walk model (about a minute), then 600 frames continuing 35_01,
 # seeds 1-3, cleaned up. Usage: bench/jerk_by_band.sh [BUILD_DIR]   (needs python3)
@@ -32,6 +33,22 @@ w = csv.writer(open(dst, "w"))
 w.writerow([head[i] for i in cols])
 w.writerows([["%.12g" % x for x in r] for r in v])
 PY
+# A 120 fps CSV (an AMC's channels) -> 30 fps: every 4th frame, as the CMU-35 benchmark was
+# made, or the mean of each 4 frames (a mild anti-alias filter) before taking every 4th.
+cat >decimate.py <<'PY'
+import csv, sys
+src, dst, mode = sys.argv[1], sys.argv[2], sys.argv[3]
+rows = list(csv.reader(open(src)))
+head = rows[0]
+s = head.index("sequence") if "sequence" in head else None
+cols = [i for i in range(len(head)) if i != s]
+v = [[float(r[i]) for i in cols] for r in rows[1:]]
+out = [v[f] if mode == "pick" else [sum(v[f + k][c] for k in range(4)) / 4 for c in range(len(cols))]
+       for f in range(0, len(v) - 3, 4)]
+w = csv.writer(open(dst, "w"))
+w.writerow([head[i] for i in cols])
+w.writerows([["%.12g" % x for x in r] for r in out])
+PY
 jerk() {
   "$cli" physics report "$1" --skeleton "$asf" --fps 30 | sed -n 's/^mean jerk (m\/s^3) *\([0-9.]*\).*/\1/p'
 }
@@ -46,6 +63,14 @@ row() {  # NAME CSV SEQUENCE|-
 "$cli" train --model vgpds --data cmu35 --trials walks --out walks.gpm >/dev/null 2>>log
 printf '%-22s %10s %10s\n' "motion" "as is" "1-2-1"
 for trial in 35_01 35_02 35_03 35_04 35_05; do row "real $trial" real.csv "$trial"; done
+# The same walks from their 120 fps AMC: how much of the 30 fps figure the decimation makes.
+for trial in 35_01 35_02 35_03 35_04 35_05; do
+  "$cli" dataset export "$MOTIONLAB_DATA_DIR/cmu35/$trial.amc" --out amc.csv >/dev/null 2>>log
+  python3 decimate.py amc.csv pick.csv pick
+  python3 decimate.py amc.csv mean.csv mean
+  printf '%-22s %10s %10s\n' "$trial every 4th" "$(jerk pick.csv)" ""
+  printf '%-22s %10s %10s\n' "$trial 4-frame mean" "$(jerk mean.csv)" ""
+done
 for seed in 1 2 3; do
   "$cli" generate --model crbm.crbm --seed-from cmu35:35_01 --frames 600 --seed "$seed" \
     --physics --out "crbm$seed.csv" >/dev/null 2>>log
