@@ -1,7 +1,9 @@
-// libFuzzer target: a fuzzed AVI container through OpenCV's FFmpeg backend (io/video.h), small
-// and short: our handling of what the container header claims (counts, rates, frame sizes).
-// Apart from fuzz_video because every input starts FFmpeg (~170 inputs/s against thousands for
-// the raw readers). Findings are crashes, sanitizer reports, hangs and memory blow-ups.
+// libFuzzer target: a fuzzed AVI container read by io/video.h, small and short: decoded by the
+// helper process motionlab-video-decode (OpenCV's FFmpeg backend), then our handling of what
+// the container header claims (counts, rates, frame sizes). Apart from fuzz_video because every
+// input starts the helper twice (~1.3 inputs/s under ASan). A crash inside FFmpeg is now the
+// helper's and a VideoError here; findings are crashes, sanitizer reports, hangs and memory
+// blow-ups in this process.
 #include <cstdio>
 
 #include "fuzz_video_support.h"
