@@ -19,7 +19,7 @@ shoot() {
 # The browser's channel plot marks the shown frame (45 of 35_01) with a vertical line.
 shoot --frame 45 --screenshot docs/screenshots/main_window.png
 echo "screenshots: wrote docs/screenshots/main_window.png"
-# The dashboard mid-run: a CRBM (PCD-1) on CMU-35 after 30 epochs (AIS estimates every 10
+# The dashboard mid-run: a CRBM (PCD-1, the walks) on CMU-35 after 30 epochs (AIS every 10
 # epochs), beside the grey, dashed curves of a 30-epoch CD-1 run trained just before it.
 shoot --train crbm --compare-cd 30 --epochs 200 --screenshot-after 30 \
   --screenshot docs/screenshots/training_dashboard.png
