@@ -369,6 +369,11 @@ int sample(const std::vector<std::string>& args) {
     std::cout << " x" << q << " [" << std::setprecision(3) << drawn.latent.col(q).minCoeff() << ", "
               << drawn.latent.col(q).maxCoeff() << "]";
   std::cout << "\nwrote          " << out << "\n";
+  if (&rows == &split.train)
+    std::cout << "note           this model was trained on all 31 trials (walks and jogs): its\n"
+                 "               draws lose the gait within a few seconds (docs/BENCHMARKS.md);\n"
+                 "               `train --model vgpds --data cmu35 --trials walks` makes a walk\n"
+                 "               model whose draws keep walking\n";
   reportGeneratedMotion(out, arguments.has("physics"), std::cout);
   return 0;
 }

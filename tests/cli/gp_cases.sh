@@ -83,6 +83,7 @@ case "$case" in
     run 0 train --model vgpds --data cmu35 --latent 3 --inducing 15 --iters 4 --out "$work/v.model"
     run 0 sample --model "$work/v.model" --data cmu35 --sequence 35_01 --frames 90 --seed 3 --out "$work/a.bvh"
     contains "$out" "^sampled +90 frames of 35_01"; contains "$out" "^wrote +"
+    contains "$out" "^note +this model was trained on all 31 trials"
     grep -q "^Frames: 90$" "$work/a.bvh" || fail "the BVH does not hold 90 frames"
     contains "$out" "^Gait verdict +last 10 s vs the real walks' mean: "
     jerk() { grep -oE '^mean jerk \(m/s\^3\) +[0-9.]+' <<<"$out" | grep -oE '[0-9.]+$'; }
@@ -114,6 +115,7 @@ case "$case" in
     contains "$out" "^model +cmu35 vgpds .* time rbf\+periodic\+bias\+white .* trials walks period 1\.5[0-9]*"
     run 0 sample --model "$work/w.model" --data cmu35 --sequence 35_02 --frames 60 --seed 3 --out "$work/w.bvh"
     grep -q "^Frames: 60$" "$work/w.bvh" || fail "the walk model's BVH does not hold 60 frames"
+    grep -q "^note " <<<"$out" && fail "a walk model got the 31-trial note"
     run 2 sample --model "$work/w.model" --data cmu35 --sequence 35_17 --out "$work/x.bvh"; contains "$err" "not one of the walks"
     [ ! -e "$work/x.bvh" ] || fail "a refused sample left a file"
     ;;
