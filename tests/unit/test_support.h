@@ -1,6 +1,6 @@
 #pragma once
 // Helpers shared by the unit tests: where the fixtures are, temporary files that clean up, and
-// a check that a call is refused with a given message.
+// checks that a call is refused with a given message.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -22,6 +22,17 @@ void expectInvalid(F&& f, const std::string& fragment) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
   }
+}
+
+// The message of the `Error` that f() throws; "no error" when it throws none.
+template <typename Error, typename F>
+std::string errorMessageOf(F&& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "no error";
 }
 
 inline std::string testData(const std::string& relative) {

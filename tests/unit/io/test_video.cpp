@@ -16,6 +16,7 @@
 
 using namespace motionlab;
 namespace fs = std::filesystem;
+using test_support::errorMessageOf;
 
 namespace {
 
@@ -45,16 +46,6 @@ VideoFrames rampFrames(int frames, int height, int width) {
     for (int r = 0; r < height; ++r)
       for (int c = 0; c < width; ++c) v.values(f, v.column(r, c)) = 10 * f + 4 * r + c;
   return v;
-}
-
-template <typename F>
-std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const VideoError& e) {
-    return e.what();
-  }
-  return "no error";
 }
 
 }  // namespace
@@ -102,16 +93,19 @@ TEST(Video, RawErrorsNameTheFileAndTheMismatch) {
   writeBytes(path, std::vector<unsigned char>(25));
   VideoReadOptions options;
   options.rawWidth = 4, options.rawHeight = 3;
-  const std::string mismatch = errorOf([&] { readVideo(path, options); });
+  const std::string mismatch = errorMessageOf<VideoError>([&] { readVideo(path, options); });
   EXPECT_NE(mismatch.find(path), std::string::npos) << mismatch;
   EXPECT_NE(mismatch.find("size mismatch"), std::string::npos) << mismatch;
   options.rawFrames = 3;
-  EXPECT_NE(errorOf([&] { readVideo(path, options); }).find("3 frames"), std::string::npos);
-  EXPECT_NE(errorOf([&] { readVideo(path); }).find("--raw-size"), std::string::npos);
+  EXPECT_NE(errorMessageOf<VideoError>([&] { readVideo(path, options); }).find("3 frames"),
+            std::string::npos);
+  EXPECT_NE(errorMessageOf<VideoError>([&] { readVideo(path); }).find("--raw-size"),
+            std::string::npos);
   const std::string empty = dir / "empty.gray";
   writeBytes(empty, {});
   options.rawFrames = 0;
-  EXPECT_NE(errorOf([&] { readVideo(empty, options); }).find("zero frames"), std::string::npos);
+  EXPECT_NE(errorMessageOf<VideoError>([&] { readVideo(empty, options); }).find("zero frames"),
+            std::string::npos);
 }
 
 TEST(Video, PngSequenceRoundTripsExactlyAsFolderAndPattern) {
@@ -150,15 +144,17 @@ TEST(Video, SequenceErrorsNameTheUnreadableFrameAndEmptyFolders) {
   TempFolder dir;
   writePngFrames(dir / "f%03d.png", rampFrames(3, 4, 6));
   writeBytes(dir / "f001.png", {1, 2, 3, 4});  // not a PNG
-  const std::string message = errorOf([&] { readVideo(dir.path); });
+  const std::string message = errorMessageOf<VideoError>([&] { readVideo(dir.path); });
   EXPECT_NE(message.find("f001.png"), std::string::npos) << message;
   EXPECT_NE(message.find("frame 2"), std::string::npos) << message;
   TempFolder empty;
-  EXPECT_NE(errorOf([&] { readVideo(empty.path); }).find("zero frames"), std::string::npos);
+  EXPECT_NE(errorMessageOf<VideoError>([&] { readVideo(empty.path); }).find("zero frames"),
+            std::string::npos);
   VideoReadOptions range;
   range.firstFrame = 5;
   writePngFrames(empty / "g%d.png", rampFrames(2, 4, 6));
-  EXPECT_NE(errorOf([&] { readVideo(empty.path, range); }).find("exceeds"), std::string::npos);
+  EXPECT_NE(errorMessageOf<VideoError>([&] { readVideo(empty.path, range); }).find("exceeds"),
+            std::string::npos);
 }
 
 TEST(Video, AviRoundTripKeepsTheFramesWithinJpegLoss) {
@@ -188,16 +184,17 @@ TEST(Video, UnknownContainerAndUnknownOutputFormatAreRefused) {
   TempFolder dir;
   const std::string garbage = dir / "not_a_video.avi";
   writeBytes(garbage, std::vector<unsigned char>(100, 42));
-  const std::string message = errorOf([&] { readVideo(garbage); });
+  const std::string message = errorMessageOf<VideoError>([&] { readVideo(garbage); });
   EXPECT_NE(message.find(garbage), std::string::npos) << message;
   EXPECT_NE(message.find("cannot open as a video"), std::string::npos) << message;
-  EXPECT_NE(errorOf([&] {
+  EXPECT_NE(errorMessageOf<VideoError>([&] {
               writeVideoFile(dir / "x.webm", rampFrames(1, 2, 2));
             }).find("unknown video format"),
             std::string::npos);
   EXPECT_FALSE(fs::exists(dir / "x.webm"));
-  EXPECT_NE(errorOf([&] { readVideo(dir / "missing.mp4"); }).find("no such file"),
-            std::string::npos);
+  EXPECT_NE(
+      errorMessageOf<VideoError>([&] { readVideo(dir / "missing.mp4"); }).find("no such file"),
+      std::string::npos);
 }
 
 TEST(Video, RawFloat32IsLittleEndianRowMajor) {
@@ -224,12 +221,15 @@ TEST(Video, SizeAndRangeArgumentsParseOrNameTheBadText) {
   parseFrameSize("160x90", w, h, "--size");
   EXPECT_EQ(w, 160);
   EXPECT_EQ(h, 90);
-  EXPECT_NE(errorOf([&] { parseFrameSize("160*90", w, h, "--size"); }).find("'160*90'"),
+  EXPECT_NE(errorMessageOf<VideoError>([&] {
+              parseFrameSize("160*90", w, h, "--size");
+            }).find("'160*90'"),
             std::string::npos);
   parseFrameRange("3:7", first, last);
   EXPECT_EQ(first, 2);
   EXPECT_EQ(last, 6);
   parseFrameRange("2:", first, last);
   EXPECT_EQ(last, -1);
-  EXPECT_NE(errorOf([&] { parseFrameRange("7:3", first, last); }).find("empty"), std::string::npos);
+  EXPECT_NE(errorMessageOf<VideoError>([&] { parseFrameRange("7:3", first, last); }).find("empty"),
+            std::string::npos);
 }

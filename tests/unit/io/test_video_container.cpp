@@ -10,7 +10,6 @@
 #include <cerrno>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <string>
 
 #include "io/video.h"
@@ -18,20 +17,10 @@
 
 using namespace motionlab;
 namespace fs = std::filesystem;
+using test_support::errorMessageOf;
+using test_support::TempDir;
 
 namespace {
-
-struct TempFolder {
-  TempFolder() : path(test_support::TempPath("video_container").str()) {
-    fs::create_directories(path);
-  }
-  ~TempFolder() {
-    std::error_code ignored;
-    fs::remove_all(path, ignored);
-  }
-  std::string operator/(const std::string& name) const { return path + "/" + name; }
-  std::string path;
-};
 
 // Sets MOTIONLAB_VIDEO_DECODER for one test and restores the unset state after it.
 struct DecoderOverride {
@@ -41,31 +30,30 @@ struct DecoderOverride {
   ~DecoderOverride() { ::unsetenv("MOTIONLAB_VIDEO_DECODER"); }
 };
 
-std::string writeScript(const std::string& path, const std::string& body) {
-  std::ofstream(path) << "#!/bin/sh\n" << body << "\n";
+// An executable shell script in `dir`.
+std::string writeScript(const TempDir& dir, const std::string& name, const std::string& body) {
+  const std::string path = dir.write(name, "#!/bin/sh\n" + body + "\n");
   ::chmod(path.c_str(), 0755);
   return path;
 }
 
 // A 6-frame 16x8 Motion-JPEG AVI whose frame f is the grey level 30 + 30 f.
-std::string writeClip(const TempFolder& dir) {
+std::string writeClip(const TempDir& dir) {
   VideoFrames frames;
   frames.width = 16, frames.height = 8, frames.fps = 10;
   frames.values.resize(6, 16 * 8);
   for (int f = 0; f < 6; ++f) frames.values.row(f).setConstant(30.0 + 30.0 * f);
-  const std::string path = dir / "clip.avi";
+  const std::string path = dir.file("clip.avi");
   writeVideoFile(path, frames);
   return path;
 }
 
-template <typename F>
-std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const VideoError& e) {
-    return e.what();
-  }
-  return "no error";
+// A helper killed by SIGSEGV: the message starts with the file and names the signal and when.
+void expectCrashReport(const std::string& message, const std::string& clip,
+                       const std::string& when) {
+  EXPECT_EQ(message.rfind(clip + ": ", 0), 0u) << message;
+  EXPECT_NE(message.find("killed by signal 11"), std::string::npos) << message;
+  EXPECT_NE(message.find(when), std::string::npos) << message;
 }
 
 bool noChildLeft() { return ::waitpid(-1, nullptr, WNOHANG) == -1 && errno == ECHILD; }
@@ -73,7 +61,7 @@ bool noChildLeft() { return ::waitpid(-1, nullptr, WNOHANG) == -1 && errno == EC
 }  // namespace
 
 TEST(VideoContainer, FrameRangeComesThroughTheHelperAsDecoded) {
-  TempFolder dir;
+  TempDir dir;
   const std::string clip = writeClip(dir);
   VideoReadOptions options;
   options.firstFrame = 2;
@@ -87,48 +75,45 @@ TEST(VideoContainer, FrameRangeComesThroughTheHelperAsDecoded) {
 }
 
 TEST(VideoContainer, HelperKilledBeforeTheHeaderIsAnErrorNamingTheFileAndSignal) {
-  TempFolder dir;
+  TempDir dir;
   const std::string clip = writeClip(dir);
-  const DecoderOverride crashing(writeScript(dir / "crash.sh", "kill -SEGV $$"));
-  for (const std::string& message :
-       {errorOf([&] { readVideo(clip); }), errorOf([&] { probeVideo(clip); })}) {
-    EXPECT_EQ(message.rfind(clip + ": ", 0), 0u) << message;
-    EXPECT_NE(message.find("killed by signal 11"), std::string::npos) << message;
-    EXPECT_NE(message.find("before sending the file's header"), std::string::npos) << message;
+  const DecoderOverride crashing(writeScript(dir, "crash.sh", "kill -SEGV $$"));
+  for (const std::string& message : {errorMessageOf<VideoError>([&] { readVideo(clip); }),
+                                     errorMessageOf<VideoError>([&] { probeVideo(clip); })}) {
+    expectCrashReport(message, clip, "before sending the file's header");
   }
   EXPECT_TRUE(noChildLeft());
 }
 
 TEST(VideoContainer, HelperKilledInTheMiddleOfAFrameNamesTheLastWholeFrame) {
-  TempFolder dir;
+  TempDir dir;
   const std::string clip = writeClip(dir);
   const std::string real = videoDecoderPath();
   // The real helper's stream less its last 150 bytes (the end record and part of frame 6's
   // pixels), then a crash.
-  const std::string full = dir / "full.bin";
-  const DecoderOverride truncating(writeScript(
-      dir / "truncate.sh", "'" + real + "' \"$@\" > '" + full + "'\nhead -c $(( $(stat -c %s '" +
-                               full + "') - 150 )) '" + full + "'\nkill -SEGV $$"));
-  const std::string message = errorOf([&] { readVideo(clip); });
-  EXPECT_EQ(message.rfind(clip + ": ", 0), 0u) << message;
-  EXPECT_NE(message.find("killed by signal 11"), std::string::npos) << message;
-  EXPECT_NE(message.find("in the middle of a record after frame 5"), std::string::npos) << message;
+  const std::string full = dir.file("full.bin");
+  const DecoderOverride truncating(writeScript(dir, "truncate.sh",
+                                               "'" + real + "' \"$@\" > '" + full +
+                                                   "'\nhead -c $(( $(stat -c %s '" + full +
+                                                   "') - 150 )) '" + full + "'\nkill -SEGV $$"));
+  const std::string message = errorMessageOf<VideoError>([&] { readVideo(clip); });
+  expectCrashReport(message, clip, "in the middle of a record after frame 5");
   EXPECT_TRUE(noChildLeft());
 }
 
 TEST(VideoContainer, ForeignOutputAndAMissingHelperAreRefusedClearly) {
-  TempFolder dir;
+  TempDir dir;
   const std::string clip = writeClip(dir);
   {
     const DecoderOverride foreign(
-        writeScript(dir / "foreign.sh", "head -c 200 /dev/zero | tr '\\0' 'x'"));
-    const std::string message = errorOf([&] { readVideo(clip); });
+        writeScript(dir, "foreign.sh", "head -c 200 /dev/zero | tr '\\0' 'x'"));
+    const std::string message = errorMessageOf<VideoError>([&] { readVideo(clip); });
     EXPECT_NE(message.find(clip), std::string::npos) << message;
     EXPECT_NE(message.find("sent no valid header"), std::string::npos) << message;
   }
   {
-    const DecoderOverride missing(dir / "no-such-helper");
-    const std::string message = errorOf([&] { readVideo(clip); });
+    const DecoderOverride missing(dir.file("no-such-helper"));
+    const std::string message = errorMessageOf<VideoError>([&] { readVideo(clip); });
     EXPECT_NE(message.find("MOTIONLAB_VIDEO_DECODER is not an executable file"), std::string::npos)
         << message;
   }
