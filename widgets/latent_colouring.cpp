@@ -156,11 +156,8 @@ PointQuantity gaitQuantity(const TrainingData& data, const Dataset& dataset, boo
       return;
     }
     quantity.values = perRow(data, dataset, [&](const Sequence& sequence) -> Eigen::VectorXd {
-      PhysicsMotion motion;
-      motion.skeleton = acclaim.skeleton;
-      motion.frames = acclaimFrames(dataset, sequence, acclaim.fromBvh);
-      motion.frameRate = dataset.frameRate;
-      motion.metresPerUnit = acclaim.metresPerUnit;
+      const PhysicsMotion motion =
+          acclaimPhysicsMotion(dataset, acclaim, acclaimFrames(dataset, sequence, acclaim.fromBvh));
       const GaitPhase gait = gaitPhase(motion);
       if (!support) return gait.phase;
       Eigen::VectorXd states(static_cast<Eigen::Index>(gait.support.size()));

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <optional>
 #include <stdexcept>
+#include <utility>
 #include <variant>
 
 #include "core/motion/dataset.h"
@@ -49,17 +50,24 @@ Eigen::MatrixXd acclaimFrames(const Dataset& dataset, const Sequence& sequence, 
   return bvhToAsf(std::get<BvhSkeleton>(*dataset.skeleton), sequence.frames).frames;
 }
 
+PhysicsMotion acclaimPhysicsMotion(const Dataset& dataset, const AcclaimMotion& acclaim,
+                                   Eigen::MatrixXd frames) {
+  PhysicsMotion motion;
+  motion.skeleton = acclaim.skeleton;
+  motion.frames = std::move(frames);
+  motion.frameRate = dataset.frameRate;
+  motion.metresPerUnit = acclaim.metresPerUnit;
+  return motion;
+}
+
 FootContactDisplay footContactDisplay(const Dataset& dataset, const Sequence& sequence,
                                       const ContactOptions& options) {
   AcclaimMotion acclaim;
   QString problem;
   if (!acclaimMotion(dataset, acclaim, problem)) throw std::invalid_argument(problem.toStdString());
   if (!(dataset.frameRate > 0.0)) throw std::invalid_argument(dataset.name + " has no frame rate");
-  PhysicsMotion motion;
-  motion.skeleton = acclaim.skeleton;
-  motion.frames = acclaimFrames(dataset, sequence, acclaim.fromBvh);
-  motion.frameRate = dataset.frameRate;
-  motion.metresPerUnit = acclaim.metresPerUnit;
+  PhysicsMotion motion =
+      acclaimPhysicsMotion(dataset, acclaim, acclaimFrames(dataset, sequence, acclaim.fromBvh));
   motion.validate();
   FootContactDisplay display;
   display.feet = findFeet(motion.skeleton);  // throws, naming the bones, without feet
@@ -85,12 +93,7 @@ OverlayPhysics overlayPhysics(const Dataset& dataset, const Sequence& sequence,
     return result;
   }
   auto motionOf = [&](const Eigen::MatrixXd& frames) {
-    PhysicsMotion motion;
-    motion.skeleton = acclaim.skeleton;
-    motion.frames = frames;
-    motion.frameRate = dataset.frameRate;
-    motion.metresPerUnit = acclaim.metresPerUnit;
-    return motion;
+    return acclaimPhysicsMotion(dataset, acclaim, frames);
   };
   try {
     std::vector<std::string> names{sequence.name};

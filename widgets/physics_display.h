@@ -29,6 +29,9 @@ struct AcclaimMotion {
 bool acclaimMotion(const Dataset& dataset, AcclaimMotion& motion, QString& problem);
 // The sequence's frames on that skeleton (a BVH's converted, an ASF's as they are).
 Eigen::MatrixXd acclaimFrames(const Dataset& dataset, const Sequence& sequence, bool fromBvh);
+// Frames on that skeleton as a motion for core/physics, at the data set's frame rate.
+PhysicsMotion acclaimPhysicsMotion(const Dataset& dataset, const AcclaimMotion& acclaim,
+                                   Eigen::MatrixXd frames);
 
 // One sequence's contacts, ready to draw.
 struct FootContactDisplay {

@@ -162,12 +162,8 @@ double trainingWalkCadence(const Dataset& dataset, const TrainingData& data) {
   for (int index : data.datasetSequence) {
     const Sequence& sequence = dataset.sequences[static_cast<std::size_t>(index)];
     if (!hasLabel(sequence, "walk")) continue;
-    PhysicsMotion walk;
-    walk.skeleton = acclaim.skeleton;
-    walk.frames = acclaimFrames(dataset, sequence, acclaim.fromBvh);
-    walk.frameRate = dataset.frameRate;
-    walk.metresPerUnit = acclaim.metresPerUnit;
-    walks.push_back(std::move(walk));
+    walks.push_back(
+        acclaimPhysicsMotion(dataset, acclaim, acclaimFrames(dataset, sequence, acclaim.fromBvh)));
   }
   try {
     return meanWalkCadence(walks);
