@@ -3,7 +3,8 @@
 # over 3 frames of every channel, which keeps 98.9% of the 1 Hz stride at 30 fps and removes
 # most content near the frame rate: which band carries the generated walks' jerk gap; and the
 # real walks decimated from their 120 fps AMC with and without a 4-frame mean
-# (docs/BENCHMARKS.md, Physics and gait, seventh session). Trains the CLI's default CRBM,
+# (docs/BENCHMARKS.md, Physics and gait, seventh session), and the jerk by part of the body
+# (root / feet / other bone ends / the rest, eighth session). Trains the CLI's default CRBM,
 # conditional DBN and VGPDS walk model (about a minute), then 600 frames continuing 35_01,
 # seeds 1-3, cleaned up. Usage: bench/jerk_by_band.sh [BUILD_DIR]   (needs python3)
 set -euo pipefail
@@ -52,16 +53,20 @@ PY
 jerk() {
   "$cli" physics report "$1" --skeleton "$asf" --fps 30 | sed -n 's/^mean jerk (m\/s^3) *\([0-9.]*\).*/\1/p'
 }
+parts() {  # the report's jerk root / feet / other ends / rest, as is
+  "$cli" physics report "$1" --skeleton "$asf" --fps 30 |
+    sed -n 's/^jerk root \/ feet \/ ends \/ rest *\([0-9]*\) \/ \([0-9]*\) \/ \([0-9]*\) \/ \([0-9]*\).*/\1\/\2\/\3\/\4/p'
+}
 row() {  # NAME CSV SEQUENCE|-
   python3 band.py "$2" raw.csv "$3" 0
   python3 band.py "$2" smooth.csv "$3" 1
-  printf '%-22s %10s %10s\n' "$1" "$(jerk raw.csv)" "$(jerk smooth.csv)"
+  printf '%-22s %10s %10s %20s\n' "$1" "$(jerk raw.csv)" "$(jerk smooth.csv)" "$(parts raw.csv)"
 }
 "$cli" dataset export cmu35 --out real.csv >/dev/null 2>>log
 "$cli" train --model crbm --data cmu35 --out crbm.crbm >/dev/null 2>>log
 "$cli" train --model cdbn --data cmu35 --out dbn.crbm >/dev/null 2>>log
 "$cli" train --model vgpds --data cmu35 --trials walks --out walks.gpm >/dev/null 2>>log
-printf '%-22s %10s %10s\n' "motion" "as is" "1-2-1"
+printf '%-22s %10s %10s %20s\n' "motion" "as is" "1-2-1" "root/feet/ends/rest"
 for trial in 35_01 35_02 35_03 35_04 35_05; do row "real $trial" real.csv "$trial"; done
 # The same walks from their 120 fps AMC: how much of the 30 fps figure the decimation makes.
 for trial in 35_01 35_02 35_03 35_04 35_05; do

@@ -234,6 +234,51 @@ double meanJerk(const MotionPositions& positions, double frameRate) {
   return sum / static_cast<double>(count);
 }
 
+JerkByPart jerkByPart(const AsfSkeleton& skeleton, const std::array<FootChain, 2>& feet,
+                      const MotionPositions& positions, double frameRate) {
+  JerkByPart parts;
+  const size_t entries = skeleton.bones.size() + 1;
+  parts.names.push_back("root");
+  for (const AsfBone& bone : skeleton.bones) parts.names.push_back(bone.name);
+  parts.perJoint.assign(entries, 0.0);
+  const size_t frames = positions.positions.size();
+  if (frames < 4) return parts;
+  for (const Eigen::Matrix3Xd& frame : positions.positions)
+    if (static_cast<size_t>(frame.cols()) != entries)
+      throw std::invalid_argument("jerkByPart: " + std::to_string(frame.cols()) +
+                                  " joint positions for a skeleton of " + std::to_string(entries) +
+                                  " pose entries");
+  const double scale = frameRate * frameRate * frameRate / static_cast<double>(frames - 3);
+  for (size_t f = 0; f + 3 < frames; ++f) {
+    const Eigen::Matrix3Xd jerk = positions.positions[f + 3] - 3.0 * positions.positions[f + 2] +
+                                  3.0 * positions.positions[f + 1] - positions.positions[f];
+    for (size_t j = 0; j < entries; ++j)
+      parts.perJoint[j] += jerk.col(static_cast<Eigen::Index>(j)).norm() * scale;
+  }
+  enum class Part { Root, Feet, OtherEnd, Rest };
+  std::vector<Part> part(entries, Part::Rest);
+  part[0] = Part::Root;
+  for (size_t b = 0; b < skeleton.bones.size(); ++b)
+    if (skeleton.bones[b].children.empty()) part[b + 1] = Part::OtherEnd;
+  for (const FootChain& foot : feet)
+    for (int slot : foot.pointSlots()) part[static_cast<size_t>(slot)] = Part::Feet;
+  auto meanOf = [&](Part wanted) {
+    double sum = 0.0;
+    int count = 0;
+    for (size_t j = 0; j < entries; ++j)
+      if (part[j] == wanted) {
+        sum += parts.perJoint[j];
+        ++count;
+      }
+    return count ? sum / count : 0.0;
+  };
+  parts.root = meanOf(Part::Root);
+  parts.feet = meanOf(Part::Feet);
+  parts.otherEnds = meanOf(Part::OtherEnd);
+  parts.rest = meanOf(Part::Rest);
+  return parts;
+}
+
 PhysicsReport physicsReport(const PhysicsMotion& motion, const PhysicsReportOptions& options) {
   return physicsReport(motion, options, nullptr);
 }
@@ -312,6 +357,7 @@ PhysicsReport physicsReport(const PhysicsMotion& motion, const PhysicsReportOpti
   if (options.empirical)
     report.empiricalLimits = rangeLimitSummary(motion.skeleton, motion.frames, *options.empirical);
   report.meanJerk = meanJerk(positions, motion.frameRate);
+  report.jerkParts = jerkByPart(motion.skeleton, feet, positions, motion.frameRate);
 
   // Balance: slow frames (centre-of-mass horizontal speed below 0.1 m/s) with the centre of
   // mass over the convex hull of the planted feet (heel-to-toe line widened by a half foot).
@@ -354,6 +400,25 @@ std::string fixed(double value, int digits) {
   if (!std::isfinite(value)) return "n/a";
   std::ostringstream out;
   out << std::fixed << std::setprecision(digits) << value;
+  return out.str();
+}
+
+// A JSON string literal: bone and channel names come from the motion file (a BVH joint name
+// may hold a quote or a backslash).
+std::string jsonString(const std::string& text) {
+  std::ostringstream out;
+  out << '"';
+  for (const char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (c == '"' || c == '\\')
+      out << '\\' << c;
+    else if (byte < 0x20)
+      out << "\\u" << std::hex << std::setw(4) << std::setfill('0') << static_cast<int>(byte)
+          << std::dec << std::setfill(' ');
+    else
+      out << c;
+  }
+  out << '"';
   return out.str();
 }
 
@@ -412,6 +477,12 @@ std::string formatPhysicsReports(const std::vector<std::string>& names,
       {"outside training 0.5-99.5%",
        [](const PhysicsReport& r) { return limitCell(r.empiricalLimits); }},
       {"mean jerk (m/s^3)", [](const PhysicsReport& r) { return fixed(r.meanJerk, 1); }},
+      {"jerk root / feet / ends / rest",
+       [](const PhysicsReport& r) {
+         const JerkByPart& p = r.jerkParts;
+         return fixed(p.root, 0) + " / " + fixed(p.feet, 0) + " / " + fixed(p.otherEnds, 0) +
+                " / " + fixed(p.rest, 0);
+       }},
       {"balanced slow frames",
        [](const PhysicsReport& r) {
          return r.balance.slowFrames ? std::to_string(r.balance.supported) + " / " +
@@ -459,13 +530,14 @@ std::string physicsReportJson(const PhysicsReport& r) {
     o << std::setprecision(10) << "{\"available\": " << (s.available ? "true" : "false")
       << ", \"checked\": " << s.checked << ", \"outside\": " << s.outside
       << ", \"share\": " << s.share() << ", \"mean_excess_deg\": " << s.meanExcess
-      << ", \"max_excess_deg\": " << s.maxExcess << ", \"worst_channel\": \"" << s.worstChannel
-      << "\"}";
+      << ", \"max_excess_deg\": " << s.maxExcess
+      << ", \"worst_channel\": " << jsonString(s.worstChannel) << "}";
     return o.str();
   };
   out << "{\n  \"frames\": " << r.frames << ",\n  \"frame_rate\": " << r.frameRate
-      << ",\n  \"metres_per_unit\": " << r.metresPerUnit << ",\n  \"units\": \"" << r.unitsSource
-      << "\",\n  \"contact\": {\"height_m\": " << r.contact.heightThreshold
+      << ",\n  \"metres_per_unit\": " << r.metresPerUnit
+      << ",\n  \"units\": " << jsonString(r.unitsSource)
+      << ",\n  \"contact\": {\"height_m\": " << r.contact.heightThreshold
       << ", \"speed_m_s\": " << r.contact.speedThreshold
       << ", \"speed_window\": " << r.contact.speedWindow
       << ", \"exit_factor\": " << r.contact.exitFactor
@@ -490,6 +562,12 @@ std::string physicsReportJson(const PhysicsReport& r) {
       << ",\n  \"asf_limits\": " << limits(r.asfLimits)
       << ",\n  \"empirical_limits\": " << limits(r.empiricalLimits)
       << ",\n  \"mean_jerk_m_s3\": " << r.meanJerk
+      << ",\n  \"jerk_by_part_m_s3\": {\"root\": " << r.jerkParts.root
+      << ", \"feet\": " << r.jerkParts.feet << ", \"other_ends\": " << r.jerkParts.otherEnds
+      << ", \"rest\": " << r.jerkParts.rest << ", \"joints\": {";
+  for (size_t j = 0; j < r.jerkParts.perJoint.size(); ++j)
+    out << (j ? ", " : "") << jsonString(r.jerkParts.names[j]) << ": " << r.jerkParts.perJoint[j];
+  out << "}}"
       << ",\n  \"balance\": {\"slow_frames\": " << r.balance.slowFrames
       << ", \"supported\": " << r.balance.supported
       << ", \"segments_found\": " << r.balance.segmentsFound

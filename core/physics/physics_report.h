@@ -62,6 +62,20 @@ struct BalanceSummary {
   double share() const { return slowFrames ? static_cast<double>(supported) / slowFrames : -1.0; }
 };
 
+// Mean jerk (m/s^3) by part of the body, to show where a motion's jerk lies: a real walk
+// carries most of its jerk at the feet (heel strike, toe-off) and hands, a generator's jitter
+// can sit at the root and shake the whole body. Each part is the mean over its pose entries.
+struct JerkByPart {
+  double root = 0.0;
+  double feet = 0.0;               // ankle, ball and toe tip of both legs (FootChain::pointSlots)
+  double otherEnds = 0.0;          // ends of bones without children outside the feet (head, hands)
+  double rest = 0.0;               // every other joint
+  std::vector<std::string> names;  // per pose entry: "root", then each bone's name
+  std::vector<double> perJoint;    // per pose entry, the mean over frames
+};
+JerkByPart jerkByPart(const AsfSkeleton& skeleton, const std::array<FootChain, 2>& feet,
+                      const MotionPositions& positions, double frameRate);
+
 struct PhysicsReport {
   ContactOptions contact;
   int frames = 0;
@@ -80,6 +94,7 @@ struct PhysicsReport {
   LimitSummary asfLimits;
   LimitSummary empiricalLimits;
   double meanJerk = 0.0;  // m/s^3, joint positions
+  JerkByPart jerkParts;
   BalanceSummary balance;
 };
 

@@ -69,6 +69,62 @@ TEST(PhysicsReport, RealCmuTrialHeld) {
   EXPECT_EQ(r.balance.slowFrames, 0);  // a steady walk: the centre of mass never slows down
 }
 
+// The jerk by part partitions the joints: its parts, weighted by their joint counts, give the
+// mean jerk; the real walk carries most of its jerk at the feet (heel strike, toe-off).
+TEST(PhysicsReport, JerkByPartPartitionsTheJointsOfARealWalk) {
+  const PhysicsReport r = physicsReport(walk01());
+  const JerkByPart& parts = r.jerkParts;
+  ASSERT_EQ(parts.perJoint.size(), walk01().skeleton.bones.size() + 1);
+  ASSERT_EQ(parts.names.size(), parts.perJoint.size());
+  EXPECT_EQ(parts.names[0], "root");
+  EXPECT_EQ(parts.names[5], "ltoes");
+  double sum = 0.0;
+  for (double jerk : parts.perJoint) sum += jerk;
+  EXPECT_NEAR(sum / static_cast<double>(parts.perJoint.size()), r.meanJerk, 1e-9 * r.meanJerk);
+  // CMU-35: 6 foot points, 5 other bone ends (head, fingers, thumbs), 19 other joints.
+  EXPECT_NEAR((parts.root + 6.0 * parts.feet + 5.0 * parts.otherEnds + 19.0 * parts.rest) / 31.0,
+              r.meanJerk, 1e-9 * r.meanJerk);
+  EXPECT_GT(parts.feet, 1.5 * parts.rest);
+  EXPECT_GT(parts.feet, 1.5 * parts.root);
+  // Figures of this code on 35_01 at 120 fps.
+  EXPECT_NEAR(parts.root, 2830.6, 1.0);
+  EXPECT_NEAR(parts.feet, 8042.0, 1.0);
+  const std::string json = physicsReportJson(r);
+  EXPECT_NE(json.find("\"jerk_by_part_m_s3\": {\"root\": "), std::string::npos) << json;
+  EXPECT_NE(json.find("\"ltoes\": "), std::string::npos) << json;
+}
+
+// Jerk put into one joint shows in that joint's part only: the left toes flapping at the frame
+// rate move the toe tip alone, so only the feet part is nonzero.
+TEST(PhysicsReport, JerkByPartPlacesJerkWhereTheMotionIs) {
+  PhysicsMotion motion = walk01();
+  motion.frames = Eigen::MatrixXd::Zero(60, motion.skeleton.channelCount());
+  const int toes = motion.skeleton.findBone("ltoes");
+  const int toeChannel = motion.skeleton.firstChannelOfBone(toes);
+  for (int f = 0; f < 60; ++f) motion.frames(f, toeChannel) = (f % 2) ? 10.0 : -10.0;
+  const PhysicsReport r = physicsReport(motion);
+  const JerkByPart& parts = r.jerkParts;
+  for (size_t j = 0; j < parts.perJoint.size(); ++j)
+    if (j == static_cast<size_t>(toes) + 1)
+      EXPECT_GT(parts.perJoint[j], 1000.0);
+    else
+      EXPECT_NEAR(parts.perJoint[j], 0.0, 1e-6) << parts.names[j];
+  EXPECT_NEAR(parts.feet, parts.perJoint[static_cast<size_t>(toes) + 1] / 6.0, 1e-9);
+  EXPECT_EQ(parts.root, 0.0);
+  EXPECT_NEAR(parts.otherEnds, 0.0, 1e-6);
+  EXPECT_NEAR(parts.rest, 0.0, 1e-6);
+}
+
+// Names from a motion file reach the JSON as valid strings.
+TEST(PhysicsReport, JsonEscapesNamesFromTheFile) {
+  PhysicsMotion motion = walk01();
+  motion.frames = motion.frames.topRows(20).eval();
+  for (AsfBone& bone : motion.skeleton.bones)
+    if (bone.name == "head") bone.name = "he\"ad\\1";
+  const std::string json = physicsReportJson(physicsReport(motion));
+  EXPECT_NE(json.find("\"he\\\"ad\\\\1\": "), std::string::npos) << json;
+}
+
 TEST(PhysicsReport, RefusesBadOptionsAndSkeletonsWithoutFeet) {
   PhysicsReportOptions options;
   options.contact.heightThreshold = -0.05;
