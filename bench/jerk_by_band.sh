@@ -55,7 +55,7 @@ jerk() {
 }
 parts() {  # the report's jerk root / feet / other ends / rest, as is
   "$cli" physics report "$1" --skeleton "$asf" --fps 30 |
-    sed -n 's/^jerk root \/ feet \/ ends \/ rest *\([0-9]*\) \/ \([0-9]*\) \/ \([0-9]*\) \/ \([0-9]*\).*/\1\/\2\/\3\/\4/p'
+    sed -n 's/^jerk root\/feet\/ends\/rest *\([0-9]*\) \/ \([0-9]*\) \/ \([0-9]*\) \/ \([0-9]*\).*/\1\/\2\/\3\/\4/p'
 }
 row() {  # NAME CSV SEQUENCE|-
   python3 band.py "$2" raw.csv "$3" 0

@@ -9,10 +9,18 @@
 
 namespace motionlab::cli {
 
-// Prints the physics and gait reports of a motion `generate` has just written (.bvh, .amc or
-// .csv on the CMU-35 skeleton, 30 fps). With `fix`, the motion is cleaned up first (foot skate,
-// ground, joint limits), the file rewritten atomically and both reports (before / after) shown.
-void reportGeneratedMotion(const std::string& path, bool fix, std::ostream& out);
+// What happens to a motion `generate`, `sample` or `author` has just written before it is
+// reported: --detail gives it the high band of the CMU-35 training walks
+// (core/motion/motion_detail.h), --physics cleans it up (foot skate, ground, joint limits).
+struct GeneratedMotionSteps {
+  bool detail = false;
+  bool fix = false;
+};
+// Prints the physics and gait reports of a motion just written (.bvh, .amc or .csv on the
+// CMU-35 skeleton, 30 fps), after the steps asked for; each step rewrites the file atomically,
+// and with `fix` both reports (before / after the cleanup) are shown.
+void reportGeneratedMotion(const std::string& path, const GeneratedMotionSteps& steps,
+                           std::ostream& out);
 
 // --plant-feet: the root of `rows` (new 59-dim rows continuing `trial` after its first
 // `precedingRows` rows) follows the planted foot (core/physics/planted_root.h), after the

@@ -420,7 +420,8 @@ int author(const std::vector<std::string>& args) {
               << arguments.required("crbm") << "\n";
   std::cout << "wrote          " << out << "\n";
   // The same cleanup and reports as `generate --physics` (the file is rewritten atomically).
-  if (arguments.has("physics")) motionlab::cli::reportGeneratedMotion(out, true, std::cout);
+  if (arguments.has("physics"))
+    motionlab::cli::reportGeneratedMotion(out, {false, true}, std::cout);
   return 0;
 }
 

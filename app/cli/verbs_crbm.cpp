@@ -464,7 +464,7 @@ int ais(const std::vector<std::string>& args) {
 const char* const kGenerateUsage =
     "usage: motionlab-cli generate --model MODEL --seed-from cmu35:TRIAL[:ROW] --frames N\n"
     "                              --out FILE.bvh|FILE.amc|FILE.csv [--seed S] [--gibbs G]\n"
-    "                              [--report FILE] [--physics] [--free-root]\n"
+    "                              [--report FILE] [--detail] [--physics] [--free-root]\n"
     "\n"
     "Generates N frames from a crbm, rbm or cdbn model file. The model is seeded with the\n"
     "first frames of a CMU-35 trial (59-dim representation; a CRBM needs `order` frames, a\n"
@@ -480,6 +480,10 @@ const char* const kGenerateUsage =
     "  --seed S   sampling seed (default 1)\n"
     "  --gibbs G  alternating Gibbs steps per frame (default 30)\n"
     "  --report F write the range table to F instead of stdout\n"
+    "  --detail   replace the motion's high band (above ~5 Hz) with that of the CMU-35\n"
+    "             training walks, read where their low band matches (heel strikes, hand\n"
+    "             shake: the models' walks are 35-45% less jerky than captured ones), before\n"
+    "             --physics (core/motion/motion_detail.h)\n"
     "  --physics  clean the motion up before it is written (foot skate, ground, joint\n"
     "             limits: `physics fix`) and show the physics report before and after\n"
     "  --free-root   keep the model's own root steps. By default the root's ground-plane\n"
@@ -498,7 +502,7 @@ const char* const kGenerateUsage =
 int generate(const std::vector<std::string>& args) {
   const Arguments arguments(args,
                             {"model", "seed-from", "frames", "out", "seed", "gibbs", "report"},
-                            {"physics", "free-root"});
+                            {"physics", "free-root", "detail"});
   arguments.expectPositional(0, "");
   const std::string path = arguments.required("model");
   const std::string seedFrom = arguments.required("seed-from");
@@ -610,7 +614,8 @@ int generate(const std::vector<std::string>& args) {
   std::cout << "Channels         " << report.frozen << " frozen, " << report.diverged
             << " diverged of " << report.channels.size() << "\n";
   // The physics and gait reports of the motion as written (FK of the file itself).
-  motionlab::cli::reportGeneratedMotion(out, arguments.has("physics"), std::cout);
+  motionlab::cli::reportGeneratedMotion(out, {arguments.has("detail"), arguments.has("physics")},
+                                        std::cout);
   return 0;
 }
 

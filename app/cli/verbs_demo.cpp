@@ -176,7 +176,7 @@ int demo(const std::vector<std::string>& args) {
             << " s at 30 fps) by a CRBM of the training walks seeded with 35_01: " << walkPath
             << "\n"
             << "Its physics and gait, measured as the real walks 35_01..05 are:\n";
-  cli::reportGeneratedMotion(walkPath, false, std::cout);
+  cli::reportGeneratedMotion(walkPath, {}, std::cout);
   std::cout << "\n";
 
   const double seconds =

@@ -273,7 +273,7 @@ const char* const kSampleUsage =
     "usage: motionlab-cli sample --model VGPDS_MODEL --data cmu35 --sequence TRIAL --out "
     "FILE.bvh|.amc|.csv\n"
     "                            [--frames N] [--from continue|start] [--seed S]\n"
-    "                            [--white-noise] [--free-root] [--physics]\n"
+    "                            [--white-noise] [--free-root] [--detail] [--physics]\n"
     "\n"
     "Draws a new sequence from a VGPDS model trained on cmu35: one joint sample of the latent\n"
     "trajectories from the temporal posterior of training trial TRIAL (e.g. 35_01), mapped\n"
@@ -290,12 +290,14 @@ const char* const kSampleUsage =
     "                    noise on every frame: jitter); by default only their smooth part\n"
     "  --free-root       keep the model's root steps (by default the root's ground-plane\n"
     "                    step follows the foot on the floor, as `generate` does)\n"
+    "  --detail          the high band of the CMU-35 training walks instead of the draw's own\n"
+    "                    (as `generate --detail`), before --physics\n"
     "  --physics         clean the motion up before it is written (as `physics fix`)\n"
     "Then prints the physics and gait reports of the written motion (`physics report`).\n";
 
 int sample(const std::vector<std::string>& args) {
   const Arguments arguments(args, {"model", "data", "sequence", "frames", "from", "seed", "out"},
-                            {"white-noise", "free-root", "physics"});
+                            {"white-noise", "free-root", "physics", "detail"});
   arguments.expectPositional(0, "");
   const std::string path = arguments.required("model");
   if (arguments.required("data") != "cmu35")
@@ -374,7 +376,7 @@ int sample(const std::vector<std::string>& args) {
                  "               draws lose the gait within a few seconds (docs/BENCHMARKS.md);\n"
                  "               `train --model vgpds --data cmu35 --trials walks` makes a walk\n"
                  "               model whose draws keep walking\n";
-  reportGeneratedMotion(out, arguments.has("physics"), std::cout);
+  reportGeneratedMotion(out, {arguments.has("detail"), arguments.has("physics")}, std::cout);
   return 0;
 }
 

@@ -13,6 +13,7 @@
 #include "arguments.h"
 #include "core/motion/cmu35_representation.h"
 #include "core/motion/gait_report.h"
+#include "core/motion/motion_detail.h"
 #include "core/motion/skeleton_conversion.h"
 #include "core/physics/bvh_channels.h"
 #include "core/physics/foot_cleanup.h"
@@ -189,6 +190,7 @@ struct References {
   std::vector<DofRange> ranges;  // 0.5-99.5% of the 31 training trials
   GaitReference walks;           // training walks, 30 fps, same code
   SwingProfile swing;            // the training walks' swing clearance (25% per phase bin)
+  std::vector<Eigen::MatrixXd> walkFrames;  // the training walks' channels, 30 fps (--detail)
 };
 
 const References& cmu35References(const ContactOptions& contact) {
@@ -213,6 +215,7 @@ const References& cmu35References(const ContactOptions& contact) {
     options.contact = contact;
     physicsReport(walk, options, &tracks);
     walks.push_back(gaitOfMotion(walk, tracks).tail);
+    references.walkFrames.push_back(s.frames);
     walkMotions.push_back(std::move(walk));
   }
   references.swing = swingProfile(walkMotions, contact);
@@ -446,13 +449,33 @@ int physicsFixVerb(const std::vector<std::string>& args) {
 
 namespace motionlab::cli {
 
-void reportGeneratedMotion(const std::string& path, bool fix, std::ostream& out) {
+void reportGeneratedMotion(const std::string& path, const GeneratedMotionSteps& steps,
+                           std::ostream& out) {
   LoadOptions options;
   options.frameRate = 30.0;
   if (lowerExtension(path) != ".bvh") options.skeletonPath = bundledSkeletonPath();
-  const LoadedMotion loaded = loadMotion(path, options);
+  LoadedMotion loaded = loadMotion(path, options);
   const ContactOptions contact;
-  if (!fix) {
+  if (steps.detail) {
+    if (!loaded.cmu35Skeleton)
+      throw std::runtime_error(path + ": --detail needs a motion on the CMU-35 skeleton");
+    const References& references = cmu35References(contact);
+    const double before = meanJerk(computePositions(loaded.motion), loaded.motion.frameRate);
+    const auto start = std::chrono::steady_clock::now();
+    const DetailResult detail = transferDetail(loaded.motion.frames, references.walkFrames,
+                                               detailChannels(loaded.motion.skeleton));
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    saveMotion(path, loaded, detail.frames);
+    loaded.motion.frames = detail.frames;
+    const double after = meanJerk(computePositions(loaded.motion), loaded.motion.frameRate);
+    out << "Detail           the high band (above ~5 Hz) of the " << references.walkFrames.size()
+        << " CMU-35 training walks, " << detail.segments << " runs of real frames, match "
+        << fixedText(detail.meanMatchDistance, 2) << " deviations; mean jerk "
+        << fixedText(before, 1) << " -> " << fixedText(after, 1) << " m/s^3 ("
+        << fixedText(1000.0 * seconds, 0) << " ms)\n";
+  }
+  if (!steps.fix) {
     // The motion is written already: a report that cannot be made is said, not fatal.
     try {
       std::array<FootTrack, 2> tracks;

@@ -11,8 +11,10 @@
 namespace motionlab {
 namespace {
 
-// Rounds of pinning the spans the cleaned motion itself shows (cleanupMotion).
-constexpr int kSpanRounds = 4;
+// Rounds of pinning the spans the cleaned motion itself shows (cleanupMotion). A span can
+// creep a frame or two earlier per round while the blend slows the landing foot: a walk with
+// real-walk detail (motion_detail.h) needed 5 rounds, and left a 25 mm drift after 4.
+constexpr int kSpanRounds = 10;
 // Root moves for a planted ball the legs cannot reach within their limits, and what is close
 // enough (metres).
 constexpr int kLimitRootRounds = 3;
@@ -361,13 +363,14 @@ CleanupResult cleanupMotion(const PhysicsMotion& motion, const CleanupOptions& o
     // The blend slows the foot next to a pinned span, so the cleaned motion's own contacts
     // can reach a frame or two past it, where the foot still moves: pin those frames too
     // (the measurement on the result is what a planted foot must satisfy), until no span grows.
-    for (int round = 0; round < kSpanRounds; ++round) {
+    bool grown = true;
+    for (int round = 0; round < kSpanRounds && grown; ++round) {
       skated = skatePass(current, feet, spans, options);
       PhysicsMotion cleaned = current;
       cleaned.frames = skated.frames;
       const std::array<FootTrack, 2> again =
           detectContacts(cleaned, computePositions(cleaned), feet, result.ground, options.contact);
-      bool grown = false;
+      grown = false;
       for (size_t side = 0; side < 2; ++side) {
         std::vector<ContactSpan> joined = unionOfSpans(spans[side], again[side].spans);
         if (!sameSpans(joined, spans[side])) {
@@ -375,8 +378,9 @@ CleanupResult cleanupMotion(const PhysicsMotion& motion, const CleanupOptions& o
           grown = true;
         }
       }
-      if (!grown) break;
     }
+    // Out of rounds while still growing: pin the spans the last round found.
+    if (grown) skated = skatePass(current, feet, spans, options);
     result.frames = skated.frames;
     result.maxRootShift = skated.maxRootShift;
     result.maxResidual = skated.maxResidual;

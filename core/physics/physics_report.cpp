@@ -477,7 +477,7 @@ std::string formatPhysicsReports(const std::vector<std::string>& names,
       {"outside training 0.5-99.5%",
        [](const PhysicsReport& r) { return limitCell(r.empiricalLimits); }},
       {"mean jerk (m/s^3)", [](const PhysicsReport& r) { return fixed(r.meanJerk, 1); }},
-      {"jerk root / feet / ends / rest",
+      {"jerk root/feet/ends/rest",
        [](const PhysicsReport& r) {
          const JerkByPart& p = r.jerkParts;
          return fixed(p.root, 0) + " / " + fixed(p.feet, 0) + " / " + fixed(p.otherEnds, 0) +

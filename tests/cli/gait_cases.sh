@@ -82,6 +82,20 @@ case "$case" in
     run 0 generate --model "$work/walk.cdbn" --seed-from cmu35:35_01 --frames 600 --seed 1 --out "$work/walk.bvh"
     verdict_within speed:25 cadence:25 knee:30
     windows_keep_walking
+    # --detail --physics: the high band of the real walks (the DBN's own walk is 35-45% less
+    # jerky than they are), then the cleanup. After both: the jerk within 20% of the real
+    # walks' (216.6 m/s^3: 173-260), a drift of at most 2 mm in any planted span, no value
+    # outside the ASF limits, the cleanup raising the jerk by at most 10%, and the gait kept.
+    run 0 generate --model "$work/walk.cdbn" --seed-from cmu35:35_01 --frames 600 --seed 1 --out "$work/detail.bvh" --detail --physics
+    detail="$(grep -E '^Detail +the high band \(above ~5 Hz\) of the 22 CMU-35 training walks, [0-9]+ runs of real frames, match [0-9.]+ deviations; mean jerk [0-9.]+ -> [0-9.]+ m/s\^3 \([0-9]+ ms\)$' <<<"$out")" ||
+      fail "no detail line in: $out"
+    awk '{ exit !($(NF - 3) >= 1.3 * $(NF - 5)) }' <<<"$detail" || fail "the detail added little jerk: $detail"
+    awk '/^mean jerk / { exit !($5 >= 173 && $5 <= 260 && $5 <= 1.10 * $4) }' <<<"$out" ||
+      fail "jerk after --detail --physics: $(grep '^mean jerk' <<<"$out")"
+    awk '/^max drift in a span / { exit !($8 <= 2.0) }' <<<"$out" ||
+      fail "drift after cleanup: $(grep '^max drift' <<<"$out")"
+    contains "$out" "^outside ASF limits \(deg\) +[0-9.]+% \(max [0-9.]+\) +0\.00% \(max 0\.0\)"
+    verdict_within speed:25 cadence:25 knee:30
     ;;
   gait-walk-vgpds)
     # VGPDS samples walk too: a walk model with the `train` defaults (--trials walks: the 22
