@@ -46,7 +46,7 @@ const char* const kAuthorUsage =
     "       motionlab-cli author --model VGPDS_MODEL --prior SECONDS [--seed S] --out FILE\n"
     "                            [--latent LATENT.csv] [--crbm CRBM_MODEL --continue N [--seed "
     "S]]\n"
-    "                            [--physics] [--plant-feet]\n"
+    "                            [--detail] [--physics] [--plant-feet]\n"
     "\n"
     "Makes motion in the latent space of a GP model (gplvm, bgplvm or vgpds) trained on cmu35:\n"
     "every frame is a latent point decoded to the posterior mean pose, written on the\n"
@@ -79,10 +79,13 @@ const char* const kAuthorUsage =
     "  --seed S          the CRBM's (and the prior draw's) seed (default 1)\n"
     "  --plant-feet      the root's ground-plane step follows the foot on the floor, as\n"
     "                    `generate` does by default (off here: an authored path need not walk)\n"
+    "  --detail          the high band of the CMU-35 training walks instead of the motion's own\n"
+    "                    (as `generate --detail`), before --physics\n"
     "  --physics         clean the written motion up (foot skate, ground, joint limits: `physics\n"
     "                    fix`) and show the physics and gait reports before and after\n"
     "Prints the frames, the predictive variance along the path and how it compares with the\n"
-    "variance at the training frames (their 95th percentile); with --physics the reports.\n";
+    "variance at the training frames (their 95th percentile); with --detail or --physics the\n"
+    "reports.\n";
 
 struct Cmu35Context {
   Cmu35Benchmark benchmark;
@@ -262,7 +265,7 @@ void writeLatentCsv(const std::string& path, const Eigen::VectorXd& times,
 int author(const std::vector<std::string>& args) {
   const Arguments arguments(
       args, {"model", "path", "transition", "prior", "out", "latent", "crbm", "continue", "seed"},
-      {"physics", "plant-feet"});
+      {"physics", "plant-feet", "detail"});
   arguments.expectPositional(0, "");
   const std::string modelPath = arguments.required("model");
   const std::string out = arguments.required("out");
@@ -419,9 +422,10 @@ int author(const std::vector<std::string>& args) {
     std::cout << "continued      " << continueFrames << " frames with the CRBM "
               << arguments.required("crbm") << "\n";
   std::cout << "wrote          " << out << "\n";
-  // The same cleanup and reports as `generate --physics` (the file is rewritten atomically).
-  if (arguments.has("physics"))
-    motionlab::cli::reportGeneratedMotion(out, {false, true}, std::cout);
+  // The same detail, cleanup and reports as `generate` (the file is rewritten atomically).
+  if (arguments.has("physics") || arguments.has("detail"))
+    motionlab::cli::reportGeneratedMotion(out, {arguments.has("detail"), arguments.has("physics")},
+                                          std::cout);
   return 0;
 }
 

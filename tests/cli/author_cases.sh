@@ -70,6 +70,11 @@ JSON
     cmp -s "$work/a.bvh" "$work/clean.bvh" && fail "--physics wrote the uncleaned motion"
     run 0 physics report "$work/clean.bvh"
     contains "$out" "^outside ASF limits \(deg\) +0.00%"
+    # --detail alone: the real walks' high band, the file rewritten, the report of the result.
+    run 0 author --model "$work/v.model" --path "$work/p.json" --out "$work/detail.bvh" --detail
+    contains "$out" "^Detail +the high band \(above ~5 Hz\) of the 22 CMU-35 training walks, [0-9]+ runs"
+    contains "$out" "^Physics +generated *$"
+    cmp -s "$work/a.bvh" "$work/detail.bvh" && fail "--detail wrote the motion as authored"
     ;;
   author-crbm)
     run 0 train --model bgplvm --data cmu35 --latent 3 --inducing 15 --iters 3 --out "$work/b.model"
