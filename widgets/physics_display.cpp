@@ -11,6 +11,7 @@
 #include <variant>
 
 #include "core/motion/dataset.h"
+#include "core/motion/motion_detail.h"
 #include "core/motion/skeleton_conversion.h"
 #include "core/physics/foot_cleanup.h"
 #include "core/physics/physics_report.h"
@@ -84,7 +85,7 @@ FootContactDisplay footContactDisplay(const Dataset& dataset, const Sequence& se
 
 OverlayPhysics overlayPhysics(const Dataset& dataset, const Sequence& sequence,
                               const Eigen::MatrixXd& overlay, const QString& overlayName,
-                              bool cleanup) {
+                              const OverlaySteps& steps) {
   OverlayPhysics result;
   AcclaimMotion acclaim;
   if (!acclaimMotion(dataset, acclaim, result.problem)) return result;
@@ -102,14 +103,36 @@ OverlayPhysics overlayPhysics(const Dataset& dataset, const Sequence& sequence,
     if (overlay.rows() > 0) {
       Sequence shown;
       shown.frames = overlay;
-      const PhysicsMotion overlayMotion = motionOf(acclaimFrames(dataset, shown, acclaim.fromBvh));
-      names.push_back(overlayName.toStdString());
+      PhysicsMotion overlayMotion = motionOf(acclaimFrames(dataset, shown, acclaim.fromBvh));
+      std::string overlayLabel = overlayName.toStdString();
+      names.push_back(overlayLabel);
       reports.push_back(physicsReport(overlayMotion));
-      if (cleanup && acclaim.fromBvh) {
+      if ((steps.cleanup || steps.detail) && acclaim.fromBvh) {
         result.problem =
-            tr("the cleanup of an overlay on a BVH skeleton is not available in the "
-               "window (motionlab-cli physics fix cleans BVH files)");
-      } else if (cleanup) {
+            tr("the detail and the cleanup of an overlay on a BVH skeleton are not available in "
+               "the window (motionlab-cli physics fix cleans BVH files)");
+      } else if (steps.detail) {
+        // The data set's walks give the detail; the sequence shown is left out, so that a
+        // reconstruction of it does not get its own high band back.
+        std::vector<Eigen::MatrixXd> walks;
+        for (const Sequence& s : dataset.sequences)
+          if (&s != &sequence &&
+              std::find(s.labels.begin(), s.labels.end(), "walk") != s.labels.end())
+            walks.push_back(s.frames);
+        if (walks.empty()) {
+          result.problem = tr("%1 has no other sequence labelled walk to take detail from")
+                               .arg(QString::fromStdString(dataset.name));
+        } else {
+          const DetailResult detailed =
+              transferDetail(overlayMotion.frames, walks, detailChannels(acclaim.skeleton));
+          overlayMotion.frames = detailed.frames;
+          overlayLabel += " + detail";
+          names.push_back(overlayLabel);
+          reports.push_back(physicsReport(overlayMotion));
+          result.frames = detailed.frames;
+        }
+      }
+      if (steps.cleanup && !acclaim.fromBvh) {
         // As `physics fix` on CMU-35: each swing lifted to the clearance of the data set's
         // own walks (the sequences labelled "walk"), when it has any.
         std::vector<PhysicsMotion> walks;
@@ -124,9 +147,9 @@ OverlayPhysics overlayPhysics(const Dataset& dataset, const Sequence& sequence,
         same.ground = &cleaned.ground;  // the same floor as before the cleanup
         PhysicsMotion cleanedMotion = overlayMotion;
         cleanedMotion.frames = cleaned.frames;
-        names.push_back(overlayName.toStdString() + " cleaned");
+        names.push_back(overlayLabel + " cleaned");
         reports.push_back(physicsReport(cleanedMotion, same));
-        result.cleanedFrames = std::move(cleaned.frames);
+        result.frames = std::move(cleaned.frames);
       }
     }
     result.table = QString::fromStdString(formatPhysicsReports(names, reports));

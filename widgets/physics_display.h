@@ -49,18 +49,25 @@ struct FootContactDisplay {
 
 // The Physics dock's content: the report (core/physics/physics_report.h, as `motionlab-cli
 // physics report` prints it) of the sequence shown and, when a model's overlay (a
-// reconstruction or generation of it) is shown, of the overlay beside it; with `cleanup`, the
-// overlay cleaned up (foot skate, ground, joint limits: core/physics/foot_cleanup.h) and its
-// report on the uncleaned overlay's floor, so that the gain shows.
+// reconstruction or generation of it) is shown, of the overlay beside it; with `detail`, the
+// overlay given the high band of the data set's walks (core/motion/motion_detail.h, as
+// `generate --detail`; the sequence shown is not among them) and its report; with `cleanup`,
+// the overlay (detailed or not) cleaned up (foot skate, ground, joint limits:
+// core/physics/foot_cleanup.h) and its report on the uncleaned overlay's floor, so that the
+// gain shows.
 struct OverlayPhysics {
-  Eigen::MatrixXd cleanedFrames;  // the overlay cleaned, raw channels; empty when not cleaned
-  QString table;                  // the reports side by side (fixed-width text)
-  QString problem;                // why a part is missing (no skeleton, a BVH overlay's cleanup)
+  Eigen::MatrixXd frames;  // the overlay as the last step left it, raw channels; empty: as given
+  QString table;           // the reports side by side (fixed-width text)
+  QString problem;         // why a part is missing (no skeleton, a BVH overlay's cleanup)
+};
+struct OverlaySteps {
+  bool detail = false;
+  bool cleanup = false;
 };
 // `overlay` holds raw channels of the data set (empty: none), named `overlayName`.
 OverlayPhysics overlayPhysics(const Dataset& dataset, const Sequence& sequence,
                               const Eigen::MatrixXd& overlay, const QString& overlayName,
-                              bool cleanup);
+                              const OverlaySteps& steps);
 
 // The contacts of `sequence` of `dataset` with the given thresholds. Throws
 // std::invalid_argument naming what is missing: no skeleton, no feet on it, no frame rate.

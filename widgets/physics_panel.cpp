@@ -1,4 +1,5 @@
-// PhysicsPanel (physics_panel.h): the cleanup switch, the report table and its status line.
+// PhysicsPanel (physics_panel.h): the cleanup and detail switches, the report table and its
+// status line.
 #include "widgets/physics_panel.h"
 
 #include <QCheckBox>
@@ -17,6 +18,14 @@ PhysicsPanel::PhysicsPanel(QWidget* parent) : QWidget(parent) {
          "IK, no foot below the floor, joints inside their ASF limits (as motionlab-cli "
          "physics fix)"));
   connect(cleanup_, &QCheckBox::toggled, this, &PhysicsPanel::cleanupToggled);
+  detail_ = new QCheckBox(tr("Real-walk detail in the overlay"));
+  detail_->setObjectName("overlayDetailCheck");
+  detail_->setToolTip(
+      tr("Give the model's reconstruction or generation the fine detail of the data set's other "
+         "walks (heel strikes, hand shake: the high band above about 5 Hz, read where their "
+         "slow motion matches), keeping its own gait; before the cleanup when both are on (as "
+         "motionlab-cli generate --detail)"));
+  connect(detail_, &QCheckBox::toggled, this, &PhysicsPanel::detailToggled);
   report_ = new QPlainTextEdit;
   report_->setObjectName("physicsReport");
   report_->setReadOnly(true);
@@ -32,12 +41,15 @@ PhysicsPanel::PhysicsPanel(QWidget* parent) : QWidget(parent) {
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);
   layout->addWidget(cleanup_);
+  layout->addWidget(detail_);
   layout->addWidget(report_, 1);
   layout->addWidget(status_);
 }
 
 bool PhysicsPanel::cleanupOverlay() const { return cleanup_->isChecked(); }
 void PhysicsPanel::setCleanupOverlay(bool on) { cleanup_->setChecked(on); }
+bool PhysicsPanel::detailOverlay() const { return detail_->isChecked(); }
+void PhysicsPanel::setDetailOverlay(bool on) { detail_->setChecked(on); }
 
 void PhysicsPanel::showComputing(const QString& what) {
   status_->setText(tr("Measuring %1…").arg(what));

@@ -232,6 +232,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   tabifyDockWidget(authoring_->dockWidget(), physicsDock_);
   latentDock_->raise();
   connect(physicsPanel_, &PhysicsPanel::cleanupToggled, this, [this] { recomputeOverlay(); });
+  connect(physicsPanel_, &PhysicsPanel::detailToggled, this, [this] { recomputeOverlay(); });
   connect(physicsDock_, &QDockWidget::visibilityChanged, this, [this](bool visible) {
     if (visible) recomputeOverlay();  // raised: its report of what is shown now
   });
@@ -707,6 +708,7 @@ void MainWindow::recomputeOverlay() {
   // The Physics dock's reports only while it can be seen (they cost a cleanup).
   request.physics = !physicsDock_->visibleRegion().isEmpty() && physicsDock_->isVisible();
   request.cleanup = request.physics && physicsPanel_->cleanupOverlay();
+  request.detail = request.physics && physicsPanel_->detailOverlay();
   if (!request.data && !request.physics) {
     if (overlayFrames_.size() > 0) {
       overlayFrames_.resize(0, 0);

@@ -54,9 +54,9 @@ OverlayResult computeOverlay(const OverlayRequest& request) {
   }
   if (request.physics && request.dataset->skeleton) {
     OverlayPhysics physics = overlayPhysics(*request.dataset, sequence, result.frames,
-                                            request.overlayName, request.cleanup);
-    if (physics.cleanedFrames.rows() == result.frames.rows() && result.frames.rows() > 0)
-      result.frames = std::move(physics.cleanedFrames);
+                                            request.overlayName, {request.detail, request.cleanup});
+    if (physics.frames.rows() == result.frames.rows() && result.frames.rows() > 0)
+      result.frames = std::move(physics.frames);
     result.physicsTable = physics.table;
     result.physicsProblem = physics.problem;
   }

@@ -3,7 +3,8 @@
 // the contacts are the core's (physics report's) per frame, and the window draws them: the
 // planted colour on screen, the grid at the fitted floor, the status bar naming the planted
 // foot; turned off, neither marks nor colour remain. The Physics dock reports the sequence
-// and a CRBM's generation of it side by side, and its cleanup switch puts the cleaned
+// and a CRBM's generation of it side by side, its detail switch the generation with the
+// other walks' detail, and its cleanup switch puts the cleaned
 // generation (no DOF outside the ASF limits, less skating) on the skeleton.
 #include <QAction>
 #include <QApplication>
@@ -282,6 +283,34 @@ class TestFootContacts : public QObject {
         QVERIFY2(shares.last() == QStringLiteral("0.00"), qPrintable(line));
       }
     QVERIFY(limitsRow);
+    panel->setCleanupOverlay(false);
+    QTRY_VERIFY_WITH_TIMEOUT(window.skeletonView()->overlaySegments() == uncleaned, 20000);
+
+    // Real-walk detail: a column of its own, and the overlay drawn changes; with the cleanup
+    // too, four columns, the last cleaned of the detailed overlay.
+    panel->setDetailOverlay(true);
+    QTRY_VERIFY_WITH_TIMEOUT(
+        panel->reportText().contains(QStringLiteral("CRBM generation + detail")), 30000);
+    QTRY_VERIFY_WITH_TIMEOUT(window.skeletonView()->overlaySegments() != uncleaned, 10000);
+    QVERIFY2(!panel->reportText().contains(QStringLiteral("cleaned")),
+             qPrintable(panel->reportText()));
+    const motionlab::BoneSegments detailed = window.skeletonView()->overlaySegments();
+    panel->setCleanupOverlay(true);
+    QTRY_VERIFY_WITH_TIMEOUT(
+        panel->reportText().contains(QStringLiteral("CRBM generation + detail cleaned")), 30000);
+    QTRY_VERIFY_WITH_TIMEOUT(window.skeletonView()->overlaySegments() != detailed, 10000);
+    for (const QString& line : panel->reportText().split('\n'))
+      if (line.startsWith(QStringLiteral("outside ASF limits"))) {
+        QStringList shares;
+        QRegularExpressionMatchIterator it =
+            QRegularExpression(QStringLiteral("([0-9.]+)%")).globalMatch(line);
+        while (it.hasNext()) shares << it.next().captured(1);
+        QCOMPARE(shares.size(), 4);
+        QVERIFY2(shares.last() == QStringLiteral("0.00"), qPrintable(line));
+      }
+    QVERIFY2(panel->statusText() == QStringLiteral("Report up to date"),
+             qPrintable(panel->statusText()));
+    panel->setDetailOverlay(false);
     panel->setCleanupOverlay(false);
     QTRY_VERIFY_WITH_TIMEOUT(window.skeletonView()->overlaySegments() == uncleaned, 20000);
   }
