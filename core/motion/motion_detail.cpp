@@ -11,7 +11,6 @@
 namespace motionlab {
 namespace {
 
-
 // One candidate source frame: which sequence and which of its frames.
 struct Candidate {
   int sequence = 0;
@@ -72,6 +71,8 @@ void DetailOptions::validate() const {
   if (!(jumpCost >= 0.0) || !std::isfinite(jumpCost))
     throw std::invalid_argument("detail: the jump cost must be a finite number >= 0, got " +
                                 std::to_string(jumpCost));
+  if (!(maxPathBits >= 1.0) || !std::isfinite(maxPathBits))
+    throw std::invalid_argument("detail: the path bound must be a finite number >= 1");
   if (crossfadeFrames < 0 || crossfadeFrames > 60)
     throw std::invalid_argument("detail: crossfade frames must be 0..60, got " +
                                 std::to_string(crossfadeFrames));
@@ -172,6 +173,14 @@ DetailResult transferDetail(const Eigen::MatrixXd& frames,
   if (candidates.empty())
     throw std::invalid_argument("detail: no source sequence of at least 8 finite frames");
   const Eigen::Index count = static_cast<Eigen::Index>(candidates.size());
+  // The path keeps one bit per frame and candidate: a motion too long for the bound is
+  // refused before the work, not allocated.
+  if (static_cast<double>(n) * static_cast<double>(count) > options.maxPathBits)
+    throw std::invalid_argument(
+        "detail: " + std::to_string(n) + " frames against " + std::to_string(count) +
+        " source frames is too long for one path (at most " +
+        std::to_string(static_cast<long long>(options.maxPathBits / static_cast<double>(count))) +
+        " frames with these sources): detail the motion in parts");
 
   // Features, each channel scaled by its spread over the candidates.
   Features features;

@@ -19,7 +19,10 @@ struct DetailOptions {
   int smoothingPasses = 2;  // the low band: a 1-2-1 filter applied this often (2: 1-4-6-4-1)
   double jumpCost = 10.0;   // a jump costs this many mean best-match distances
   int crossfadeFrames = 3;  // each side of a jump
-  void validate() const;    // throws std::invalid_argument naming the bad option
+  // The path's memory, one bit per motion frame and source frame (256 MiB): a longer motion
+  // is refused (about a million frames against the 22 CMU-35 walks).
+  double maxPathBits = 2147483648.0;
+  void validate() const;  // throws std::invalid_argument naming the bad option
 };
 
 // Which of a skeleton's channels are which: the root's horizontal translation (carried over

@@ -125,6 +125,17 @@ TEST(MotionDetail, UnwrapsHeadingsAndRefusesBadInput) {
   options = DetailOptions{};
   options.smoothingPasses = 0;
   expectInvalid([&] { transferDetail(motion, {motion}, channels, options); }, "smoothing passes");
+  // A motion too long for the path's bound is refused, naming the most it could take.
+  options = DetailOptions{};
+  // The source's frames but the filter's reach (2) at either end are candidates.
+  const Eigen::Index candidates = motion.rows() - 4;
+  options.maxPathBits = 1000.0 * static_cast<double>(candidates);
+  Eigen::MatrixXd longer(1001, motion.cols());
+  for (Eigen::Index f = 0; f < longer.rows(); ++f) longer.row(f) = motion.row(f % motion.rows());
+  expectInvalid([&] { transferDetail(longer, {motion}, channels, options); },
+                "1001 frames against " + std::to_string(candidates) +
+                    " source frames is too long for one path (at most 1000 frames");
+  EXPECT_NO_THROW(transferDetail(longer.topRows(1000), {motion}, channels, options));
   Eigen::MatrixXd broken = motion;
   broken(3, 7) = std::nan("");
   expectInvalid([&] { transferDetail(broken, {motion}, channels); }, "not finite");
