@@ -126,6 +126,11 @@ OverlayPhysics overlayPhysics(const Dataset& dataset, const Sequence& sequence,
           const DetailResult detailed =
               transferDetail(overlayMotion.frames, walks, detailChannels(acclaim.skeleton));
           overlayMotion.frames = detailed.frames;
+          if (detailed.meanMatchDistance > kPoorDetailMatch)
+            result.problem = tr("the walks match %1 poorly (%2 deviations; walks match at "
+                                "0.6-0.9): its detail is a walk's, not its own kind's")
+                                 .arg(overlayName)
+                                 .arg(detailed.meanMatchDistance, 0, 'f', 2);
           overlayLabel += " + detail";
           names.push_back(overlayLabel);
           reports.push_back(physicsReport(overlayMotion));

@@ -474,6 +474,9 @@ void reportGeneratedMotion(const std::string& path, const GeneratedMotionSteps& 
         << fixedText(detail.meanMatchDistance, 2) << " deviations; mean jerk "
         << fixedText(before, 1) << " -> " << fixedText(after, 1) << " m/s^3 ("
         << fixedText(1000.0 * seconds, 0) << " ms)\n";
+    if (detail.meanMatchDistance > kPoorDetailMatch)
+      out << "note             the walks match this motion poorly (walks match at 0.6-0.9): its\n"
+             "                 detail is a walk's, not this motion's own kind\n";
   }
   if (!steps.fix) {
     // The motion is written already: a report that cannot be made is said, not fatal.

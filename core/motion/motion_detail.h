@@ -36,6 +36,11 @@ struct DetailChannels {
 };
 DetailChannels detailChannels(const AsfSkeleton& skeleton);
 
+// A mean match distance above this says the sources are not this kind of motion: real walks
+// given other walks' detail match at 0.7-0.84, generated walks at 0.6-0.9, CMU-35's jogs
+// against its walks at 3.6-3.9 (docs/BENCHMARKS.md).
+constexpr double kPoorDetailMatch = 2.0;
+
 struct DetailResult {
   Eigen::MatrixXd frames;           // the motion with the source's high band
   int segments = 0;                 // runs of consecutive source frames along the path

@@ -105,6 +105,21 @@ TEST(MotionDetail, ASmoothedWalkGetsTheJerkOfRealWalksBack) {
   EXPECT_LE(std::max(cleaned.feet[0].maxDrift, cleaned.feet[1].maxDrift), 2.0);
 }
 
+// A real walk given seven other walks' detail keeps its jerk (it trades captured detail for
+// captured detail) and matches well; a jog against the walks matches poorly.
+TEST(MotionDetail, ARealWalkKeepsItsJerkAndAJogMatchesPoorly) {
+  const DetailChannels channels = detailChannels(skeleton());
+  std::vector<Eigen::MatrixXd> walks;
+  for (const char* name : {"35_01", "35_02", "35_03", "35_04", "35_05", "35_06", "35_07"})
+    walks.push_back(walk(name));
+  const Eigen::MatrixXd real = walk("35_08");
+  const DetailResult walked = transferDetail(real, walks, channels);
+  EXPECT_NEAR(jerkOf(walked.frames), jerkOf(real), 0.05 * jerkOf(real));
+  EXPECT_LT(walked.meanMatchDistance, 1.0);
+  const DetailResult jogged = transferDetail(walk("35_17"), walks, channels);
+  EXPECT_GT(jogged.meanMatchDistance, kPoorDetailMatch);
+}
+
 TEST(MotionDetail, UnwrapsHeadingsAndRefusesBadInput) {
   Eigen::MatrixXd wrapped(4, 1);
   wrapped << 170.0, -175.0, -160.0, 178.0;
