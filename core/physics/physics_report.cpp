@@ -219,19 +219,36 @@ Eigen::Matrix3Xd centreOfMass(const AsfSkeleton& skeleton, const MotionPositions
   return com;
 }
 
-double meanJerk(const MotionPositions& positions, double frameRate) {
+namespace {
+
+// Per pose entry, the mean over frames of |third difference| x rate^3 (m/s^3); zeros for
+// fewer than 4 frames.
+std::vector<double> jointJerk(const MotionPositions& positions, double frameRate) {
   const size_t frames = positions.positions.size();
-  if (frames < 4) return 0.0;
-  double sum = 0.0;
-  long long count = 0;
-  const double scale = frameRate * frameRate * frameRate;
+  if (frames == 0) return {};
+  std::vector<double> perJoint(static_cast<size_t>(positions.positions.front().cols()), 0.0);
+  if (frames < 4) return perJoint;
+  const double scale = frameRate * frameRate * frameRate / static_cast<double>(frames - 3);
   for (size_t f = 0; f + 3 < frames; ++f) {
     const Eigen::Matrix3Xd jerk = positions.positions[f + 3] - 3.0 * positions.positions[f + 2] +
                                   3.0 * positions.positions[f + 1] - positions.positions[f];
-    sum += jerk.colwise().norm().sum() * scale;
-    count += jerk.cols();
+    for (size_t j = 0; j < perJoint.size(); ++j)
+      perJoint[j] += jerk.col(static_cast<Eigen::Index>(j)).norm() * scale;
   }
-  return sum / static_cast<double>(count);
+  return perJoint;
+}
+
+double meanOfJoints(const std::vector<double>& perJoint) {
+  if (perJoint.empty()) return 0.0;
+  double sum = 0.0;
+  for (double jerk : perJoint) sum += jerk;
+  return sum / static_cast<double>(perJoint.size());
+}
+
+}  // namespace
+
+double meanJerk(const MotionPositions& positions, double frameRate) {
+  return meanOfJoints(jointJerk(positions, frameRate));
 }
 
 JerkByPart jerkByPart(const AsfSkeleton& skeleton, const std::array<FootChain, 2>& feet,
@@ -240,21 +257,13 @@ JerkByPart jerkByPart(const AsfSkeleton& skeleton, const std::array<FootChain, 2
   const size_t entries = skeleton.bones.size() + 1;
   parts.names.push_back("root");
   for (const AsfBone& bone : skeleton.bones) parts.names.push_back(bone.name);
-  parts.perJoint.assign(entries, 0.0);
-  const size_t frames = positions.positions.size();
-  if (frames < 4) return parts;
   for (const Eigen::Matrix3Xd& frame : positions.positions)
     if (static_cast<size_t>(frame.cols()) != entries)
       throw std::invalid_argument("jerkByPart: " + std::to_string(frame.cols()) +
                                   " joint positions for a skeleton of " + std::to_string(entries) +
                                   " pose entries");
-  const double scale = frameRate * frameRate * frameRate / static_cast<double>(frames - 3);
-  for (size_t f = 0; f + 3 < frames; ++f) {
-    const Eigen::Matrix3Xd jerk = positions.positions[f + 3] - 3.0 * positions.positions[f + 2] +
-                                  3.0 * positions.positions[f + 1] - positions.positions[f];
-    for (size_t j = 0; j < entries; ++j)
-      parts.perJoint[j] += jerk.col(static_cast<Eigen::Index>(j)).norm() * scale;
-  }
+  parts.perJoint = jointJerk(positions, frameRate);
+  if (parts.perJoint.empty()) parts.perJoint.assign(entries, 0.0);  // no frames
   enum class Part { Root, Feet, OtherEnd, Rest };
   std::vector<Part> part(entries, Part::Rest);
   part[0] = Part::Root;
@@ -356,8 +365,8 @@ PhysicsReport physicsReport(const PhysicsMotion& motion, const PhysicsReportOpti
   report.asfLimits = asfLimitSummary(motion.skeleton, motion.frames);
   if (options.empirical)
     report.empiricalLimits = rangeLimitSummary(motion.skeleton, motion.frames, *options.empirical);
-  report.meanJerk = meanJerk(positions, motion.frameRate);
   report.jerkParts = jerkByPart(motion.skeleton, feet, positions, motion.frameRate);
+  report.meanJerk = meanOfJoints(report.jerkParts.perJoint);  // = meanJerk, computed once
 
   // Balance: slow frames (centre-of-mass horizontal speed below 0.1 m/s) with the centre of
   // mass over the convex hull of the planted feet (heel-to-toe line widened by a half foot).
