@@ -72,6 +72,19 @@ int firstFrameWhere(const FootContactDisplay& display, bool planted) {
   return -1;
 }
 
+// The shares of frame-DOFs outside the ASF limits, one per column of the Physics dock's
+// report ("4.94" for 4.94%); empty when the report has no such row.
+QStringList asfLimitShares(const QString& report) {
+  QStringList shares;
+  for (const QString& line : report.split('\n'))
+    if (line.startsWith(QStringLiteral("outside ASF limits"))) {
+      QRegularExpressionMatchIterator it =
+          QRegularExpression(QStringLiteral("([0-9.]+)%")).globalMatch(line);
+      while (it.hasNext()) shares << it.next().captured(1);
+    }
+  return shares;
+}
+
 }  // namespace
 
 class TestFootContacts : public QObject {
@@ -268,21 +281,11 @@ class TestFootContacts : public QObject {
     QTRY_VERIFY_WITH_TIMEOUT(window.skeletonView()->overlaySegments() != uncleaned, 10000);
     QVERIFY2(panel->statusText() == QStringLiteral("Report up to date"),
              qPrintable(panel->statusText()));
-    // The cleaned column: no frame-DOF outside the ASF limits.
-    const QStringList lines = panel->reportText().split('\n');
-    bool limitsRow = false;
-    for (const QString& line : lines)
-      if (line.startsWith(QStringLiteral("outside ASF limits"))) {
-        limitsRow = true;
-        // Three columns (35_01, the generation, cleaned): the last share is 0.
-        QStringList shares;
-        QRegularExpressionMatchIterator it =
-            QRegularExpression(QStringLiteral("([0-9.]+)%")).globalMatch(line);
-        while (it.hasNext()) shares << it.next().captured(1);
-        QCOMPARE(shares.size(), 3);
-        QVERIFY2(shares.last() == QStringLiteral("0.00"), qPrintable(line));
-      }
-    QVERIFY(limitsRow);
+    // The cleaned column: no frame-DOF outside the ASF limits. Three columns (35_01, the
+    // generation, cleaned): the last share is 0.
+    QStringList shares = asfLimitShares(panel->reportText());
+    QCOMPARE(shares.size(), 3);
+    QVERIFY2(shares.last() == QStringLiteral("0.00"), qPrintable(panel->reportText()));
     panel->setCleanupOverlay(false);
     QTRY_VERIFY_WITH_TIMEOUT(window.skeletonView()->overlaySegments() == uncleaned, 20000);
 
@@ -299,15 +302,9 @@ class TestFootContacts : public QObject {
     QTRY_VERIFY_WITH_TIMEOUT(
         panel->reportText().contains(QStringLiteral("CRBM generation + detail cleaned")), 30000);
     QTRY_VERIFY_WITH_TIMEOUT(window.skeletonView()->overlaySegments() != detailed, 10000);
-    for (const QString& line : panel->reportText().split('\n'))
-      if (line.startsWith(QStringLiteral("outside ASF limits"))) {
-        QStringList shares;
-        QRegularExpressionMatchIterator it =
-            QRegularExpression(QStringLiteral("([0-9.]+)%")).globalMatch(line);
-        while (it.hasNext()) shares << it.next().captured(1);
-        QCOMPARE(shares.size(), 4);
-        QVERIFY2(shares.last() == QStringLiteral("0.00"), qPrintable(line));
-      }
+    shares = asfLimitShares(panel->reportText());
+    QCOMPARE(shares.size(), 4);
+    QVERIFY2(shares.last() == QStringLiteral("0.00"), qPrintable(panel->reportText()));
     QVERIFY2(panel->statusText() == QStringLiteral("Report up to date"),
              qPrintable(panel->statusText()));
     panel->setDetailOverlay(false);
