@@ -8,6 +8,7 @@
 #include "io/bvh.h"
 #include "io/cmu35.h"
 #include "io/csv.h"
+#include "io/install_prefix.h"
 #include "io/parse_error.h"
 #include "io/text_reader.h"
 
@@ -112,11 +113,9 @@ std::string bundledDataDirectory() {
     return fromEnvironment;
   }
   std::vector<fs::path> candidates;
-  std::error_code error;
   // Next to an installed or relocated binary: <prefix>/bin/../share/motionlab/data.
-  const fs::path executable = fs::read_symlink("/proc/self/exe", error);
-  if (!error)
-    candidates.push_back(executable.parent_path().parent_path() / "share" / "motionlab" / "data");
+  if (const std::optional<fs::path> prefix = executablePrefix())
+    candidates.push_back(*prefix / "share" / "motionlab" / "data");
   candidates.emplace_back(MOTIONLAB_INSTALL_DATA_DIR);
   candidates.emplace_back(MOTIONLAB_SOURCE_DATA_DIR);
   for (const fs::path& candidate : candidates)

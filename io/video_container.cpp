@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "io/install_prefix.h"
 #include "io/video_decode_protocol.h"
 
 extern char** environ;
@@ -60,11 +61,8 @@ std::string videoDecoderPath() {
     return fromEnvironment;
   }
   std::vector<fs::path> candidates;
-  std::error_code error;
-  const fs::path executable = fs::read_symlink("/proc/self/exe", error);
-  if (!error)
-    candidates.push_back(executable.parent_path().parent_path() / MOTIONLAB_LIBEXEC_RELATIVE /
-                         "motionlab-video-decode");
+  if (const std::optional<fs::path> prefix = executablePrefix())
+    candidates.push_back(*prefix / MOTIONLAB_LIBEXEC_RELATIVE / "motionlab-video-decode");
   candidates.emplace_back(MOTIONLAB_BUILD_VIDEO_DECODER);
   candidates.emplace_back(MOTIONLAB_INSTALL_VIDEO_DECODER);
   for (const fs::path& candidate : candidates)
