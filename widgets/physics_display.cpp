@@ -116,9 +116,7 @@ OverlayPhysics overlayPhysics(const Dataset& dataset, const Sequence& sequence,
         // reconstruction of it does not get its own high band back.
         std::vector<Eigen::MatrixXd> walks;
         for (const Sequence& s : dataset.sequences)
-          if (&s != &sequence &&
-              std::find(s.labels.begin(), s.labels.end(), "walk") != s.labels.end())
-            walks.push_back(s.frames);
+          if (&s != &sequence && s.hasLabel("walk")) walks.push_back(s.frames);
         if (walks.empty()) {
           result.problem = tr("%1 has no other sequence labelled walk to take detail from")
                                .arg(QString::fromStdString(dataset.name));
@@ -142,7 +140,7 @@ OverlayPhysics overlayPhysics(const Dataset& dataset, const Sequence& sequence,
         // own walks (the sequences labelled "walk"), when it has any.
         std::vector<PhysicsMotion> walks;
         for (const Sequence& s : dataset.sequences)
-          if (std::find(s.labels.begin(), s.labels.end(), "walk") != s.labels.end())
+          if (s.hasLabel("walk"))
             walks.push_back(motionOf(acclaimFrames(dataset, s, acclaim.fromBvh)));
         const std::optional<SwingProfile> clearance = swingProfileIfAny(walks, {});
         CleanupOptions options;

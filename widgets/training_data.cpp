@@ -52,13 +52,9 @@ std::vector<Sequence> TrainingData::sequences() const {
 
 namespace {
 
-bool hasLabel(const Sequence& sequence, const char* label) {
-  return std::find(sequence.labels.begin(), sequence.labels.end(), label) != sequence.labels.end();
-}
-
 std::string motionLabel(const Sequence& sequence) {
-  if (hasLabel(sequence, "walk")) return "walk";
-  if (hasLabel(sequence, "jog")) return "jog";
+  if (sequence.hasLabel("walk")) return "walk";
+  if (sequence.hasLabel("jog")) return "jog";
   return {};
 }
 
@@ -75,28 +71,28 @@ Cmu35RootState rootState(const Eigen::VectorXd& rawFrame) {
 
 bool hasWalks(const Dataset& dataset) {
   return std::any_of(dataset.sequences.begin(), dataset.sequences.end(),
-                     [](const Sequence& s) { return hasLabel(s, "walk"); });
+                     [](const Sequence& s) { return s.hasLabel("walk"); });
 }
 
 TrainingData prepareTrainingData(const Dataset& dataset, int maxSequences, bool walksOnly) {
   std::vector<int> trainIndices, testIndices;
   const bool labelled = std::any_of(dataset.sequences.begin(), dataset.sequences.end(),
-                                    [](const Sequence& s) { return hasLabel(s, "train"); });
+                                    [](const Sequence& s) { return s.hasLabel("train"); });
   for (std::size_t s = 0; s < dataset.sequences.size(); ++s) {
     const Sequence& sequence = dataset.sequences[s];
     if (sequence.frames.rows() < 2) continue;
-    if (!labelled || hasLabel(sequence, "train"))
+    if (!labelled || sequence.hasLabel("train"))
       trainIndices.push_back(static_cast<int>(s));
-    else if (hasLabel(sequence, "test"))
+    else if (sequence.hasLabel("test"))
       testIndices.push_back(static_cast<int>(s));
   }
   if (walksOnly) {
-    trainIndices.erase(std::remove_if(trainIndices.begin(), trainIndices.end(),
-                                      [&](int s) {
-                                        return !hasLabel(
-                                            dataset.sequences[static_cast<std::size_t>(s)], "walk");
-                                      }),
-                       trainIndices.end());
+    trainIndices.erase(
+        std::remove_if(trainIndices.begin(), trainIndices.end(),
+                       [&](int s) {
+                         return !dataset.sequences[static_cast<std::size_t>(s)].hasLabel("walk");
+                       }),
+        trainIndices.end());
     if (trainIndices.empty())
       throw std::invalid_argument(dataset.name +
                                   " has no training sequence labelled walk (untick 'walks only')");
@@ -161,7 +157,7 @@ double trainingWalkCadence(const Dataset& dataset, const TrainingData& data) {
   std::vector<PhysicsMotion> walks;
   for (int index : data.datasetSequence) {
     const Sequence& sequence = dataset.sequences[static_cast<std::size_t>(index)];
-    if (!hasLabel(sequence, "walk")) continue;
+    if (!sequence.hasLabel("walk")) continue;
     walks.push_back(
         acclaimPhysicsMotion(dataset, acclaim, acclaimFrames(dataset, sequence, acclaim.fromBvh)));
   }

@@ -126,9 +126,7 @@ int datasetExport(const std::vector<std::string>& args) {
   const std::string split = arguments.choice("split", {"train", "test", "all"}, "all");
   std::vector<const Sequence*> chosen;
   for (const Sequence& sequence : dataset.sequences) {
-    const bool inSplit = split == "all" || std::find(sequence.labels.begin(), sequence.labels.end(),
-                                                     split) != sequence.labels.end();
-    if (inSplit) chosen.push_back(&sequence);
+    if (split == "all" || sequence.hasLabel(split)) chosen.push_back(&sequence);
   }
   if (chosen.empty())
     throw UsageError("data set '" + dataset.name + "' has no sequence in split '" + split + "'");

@@ -98,10 +98,7 @@ int demo(const std::vector<std::string>& args) {
   const Cmu35Gplvm59Split split = cmu35Gplvm59Split(benchmark.train, benchmark.test);
   const Cmu35Problem problem{split.train, split.test, benchmark.taylorScale};
   int walks = 0, jogs = 0;
-  for (const Sequence& sequence : dataset.sequences)
-    (std::find(sequence.labels.begin(), sequence.labels.end(), "walk") != sequence.labels.end()
-         ? walks
-         : jogs)++;
+  for (const Sequence& sequence : dataset.sequences) (sequence.hasLabel("walk") ? walks : jogs)++;
   std::cout << "MotionLab demo on the bundled CMU subject 35 benchmark\n\n"
             << "Data      " << dataset.sequences.size() << " sequences (" << walks << " walks, "
             << jogs << " jogs), " << dataset.totalFrames() << " frames at " << dataset.frameRate

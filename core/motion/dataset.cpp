@@ -1,10 +1,15 @@
 // Data sets of motion: named sequences sharing one channel layout (see dataset.h).
 #include "core/motion/dataset.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 namespace motionlab {
+
+bool Sequence::hasLabel(const std::string& label) const {
+  return std::find(labels.begin(), labels.end(), label) != labels.end();
+}
 
 int Dataset::totalFrames() const {
   int total = 0;

@@ -15,6 +15,7 @@ struct Sequence {
   std::string name;                 // e.g. "35_01"
   Eigen::MatrixXd frames;           // one row per frame, one column per channel
   std::vector<std::string> labels;  // e.g. {"walk"}
+  bool hasLabel(const std::string& label) const;
 };
 
 using SkeletonVariant = std::variant<std::monostate, AsfSkeleton, BvhSkeleton>;

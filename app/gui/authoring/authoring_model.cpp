@@ -249,8 +249,7 @@ AuthoredMotion AuthoringModel::author(const AuthoringState& state, bool cleanup,
     std::vector<PhysicsMotion> walks;
     if (dataset_)
       for (const Sequence& s : dataset_->sequences)
-        if (s.frames.cols() == frames.cols() &&
-            std::find(s.labels.begin(), s.labels.end(), "walk") != s.labels.end())
+        if (s.frames.cols() == frames.cols() && s.hasLabel("walk"))
           walks.push_back(
               {*asf, s.frames, frameRate(), physics.metresPerUnit, physics.unitsSource});
     const std::optional<SwingProfile> clearance = swingProfileIfAny(walks, {});
